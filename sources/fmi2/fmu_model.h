@@ -1,0 +1,80 @@
+/* What one model contributes to the shared FMI 2.0 co-simulation layer (fmu_framework.c).
+ *
+ * Every FMU of the project is the shared layer plus one model file that defines
+ * `const FmuModelDef FMU_MODEL`. The model's variable table is generated from its
+ * modelDescription.xml by scripts/gen_vars.py into <Model>_vars.h (enum VR_<name> with '.'
+ * replaced by '_', the table FMU_VARS[], FMU_NVARS, FMU_GUID, FMU_MODEL_IDENTIFIER), so the
+ * C cannot drift from the XML: a renamed variable no longer compiles.
+ *
+ * Values: every variable (Real, Integer, Enumeration, Boolean) lives in one array
+ * `double v[FMU_NVARS]` indexed by its value reference (value references are unique across
+ * types and contiguous from 0; the generator checks it). Integers and booleans are stored
+ * exactly as doubles. The model's own working data is one plain struct of `state_size`
+ * bytes with no pointers, so the layer can copy and serialize it verbatim.
+ *
+ * No fmi2 types appear here; the models never see the FMI API.
+ */
+#ifndef FMU_MODEL_H
+#define FMU_MODEL_H
+
+#include <stddef.h>
+
+typedef enum { FMU_OK = 0, FMU_WARNING = 1, FMU_DISCARD = 2, FMU_ERROR = 3, FMU_FATAL = 4 } FmuStatus;
+
+typedef enum { FMU_REAL, FMU_INTEGER, FMU_ENUMERATION, FMU_BOOLEAN, FMU_STRING } FmuType;
+typedef enum { FMU_PARAMETER, FMU_CALCULATED_PARAMETER, FMU_INPUT, FMU_OUTPUT, FMU_LOCAL,
+               FMU_INDEPENDENT } FmuCausality;
+typedef enum { FMU_CONSTANT, FMU_FIXED, FMU_TUNABLE, FMU_DISCRETE, FMU_CONTINUOUS } FmuVariability;
+
+typedef struct FmuVarInfo {
+    const char *name;        /* as in the XML */
+    unsigned vr;             /* value reference == index into v[] */
+    FmuType type;
+    FmuCausality causality;
+    FmuVariability variability;
+    double start;            /* start value (0 if none) */
+    double min, max;         /* declared range (-HUGE_VAL / HUGE_VAL if none) */
+} FmuVarInfo;
+
+/* The instance as the model sees it: only for logging. */
+typedef struct FmuInstance FmuContext;
+
+/* Log through the master's logger (if logging of that category is on). category is one of
+ * "logEvents", "logStatusWarning", "logStatusError", "logAll" (declared in every XML).
+ * The message is formatted here and handed to the logger behind "%s". */
+void fmu_log(FmuContext *ctx, FmuStatus status, const char *category, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+
+typedef struct FmuModelDef {
+    const char *identifier;
+    const char *guid;
+    const FmuVarInfo *vars;
+    unsigned nvars;
+    size_t state_size;   /* bytes of the model's POD working data (zeroed at instantiation) */
+
+    /* Cross-variable checks on a candidate value set (single values were already checked
+     * for NaN/Inf and their declared ranges by the layer). Log why and return FMU_ERROR to
+     * reject (the layer then keeps the old values), FMU_WARNING to accept with a note.
+     * Called before any parameter change is accepted, and at exitInitializationMode. */
+    FmuStatus (*validate)(FmuContext *ctx, const double *v);
+
+    /* Initial state from parameters and inputs at time t0. Must be idempotent: the layer
+     * calls it whenever outputs are read in initialization mode after a change, and at
+     * exitInitializationMode. Fills the outputs in v. */
+    FmuStatus (*initialize)(FmuContext *ctx, double *v, void *state, double t0);
+
+    /* Recompute the outputs from the state and the current inputs without advancing time
+     * (outputs that follow inputs directly). May be NULL. Called lazily before outputs are
+     * read after a set in step mode. */
+    FmuStatus (*update_outputs)(FmuContext *ctx, double *v, void *state);
+
+    /* Advance the model from t by h > 0 (the layer has checked t and h); fills outputs. */
+    FmuStatus (*do_step)(FmuContext *ctx, double *v, void *state, double t, double h);
+} FmuModelDef;
+
+extern const FmuModelDef FMU_MODEL;
+
+#endif

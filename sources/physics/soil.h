@@ -1,0 +1,27 @@
+/* Soil parameters and pressure-sinkage laws (MODEL.md section 6, eqs. (4), (22)-(23)).
+ * Plain C, no FMI types. All quantities SI. */
+#ifndef SOIL_H
+#define SOIL_H
+
+enum { SINKAGE_BEKKER = 1, SINKAGE_POLYNOMIAL = 2 };
+
+typedef struct SoilParams {
+    double c;            /* cohesion [Pa] */
+    double phi;          /* internal friction angle [rad], in (0, pi/2) */
+    double K;            /* shear deformation modulus [m], > 0 (eq. 4) */
+    int sinkage_model;   /* SINKAGE_BEKKER or SINKAGE_POLYNOMIAL */
+    double kc;           /* Bekker cohesive modulus [N/m^(n+1)] */
+    double kphi;         /* Bekker frictional modulus [N/m^(n+2)] */
+    double n;            /* Bekker sinkage exponent [1] */
+    double poly[7];      /* p(Z) = sum_k poly[k] Z^k [Pa/m^k], the paper's 6th-order fit */
+    double aw;           /* rut recovery ratio a_w = (theta1 - theta2)/(2 theta1) [1], in (0.5, 1] */
+} SoilParams;
+
+/* The project's reference soil (INTERFACE.md defaults). */
+void soil_default(SoilParams *s);
+
+/* Pressure-sinkage law p(Z) [Pa] for a plate of width b [m] at sinkage Z [m]
+ * (Bekker: p = (kc/b + kphi) Z^n; polynomial: the paper's eq. after (21)). */
+double soil_pressure(const SoilParams *s, double b, double Z);
+
+#endif
