@@ -1,0 +1,668 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="Tractor4WS" guid="{8c4e3f7a-2b1d-4e5f-9a6b-7c8d9e0f1a2b}"
+  description="4WD-4WS (and 2WS) farm tractor turning on soft paddy soil: Itoh, Oida &amp; Yamazaki, J. Terramechanics 36 (1999) 91-115, with Wong-Reece rigid-wheel soil stresses"
+  author="Tractor4WS developers" version="0.1.0" generationTool="Tractor4WS (hand-written XML; C table generated from it by scripts/gen_vars.py)"
+  variableNamingConvention="structured" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="Tractor4WS" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="false" needsExecutionTool="false" canInterpolateInputs="false" providesDirectionalDerivative="false">
+    <SourceFiles>
+      <File name="fmu_framework.c"/>
+      <File name="Tractor4WS_model.c"/>
+      <File name="tractor.c"/>
+      <File name="steering.c"/>
+      <File name="driveline.c"/>
+      <File name="wheel_soil.c"/>
+      <File name="soil.c"/>
+      <File name="numerics.c"/>
+      <File name="gauss_tables.c"/>
+    </SourceFiles>
+  </CoSimulation>
+  <UnitDefinitions>
+    <Unit name="rad"><BaseUnit rad="1"/><DisplayUnit name="deg" factor="57.29577951308232"/></Unit>
+    <Unit name="m/s"><BaseUnit m="1" s="-1"/></Unit>
+    <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
+    <Unit name="kg"><BaseUnit kg="1"/></Unit>
+    <Unit name="kg.m2"><BaseUnit kg="1" m="2"/></Unit>
+    <Unit name="m"><BaseUnit m="1"/></Unit>
+    <Unit name="1"><BaseUnit/></Unit>
+    <Unit name="Pa"><BaseUnit kg="1" m="-1" s="-2"/></Unit>
+    <Unit name="N/m^(n+1)"/>
+    <Unit name="N/m^(n+2)"/>
+    <Unit name="Pa/m^1"/>
+    <Unit name="Pa/m^2"/>
+    <Unit name="Pa/m^3"/>
+    <Unit name="Pa/m^4"/>
+    <Unit name="Pa/m^5"/>
+    <Unit name="Pa/m^6"/>
+    <Unit name="s"><BaseUnit s="1"/></Unit>
+    <Unit name="rad/s"><BaseUnit s="-1" rad="1"/><DisplayUnit name="deg/s" factor="57.29577951308232"/></Unit>
+    <Unit name="m/s2"><BaseUnit m="1" s="-2"/></Unit>
+    <Unit name="N.m"><BaseUnit kg="1" m="2" s="-2"/></Unit>
+    <Unit name="rad/s2"><BaseUnit s="-2" rad="1"/></Unit>
+  </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="SteeringMode"><Enumeration><Item name="twoWheel" value="1" description="2WS: front tires steer"/><Item name="fourWheel" value="2" description="4WS: rear tires steer too"/></Enumeration></SimpleType>
+    <SimpleType name="Differential"><Enumeration><Item name="equalThrust" value="1" description="equal left/right thrust (the paper)"/><Item name="equalTorque" value="2" description="equal left/right torque"/></Enumeration></SimpleType>
+    <SimpleType name="SinkageModel"><Enumeration><Item name="bekker" value="1" description="p = (kc/b + kphi) Z^n"/><Item name="polynomial" value="2" description="p = sum poly_k Z^k"/></Enumeration></SimpleType>
+    <SimpleType name="Scheme"><Enumeration><Item name="paper" value="1" description="tire forces held through each step"/><Item name="consistent" value="2" description="forces at every Runge-Kutta stage"/></Enumeration></SimpleType>
+  </TypeDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Events and notes"/>
+    <Category name="logStatusWarning" description="Calls that return fmi2Warning"/>
+    <Category name="logStatusError" description="Calls that return fmi2Error"/>
+    <Category name="logAll" description="Everything"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="10" stepSize="0.01"/>
+  <ModelVariables>
+    <!-- 1 -->
+    <ScalarVariable name="steeringWheelAngle" valueReference="0" causality="input" variability="continuous" description="Steering wheel angle theta_sw; &lt; 0 turns left, as in the paper (clamped to steering.lock with a warning)">
+      <Real unit="rad" displayUnit="deg" start="0.0"/>
+    </ScalarVariable>
+    <!-- 2 -->
+    <ScalarVariable name="nominalSpeed" valueReference="1" causality="input" variability="continuous" description="Theoretical forward speed v_n set by engine and gear (the paper's forward speed input)">
+      <Real unit="m/s" min="0.0" max="10.0" start="1.0"/>
+    </ScalarVariable>
+    <!-- 3 -->
+    <ScalarVariable name="hitch.forceX" valueReference="2" causality="input" variability="continuous" description="Implement force on the tractor at the hitch, vehicle x (a drawbar pull is negative)">
+      <Real unit="N" min="-100000.0" max="100000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- 4 -->
+    <ScalarVariable name="hitch.forceY" valueReference="3" causality="input" variability="continuous" description="Implement force on the tractor at the hitch, vehicle y">
+      <Real unit="N" min="-100000.0" max="100000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- 5 -->
+    <ScalarVariable name="steeringMode" valueReference="4" causality="parameter" variability="fixed" description="Steering system: twoWheel = 1 (2WS), fourWheel = 2 (4WS)">
+      <Enumeration declaredType="SteeringMode" start="2"/>
+    </ScalarVariable>
+    <!-- 6 -->
+    <ScalarVariable name="vehicle.mass" valueReference="5" causality="parameter" variability="fixed" description="Tractor mass m">
+      <Real unit="kg" min="0.0" max="100000.0" start="1900.0"/>
+    </ScalarVariable>
+    <!-- 7 -->
+    <ScalarVariable name="vehicle.yawInertia" valueReference="6" causality="parameter" variability="fixed" description="Yaw moment of inertia I about the CG">
+      <Real unit="kg.m2" min="0.0" max="1000000.0" start="1500.0"/>
+    </ScalarVariable>
+    <!-- 8 -->
+    <ScalarVariable name="vehicle.wheelbase" valueReference="7" causality="parameter" variability="fixed" description="Wheelbase L">
+      <Real unit="m" min="0.0" max="20.0" start="1.7"/>
+    </ScalarVariable>
+    <!-- 9 -->
+    <ScalarVariable name="vehicle.cgRatio" valueReference="8" causality="parameter" variability="fixed" description="Location of the CG: l_f/L, in (0, 1) (paper section 5.3)">
+      <Real unit="1" min="0.0" max="1.0" start="0.45"/>
+    </ScalarVariable>
+    <!-- 10 -->
+    <ScalarVariable name="vehicle.cgHeight" valueReference="9" causality="parameter" variability="fixed" description="CG height h above ground">
+      <Real unit="m" min="0.0" max="10.0" start="0.7"/>
+    </ScalarVariable>
+    <!-- 11 -->
+    <ScalarVariable name="vehicle.treadFront" valueReference="10" causality="parameter" variability="fixed" description="Front tread t_f">
+      <Real unit="m" min="0.0" max="10.0" start="1.1"/>
+    </ScalarVariable>
+    <!-- 12 -->
+    <ScalarVariable name="vehicle.treadRear" valueReference="11" causality="parameter" variability="fixed" description="Rear tread t_r">
+      <Real unit="m" min="0.0" max="10.0" start="1.1"/>
+    </ScalarVariable>
+    <!-- 13 -->
+    <ScalarVariable name="vehicle.rollShareFront" valueReference="12" causality="parameter" variability="fixed" description="Share lambda_f of the lateral load transfer taken by the front axle (0: pivoted front axle)">
+      <Real unit="1" min="0.0" max="1.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- 14 -->
+    <ScalarVariable name="vehicle.ptoOffset" valueReference="13" causality="parameter" variability="fixed" description="Distance from the CG back to the PTO shaft end">
+      <Real unit="m" min="0.0" max="20.0" start="1.35"/>
+    </ScalarVariable>
+    <!-- 15 -->
+    <ScalarVariable name="hitch.offset" valueReference="14" causality="parameter" variability="fixed" description="Distance from the CG back to the hitch point">
+      <Real unit="m" min="0.0" max="20.0" start="1.2"/>
+    </ScalarVariable>
+    <!-- 16 -->
+    <ScalarVariable name="hitch.height" valueReference="15" causality="parameter" variability="fixed" description="Hitch point height above ground">
+      <Real unit="m" min="0.0" max="10.0" start="0.4"/>
+    </ScalarVariable>
+    <!-- 17 -->
+    <ScalarVariable name="tire.front.radius" valueReference="16" causality="parameter" variability="fixed" description="Front tire radius r_f">
+      <Real unit="m" min="0.0" max="5.0" start="0.4"/>
+    </ScalarVariable>
+    <!-- 18 -->
+    <ScalarVariable name="tire.front.width" valueReference="17" causality="parameter" variability="fixed" description="Front tire width b_f">
+      <Real unit="m" min="0.0" max="5.0" start="0.2"/>
+    </ScalarVariable>
+    <!-- 19 -->
+    <ScalarVariable name="tire.rear.radius" valueReference="18" causality="parameter" variability="fixed" description="Rear tire radius r_r">
+      <Real unit="m" min="0.0" max="5.0" start="0.55"/>
+    </ScalarVariable>
+    <!-- 20 -->
+    <ScalarVariable name="tire.rear.width" valueReference="19" causality="parameter" variability="fixed" description="Rear tire width b_r">
+      <Real unit="m" min="0.0" max="5.0" start="0.28"/>
+    </ScalarVariable>
+    <!-- 21 -->
+    <ScalarVariable name="driveline.leadRatio" valueReference="20" causality="parameter" variability="fixed" description="Front-wheel lead ratio kappa = (RAT_f r_f)/(RAT_r r_r) (eq. 25)">
+      <Real unit="1" min="0.5" max="2.0" start="1.02"/>
+    </ScalarVariable>
+    <!-- 22 -->
+    <ScalarVariable name="driveline.differential" valueReference="21" causality="parameter" variability="fixed" description="Open differential rule: equalThrust = 1 (the paper; equal torque where no thrust root), equalTorque = 2">
+      <Enumeration declaredType="Differential" start="1"/>
+    </ScalarVariable>
+    <!-- 23 -->
+    <ScalarVariable name="steering.ratio" valueReference="22" causality="parameter" variability="fixed" description="Overall steering ratio N_s: delta_f = theta_sw / N_s">
+      <Real unit="1" min="0.1" max="1000.0" start="9.0"/>
+    </ScalarVariable>
+    <!-- 24 -->
+    <ScalarVariable name="steering.rearGain" valueReference="23" causality="parameter" variability="fixed" description="Rear/front mean angle ratio k_r near straight ahead (4WS)">
+      <Real unit="1" min="-5.0" max="5.0" start="0.25"/>
+    </ScalarVariable>
+    <!-- 25 -->
+    <ScalarVariable name="steering.phaseChangeAngle" valueReference="24" causality="parameter" variability="fixed" description="Steering wheel angle theta_c where the rear tires change from in phase to opposite phase (4WS)">
+      <Real unit="rad" displayUnit="deg" min="0.0" max="100.0" start="3.490658503988659"/>
+    </ScalarVariable>
+    <!-- 26 -->
+    <ScalarVariable name="steering.lock" valueReference="25" causality="parameter" variability="fixed" description="Largest steering wheel angle; beyond it the lock is used and a warning logged">
+      <Real unit="rad" displayUnit="deg" min="0.0" max="100.0" start="7.853981633974483"/>
+    </ScalarVariable>
+    <!-- 27 -->
+    <ScalarVariable name="soil.cohesion" valueReference="26" causality="parameter" variability="tunable" description="Soil cohesion c">
+      <Real unit="Pa" min="0.0" max="10000000.0" start="4140.0"/>
+    </ScalarVariable>
+    <!-- 28 -->
+    <ScalarVariable name="soil.frictionAngle" valueReference="27" causality="parameter" variability="tunable" description="Internal friction angle phi of the soil, in (0, 90 deg)">
+      <Real unit="rad" displayUnit="deg" min="0.0" max="1.5707963267948966" start="0.22689280275926285"/>
+    </ScalarVariable>
+    <!-- 29 -->
+    <ScalarVariable name="soil.shearModulus" valueReference="28" causality="parameter" variability="tunable" description="Shear deformation modulus K (the paper chose 3.5 cm)">
+      <Real unit="m" min="0.0" max="10.0" start="0.035"/>
+    </ScalarVariable>
+    <!-- 30 -->
+    <ScalarVariable name="soil.sinkageModel" valueReference="29" causality="parameter" variability="tunable" description="Pressure-sinkage law: bekker = 1, polynomial = 2">
+      <Enumeration declaredType="SinkageModel" start="1"/>
+    </ScalarVariable>
+    <!-- 31 -->
+    <ScalarVariable name="soil.kc" valueReference="30" causality="parameter" variability="tunable" description="Bekker cohesive modulus k_c">
+      <Real unit="N/m^(n+1)" min="0.0" max="1000000000.0" start="13190.0"/>
+    </ScalarVariable>
+    <!-- 32 -->
+    <ScalarVariable name="soil.kphi" valueReference="31" causality="parameter" variability="tunable" description="Bekker frictional modulus k_phi">
+      <Real unit="N/m^(n+2)" min="0.0" max="10000000000.0" start="692150.0"/>
+    </ScalarVariable>
+    <!-- 33 -->
+    <ScalarVariable name="soil.n" valueReference="32" causality="parameter" variability="tunable" description="Bekker sinkage exponent n">
+      <Real unit="1" min="0.0" max="5.0" start="0.5"/>
+    </ScalarVariable>
+    <!-- 34 -->
+    <ScalarVariable name="soil.poly0" valueReference="33" causality="parameter" variability="tunable" description="Coefficient of Z^0 in the polynomial pressure-sinkage law p(Z) = sum poly_k Z^k">
+      <Real unit="Pa" start="0.0"/>
+    </ScalarVariable>
+    <!-- 35 -->
+    <ScalarVariable name="soil.poly1" valueReference="34" causality="parameter" variability="tunable" description="Coefficient of Z^1 in the polynomial pressure-sinkage law p(Z) = sum poly_k Z^k">
+      <Real unit="Pa/m^1" start="0.0"/>
+    </ScalarVariable>
+    <!-- 36 -->
+    <ScalarVariable name="soil.poly2" valueReference="35" causality="parameter" variability="tunable" description="Coefficient of Z^2 in the polynomial pressure-sinkage law p(Z) = sum poly_k Z^k">
+      <Real unit="Pa/m^2" start="0.0"/>
+    </ScalarVariable>
+    <!-- 37 -->
+    <ScalarVariable name="soil.poly3" valueReference="36" causality="parameter" variability="tunable" description="Coefficient of Z^3 in the polynomial pressure-sinkage law p(Z) = sum poly_k Z^k">
+      <Real unit="Pa/m^3" start="0.0"/>
+    </ScalarVariable>
+    <!-- 38 -->
+    <ScalarVariable name="soil.poly4" valueReference="37" causality="parameter" variability="tunable" description="Coefficient of Z^4 in the polynomial pressure-sinkage law p(Z) = sum poly_k Z^k">
+      <Real unit="Pa/m^4" start="0.0"/>
+    </ScalarVariable>
+    <!-- 39 -->
+    <ScalarVariable name="soil.poly5" valueReference="38" causality="parameter" variability="tunable" description="Coefficient of Z^5 in the polynomial pressure-sinkage law p(Z) = sum poly_k Z^k">
+      <Real unit="Pa/m^5" start="0.0"/>
+    </ScalarVariable>
+    <!-- 40 -->
+    <ScalarVariable name="soil.poly6" valueReference="39" causality="parameter" variability="tunable" description="Coefficient of Z^6 in the polynomial pressure-sinkage law p(Z) = sum poly_k Z^k">
+      <Real unit="Pa/m^6" start="0.0"/>
+    </ScalarVariable>
+    <!-- 41 -->
+    <ScalarVariable name="soil.rutRecovery" valueReference="40" causality="parameter" variability="tunable" description="Rut recovery ratio a_w = (theta1 - theta2)/(2 theta1), in (0.5, 1]">
+      <Real unit="1" min="0.5" max="1.0" start="0.7"/>
+    </ScalarVariable>
+    <!-- 42 -->
+    <ScalarVariable name="solver.stepSize" valueReference="41" causality="parameter" variability="fixed" description="Internal Runge-Kutta-Gill step; a doStep is split into steps of at most this">
+      <Real unit="s" min="1e-06" max="1.0" start="0.01"/>
+    </ScalarVariable>
+    <!-- 43 -->
+    <ScalarVariable name="solver.scheme" valueReference="42" causality="parameter" variability="fixed" description="Time scheme: paper = 1 (tire forces held through each step, as in the paper), consistent = 2 (forces re-evaluated at every Runge-Kutta stage)">
+      <Enumeration declaredType="Scheme" start="1"/>
+    </ScalarVariable>
+    <!-- 44 -->
+    <ScalarVariable name="speed" valueReference="43" causality="output" variability="continuous" description="Speed V of the CG">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- 45 -->
+    <ScalarVariable name="sideSlipAngle" valueReference="44" causality="output" variability="continuous" description="Side slip angle beta of the CG (&gt; 0: velocity left of the x axis)">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- 46 -->
+    <ScalarVariable name="yawRate" valueReference="45" causality="output" variability="continuous" description="Yaw rate omega (&gt; 0 counter-clockwise)">
+      <Real unit="rad/s" displayUnit="deg/s"/>
+    </ScalarVariable>
+    <!-- 47 -->
+    <ScalarVariable name="turningRadius" valueReference="46" causality="output" variability="continuous" description="Turning radius of the CG V/|omega| (1e6 m when omega ~ 0)">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- 48 -->
+    <ScalarVariable name="turningCentre.x" valueReference="47" causality="output" variability="continuous" description="Turning centre x_c in vehicle axes (eqs. 36-37)">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- 49 -->
+    <ScalarVariable name="turningCentre.y" valueReference="48" causality="output" variability="continuous" description="Turning centre y_c in vehicle axes (eqs. 36-37)">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- 50 -->
+    <ScalarVariable name="acceleration.x" valueReference="49" causality="output" variability="continuous" description="Acceleration a_x of the CG, vehicle axes">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <!-- 51 -->
+    <ScalarVariable name="acceleration.y" valueReference="50" causality="output" variability="continuous" description="Acceleration a_y of the CG, vehicle axes">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <!-- 52 -->
+    <ScalarVariable name="position.x" valueReference="51" causality="output" variability="continuous" description="CG position X, ground axes">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- 53 -->
+    <ScalarVariable name="position.y" valueReference="52" causality="output" variability="continuous" description="CG position Y, ground axes">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- 54 -->
+    <ScalarVariable name="heading" valueReference="53" causality="output" variability="continuous" description="Heading psi">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- 55 -->
+    <ScalarVariable name="pto.x" valueReference="54" causality="output" variability="continuous" description="PTO shaft end X, ground axes">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- 56 -->
+    <ScalarVariable name="pto.y" valueReference="55" causality="output" variability="continuous" description="PTO shaft end Y, ground axes">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- 57 -->
+    <ScalarVariable name="hitch.velocityX" valueReference="56" causality="output" variability="continuous" description="Hitch point velocity, vehicle x (for an implement model)">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- 58 -->
+    <ScalarVariable name="hitch.velocityY" valueReference="57" causality="output" variability="continuous" description="Hitch point velocity, vehicle y (for an implement model)">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- 59 -->
+    <ScalarVariable name="tire.fl.steerAngle" valueReference="58" causality="output" variability="continuous" description="Front left tire: steer angle delta (&gt; 0 clockwise)">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- 60 -->
+    <ScalarVariable name="tire.fl.sideSlipAngle" valueReference="59" causality="output" variability="continuous" description="Front left tire: side slip angle alpha">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- 61 -->
+    <ScalarVariable name="tire.fl.slip" valueReference="60" causality="output" variability="continuous" description="Front left tire: slip i">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- 62 -->
+    <ScalarVariable name="tire.fl.normalLoad" valueReference="61" causality="output" variability="continuous" description="Front left tire: normal load W">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 63 -->
+    <ScalarVariable name="tire.fl.thrust" valueReference="62" causality="output" variability="continuous" description="Front left tire: thrust H">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 64 -->
+    <ScalarVariable name="tire.fl.rollingResistance" valueReference="63" causality="output" variability="continuous" description="Front left tire: rolling resistance R (&lt;= 0)">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 65 -->
+    <ScalarVariable name="tire.fl.tractiveForce" valueReference="64" causality="output" variability="continuous" description="Front left tire: tractive force F = H + R">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 66 -->
+    <ScalarVariable name="tire.fl.lateralForce" valueReference="65" causality="output" variability="continuous" description="Front left tire: lateral force S (&gt; 0 to the left)">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 67 -->
+    <ScalarVariable name="tire.fl.sinkage" valueReference="66" causality="output" variability="continuous" description="Front left tire: sinkage Z">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- 68 -->
+    <ScalarVariable name="tire.fl.entryAngle" valueReference="67" causality="output" variability="continuous" description="Front left tire: entry angle theta1">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- 69 -->
+    <ScalarVariable name="tire.fl.exitAngle" valueReference="68" causality="output" variability="continuous" description="Front left tire: exit angle theta2">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- 70 -->
+    <ScalarVariable name="tire.fl.torque" valueReference="69" causality="output" variability="continuous" description="Front left tire: wheel torque">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- 71 -->
+    <ScalarVariable name="tire.fr.steerAngle" valueReference="70" causality="output" variability="continuous" description="Front right tire: steer angle delta (&gt; 0 clockwise)">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- 72 -->
+    <ScalarVariable name="tire.fr.sideSlipAngle" valueReference="71" causality="output" variability="continuous" description="Front right tire: side slip angle alpha">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- 73 -->
+    <ScalarVariable name="tire.fr.slip" valueReference="72" causality="output" variability="continuous" description="Front right tire: slip i">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- 74 -->
+    <ScalarVariable name="tire.fr.normalLoad" valueReference="73" causality="output" variability="continuous" description="Front right tire: normal load W">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 75 -->
+    <ScalarVariable name="tire.fr.thrust" valueReference="74" causality="output" variability="continuous" description="Front right tire: thrust H">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 76 -->
+    <ScalarVariable name="tire.fr.rollingResistance" valueReference="75" causality="output" variability="continuous" description="Front right tire: rolling resistance R (&lt;= 0)">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 77 -->
+    <ScalarVariable name="tire.fr.tractiveForce" valueReference="76" causality="output" variability="continuous" description="Front right tire: tractive force F = H + R">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 78 -->
+    <ScalarVariable name="tire.fr.lateralForce" valueReference="77" causality="output" variability="continuous" description="Front right tire: lateral force S (&gt; 0 to the left)">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 79 -->
+    <ScalarVariable name="tire.fr.sinkage" valueReference="78" causality="output" variability="continuous" description="Front right tire: sinkage Z">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- 80 -->
+    <ScalarVariable name="tire.fr.entryAngle" valueReference="79" causality="output" variability="continuous" description="Front right tire: entry angle theta1">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- 81 -->
+    <ScalarVariable name="tire.fr.exitAngle" valueReference="80" causality="output" variability="continuous" description="Front right tire: exit angle theta2">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- 82 -->
+    <ScalarVariable name="tire.fr.torque" valueReference="81" causality="output" variability="continuous" description="Front right tire: wheel torque">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- 83 -->
+    <ScalarVariable name="tire.rl.steerAngle" valueReference="82" causality="output" variability="continuous" description="Rear left tire: steer angle delta (&gt; 0 clockwise)">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- 84 -->
+    <ScalarVariable name="tire.rl.sideSlipAngle" valueReference="83" causality="output" variability="continuous" description="Rear left tire: side slip angle alpha">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- 85 -->
+    <ScalarVariable name="tire.rl.slip" valueReference="84" causality="output" variability="continuous" description="Rear left tire: slip i">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- 86 -->
+    <ScalarVariable name="tire.rl.normalLoad" valueReference="85" causality="output" variability="continuous" description="Rear left tire: normal load W">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 87 -->
+    <ScalarVariable name="tire.rl.thrust" valueReference="86" causality="output" variability="continuous" description="Rear left tire: thrust H">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 88 -->
+    <ScalarVariable name="tire.rl.rollingResistance" valueReference="87" causality="output" variability="continuous" description="Rear left tire: rolling resistance R (&lt;= 0)">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 89 -->
+    <ScalarVariable name="tire.rl.tractiveForce" valueReference="88" causality="output" variability="continuous" description="Rear left tire: tractive force F = H + R">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 90 -->
+    <ScalarVariable name="tire.rl.lateralForce" valueReference="89" causality="output" variability="continuous" description="Rear left tire: lateral force S (&gt; 0 to the left)">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 91 -->
+    <ScalarVariable name="tire.rl.sinkage" valueReference="90" causality="output" variability="continuous" description="Rear left tire: sinkage Z">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- 92 -->
+    <ScalarVariable name="tire.rl.entryAngle" valueReference="91" causality="output" variability="continuous" description="Rear left tire: entry angle theta1">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- 93 -->
+    <ScalarVariable name="tire.rl.exitAngle" valueReference="92" causality="output" variability="continuous" description="Rear left tire: exit angle theta2">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- 94 -->
+    <ScalarVariable name="tire.rl.torque" valueReference="93" causality="output" variability="continuous" description="Rear left tire: wheel torque">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- 95 -->
+    <ScalarVariable name="tire.rr.steerAngle" valueReference="94" causality="output" variability="continuous" description="Rear right tire: steer angle delta (&gt; 0 clockwise)">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- 96 -->
+    <ScalarVariable name="tire.rr.sideSlipAngle" valueReference="95" causality="output" variability="continuous" description="Rear right tire: side slip angle alpha">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- 97 -->
+    <ScalarVariable name="tire.rr.slip" valueReference="96" causality="output" variability="continuous" description="Rear right tire: slip i">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- 98 -->
+    <ScalarVariable name="tire.rr.normalLoad" valueReference="97" causality="output" variability="continuous" description="Rear right tire: normal load W">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 99 -->
+    <ScalarVariable name="tire.rr.thrust" valueReference="98" causality="output" variability="continuous" description="Rear right tire: thrust H">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 100 -->
+    <ScalarVariable name="tire.rr.rollingResistance" valueReference="99" causality="output" variability="continuous" description="Rear right tire: rolling resistance R (&lt;= 0)">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 101 -->
+    <ScalarVariable name="tire.rr.tractiveForce" valueReference="100" causality="output" variability="continuous" description="Rear right tire: tractive force F = H + R">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 102 -->
+    <ScalarVariable name="tire.rr.lateralForce" valueReference="101" causality="output" variability="continuous" description="Rear right tire: lateral force S (&gt; 0 to the left)">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 103 -->
+    <ScalarVariable name="tire.rr.sinkage" valueReference="102" causality="output" variability="continuous" description="Rear right tire: sinkage Z">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- 104 -->
+    <ScalarVariable name="tire.rr.entryAngle" valueReference="103" causality="output" variability="continuous" description="Rear right tire: entry angle theta1">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- 105 -->
+    <ScalarVariable name="tire.rr.exitAngle" valueReference="104" causality="output" variability="continuous" description="Rear right tire: exit angle theta2">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- 106 -->
+    <ScalarVariable name="tire.rr.torque" valueReference="105" causality="output" variability="continuous" description="Rear right tire: wheel torque">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- 107 -->
+    <ScalarVariable name="derivative.speed" valueReference="106" causality="output" variability="continuous" description="dV/dt at the current state (eq. 35); 0 at steady state">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <!-- 108 -->
+    <ScalarVariable name="derivative.sideSlipAngle" valueReference="107" causality="output" variability="continuous" description="dbeta/dt at the current state (eq. 35); 0 at steady state">
+      <Real unit="rad/s" displayUnit="deg/s"/>
+    </ScalarVariable>
+    <!-- 109 -->
+    <ScalarVariable name="derivative.yawRate" valueReference="108" causality="output" variability="continuous" description="domega/dt at the current state (eq. 35); 0 at steady state">
+      <Real unit="rad/s2"/>
+    </ScalarVariable>
+    <!-- 110 -->
+    <ScalarVariable name="force.x" valueReference="109" causality="output" variability="continuous" description="Sum of tire and hitch forces, vehicle x (right side of eq. 1)">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 111 -->
+    <ScalarVariable name="force.y" valueReference="110" causality="output" variability="continuous" description="Sum of tire and hitch forces, vehicle y (right side of eq. 2)">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 112 -->
+    <ScalarVariable name="moment.z" valueReference="111" causality="output" variability="continuous" description="Sum of yaw moments about the CG (right side of eq. 3)">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- 113 -->
+    <ScalarVariable name="status.wheelLiftOff" valueReference="112" causality="output" variability="discrete" description="True while a wheel carries no load (W &lt;= 0)">
+      <Boolean/>
+    </ScalarVariable>
+    <!-- 114 -->
+    <ScalarVariable name="status.equalTorqueFallback" valueReference="113" causality="output" variability="discrete" description="True when an axle had no equal-thrust slip root in the last step and was solved by equal torque">
+      <Boolean/>
+    </ScalarVariable>
+    <!-- 115 -->
+    <ScalarVariable name="status.slipSaturated" valueReference="114" causality="output" variability="discrete" description="True when a slip reached the edge of its legal range in the last step">
+      <Boolean/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="44"/>
+      <Unknown index="45"/>
+      <Unknown index="46"/>
+      <Unknown index="47"/>
+      <Unknown index="48"/>
+      <Unknown index="49"/>
+      <Unknown index="50"/>
+      <Unknown index="51"/>
+      <Unknown index="52"/>
+      <Unknown index="53"/>
+      <Unknown index="54"/>
+      <Unknown index="55"/>
+      <Unknown index="56"/>
+      <Unknown index="57"/>
+      <Unknown index="58"/>
+      <Unknown index="59"/>
+      <Unknown index="60"/>
+      <Unknown index="61"/>
+      <Unknown index="62"/>
+      <Unknown index="63"/>
+      <Unknown index="64"/>
+      <Unknown index="65"/>
+      <Unknown index="66"/>
+      <Unknown index="67"/>
+      <Unknown index="68"/>
+      <Unknown index="69"/>
+      <Unknown index="70"/>
+      <Unknown index="71"/>
+      <Unknown index="72"/>
+      <Unknown index="73"/>
+      <Unknown index="74"/>
+      <Unknown index="75"/>
+      <Unknown index="76"/>
+      <Unknown index="77"/>
+      <Unknown index="78"/>
+      <Unknown index="79"/>
+      <Unknown index="80"/>
+      <Unknown index="81"/>
+      <Unknown index="82"/>
+      <Unknown index="83"/>
+      <Unknown index="84"/>
+      <Unknown index="85"/>
+      <Unknown index="86"/>
+      <Unknown index="87"/>
+      <Unknown index="88"/>
+      <Unknown index="89"/>
+      <Unknown index="90"/>
+      <Unknown index="91"/>
+      <Unknown index="92"/>
+      <Unknown index="93"/>
+      <Unknown index="94"/>
+      <Unknown index="95"/>
+      <Unknown index="96"/>
+      <Unknown index="97"/>
+      <Unknown index="98"/>
+      <Unknown index="99"/>
+      <Unknown index="100"/>
+      <Unknown index="101"/>
+      <Unknown index="102"/>
+      <Unknown index="103"/>
+      <Unknown index="104"/>
+      <Unknown index="105"/>
+      <Unknown index="106"/>
+      <Unknown index="107"/>
+      <Unknown index="108"/>
+      <Unknown index="109"/>
+      <Unknown index="110"/>
+      <Unknown index="111"/>
+      <Unknown index="112"/>
+      <Unknown index="113"/>
+      <Unknown index="114"/>
+      <Unknown index="115"/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="44"/>
+      <Unknown index="45"/>
+      <Unknown index="46"/>
+      <Unknown index="47"/>
+      <Unknown index="48"/>
+      <Unknown index="49"/>
+      <Unknown index="50"/>
+      <Unknown index="51"/>
+      <Unknown index="52"/>
+      <Unknown index="53"/>
+      <Unknown index="54"/>
+      <Unknown index="55"/>
+      <Unknown index="56"/>
+      <Unknown index="57"/>
+      <Unknown index="58"/>
+      <Unknown index="59"/>
+      <Unknown index="60"/>
+      <Unknown index="61"/>
+      <Unknown index="62"/>
+      <Unknown index="63"/>
+      <Unknown index="64"/>
+      <Unknown index="65"/>
+      <Unknown index="66"/>
+      <Unknown index="67"/>
+      <Unknown index="68"/>
+      <Unknown index="69"/>
+      <Unknown index="70"/>
+      <Unknown index="71"/>
+      <Unknown index="72"/>
+      <Unknown index="73"/>
+      <Unknown index="74"/>
+      <Unknown index="75"/>
+      <Unknown index="76"/>
+      <Unknown index="77"/>
+      <Unknown index="78"/>
+      <Unknown index="79"/>
+      <Unknown index="80"/>
+      <Unknown index="81"/>
+      <Unknown index="82"/>
+      <Unknown index="83"/>
+      <Unknown index="84"/>
+      <Unknown index="85"/>
+      <Unknown index="86"/>
+      <Unknown index="87"/>
+      <Unknown index="88"/>
+      <Unknown index="89"/>
+      <Unknown index="90"/>
+      <Unknown index="91"/>
+      <Unknown index="92"/>
+      <Unknown index="93"/>
+      <Unknown index="94"/>
+      <Unknown index="95"/>
+      <Unknown index="96"/>
+      <Unknown index="97"/>
+      <Unknown index="98"/>
+      <Unknown index="99"/>
+      <Unknown index="100"/>
+      <Unknown index="101"/>
+      <Unknown index="102"/>
+      <Unknown index="103"/>
+      <Unknown index="104"/>
+      <Unknown index="105"/>
+      <Unknown index="106"/>
+      <Unknown index="107"/>
+      <Unknown index="108"/>
+      <Unknown index="109"/>
+      <Unknown index="110"/>
+      <Unknown index="111"/>
+      <Unknown index="112"/>
+      <Unknown index="113"/>
+      <Unknown index="114"/>
+      <Unknown index="115"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
+
