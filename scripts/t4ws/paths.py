@@ -1,0 +1,54 @@
+"""Where things are: the repository, the build directory, the FMUs.
+
+``ensure_built()`` runs ``make`` at the top level when an FMU is missing, so a
+script or test can start from a fresh checkout.
+"""
+from __future__ import annotations
+
+import fcntl
+import os
+import subprocess
+from pathlib import Path
+
+#: The repository root (scripts/t4ws/paths.py -> two levels up from scripts/).
+REPO_ROOT = Path(__file__).resolve().parents[2]
+
+#: Where ``make`` puts the FMUs.
+BUILD_DIR = REPO_ROOT / "build"
+
+#: Environment variable that points at another Tractor4WS FMU (e.g. a CI artefact).
+FMU_ENV = "TRACTOR4WS_FMU"
+
+
+def fmu_path(name: str = "Tractor4WS") -> Path:
+    """Path of the FMU ``name`` in the build directory (it may not exist yet).
+
+    For ``Tractor4WS`` the environment variable ``TRACTOR4WS_FMU`` overrides it.
+    """
+    if name == "Tractor4WS" and os.environ.get(FMU_ENV):
+        return Path(os.environ[FMU_ENV]).resolve()
+    return BUILD_DIR / f"{name}.fmu"
+
+
+def ensure_built(name: str = "Tractor4WS") -> Path:
+    """Return the FMU's path, running ``make fmus`` (or plain ``make``) first if it is missing.
+
+    A lock file in the build directory keeps parallel callers (pytest workers,
+    sweep processes) from running make at the same time.
+    """
+    path = fmu_path(name)
+    if path.is_file():
+        return path
+    BUILD_DIR.mkdir(parents=True, exist_ok=True)
+    with open(BUILD_DIR / ".ensure_built.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        if path.is_file():  # another process built it while we waited
+            return path
+        for target in (["fmus"], []):
+            done = subprocess.run(["make", *target], cwd=REPO_ROOT,
+                                  stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+            if done.returncode == 0 and path.is_file():
+                return path
+        raise FileNotFoundError(
+            f"{path} is missing and `make fmus` / `make` in {REPO_ROOT} did not build it:\n"
+            f"{done.stdout[-3000:]}")

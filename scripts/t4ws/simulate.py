@@ -1,0 +1,341 @@
+"""One steady turn of the Tractor4WS FMU with fmpy, and its steady state.
+
+At this API the steering wheel angle is in degrees (the paper's unit; < 0 turns
+left), everything else is SI with the FMU's own variable names. The FMU is
+extracted once per process and the unzipped directory and parsed
+modelDescription.xml are reused, since sweeps run thousands of cases.
+
+    result = simulate_turn(-250.0, speed=1.0, mode="twoWheel", duration=8.0)
+    ss = steady_state(result)          # ss["beta_deg"], ss["omega_deg_s"], ss["reason"]
+    ss = steady_turn(-250.0, 1.0)      # both, never raises: errors become ss["reason"]
+"""
+from __future__ import annotations
+
+import atexit
+import math
+import os
+import shutil
+import tempfile
+import threading
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Iterable, Mapping, Sequence
+
+import numpy as np
+
+from . import paths
+
+WHEELS = ("fl", "fr", "rl", "rr")
+
+#: Per-tire quantities copied into the steady-state summary (SI, FMU names).
+TIRE_QUANTITIES = ("steerAngle", "sideSlipAngle", "slip", "normalLoad", "thrust",
+                   "rollingResistance", "tractiveForce", "lateralForce", "sinkage",
+                   "entryAngle", "exitAngle", "torque")
+
+#: Status flags of the FMU (Boolean outputs).
+STATUS_FLAGS = ("status.wheelLiftOff", "status.slipSaturated", "status.equalTorqueFallback")
+
+#: Default steady-state tolerances on the largest |derivative| over the last window:
+#: dV/dt in m/s^2, dbeta/dt in rad/s, domega/dt in rad/s^2.
+DEFAULT_TOL = {"speed": 1e-3, "sideSlipAngle": 1e-3, "yawRate": 1e-3}
+
+_MODE_ALIASES = {"fourwheel": "fourWheel", "4ws": "fourWheel", "4": "fourWheel",
+                 "twowheel": "twoWheel", "2ws": "twoWheel", "2": "twoWheel"}
+
+
+def normalize_mode(mode: Any) -> str:
+    """'fourWheel' / 'twoWheel' from any of fourWheel, 4WS, 2, twoWheel, 2WS, 1 ..."""
+    if isinstance(mode, (int, np.integer)):
+        return {1: "twoWheel", 2: "fourWheel"}[int(mode)]
+    key = str(mode).strip().lower()
+    if key == "1":
+        return "twoWheel"
+    try:
+        return _MODE_ALIASES[key]
+    except KeyError:
+        raise ValueError(f"unknown steering mode {mode!r}: use 'fourWheel' or 'twoWheel'") from None
+
+
+# --------------------------------------------------------------------------- FMU cache
+
+@dataclass
+class LoadedFMU:
+    """An FMU extracted once: its unzipped directory and parsed model description."""
+    path: Path
+    unzipdir: str
+    model_description: Any
+    variables: dict = field(default_factory=dict)   # name -> fmpy ScalarVariable
+
+    @property
+    def outputs(self) -> list[str]:
+        return [v.name for v in self.model_description.modelVariables if v.causality == "output"]
+
+    def enum_value(self, name: str, value: Any) -> int:
+        """An enumeration value given as its item name ('twoWheel') or integer."""
+        if isinstance(value, str) and not value.strip().lstrip("-").isdigit():
+            items = self.variables[name].declaredType.items
+            for item in items:
+                if item.name == value:
+                    return int(item.value)
+            raise ValueError(f"{name}: no enumeration item {value!r} "
+                             f"(items: {', '.join(i.name for i in items)})")
+        return int(value)
+
+
+_cache: dict[tuple, LoadedFMU] = {}
+_cache_lock = threading.Lock()
+_tempdirs: list[str] = []
+
+
+@atexit.register
+def _remove_tempdirs() -> None:
+    for d in _tempdirs:
+        shutil.rmtree(d, ignore_errors=True)
+
+
+def load_fmu(fmu_path: str | os.PathLike | None = None) -> LoadedFMU:
+    """Extract ``fmu_path`` (default: the built Tractor4WS FMU) once per process.
+
+    The cache key includes the file's size and modification time, so a rebuilt FMU
+    is extracted again. A directory that already holds an unzipped FMU is used as is.
+    """
+    from fmpy import extract, read_model_description
+
+    path = Path(fmu_path) if fmu_path is not None else paths.ensure_built()
+    path = path.resolve()
+    st = path.stat()
+    key = (str(path), st.st_size, st.st_mtime_ns)
+    with _cache_lock:
+        loaded = _cache.get(key)
+        if loaded is None:
+            if path.is_dir():
+                unzipdir = str(path)
+            else:
+                unzipdir = extract(str(path), unzipdir=tempfile.mkdtemp(prefix="t4ws_fmu_"))
+                _tempdirs.append(unzipdir)
+            md = read_model_description(unzipdir, validate=False)
+            loaded = LoadedFMU(path, unzipdir, md, {v.name: v for v in md.modelVariables})
+            _cache[key] = loaded
+    return loaded
+
+
+def output_names(fmu_path=None) -> list[str]:
+    """All output variable names of the FMU, in modelDescription order."""
+    return load_fmu(fmu_path).outputs
+
+
+# --------------------------------------------------------------------------- one run
+
+class _LogCollector:
+    """fmpy logger callback that keeps the FMU's messages instead of printing them."""
+
+    LABELS = ("OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING")
+
+    def __init__(self, sink: list | None, limit: int = 200):
+        self.sink = sink if sink is not None else []
+        self.limit = limit
+
+    def __call__(self, component, instance_name, status, category, message):
+        if len(self.sink) < self.limit:
+            label = self.LABELS[status] if 0 <= status < len(self.LABELS) else str(status)
+            cat = category.decode("utf-8", "replace") if category else ""
+            msg = message.decode("utf-8", "replace") if message else ""
+            self.sink.append((label, cat, msg))
+
+
+def start_values_for(loaded: LoadedFMU, steering_wheel_deg: float, speed: float, mode: Any,
+                     parameters: Mapping[str, Any] | None) -> dict[str, Any]:
+    """The start values simulate_turn sets: inputs, steering mode and ``parameters``."""
+    values: dict[str, Any] = {
+        "steeringWheelAngle": math.radians(float(steering_wheel_deg)),
+        "nominalSpeed": float(speed),
+        "steeringMode": loaded.enum_value("steeringMode", normalize_mode(mode)),
+    }
+    for name, value in (parameters or {}).items():
+        var = loaded.variables.get(name)
+        if var is None:
+            raise KeyError(f"{loaded.path.name} has no variable {name!r}")
+        if var.causality not in ("parameter", "input"):
+            raise ValueError(f"{name} is an {var.causality}, not a parameter or input")
+        if var.type == "Enumeration":
+            values[name] = loaded.enum_value(name, value)
+        elif var.type == "Integer":
+            values[name] = int(value)
+        elif var.type == "Boolean":
+            values[name] = bool(value)
+        else:
+            values[name] = float(value)
+    return values
+
+
+def simulate_turn(steering_wheel_deg: float = -250.0, speed: float = 1.0, mode: Any = "fourWheel",
+                  duration: float = 10.0, output_interval: float = 0.01,
+                  parameters: Mapping[str, Any] | None = None, fmu_path=None,
+                  outputs: Sequence[str] | None = None, log: list | None = None):
+    """Simulate a turn at a fixed steering wheel angle and nominal speed.
+
+    Parameters
+    ----------
+    steering_wheel_deg : steering wheel angle theta_sw in degrees (< 0: left turn).
+    speed : nominal (theoretical) forward speed v_n, m/s.
+    mode : "fourWheel" (4WS) or "twoWheel" (2WS); "4WS"/"2WS"/2/1 also accepted.
+    duration : simulated time, s.
+    output_interval : communication step and recording interval, s (the FMU splits it
+        into internal steps of at most ``solver.stepSize``).
+    parameters : FMU variable name -> value in SI (enumerations by item name or number),
+        e.g. {"vehicle.cgRatio": 0.6, "driveline.differential": "equalTorque"}.
+    fmu_path : the FMU (default: build/Tractor4WS.fmu, built if missing).
+    outputs : variables to record (default: every output of the FMU).
+    log : if a list is given, the FMU's log messages are appended to it as
+        (status, category, message) tuples; otherwise they are dropped.
+
+    Returns the fmpy result: a numpy structured array with field "time" and one
+    field per recorded variable, in SI units. Raises on an FMU error.
+    """
+    from fmpy import simulate_fmu
+
+    loaded = load_fmu(fmu_path)
+    start_values = start_values_for(loaded, steering_wheel_deg, speed, mode, parameters)
+    if outputs is None:
+        outputs = loaded.outputs
+    else:
+        missing = [o for o in outputs if o not in loaded.variables]
+        if missing:
+            raise KeyError(f"{loaded.path.name} has no variable(s) {missing}")
+    return simulate_fmu(
+        loaded.unzipdir, validate=False, model_description=loaded.model_description,
+        fmi_type="CoSimulation", start_time=0.0, stop_time=float(duration),
+        output_interval=float(output_interval), start_values=start_values,
+        output=list(outputs), logger=_LogCollector(log), debug_logging=False)
+
+
+# --------------------------------------------------------------------------- steady state
+
+def _derivative(result, name: str) -> np.ndarray:
+    """d(name)/dt: the FMU's derivative.<name> output if recorded, else finite differences."""
+    fields = result.dtype.names
+    if f"derivative.{name}" in fields:
+        return np.asarray(result[f"derivative.{name}"], dtype=float)
+    t = np.asarray(result["time"], dtype=float)
+    y = np.asarray(result[name], dtype=float)
+    return np.gradient(y, t) if len(t) > 1 else np.zeros_like(y)
+
+
+def steady_state(result, window: float = 1.0, tol: float | Mapping[str, float] | None = None
+                 ) -> dict[str, Any]:
+    """Summarise a turn: final values and whether a steady state was reached.
+
+    ``reached`` is True when, over the last ``window`` seconds, the largest |dV/dt|,
+    |dbeta/dt| and |domega/dt| are below ``tol`` (a number for all three, or a dict
+    with keys "speed", "sideSlipAngle", "yawRate"; default DEFAULT_TOL) and no wheel
+    lifted off and no slip sat at the edge of its legal range in that window.
+    ``reason`` is "ok", "wheel lift-off", "slip saturated", "not settled" or
+    "simulation error: ..." (non-finite values).
+
+    Returned keys: V (m/s), beta_deg, omega_deg_s, radius (m), beta (rad), omega (rad/s),
+    turningCentre.x/.y, position/heading/pto at the end, tire.<w>.<quantity> (SI, final
+    values), flags wheelLiftOff / slipSaturated / equalTorqueFallback (any in the window),
+    settled, max_dV, max_dbeta, max_domega (over the window), t_end, reached, reason.
+    """
+    tols = dict(DEFAULT_TOL)
+    if isinstance(tol, Mapping):
+        tols.update(tol)
+    elif tol is not None:
+        tols = {k: float(tol) for k in tols}
+
+    fields = result.dtype.names
+    t = np.asarray(result["time"], dtype=float)
+    last = t[-1]
+    in_window = t >= last - window - 1e-9
+    out: dict[str, Any] = {"t_end": float(last)}
+
+    def final(name):
+        return float(result[name][-1]) if name in fields else math.nan
+
+    V, beta, omega = final("speed"), final("sideSlipAngle"), final("yawRate")
+    out.update(V=V, beta=beta, omega=omega, beta_deg=math.degrees(beta),
+               omega_deg_s=math.degrees(omega), radius=final("turningRadius"))
+    for name in ("turningCentre.x", "turningCentre.y", "position.x", "position.y",
+                 "heading", "pto.x", "pto.y"):
+        if name in fields:
+            out[name] = final(name)
+    for w in WHEELS:
+        for q in TIRE_QUANTITIES:
+            name = f"tire.{w}.{q}"
+            if name in fields:
+                out[name] = final(name)
+
+    maxima = {}
+    for name in ("speed", "sideSlipAngle", "yawRate"):
+        if name in fields:
+            d = _derivative(result, name)[in_window]
+            maxima[name] = float(np.max(np.abs(d))) if d.size else math.nan
+        else:
+            maxima[name] = math.nan
+    out.update(max_dV=maxima["speed"], max_dbeta=maxima["sideSlipAngle"],
+               max_domega=maxima["yawRate"])
+
+    for flag in STATUS_FLAGS:
+        key = flag.split(".", 1)[1]
+        out[key] = bool(np.any(result[flag][in_window])) if flag in fields else False
+
+    finite = all(math.isfinite(x) for x in (V, beta, omega, *maxima.values()))
+    settled = finite and all(maxima[k] <= tols[k] for k in maxima)
+    out["settled"] = bool(settled)
+    if not finite:
+        reason = "simulation error: non-finite values"
+    elif out["wheelLiftOff"]:
+        reason = "wheel lift-off"
+    elif out["slipSaturated"]:
+        reason = "slip saturated"
+    elif not settled:
+        reason = "not settled"
+    else:
+        reason = "ok"
+    out["reached"] = reason == "ok"
+    out["reason"] = reason
+    return out
+
+
+#: The outputs steady_turn records (all a steady-state summary needs).
+def _summary_outputs(loaded: LoadedFMU) -> list[str]:
+    wanted = ["speed", "sideSlipAngle", "yawRate", "turningRadius", "turningCentre.x",
+              "turningCentre.y", "position.x", "position.y", "heading", "pto.x", "pto.y",
+              "derivative.speed", "derivative.sideSlipAngle", "derivative.yawRate",
+              *STATUS_FLAGS,
+              *(f"tire.{w}.{q}" for w in WHEELS for q in TIRE_QUANTITIES)]
+    return [n for n in wanted if n in loaded.variables]
+
+
+def steady_turn(steering_wheel_deg: float = -250.0, speed: float = 1.0, mode: Any = "fourWheel",
+                duration: float = 10.0, output_interval: float = 0.01,
+                parameters: Mapping[str, Any] | None = None, fmu_path=None,
+                window: float = 1.0, tol=None) -> dict[str, Any]:
+    """simulate_turn + steady_state in one call that never raises.
+
+    An exception from the FMU or fmpy becomes reached=False, reason="simulation
+    error: <message>" (with the FMU's last error-level log message if any).
+    """
+    log: list = []
+    try:
+        loaded = load_fmu(fmu_path)
+        result = simulate_turn(steering_wheel_deg, speed, mode, duration, output_interval,
+                               parameters, loaded.path if fmu_path is None else fmu_path,
+                               outputs=_summary_outputs(loaded), log=log)
+    except Exception as exc:  # noqa: BLE001 - every failure is reported, not raised
+        errors = [m for (s, _, m) in log if s in ("ERROR", "FATAL")]
+        detail = f"{type(exc).__name__}: {exc}".strip()
+        if errors:
+            detail += f" ({errors[-1]})"
+        return {"reached": False, "reason": f"simulation error: {detail}", "settled": False}
+    ss = steady_state(result, window=window, tol=tol)
+    ss["warnings"] = sum(1 for (s, _, _) in log if s == "WARNING")
+    return ss
+
+
+def full_circle_duration(omega: float, settle: float = 3.0, margin: float = 1.05,
+                         maximum: float = 600.0) -> float:
+    """Simulated time for one full circle at yaw rate ``omega`` (rad/s) after settling."""
+    if not math.isfinite(omega) or abs(omega) < 1e-6:
+        return maximum
+    return min(maximum, settle + margin * 2.0 * math.pi / abs(omega))
