@@ -1,0 +1,394 @@
+"""Sweeps of steady turns: many cases, on local processes or a Dask cluster.
+
+A *case* is a dict. Its keys are the keywords of ``steady_turn``
+(``steering_wheel_deg``, ``speed``, ``mode``, ``duration``, ``output_interval``,
+``window``, ``tol``) and any FMU variable name (``vehicle.cgRatio``,
+``soil.cohesion``, ...), which becomes an FMU parameter, in SI. A nested
+``parameters`` dict works too.
+
+    from t4ws.sweep import grid_cases, run_sweep, write_table
+    cases = grid_cases({"steering_wheel_deg": [-150, -250], "mode": ["twoWheel", "fourWheel"]},
+                       fixed={"speed": 1.0, "duration": 8.0})
+    rows = run_sweep(cases, workers=2)                          # local processes
+    rows = run_sweep(cases, scheduler="tcp://10.0.0.5:8786")    # a Dask cluster
+    write_table(rows, "out/sweep/result.csv")                   # + .parquet if pyarrow is there
+
+Each result row holds the case's inputs, the steady-state outputs of
+``t4ws.simulate.steady_state`` (V, beta_deg, omega_deg_s, radius, per-tire values,
+flags), ``reached``, ``reason`` and ``elapsed_s``; rows come back in case order.
+
+Shipping the FMU to Dask workers: the FMU file's bytes are scattered once to every
+worker (``client.scatter(..., broadcast=True)``); each task gets that in-memory
+copy, and the first task in a worker process writes it to the worker's local
+directory under its SHA-256 and extracts it (once per process). Workers thus need
+no shared file system and no access to the repository, only this package
+(shipped with ``client.upload_file`` of a zip of ``t4ws`` when the workers cannot
+import it) and fmpy + numpy.
+"""
+from __future__ import annotations
+
+import csv
+import hashlib
+import io
+import itertools
+import math
+import os
+import sys
+import tempfile
+import threading
+import time
+import zipfile
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from pathlib import Path
+from typing import Any, Callable, Iterable, Mapping, Sequence
+
+from . import paths
+from .simulate import load_fmu, normalize_mode, steady_turn
+
+#: Case keys that are keywords of steady_turn (all other keys are FMU variables).
+RUN_KEYS = ("steering_wheel_deg", "speed", "mode", "duration", "output_interval", "window", "tol")
+
+#: Defaults of a case (those of steady_turn, but a shorter duration).
+CASE_DEFAULTS = {"steering_wheel_deg": -250.0, "speed": 1.0, "mode": "fourWheel",
+                 "duration": 10.0, "output_interval": 0.01}
+
+
+# --------------------------------------------------------------------------- cases
+
+def _expand(value: Any) -> list:
+    """A grid axis: a list, a scalar, or {start, stop, step} (stop included)."""
+    if isinstance(value, Mapping) and {"start", "stop"} <= set(value):
+        start, stop = float(value["start"]), float(value["stop"])
+        step = float(value.get("step", 1.0 if stop >= start else -1.0))
+        n = int(math.floor((stop - start) / step + 1e-9)) + 1
+        return [round(start + k * step, 12) for k in range(max(n, 0))]
+    if isinstance(value, (list, tuple)):
+        return list(value)
+    return [value]
+
+
+def grid_cases(grid: Mapping[str, Any], fixed: Mapping[str, Any] | None = None) -> list[dict]:
+    """Cartesian product of the grid's axes (the first key varies slowest), plus ``fixed``."""
+    keys = list(grid)
+    axes = [_expand(grid[k]) for k in keys]
+    return [{**(fixed or {}), **dict(zip(keys, combo))} for combo in itertools.product(*axes)]
+
+
+def _number(text: str) -> Any:
+    text = text.strip()
+    for conv in (int, float):
+        try:
+            return conv(text)
+        except ValueError:
+            pass
+    return text
+
+
+def load_cases(source: str | os.PathLike) -> list[dict]:
+    """Cases from a CSV (one case a row, header = keys) or a YAML file.
+
+    YAML forms: a list of case dicts; or a mapping with optional ``grid`` (axes,
+    cartesian product), ``fixed`` (added to every case) and ``cases`` (an explicit
+    list, each merged over ``fixed``); or a plain mapping, read as a grid whose
+    scalar values are fixed. An axis is a list, a scalar or {start, stop, step}.
+    """
+    path = Path(source)
+    if path.suffix.lower() == ".csv":
+        with open(path, newline="") as f:
+            return [{k: _number(v) for k, v in row.items() if v is not None and v.strip() != ""}
+                    for row in csv.DictReader(f)]
+    import yaml
+
+    data = yaml.safe_load(path.read_text())
+    if isinstance(data, list):
+        return [dict(c) for c in data]
+    if not isinstance(data, Mapping):
+        raise ValueError(f"{path}: expected a list of cases or a mapping, got {type(data).__name__}")
+    if {"grid", "fixed", "cases"} & set(data):
+        fixed = dict(data.get("fixed") or {})
+        cases = grid_cases(data["grid"], fixed) if data.get("grid") else []
+        cases += [{**fixed, **c} for c in (data.get("cases") or [])]
+        return cases
+    return grid_cases(data)
+
+
+def split_case(case: Mapping[str, Any]) -> tuple[dict, dict]:
+    """(steady_turn keywords, FMU parameters) of a case."""
+    run = dict(CASE_DEFAULTS)
+    params = dict(case.get("parameters") or {})
+    for key, value in case.items():
+        if key == "parameters":
+            continue
+        if key in RUN_KEYS:
+            run[key] = value
+        else:
+            params[key] = value
+    run["mode"] = normalize_mode(run["mode"])
+    return run, params
+
+
+def case_inputs(case: Mapping[str, Any]) -> dict:
+    """The input columns of a result row: the case with defaults filled in, flattened."""
+    run, params = split_case(case)
+    row = {k: run[k] for k in RUN_KEYS if k in run and k != "tol"}
+    if "tol" in run:
+        row["tol"] = str(run["tol"])
+    row.update(params)
+    return row
+
+
+def run_case(case: Mapping[str, Any], fmu_path=None) -> dict:
+    """Run one case; never raises (errors are in the row's ``reason``)."""
+    t0 = time.perf_counter()
+    try:
+        run, params = split_case(case)
+        inputs = case_inputs(case)
+    except Exception as exc:  # noqa: BLE001
+        return {**{k: v for k, v in case.items() if k != "parameters"}, "reached": False,
+                "reason": f"simulation error: bad case: {exc}", "elapsed_s": 0.0}
+    result = steady_turn(parameters=params, fmu_path=fmu_path, **run)
+    row = {**inputs, **result}
+    row["elapsed_s"] = time.perf_counter() - t0
+    return row
+
+
+# --------------------------------------------------------------------------- progress
+
+class Progress:
+    """A one-line progress report on stderr (rewritten in place on a terminal)."""
+
+    def __init__(self, total: int, label: str = "sweep", enabled: bool = True,
+                 stream=None, min_interval: float = 0.5):
+        self.total, self.label, self.enabled = total, label, enabled and total > 0
+        self.stream = stream or sys.stderr
+        self.tty = getattr(self.stream, "isatty", lambda: False)()
+        self.done = self.failed = 0
+        self.t0 = time.perf_counter()
+        self._last = -1e9
+        self._last_tenth = -1
+        self.min_interval = min_interval
+
+    def update(self, row: Mapping[str, Any] | None = None) -> None:
+        self.done += 1
+        if row is not None and not row.get("reached", False):
+            self.failed += 1
+        if not self.enabled:
+            return
+        now = time.perf_counter()
+        tenth = (10 * self.done) // self.total
+        final = self.done == self.total
+        if self.tty and (now - self._last >= self.min_interval or final):
+            self._last = now
+            self.stream.write("\r" + self._line(now) + ("\n" if final else ""))
+            self.stream.flush()
+        elif not self.tty and (tenth != self._last_tenth or final):
+            self._last_tenth = tenth
+            self.stream.write(self._line(now) + "\n")
+            self.stream.flush()
+
+    def _line(self, now: float) -> str:
+        elapsed = now - self.t0
+        rate = self.done / elapsed if elapsed > 0 else 0.0
+        eta = (self.total - self.done) / rate if rate > 0 else math.inf
+        pct = 100.0 * self.done / self.total
+        return (f"[{self.label}] {self.done}/{self.total} ({pct:5.1f} %) "
+                f"{elapsed:7.1f} s elapsed, ETA {eta:6.1f} s, {self.failed} not steady")
+
+
+# --------------------------------------------------------------------------- local
+
+def _init_worker(fmu_path: str) -> None:
+    load_fmu(fmu_path)  # extract once per worker process
+
+
+def _run_indexed(args: tuple[int, dict, str]) -> tuple[int, dict]:
+    index, case, fmu_path = args
+    return index, run_case(case, fmu_path)
+
+
+def _run_local(cases: list[dict], fmu_path: str, workers: int, progress: Progress) -> list[dict]:
+    rows: list[dict | None] = [None] * len(cases)
+    if workers <= 1:
+        for i, case in enumerate(cases):
+            rows[i] = run_case(case, fmu_path)
+            progress.update(rows[i])
+        return rows  # type: ignore[return-value]
+    with ProcessPoolExecutor(max_workers=workers, initializer=_init_worker,
+                             initargs=(fmu_path,)) as pool:
+        futures = [pool.submit(_run_indexed, (i, c, fmu_path)) for i, c in enumerate(cases)]
+        for fut in as_completed(futures):
+            i, row = fut.result()
+            rows[i] = row
+            progress.update(row)
+    return rows  # type: ignore[return-value]
+
+
+# --------------------------------------------------------------------------- Dask
+
+_worker_fmus: dict[str, str] = {}
+_worker_lock = threading.Lock()
+
+
+def _worker_fmu_file(fmu_bytes: bytes, digest: str, name: str) -> str:
+    """Write the shipped FMU into this worker's local directory, once per process."""
+    with _worker_lock:
+        path = _worker_fmus.get(digest)
+        if path and os.path.isfile(path):
+            return path
+        try:
+            from distributed import get_worker
+            base = get_worker().local_directory
+        except Exception:  # noqa: BLE001 - not inside a Dask worker
+            base = tempfile.gettempdir()
+        folder = os.path.join(base, f"t4ws-fmu-{digest[:16]}")
+        os.makedirs(folder, exist_ok=True)
+        path = os.path.join(folder, name)
+        if not os.path.isfile(path):
+            tmp = f"{path}.{os.getpid()}.tmp"
+            with open(tmp, "wb") as f:
+                f.write(fmu_bytes)
+            os.replace(tmp, path)  # atomic: workers sharing a directory never see half a file
+        _worker_fmus[digest] = path
+        return path
+
+
+def _dask_task(index: int, case: dict, fmu_bytes: bytes, digest: str, name: str) -> tuple[int, dict]:
+    return index, run_case(case, _worker_fmu_file(fmu_bytes, digest, name))
+
+
+def package_zip() -> bytes:
+    """This package (t4ws) as a zip, for ``client.upload_file`` on workers that lack it."""
+    buf = io.BytesIO()
+    root = Path(__file__).resolve().parent
+    with zipfile.ZipFile(buf, "w", zipfile.ZIP_DEFLATED) as z:
+        for py in sorted(root.glob("*.py")):
+            z.write(py, f"t4ws/{py.name}")
+    return buf.getvalue()
+
+
+def _ensure_package_on_workers(client) -> None:
+    def has_t4ws() -> bool:
+        import importlib.util
+        return importlib.util.find_spec("t4ws") is not None
+
+    if all(client.run(has_t4ws).values()):
+        return
+    with tempfile.TemporaryDirectory(prefix="t4ws_pkg_") as folder:
+        egg = os.path.join(folder, "t4ws_pkg.zip")
+        with open(egg, "wb") as f:
+            f.write(package_zip())
+        client.upload_file(egg)
+
+
+def _run_dask(cases: list[dict], fmu_path: str, scheduler, progress: Progress) -> list[dict]:
+    from distributed import Client, as_completed as dask_as_completed
+
+    own_client = not hasattr(scheduler, "submit")
+    client = Client(scheduler) if own_client else scheduler
+    try:
+        _ensure_package_on_workers(client)
+        data = Path(fmu_path).read_bytes()
+        digest = hashlib.sha256(data).hexdigest()
+        shipped = client.scatter(data, broadcast=True, hash=False)
+        futures = [client.submit(_dask_task, i, c, shipped, digest, Path(fmu_path).name,
+                                 pure=False, key=f"t4ws-case-{digest[:8]}-{i}-{time.time_ns()}")
+                   for i, c in enumerate(cases)]
+        rows: list[dict | None] = [None] * len(cases)
+        for fut in dask_as_completed(futures):
+            i, row = fut.result()
+            rows[i] = row
+            progress.update(row)
+            fut.release()
+        return rows  # type: ignore[return-value]
+    finally:
+        if own_client:
+            client.close()
+
+
+# --------------------------------------------------------------------------- API
+
+def run_sweep(cases: Iterable[Mapping[str, Any]], workers: int | None = None, scheduler=None,
+              fmu_path=None, progress: bool | None = None) -> list[dict]:
+    """Run all cases; return one row per case, in case order.
+
+    workers : local processes (default: os.cpu_count(); 1 runs in this process).
+    scheduler : a Dask scheduler address ("tcp://host:8786") or a distributed.Client;
+        when given, the cases run on that cluster and ``workers`` is ignored.
+    fmu_path : the FMU (default: build/Tractor4WS.fmu, built if missing).
+    progress : a progress line on stderr (default: for sweeps of 20 cases or more).
+    """
+    cases = [dict(c) for c in cases]
+    fmu = str(Path(fmu_path).resolve()) if fmu_path is not None else str(paths.ensure_built())
+    bar = Progress(len(cases), enabled=(len(cases) >= 20) if progress is None else progress)
+    if scheduler:
+        return _run_dask(cases, fmu, scheduler, bar)
+    return _run_local(cases, fmu, workers or os.cpu_count() or 1, bar)
+
+
+def table_columns(rows: Sequence[Mapping[str, Any]]) -> list[str]:
+    """Union of the rows' keys, in order of first appearance."""
+    cols: dict[str, None] = {}
+    for row in rows:
+        for key in row:
+            cols.setdefault(key, None)
+    return list(cols)
+
+
+def write_table(rows: Sequence[Mapping[str, Any]], path: str | os.PathLike,
+                parquet: bool | None = None) -> list[Path]:
+    """Write the rows as CSV at ``path`` (and ``.parquet`` beside it if pyarrow is available).
+
+    Returns the files written. ``parquet=True`` demands Parquet, False skips it.
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    cols = table_columns(rows)
+    with open(path, "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=cols, extrasaction="ignore")
+        writer.writeheader()
+        for row in rows:
+            writer.writerow({k: _csv_value(row.get(k)) for k in cols})
+    written = [path]
+    if parquet is not False:
+        try:
+            import pyarrow as pa
+            import pyarrow.parquet as pq
+        except ImportError:
+            if parquet:
+                raise
+        else:
+            columns = {c: [_parquet_value(r.get(c)) for r in rows] for c in cols}
+            pq.write_table(pa.table(columns), path.with_suffix(".parquet"))
+            written.append(path.with_suffix(".parquet"))
+    return written
+
+
+def _csv_value(value: Any) -> Any:
+    if value is None:
+        return ""
+    if isinstance(value, float):
+        return repr(value)  # round-trips exactly
+    return value
+
+
+def _parquet_value(value: Any) -> Any:
+    if isinstance(value, (dict, list, tuple)):
+        return str(value)
+    return value
+
+
+def read_table(path: str | os.PathLike) -> list[dict]:
+    """Read a table written by write_table back (numbers parsed, booleans as bool)."""
+    with open(path, newline="") as f:
+        rows = []
+        for row in csv.DictReader(f):
+            parsed = {}
+            for k, v in row.items():
+                if v == "":
+                    parsed[k] = None
+                elif v in ("True", "False"):
+                    parsed[k] = v == "True"
+                else:
+                    parsed[k] = _number(v)
+            rows.append(parsed)
+        return rows
