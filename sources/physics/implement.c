@@ -1,0 +1,74 @@
+/* ASABE D497 drawn implement at the hitch; see implement.h for the equations. */
+#include "implement.h"
+
+#include <math.h>
+#include <stddef.h>
+
+#define KMH_PER_MPS 3.6
+
+void implement_default(ImplementParams *p)
+{
+    p->A = 86.0;   /* ASAE D497.4 Table 1, disk gang, single, secondary tillage */
+    p->B = 4.5;
+    p->C = 0.0;
+    p->soil_factor = 1.0;   /* F_1, fine-textured soil (the clayey paddy of INTERFACE.md) */
+    p->width = 1.5;
+    p->depth = 5.0;
+    p->smoothing_speed = 0.1;
+    p->engaged = 1;
+}
+
+const char *implement_check(const ImplementParams *p)
+{
+    if (!isfinite(p->A) || !isfinite(p->B) || !isfinite(p->C))
+        return "draft.A, draft.B and draft.C must be finite";
+    if (!isfinite(p->soil_factor) || p->soil_factor < 0.0)
+        return "draft.soilFactor must be finite and >= 0";
+    if (!isfinite(p->width) || p->width < 0.0)
+        return "draft.width must be finite and >= 0";
+    if (!isfinite(p->depth) || p->depth < 0.0)
+        return "draft.depth must be finite and >= 0";
+    if (!isfinite(p->smoothing_speed) || p->smoothing_speed <= 0.0)
+        return "draft.smoothingSpeed must be finite and > 0";
+    /* A + B S + C S^2 >= 0 for all S >= 0: an implement resists motion, it never pushes. */
+    if (p->A < 0.0)
+        return "draft.A < 0: negative draft at standstill";
+    if (p->C < 0.0)
+        return "draft.C < 0: the draft turns negative at high speed";
+    if (p->B < 0.0 && !(p->C > 0.0 && p->B * p->B <= 4.0 * p->A * p->C))
+        return "draft.B < 0 with A + B S + C S^2 < 0 at some speed S >= 0";
+    return NULL;
+}
+
+double implement_draft_d497(const ImplementParams *p, double speed_kmh)
+{
+    double S = speed_kmh;
+    if (!p->engaged)
+        return 0.0;
+    return p->soil_factor * (p->A + p->B * S + p->C * S * S) * p->width * p->depth; /* eq. 8 */
+}
+
+double implement_fade(double speed, double smoothing_speed)
+{
+    double x;
+    if (speed >= smoothing_speed)
+        return 1.0;
+    x = speed / smoothing_speed;
+    return x * (2.0 - x);
+}
+
+ImplementForce implement_hitch_force(const ImplementParams *p, double vx, double vy)
+{
+    ImplementForce f;
+    double r = hypot(vx, vy);
+    double D = implement_draft_d497(p, KMH_PER_MPS * r);
+    /* g(r)/r, finite at r = 0: (2 - r/v_s)/v_s below v_s, 1/r above */
+    double g_over_r = r >= p->smoothing_speed ? 1.0 / r
+                                              : (2.0 - r / p->smoothing_speed) / p->smoothing_speed;
+    f.fx = -D * g_over_r * vx;
+    f.fy = -D * g_over_r * vy;
+    f.draft = D * implement_fade(r, p->smoothing_speed);
+    f.power = -(f.fx * vx + f.fy * vy);
+    f.low_speed = r < p->smoothing_speed;
+    return f;
+}
