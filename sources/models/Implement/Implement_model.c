@@ -1,0 +1,92 @@
+/* The Implement FMU's model: its variables (Implement_vars.h, generated from
+ * modelDescription.xml) mapped onto the pure physics of implement.c. Stateless: the hitch
+ * force follows the hitch velocity directly (outputs depend on the inputs, see the XML's
+ * ModelStructure), so initialize, update_outputs and do_step all compute the same thing. */
+#include "Implement_vars.h"
+#include "fmu_model.h"
+#include "implement.h"
+
+/* The model's working data: only whether the last computation was in the low-speed fade, so
+ * entering it is logged once, not every step. */
+typedef struct ImplementState {
+    int in_low_speed;
+} ImplementState;
+
+static void params_from(const double *v, ImplementParams *p)
+{
+    p->A = v[VR_draft_A];
+    p->B = v[VR_draft_B];
+    p->C = v[VR_draft_C];
+    p->soil_factor = v[VR_draft_soilFactor];
+    p->width = v[VR_draft_width];
+    p->depth = v[VR_draft_depth];
+    p->smoothing_speed = v[VR_draft_smoothingSpeed];
+    p->engaged = v[VR_draft_engaged] != 0.0;
+}
+
+static FmuStatus implement_validate(FmuContext *ctx, const double *v)
+{
+    ImplementParams p;
+    const char *why;
+    params_from(v, &p);
+    why = implement_check(&p);
+    if (why) {
+        fmu_log(ctx, FMU_ERROR, "logStatusError",
+                "Implement: %s (draft.A %g, draft.B %g, draft.C %g, draft.soilFactor %g, "
+                "draft.width %g m, draft.depth %g cm, draft.smoothingSpeed %g m/s)",
+                why, p.A, p.B, p.C, p.soil_factor, p.width, p.depth, p.smoothing_speed);
+        return FMU_ERROR;
+    }
+    return FMU_OK;
+}
+
+/* Outputs from the inputs; `note` logs the entry into the low-speed fade. */
+static void compute_outputs(FmuContext *ctx, double *v, ImplementState *s, int note)
+{
+    ImplementParams p;
+    ImplementForce f;
+    params_from(v, &p);
+    f = implement_hitch_force(&p, v[VR_hitch_velocityX], v[VR_hitch_velocityY]);
+    v[VR_hitch_forceX] = f.fx;
+    v[VR_hitch_forceY] = f.fy;
+    v[VR_draft] = f.draft;
+    v[VR_power] = f.power;
+    if (note && f.low_speed && !s->in_low_speed && p.engaged)
+        fmu_log(ctx, FMU_OK, "logEvents",
+                "Implement: hitch speed below draft.smoothingSpeed %g m/s: the draft fades "
+                "smoothly to 0 at standstill (now %g N)", p.smoothing_speed, f.draft);
+    s->in_low_speed = f.low_speed;
+}
+
+static FmuStatus implement_initialize(FmuContext *ctx, double *v, void *state, double t0)
+{
+    (void)t0;
+    compute_outputs(ctx, v, (ImplementState *)state, 0);
+    return FMU_OK;
+}
+
+static FmuStatus implement_update_outputs(FmuContext *ctx, double *v, void *state)
+{
+    compute_outputs(ctx, v, (ImplementState *)state, 1);
+    return FMU_OK;
+}
+
+static FmuStatus implement_do_step(FmuContext *ctx, double *v, void *state, double t, double h)
+{
+    (void)t;
+    (void)h;
+    compute_outputs(ctx, v, (ImplementState *)state, 1);
+    return FMU_OK;
+}
+
+const FmuModelDef FMU_MODEL = {
+    FMU_MODEL_IDENTIFIER,
+    FMU_GUID,
+    FMU_VARS,
+    FMU_NVARS,
+    sizeof(ImplementState),
+    implement_validate,
+    implement_initialize,
+    implement_update_outputs,
+    implement_do_step,
+};
