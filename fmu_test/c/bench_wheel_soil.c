@@ -1,0 +1,147 @@
+/* Benchmark of the wheel-soil physics: ns per call of wheel_forces, wheel_thrust,
+ * wheel_torque and wheel_contact (Bekker and polynomial p(Z)) over ~1e6 varied inputs,
+ * plus the accuracy of the default rule against 64 nodes per segment on the same inputs.
+ *
+ *   gcc -std=c99 -O2 -Isources/physics fmu_test/c/bench_wheel_soil.c \
+ *       sources/physics/wheel_soil.c sources/physics/soil.c sources/physics/numerics.c \
+ *       sources/physics/gauss_tables.c -lm -o bench_wheel_soil && ./bench_wheel_soil [nodes]
+ */
+#define _POSIX_C_SOURCE 199309L
+#include "wheel_soil.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#define NCASE 4096
+#define NCALL 1000000
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static unsigned long long rng = 88172645463325252ULL;
+static double uniform(double lo, double hi)
+{
+    rng ^= rng << 13;
+    rng ^= rng >> 7;
+    rng ^= rng << 17;
+    return lo + (hi - lo) * (double)(rng >> 11) / 9007199254740992.0;
+}
+
+static void soil_polynomial(SoilParams *s)
+{
+    static const double poly[7] = {2.75862229e+04, 5.51237368e+06, -1.12599035e+08,
+                                   1.78965459e+09, -1.63699381e+10, 7.75693338e+10,
+                                   -1.47354337e+11};
+    soil_default(s);
+    s->sinkage_model = SINKAGE_POLYNOMIAL;
+    memcpy(s->poly, poly, sizeof poly);
+}
+
+static volatile double sink;
+
+/* Each timing is the best of REPS runs of NCALL/REPS calls (the machine is shared). */
+#define REPS 5
+#define TIME_LOOP(label, ncall, body)                                                        \
+    do {                                                                                     \
+        double best = 1e300, sum = 0.0;                                                      \
+        int rep_;                                                                            \
+        for (rep_ = 0; rep_ < REPS; ++rep_) {                                                \
+            double acc_ = 0.0, t0_ = now_s(), dt_;                                           \
+            for (k = 0; k < (ncall) / REPS; ++k) {                                           \
+                int m = (k + rep_ * 977) & (NCASE - 1);                                      \
+                body                                                                         \
+            }                                                                                \
+            dt_ = now_s() - t0_;                                                             \
+            sink = acc_;                                                                     \
+            sum += dt_;                                                                      \
+            if (dt_ < best) best = dt_;                                                      \
+        }                                                                                    \
+        printf("  %-28s: %7.1f ns/call (mean of runs %7.1f)\n", label,                      \
+               1e9 * best / ((ncall) / REPS), 1e9 * sum / (ncall));                          \
+    } while (0)
+
+int main(int argc, char **argv)
+{
+    static WheelContact cont[NCASE];
+    static double W[NCASE], slip[NCASE], alpha[NCASE];
+    WheelGeom g = {0.55, 0.28};
+    SoilParams s, sp;
+    WheelForces f;
+    double maxdev = 0.0;
+    int nodes = argc > 1 ? atoi(argv[1]) : 0;
+    int k;
+
+    soil_default(&s);
+    soil_polynomial(&sp);
+    for (k = 0; k < NCASE; ++k) {
+        W[k] = uniform(500.0, 15000.0);
+        slip[k] = uniform(-0.5, 0.9);
+        alpha[k] = uniform(-20.0, 20.0) * 3.14159265358979323846 / 180.0;
+        wheel_contact(&g, &s, W[k], &cont[k]);
+    }
+    if (nodes > 0)
+        printf("wheel-soil benchmark, %d calls each, %d nodes per segment\n", NCALL, nodes);
+    else
+        printf("wheel-soil benchmark, %d calls each, default nodes per segment\n", NCALL);
+
+    TIME_LOOP("wheel_forces", NCALL, {
+        wheel_forces_n(&g, &s, &cont[m], slip[m], alpha[m], nodes, &f);
+        acc_ += f.F;
+    });
+    TIME_LOOP("wheel_forces (alpha = 0)", NCALL, {
+        wheel_forces_n(&g, &s, &cont[m], slip[m], 0.0, nodes, &f);
+        acc_ += f.F;
+    });
+    TIME_LOOP("wheel_thrust", NCALL, { acc_ += wheel_thrust(&g, &s, &cont[m], slip[m]); });
+    TIME_LOOP("wheel_torque", NCALL, { acc_ += wheel_torque(&g, &s, &cont[m], slip[m]); });
+    TIME_LOOP("wheel_contact (Bekker)", NCALL, {
+        WheelContact c;
+        wheel_contact(&g, &s, W[m], &c);
+        acc_ += c.Z;
+    });
+    TIME_LOOP("wheel_contact (polynomial)", NCALL, {
+        WheelContact c;
+        wheel_contact(&g, &sp, W[m], &c);
+        acc_ += c.Z;
+    });
+    TIME_LOOP("contact+forces (polynomial)", NCALL, {
+        WheelContact c;
+        wheel_contact(&g, &sp, W[m], &c);
+        wheel_forces_n(&g, &sp, &c, slip[m], alpha[m], nodes, &f);
+        acc_ += f.F;
+    });
+
+    /* accuracy on the same inputs, both soils */
+    for (k = 0; k < NCASE; ++k) {
+        WheelForces f64;
+        WheelContact cp;
+        const double *a[5], *b[5];
+        int q, pass;
+        for (pass = 0; pass < 2; ++pass) {
+            const SoilParams *ss = pass ? &sp : &s;
+            const WheelContact *cc = &cont[k];
+            if (pass) {
+                wheel_contact(&g, &sp, W[k], &cp);
+                cc = &cp;
+            }
+            wheel_forces_n(&g, ss, cc, slip[k], alpha[k], nodes, &f);
+            wheel_forces_n(&g, ss, cc, slip[k], alpha[k], 64, &f64);
+            a[0] = &f.H; a[1] = &f.R; a[2] = &f.F; a[3] = &f.S; a[4] = &f.T;
+            b[0] = &f64.H; b[1] = &f64.R; b[2] = &f64.F; b[3] = &f64.S; b[4] = &f64.T;
+            for (q = 0; q < 5; ++q) {
+                double d = fabs(*a[q] - *b[q]) / fmax(fabs(*b[q]), 1e-3);
+                if (d > maxdev) maxdev = d;
+            }
+        }
+    }
+    printf("  accuracy vs 64 nodes/segment: max rel dev %.3g (H, R, F, S, T; 1e-3 N floor)\n",
+           maxdev);
+    return 0;
+}

@@ -1,0 +1,576 @@
+/* Standalone tests of the wheel-soil physics (MODEL.md section 6).
+ *
+ *   gcc -std=c99 -O2 -Isources/physics fmu_test/c/test_wheel_soil.c \
+ *       sources/physics/wheel_soil.c sources/physics/soil.c sources/physics/numerics.c \
+ *       sources/physics/gauss_tables.c -lm -o test_wheel_soil
+ *   ./test_wheel_soil /work/shared/reference/wheel_reference.csv
+ *
+ * Prints every check; exits non-zero if any fails. */
+#include "wheel_soil.h"
+#include "numerics.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define PI 3.14159265358979323846
+#define DEG (PI / 180.0)
+
+static int failures = 0;
+static int checks = 0;
+
+static void check(int ok, const char *fmt_what, double got, double want)
+{
+    ++checks;
+    if (!ok) ++failures;
+    printf("%s  %-66s got %.10g  want %.10g\n", ok ? "PASS" : "FAIL", fmt_what, got, want);
+}
+
+static int all_finite(const WheelContact *c, const WheelForces *f)
+{
+    return isfinite(c->W) && isfinite(c->Z) && isfinite(c->theta1) && isfinite(c->theta2)
+        && isfinite(f->theta0) && isfinite(f->a) && isfinite(f->W) && isfinite(f->H)
+        && isfinite(f->R) && isfinite(f->F) && isfinite(f->S) && isfinite(f->T);
+}
+
+/* |got - want| relative to |want|, with an absolute floor for values near zero */
+static double rel_dev(double got, double want, double floor_abs)
+{
+    return fabs(got - want) / fmax(fabs(want), floor_abs);
+}
+
+/* ---------------------------------------------------------------------------------- */
+/* 1. The reference table                                                             */
+/* ---------------------------------------------------------------------------------- */
+
+static void test_reference(const char *path)
+{
+    enum { NCOL = 13 };
+    static const char *names[8] = {"sinkage_m", "entryAngle_rad", "exitAngle_rad", "thrust_N",
+                                   "rollingResistance_N", "tractiveForce_N", "lateralForce_N",
+                                   "torque_Nm"};
+    double maxdev[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+    char line[1024], what[160];
+    int rows = 0, bad_rows = 0, k;
+    FILE *fp = fopen(path, "r");
+
+    printf("\n== 1. reference %s (0.5 %% relative, 1e-3 absolute floor)\n", path);
+    if (!fp) {
+        check(0, "reference file opens", 0.0, 1.0);
+        return;
+    }
+    if (!fgets(line, sizeof line, fp)) line[0] = 0;   /* header */
+    while (fgets(line, sizeof line, fp)) {
+        double v[NCOL], got[8];
+        char *p = line, *end;
+        WheelGeom g;
+        SoilParams s;
+        WheelContact c;
+        WheelForces f;
+        int n = 0, row_ok = 1;
+        while (n < NCOL) {
+            v[n] = strtod(p, &end);
+            if (end == p) break;
+            ++n;
+            p = end;
+            if (*p == ',') ++p;
+        }
+        if (n < NCOL) continue;
+        g.r = v[0]; g.b = v[1];
+        soil_default(&s);
+        wheel_soil(&g, &s, v[2], v[3], v[4] * DEG, &c, &f);
+        got[0] = c.Z; got[1] = c.theta1; got[2] = c.theta2; got[3] = f.H; got[4] = f.R;
+        got[5] = f.F; got[6] = f.S; got[7] = f.T;
+        for (k = 0; k < 8; ++k) {
+            double floor_abs = k < 3 ? 1e-9 : 1e-3;
+            double d = rel_dev(got[k], v[5 + k], floor_abs);
+            if (d > maxdev[k]) maxdev[k] = d;
+            if (d > 0.005) {
+                row_ok = 0;
+                printf("  row i=%g alpha=%g deg: %s got %.9g ref %.9g (%.3g %%)\n", v[3], v[4],
+                       names[k], got[k], v[5 + k], 100.0 * d);
+            }
+        }
+        ++rows;
+        if (!row_ok) ++bad_rows;
+    }
+    fclose(fp);
+    snprintf(what, sizeof what, "reference rows read (%d)", rows);
+    check(rows > 0, what, rows, 32);
+    for (k = 0; k < 8; ++k) {
+        snprintf(what, sizeof what, "reference max rel deviation %s", names[k]);
+        check(maxdev[k] <= 0.005, what, maxdev[k], 0.0);
+    }
+    check(bad_rows == 0, "reference rows outside 0.5 %", bad_rows, 0);
+}
+
+/* ---------------------------------------------------------------------------------- */
+/* 2. W recomputed from the stress integrals                                          */
+/* ---------------------------------------------------------------------------------- */
+
+static const double loads[] = {500, 1000, 2000, 3500, 5000, 7500, 10000, 12500, 15000};
+#define NLOADS ((int)(sizeof loads / sizeof loads[0]))
+
+static void slip_grid(double *sl, int *n)
+{
+    int k, m = 0;
+    for (k = -50; k <= 90; k += 5) sl[m++] = k / 100.0;
+    sl[m++] = -0.001; sl[m++] = -1e-5; sl[m++] = 1e-5; sl[m++] = 0.001;
+    sl[m++] = -0.03; sl[m++] = -0.015;
+    *n = m;
+}
+
+static void test_load_balance(void)
+{
+    double sl[64], maxdev = 0.0;
+    int ns, il, is, ia, count = 0;
+    WheelGeom geoms[2] = {{0.55, 0.28}, {0.40, 0.20}};
+    int ig;
+    char what[160];
+    SoilParams s;
+    soil_default(&s);
+    slip_grid(sl, &ns);
+    printf("\n== 2. W from the stress integrals = input load (1e-6 relative)\n");
+    for (ig = 0; ig < 2; ++ig)
+        for (il = 0; il < NLOADS; ++il) {
+            WheelContact c;
+            wheel_contact(&geoms[ig], &s, loads[il], &c);
+            for (is = 0; is < ns; ++is)
+                for (ia = -20; ia <= 20; ia += 5) {
+                    WheelForces f;
+                    wheel_forces(&geoms[ig], &s, &c, sl[is], ia * DEG, &f);
+                    maxdev = fmax(maxdev, fabs(f.W - loads[il]) / loads[il]);
+                    ++count;
+                }
+        }
+    snprintf(what, sizeof what, "max |W_integral - W|/W over %d cases", count);
+    check(maxdev <= 1e-6, what, maxdev, 0.0);
+}
+
+/* ---------------------------------------------------------------------------------- */
+/* 3. Default rule against 64 nodes per segment                                       */
+/* ---------------------------------------------------------------------------------- */
+
+static double compare_rules(const WheelGeom *g, const SoilParams *s, int nodes, int *count)
+{
+    double sl[64], maxdev = 0.0;
+    int ns, il, is, ia;
+    slip_grid(sl, &ns);
+    for (il = 0; il < NLOADS; ++il) {
+        WheelContact c;
+        wheel_contact(g, s, loads[il], &c);
+        for (is = 0; is < ns; ++is)
+            for (ia = -20; ia <= 20; ia += 5) {
+                WheelForces f, f64;
+                wheel_forces_n(g, s, &c, sl[is], ia * DEG, nodes, &f);
+                wheel_forces_n(g, s, &c, sl[is], ia * DEG, 64, &f64);
+                maxdev = fmax(maxdev, rel_dev(f.H, f64.H, 1e-3));
+                maxdev = fmax(maxdev, rel_dev(f.R, f64.R, 1e-3));
+                maxdev = fmax(maxdev, rel_dev(f.F, f64.F, 1e-3));
+                maxdev = fmax(maxdev, rel_dev(f.S, f64.S, 1e-3));
+                maxdev = fmax(maxdev, rel_dev(f.T, f64.T, 1e-3));
+                ++*count;
+            }
+    }
+    return maxdev;
+}
+
+/* a plausible 6th-order p(Z) [Pa]: least-squares fit of the default Bekker law over
+ * Z = 3..150 mm (numpy polyfit), rising over that range and turning down beyond it */
+static void soil_polynomial(SoilParams *s)
+{
+    static const double poly[7] = {2.75862229e+04, 5.51237368e+06, -1.12599035e+08,
+                                   1.78965459e+09, -1.63699381e+10, 7.75693338e+10,
+                                   -1.47354337e+11};
+    soil_default(s);
+    s->sinkage_model = SINKAGE_POLYNOMIAL;
+    memcpy(s->poly, poly, sizeof poly);
+}
+
+static void test_quadrature(void)
+{
+    WheelGeom rear = {0.55, 0.28}, front = {0.40, 0.20};
+    SoilParams s, sp, sk;
+    int count = 0, n;
+    double d;
+    char what[160];
+    printf("\n== 3. default rule vs 64 nodes per segment (1e-4 relative, 1e-3 N floor)\n");
+    soil_default(&s);
+    soil_polynomial(&sp);
+    soil_default(&sk);
+    sk.K = 0.01;
+    for (n = 4; n <= 16; n += 2) {
+        int cnt = 0;
+        double dr = compare_rules(&rear, &s, n, &cnt);
+        double df = compare_rules(&front, &s, n, &cnt);
+        double dk = compare_rules(&rear, &sk, n, &cnt);
+        printf("  info: %2d nodes/segment: max rel dev rear %.3g, front %.3g, rear K=1 cm %.3g\n",
+               n, dr, df, dk);
+    }
+    d = compare_rules(&rear, &s, 0, &count);
+    snprintf(what, sizeof what, "default rule, rear wheel, default soil (%d cases)", count);
+    check(d <= 1e-4, what, d, 0.0);
+    count = 0;
+    d = compare_rules(&front, &s, 0, &count);
+    snprintf(what, sizeof what, "default rule, front wheel, default soil (%d cases)", count);
+    check(d <= 1e-4, what, d, 0.0);
+    count = 0;
+    d = compare_rules(&rear, &sp, 0, &count);
+    snprintf(what, sizeof what, "default rule, rear wheel, polynomial p(Z) (%d cases)", count);
+    check(d <= 1e-4, what, d, 0.0);
+}
+
+/* ---------------------------------------------------------------------------------- */
+/* 4. Physics and robustness                                                          */
+/* ---------------------------------------------------------------------------------- */
+
+static void test_physics(void)
+{
+    WheelGeom g = {0.55, 0.28};
+    SoilParams s;
+    WheelContact c;
+    WheelForces f;
+    double prev, worst, Rmax = -1e300, i;
+    int k, ok, il;
+
+    printf("\n== 4. physics\n");
+    soil_default(&s);
+    wheel_contact(&g, &s, 5000.0, &c);
+
+    /* thrust rises with slip on each side of i = 0 (the paper's formulas jump at i = 0) */
+    worst = 1e300; prev = -1e300;
+    for (i = 0.0; i <= 1.0 + 1e-12; i += 0.005) {
+        double H = wheel_thrust(&g, &s, &c, i);
+        worst = fmin(worst, H - prev);
+        prev = H;
+    }
+    check(worst > 0.0, "H(i) strictly rising on [0, 1]: min step", worst, 0.0);
+    /* i < 0: H rises with i from about i = -0.23 up to 0. Below that the paper's equations
+     * give a shallow minimum: as i falls, theta0 approaches theta1 (reaching it at
+     * i = -0.287 here), the front shear tau1 dies out, and H = r b [int tau1 cos -
+     * int_{theta2}^{0} sigma sin] is left with the normal-stress term, which grows slowly
+     * with |a| as the rear shear tau2 takes load. H then rises again by ~1 % towards i = -1
+     * (MODEL.md section 5: "H stops depending on the slip"). So: strictly rising on
+     * [-0.2, 0), and within 2 % of constant below -0.2; the torque T is strictly rising on
+     * the whole of [-1, 0). */
+    {
+        double Hlo = 1e300, Hhi = -1e300, i_min = 0.0, Tprev = -1e300;
+        int rising = 1, t_rising = 1, k_sat = -1000;
+        prev = -1e300;
+        for (k = -1000; k < 0; ++k) {
+            double si = k * 0.001;
+            wheel_forces(&g, &s, &c, si, 0.0, &f);
+            if (f.theta0 >= c.theta1) k_sat = k;
+            if (k >= -200) {
+                if (!(f.H > prev)) rising = 0;
+                prev = f.H;
+            } else {
+                if (f.H < Hlo) { Hlo = f.H; i_min = si; }
+                Hhi = fmax(Hhi, f.H);
+            }
+            if (!(f.T > Tprev)) t_rising = 0;
+            Tprev = f.T;
+        }
+        printf("  info: theta0 reaches theta1 at i = %.3f; below i = -0.2 H varies %.5g .. %.5g N"
+               " (minimum at i = %.3f)\n", k_sat * 0.001, Hlo, Hhi, i_min);
+        check(rising, "H(i) strictly rising on [-0.2, 0)", prev, 0.0);
+        check(Hhi - Hlo < 0.02 * Hhi, "H(i) within 2 % of constant on [-1, -0.2)", Hhi - Hlo, 0.0);
+        check(t_rising, "T(i) strictly rising on [-1, 0)", Tprev, 0.0);
+    }
+    {
+        double Hm = wheel_thrust(&g, &s, &c, -1e-9), H0 = wheel_thrust(&g, &s, &c, 0.0);
+        printf("  info: H(0-) = %.6g N, H(0) = %.6g N (the paper's formulas jump at i = 0)\n",
+               Hm, H0);
+        check(H0 > Hm, "H jumps up at i = 0 (i >= 0 formula above the i < 0 one)", H0, Hm);
+    }
+    /* wheel_thrust and wheel_torque agree with wheel_forces */
+    worst = 0.0;
+    for (k = -50; k <= 90; k += 7) {
+        wheel_forces(&g, &s, &c, k / 100.0, 3.0 * DEG, &f);
+        worst = fmax(worst, fabs(wheel_thrust(&g, &s, &c, k / 100.0) - f.H));
+        worst = fmax(worst, fabs(wheel_torque(&g, &s, &c, k / 100.0) - f.T));
+    }
+    check(worst < 1e-9, "wheel_thrust / wheel_torque == wheel_forces H / T", worst, 0.0);
+
+    /* R <= 0, S opposes alpha, S = 0 at alpha = 0, theta0 = theta1 for i >= 0 */
+    ok = 1;
+    {
+        int s_ok = 1, s0_ok = 1, th_ok = 1, th_rng = 1;
+        for (il = 0; il < NLOADS; ++il) {
+            wheel_contact(&g, &s, loads[il], &c);
+            for (k = -100; k <= 100; k += 2) {
+                int ia;
+                for (ia = -30; ia <= 30; ia += 3) {
+                    double al = ia * DEG, si = k / 100.0;
+                    wheel_forces(&g, &s, &c, si, al, &f);
+                    Rmax = fmax(Rmax, f.R);
+                    if (ia == 0 && f.S != 0.0) s0_ok = 0;
+                    if (ia != 0 && si < 1.0 && !(f.S * al < 0.0)) s_ok = 0;
+                    if (si >= 0.0 && f.theta0 != c.theta1) th_ok = 0;
+                    if (!(f.theta0 >= 0.0 && f.theta0 <= c.theta1)) th_rng = 0;
+                }
+            }
+        }
+        check(Rmax <= 0.0, "R <= 0 over loads x slips -1..1 x alpha -30..30 deg: max R", Rmax, 0.0);
+        check(s_ok, "S opposes alpha (sign(S) = -sign(alpha), i < 1)", s_ok, 1);
+        check(s0_ok, "S = 0 exactly at alpha = 0", s0_ok, 1);
+        check(th_ok, "theta0 = theta1 for i >= 0", th_ok, 1);
+        check(th_rng, "0 <= theta0 <= theta1 for i < 0", th_rng, 1);
+    }
+    {
+        WheelContact c1;
+        double t0;
+        wheel_contact(&g, &s, 5000.0, &c1);
+        wheel_forces(&g, &s, &c1, -0.1, 0.0, &f);
+        /* eq. (7) itself: tan(45 deg - phi/2) = (cos theta0 - 1/(1-i)) / sin theta0 */
+        t0 = f.theta0;
+        check(fabs(tan(PI / 4 - s.phi / 2) - (cos(t0) - 1.0 / 1.1) / sin(t0)) < 1e-12,
+              "theta0 at i = -0.1 satisfies eq. (7)", t0, 0.0);
+    }
+
+    /* sinkage rises with load and falls with kphi */
+    ok = 1;
+    prev = 0.0;
+    for (k = 1; k <= 200; ++k) {
+        wheel_contact(&g, &s, 100.0 * k, &c);
+        if (!(c.Z > prev)) ok = 0;
+        prev = c.Z;
+    }
+    check(ok, "Z rises with W (100 .. 20000 N)", prev, 0.0);
+    ok = 1;
+    prev = 1e300;
+    for (k = 1; k <= 40; ++k) {
+        SoilParams s2 = s;
+        s2.kphi = 1e5 * k;
+        wheel_contact(&g, &s2, 5000.0, &c);
+        if (!(c.Z < prev)) ok = 0;
+        prev = c.Z;
+    }
+    check(ok, "Z falls with kphi (1e5 .. 4e6)", prev, 0.0);
+    /* eq. (23) holds at the solution */
+    wheel_contact(&g, &s, 5000.0, &c);
+    {
+        double p = soil_pressure(&s, g.b, c.Z);
+        double q = 5000.0 / (2.0 * s.aw * g.b * g.r * acos((g.r - c.Z) / g.r));
+        check(fabs(p - q) / q < 1e-10, "eq. (23): p(Z) = W / (2 a_w b r acos((r-Z)/r))", p, q);
+        check(fabs(c.theta2 - c.theta1 * (1.0 - 2.0 * s.aw)) < 1e-15,
+              "theta2 = theta1 (1 - 2 a_w)", c.theta2, c.theta1 * (1.0 - 2.0 * s.aw));
+    }
+    /* the polynomial law: p = k Z (Bekker n = 1) and poly[1] = k give the same sinkage */
+    {
+        SoilParams sb = s, sq = s;
+        WheelContact cb, cq;
+        int m;
+        sb.n = 1.0;
+        sq.sinkage_model = SINKAGE_POLYNOMIAL;
+        for (m = 0; m < 7; ++m) sq.poly[m] = 0.0;
+        sq.poly[1] = s.kc / g.b + s.kphi;
+        wheel_contact(&g, &sb, 5000.0, &cb);
+        wheel_contact(&g, &sq, 5000.0, &cq);
+        check(fabs(cb.Z - cq.Z) < 1e-12 * cb.Z, "polynomial p = k Z gives Bekker n = 1 sinkage",
+              cq.Z, cb.Z);
+        soil_polynomial(&sq);
+        wheel_contact(&g, &sq, 5000.0, &cq);
+        check(cq.status == WS_OK && fabs(cq.Z - c.Z) < 0.05 * c.Z,
+              "6th-order fit of Bekker: sinkage close to Bekker's, status OK", cq.Z, c.Z);
+    }
+}
+
+/* xorshift64: reproducible pseudo-random bit patterns (NaN, Inf, huge, tiny, subnormal) */
+static unsigned long long rng_state = 0x9E3779B97F4A7C15ULL;
+static unsigned long long rng_next(void)
+{
+    rng_state ^= rng_state << 13;
+    rng_state ^= rng_state >> 7;
+    rng_state ^= rng_state << 17;
+    return rng_state;
+}
+static double rng_bits_double(void)
+{
+    unsigned long long u = rng_next();
+    double d;
+    memcpy(&d, &u, sizeof d);
+    return d;
+}
+static double rng_uniform(double lo, double hi)
+{
+    return lo + (hi - lo) * (double)(rng_next() >> 11) / 9007199254740992.0;
+}
+
+enum { P_W, P_I, P_ALPHA, P_R, P_B, P_C, P_PHI, P_K, P_KC, P_KPHI, P_N, P_AW, P_POLY0, P_POLY6,
+       P_COUNT };
+static const char *pnames[P_COUNT] = {"W", "i", "alpha", "r", "b", "c", "phi", "K", "kc", "kphi",
+                                      "n", "aw", "poly0", "poly6"};
+
+static int run_case(int which, double v, WheelContact *c, WheelForces *f)
+{
+    WheelGeom g = {0.55, 0.28};
+    SoilParams s;
+    double W = 5000.0, i = 0.1, alpha = 5.0 * DEG;
+    soil_default(&s);
+    if (which >= P_POLY0) {
+        soil_polynomial(&s);
+    }
+    switch (which) {
+    case P_W: W = v; break;
+    case P_I: i = v; break;
+    case P_ALPHA: alpha = v; break;
+    case P_R: g.r = v; break;
+    case P_B: g.b = v; break;
+    case P_C: s.c = v; break;
+    case P_PHI: s.phi = v; break;
+    case P_K: s.K = v; break;
+    case P_KC: s.kc = v; break;
+    case P_KPHI: s.kphi = v; break;
+    case P_N: s.n = v; break;
+    case P_AW: s.aw = v; break;
+    case P_POLY0: s.poly[0] = v; break;
+    case P_POLY6: s.poly[6] = v; break;
+    default: break;
+    }
+    return wheel_soil(&g, &s, W, i, alpha, c, f);
+}
+
+static double g_r_rear(void) { return 0.55; }
+
+static int forces_are_zero(const WheelForces *f)
+{
+    return f->H == 0.0 && f->R == 0.0 && f->F == 0.0 && f->S == 0.0 && f->T == 0.0
+        && f->W == 0.0;
+}
+
+static void test_robustness(void)
+{
+    static const double specials[] = {NAN, INFINITY, -INFINITY, 0.0, -0.0, 1e-300, -1e-300,
+                                      5e-324, -5e-324, 1e-12, 1e12, 1e300, -1e300,
+                                      1.7976931348623157e308, -1.7976931348623157e308, -1.0,
+                                      1.0, 1.5, 100.0};
+    int nsp = (int)(sizeof specials / sizeof specials[0]);
+    int which, k, finite_ok = 1, nan_ok = 1, n_cases = 0;
+    WheelContact c;
+    WheelForces f;
+    char what[200];
+
+    printf("\n== 4. robustness: every input NaN/Inf/huge/tiny, outputs finite\n");
+    for (which = 0; which < P_COUNT; ++which)
+        for (k = 0; k < nsp; ++k) {
+            int st = run_case(which, specials[k], &c, &f);
+            ++n_cases;
+            if (!all_finite(&c, &f) || st != f.status) {
+                finite_ok = 0;
+                printf("  non-finite or bad status: %s = %g (status %d)\n", pnames[which],
+                       specials[k], st);
+            }
+            if (isnan(specials[k]) && !((st & WS_BAD_INPUT) && forces_are_zero(&f))) {
+                nan_ok = 0;
+                printf("  NaN %s not flagged WS_BAD_INPUT with zero forces (status %d)\n",
+                       pnames[which], st);
+            }
+        }
+    snprintf(what, sizeof what, "finite outputs for %d single-special-value cases", n_cases);
+    check(finite_ok, what, finite_ok, 1);
+    check(nan_ok, "NaN in any input -> WS_BAD_INPUT, zero forces", nan_ok, 1);
+
+    /* specific status bits */
+    {
+        int st;
+        st = run_case(P_W, 0.0, &c, &f);
+        check(st == WS_LIFTED_OFF && forces_are_zero(&f), "W = 0: WS_LIFTED_OFF, zero forces", st,
+              WS_LIFTED_OFF);
+        st = run_case(P_W, -100.0, &c, &f);
+        check(st == WS_LIFTED_OFF && forces_are_zero(&f), "W < 0: WS_LIFTED_OFF, zero forces", st,
+              WS_LIFTED_OFF);
+        st = run_case(P_W, 5e6, &c, &f);
+        check((st & WS_SINKAGE_LIMIT) && c.Z < g_r_rear() && c.Z > 0.9 * g_r_rear()
+                  && fabs(f.W - 5e6) < 1e-6 * 5e6,
+              "W = 5 MN: WS_SINKAGE_LIMIT, Z held below r, load still carried", c.Z, g_r_rear());
+        st = run_case(P_I, 1.5, &c, &f);
+        check(st == WS_SLIP_CLAMPED, "i = 1.5: WS_SLIP_CLAMPED", st, WS_SLIP_CLAMPED);
+        st = run_case(P_I, -1e9, &c, &f);
+        check(st == WS_SLIP_CLAMPED, "i = -1e9: WS_SLIP_CLAMPED", st, WS_SLIP_CLAMPED);
+        st = run_case(P_ALPHA, 1.6, &c, &f);
+        check(st == WS_ALPHA_CLAMPED && f.S < 0.0, "alpha = 1.6 rad: WS_ALPHA_CLAMPED, S < 0", st,
+              WS_ALPHA_CLAMPED);
+        st = run_case(P_ALPHA, -1e300, &c, &f);
+        check(st == WS_ALPHA_CLAMPED && f.S > 0.0, "alpha = -1e300: WS_ALPHA_CLAMPED, S > 0", st,
+              WS_ALPHA_CLAMPED);
+        st = run_case(P_PHI, 90.0 * DEG, &c, &f);
+        check(st == WS_BAD_INPUT && forces_are_zero(&f), "phi = 90 deg: WS_BAD_INPUT", st,
+              WS_BAD_INPUT);
+        st = run_case(P_AW, 0.5, &c, &f);
+        check(st == WS_BAD_INPUT && forces_are_zero(&f), "aw = 0.5: WS_BAD_INPUT", st,
+              WS_BAD_INPUT);
+        st = run_case(P_AW, 1.0, &c, &f);
+        check(st == WS_OK, "aw = 1: accepted", st, WS_OK);
+        st = run_case(P_K, 0.0, &c, &f);
+        check(st == WS_BAD_INPUT && forces_are_zero(&f), "K = 0: WS_BAD_INPUT", st, WS_BAD_INPUT);
+        st = run_case(P_R, -0.55, &c, &f);
+        check(st == WS_BAD_INPUT && forces_are_zero(&f), "r < 0: WS_BAD_INPUT", st, WS_BAD_INPUT);
+        st = run_case(P_B, 0.0, &c, &f);
+        check(st == WS_BAD_INPUT && forces_are_zero(&f), "b = 0: WS_BAD_INPUT", st, WS_BAD_INPUT);
+        st = wheel_soil(NULL, NULL, 5000.0, 0.1, 0.0, &c, &f);
+        check(st == WS_BAD_INPUT && all_finite(&c, &f), "NULL geometry/soil: WS_BAD_INPUT", st,
+              WS_BAD_INPUT);
+    }
+
+    /* random bit patterns in every input at once, and random plausible-but-wide values */
+    {
+        int n, bad = 0;
+        for (n = 0; n < 200000; ++n) {
+            WheelGeom g;
+            SoilParams s;
+            double W, i, alpha;
+            int st;
+            soil_default(&s);
+            if (n % 2) {
+                g.r = rng_bits_double(); g.b = rng_bits_double();
+                s.c = rng_bits_double(); s.phi = rng_bits_double(); s.K = rng_bits_double();
+                s.kc = rng_bits_double(); s.kphi = rng_bits_double(); s.n = rng_bits_double();
+                s.aw = rng_bits_double();
+                W = rng_bits_double(); i = rng_bits_double(); alpha = rng_bits_double();
+            } else {
+                g.r = rng_uniform(0.01, 3.0); g.b = rng_uniform(0.01, 1.5);
+                s.c = rng_uniform(0.0, 1e5); s.phi = rng_uniform(1e-6, 89.999 * DEG);
+                s.K = rng_uniform(1e-5, 0.2); s.kc = rng_uniform(-1e5, 1e6);
+                s.kphi = rng_uniform(-1e5, 1e8); s.n = rng_uniform(0.0, 3.0);
+                s.aw = rng_uniform(0.5001, 1.0);
+                W = exp(rng_uniform(-700.0, 700.0)); i = rng_uniform(-100.0, 2.0);
+                alpha = rng_uniform(-2.0, 2.0);
+            }
+            if (n % 7 == 0) {
+                int m;
+                s.sinkage_model = SINKAGE_POLYNOMIAL;
+                for (m = 0; m < 7; ++m)
+                    s.poly[m] = (n % 2) ? rng_bits_double() : rng_uniform(-1e6, 1e8);
+            }
+            st = wheel_soil(&g, &s, W, i, alpha, &c, &f);
+            if (!all_finite(&c, &f) || st != f.status || !(f.R <= 0.0 || (st & ~WS_SLIP_CLAMPED & ~WS_ALPHA_CLAMPED))) {
+                if (!all_finite(&c, &f) || st != f.status) {
+                    ++bad;
+                    if (bad < 10)
+                        printf("  fuzz case %d non-finite: r %g b %g W %g i %g alpha %g\n", n,
+                               g.r, g.b, W, i, alpha);
+                }
+            }
+            {
+                double H = wheel_thrust(&g, &s, &c, i), T = wheel_torque(&g, &s, &c, i);
+                if (!isfinite(H) || !isfinite(T)) ++bad;
+            }
+        }
+        check(bad == 0, "200000 fuzz cases (random bits / wide ranges): all outputs finite", bad,
+              0);
+    }
+}
+
+int main(int argc, char **argv)
+{
+    const char *ref = argc > 1 ? argv[1] : "/work/shared/reference/wheel_reference.csv";
+    test_reference(ref);
+    test_load_balance();
+    test_quadrature();
+    test_physics();
+    test_robustness();
+    printf("\n%s: %d of %d checks failed\n", failures ? "FAILED" : "OK", failures, checks);
+    return failures ? 1 : 0;
+}

@@ -1,0 +1,466 @@
+/* One rigid wheel on soil: MODEL.md section 6, the paper's eqs. (4)-(23).
+ *
+ * Layout: one small function per quantity of the paper (sigma, j_t, j_1, j_2, j_l, theta0, ...),
+ * then the quadrature that assembles W, H, R, S, T, then the public entry points.
+ *
+ * How the integrals are done. sigma = a P(theta) with P = (theta - theta1)(theta - theta2)
+ * (eq. 5), and every shear stress is tau = (c + sigma tan phi) e(j) with the mobilisation
+ * e(j) = sign(j) (1 - exp(-|j|/K)) (eq. 4). So every force is affine in the unknown `a`:
+ * one pass over the quadrature nodes accumulates the a-free and the per-unit-a parts of
+ * all integrals at once, `a` follows from W = a A + B (eqs. 15-16) without iteration, and
+ * H, R, S, T are assembled from the same sums. Per node: one sin, one cos, one exp for the
+ * tangential shear and (alpha != 0 only) one exp for the lateral shear.
+ *
+ * The integrands have kinks at theta = 0 (H and R split the normal stress there) and at
+ * theta = theta0 (j1 / j2 switch), so the contact is split into up to three segments
+ * [theta2, 0], [0, theta0], [theta0, theta1], each with a fixed Gauss-Legendre rule.
+ *
+ * The paper's j1 and j2 are spelt j_1 and j_2 here: POSIX <math.h> declares Bessel functions
+ * j1() and y1(), which would clash when the FMU is built in gnu99 / POSIX mode.
+ */
+#include "wheel_soil.h"
+#include "numerics.h"
+
+#include <math.h>
+
+/* Default Gauss-Legendre nodes per segment: chosen from fmu_test/c/test_wheel_soil.c
+ * (agreement with 64 nodes to 1e-4) and fmu_test/c/bench_wheel_soil.c (cost). */
+#define WS_DEFAULT_NODES 8
+
+#define WS_PI 3.14159265358979323846
+
+/* Largest entry angle the sinkage solve allows: theta1 = 88 deg, Z = r (1 - cos 88 deg)
+ * = 0.965 r. A heavier load than the soil can carry there sets WS_SINKAGE_LIMIT. */
+static const double theta1_max = 88.0 * WS_PI / 180.0;
+/* Where the bracketing of the sinkage root starts (about 0.9 deg). */
+static const double theta1_start = 1.0 / 64.0;
+/* Smallest entry angle the sinkage solve resolves (a load of ~1e-19 N on the default soil). */
+static const double theta1_min = 1e-12;
+
+/* ------------------------------------------------------------------------------------ */
+/* Input checks                                                                         */
+/* ------------------------------------------------------------------------------------ */
+
+static int finite_positive(double x) { return isfinite(x) && x > 0.0; }
+
+static int geom_ok(const WheelGeom *g)
+{
+    return g && finite_positive(g->r) && finite_positive(g->b);
+}
+
+/* c >= 0, phi in (0, 90 deg), K > 0, a_w in (0.5, 1], the chosen p(Z) law with finite
+ * coefficients. */
+static int soil_ok(const SoilParams *s)
+{
+    int k;
+    if (!s) return 0;
+    if (!(isfinite(s->c) && s->c >= 0.0)) return 0;
+    if (!(s->phi > 0.0 && s->phi < 0.5 * WS_PI)) return 0;
+    if (!finite_positive(s->K)) return 0;
+    if (!(s->aw > 0.5 && s->aw <= 1.0)) return 0;
+    if (s->sinkage_model == SINKAGE_BEKKER) {
+        return isfinite(s->kc) && isfinite(s->kphi) && isfinite(s->n);
+    }
+    if (s->sinkage_model == SINKAGE_POLYNOMIAL) {
+        for (k = 0; k < 7; ++k)
+            if (!isfinite(s->poly[k])) return 0;
+        return 1;
+    }
+    return 0;
+}
+
+/* ------------------------------------------------------------------------------------ */
+/* Sinkage and angles, eqs. (22)-(23) and section 6.2                                   */
+/* ------------------------------------------------------------------------------------ */
+
+/* section 6.2: Z = r (1 - cos theta1), written without cancellation for small theta1 */
+static double sinkage_of_theta1(double r, double th1)
+{
+    double sh = sin(0.5 * th1);
+    return 2.0 * r * sh * sh;
+}
+
+/* eq. (22): theta2 = theta1 (1 - 2 a_w), from a_w = (theta1 - theta2) / (2 theta1) */
+static double theta2_of_theta1(double th1, double aw)
+{
+    return th1 * (1.0 - 2.0 * aw);
+}
+
+typedef struct SinkageCtx {
+    const SoilParams *s;
+    double r, b, W;
+} SinkageCtx;
+
+/* eq. (23): f(Z) = W / (2 a_w b r acos((r - Z)/r)), as a load balance in theta1 = acos(1 - Z/r):
+ * p(Z(theta1)) 2 a_w b r theta1 - W, rising with theta1 */
+static double sinkage_residual(double th1, void *vctx)
+{
+    const SinkageCtx *x = (const SinkageCtx *)vctx;
+    double Z = sinkage_of_theta1(x->r, th1);
+    return soil_pressure(x->s, x->b, Z) * 2.0 * x->s->aw * x->b * x->r * th1 - x->W;
+}
+
+static void contact_zero(double W, int status, WheelContact *c)
+{
+    c->W = isfinite(W) ? W : 0.0;
+    c->Z = 0.0;
+    c->theta1 = 0.0;
+    c->theta2 = 0.0;
+    c->status = status;
+}
+
+int wheel_contact(const WheelGeom *g, const SoilParams *s, double W, WheelContact *c)
+{
+    SinkageCtx ctx;
+    double lo, hi, flo, fhi, th1;
+    int status = WS_OK;
+
+    if (!c) return WS_BAD_INPUT;
+    if (!geom_ok(g) || !soil_ok(s) || !isfinite(W)) {
+        contact_zero(0.0, WS_BAD_INPUT, c);
+        return c->status;
+    }
+    if (W <= 0.0) {
+        contact_zero(W, WS_LIFTED_OFF, c);
+        return c->status;
+    }
+
+    ctx.s = s; ctx.r = g->r; ctx.b = g->b; ctx.W = W;
+    /* Bracket the root of eq. (23). For a rising p(Z) there is one root; a fitted polynomial
+     * may turn down beyond its data, so take the first crossing going up in theta1: from a
+     * start angle scan up (doubling) for the first residual >= 0, or, if the residual is
+     * already >= 0 there, halve down for a residual < 0. */
+    lo = theta1_start;
+    flo = sinkage_residual(lo, &ctx);
+    if (isnan(flo)) {
+        contact_zero(0.0, WS_BAD_INPUT, c);
+        return c->status;
+    }
+    if (flo >= 0.0) {
+        hi = lo; fhi = flo;
+        while (flo >= 0.0 && lo > theta1_min) {
+            hi = lo; fhi = flo;
+            lo *= 0.5;
+            flo = sinkage_residual(lo, &ctx);
+        }
+    } else {
+        hi = lo; fhi = flo;
+        while (fhi < 0.0 && hi < theta1_max) {
+            lo = hi; flo = fhi;
+            hi = 2.0 * hi < theta1_max ? 2.0 * hi : theta1_max;
+            fhi = sinkage_residual(hi, &ctx);
+        }
+    }
+    if (isnan(flo) || isnan(fhi)) {
+        contact_zero(0.0, WS_BAD_INPUT, c);
+        return c->status;
+    }
+    if (fhi < 0.0) {
+        /* the soil cannot carry W before Z reaches r: hold theta1 at its limit */
+        th1 = theta1_max;
+        status |= WS_SINKAGE_LIMIT;
+    } else if (flo >= 0.0) {
+        th1 = lo;   /* a load below what theta1_min resolves */
+    } else {
+        root_brent(sinkage_residual, &ctx, lo, hi, flo, fhi, 1e-15 * lo, 200, &th1);
+    }
+    c->W = W;
+    c->theta1 = th1;
+    c->theta2 = theta2_of_theta1(th1, s->aw);
+    c->Z = sinkage_of_theta1(g->r, th1);
+    c->status = status;
+    if (!(isfinite(c->Z) && isfinite(c->theta1) && c->theta1 > 0.0)) {
+        contact_zero(0.0, WS_BAD_INPUT, c);   /* absurd geometry (overflow): finite zeros */
+    }
+    return c->status;
+}
+
+/* ------------------------------------------------------------------------------------ */
+/* Stresses and shear displacements, eqs. (4)-(14)                                      */
+/* ------------------------------------------------------------------------------------ */
+
+/* eq. (5): radial stress sigma = a (theta - theta1)(theta - theta2) */
+static double sigma(double a, double th, double th1, double th2)
+{
+    return a * (th - th1) * (th - th2);
+}
+
+/* eq. (4): shear stress tau = (c + sigma tan phi) e, with e the signed mobilisation below */
+static double tau(double c, double sig, double tanphi, double e)
+{
+    return (c + sig * tanphi) * e;
+}
+
+/* eq. (4), (13): signed mobilisation e(j) = sign(j) (1 - exp(-|j|/K)) of tau_p, tau1, tau2 */
+static double mobilisation(double j, double K)
+{
+    double m = 1.0 - exp(-fabs(j) / K);
+    return j < 0.0 ? -m : m;
+}
+
+/* eq. (14): lateral mobilisation, tau_l = -sign(j_l) (c + sigma tan phi)(1 - exp(-|j_l|/K)) */
+static double mobilisation_lateral(double jl, double K)
+{
+    return -mobilisation(jl, K);
+}
+
+/* eq. (6): tangential shear displacement at slip i >= 0 */
+static double j_t(double r, double q, double th, double sth, double th1, double sth1)
+{
+    return r * ((th1 - th) - q * (sth1 - sth));
+}
+
+/* eq. (7): transition angle, tan(45 deg - phi/2) = (cos theta0 - 1/(1 - i)) / sin theta0.
+ * With psi = 45 deg - phi/2 = atan T: cos(theta0 + psi) = cos(psi) / (1 - i), i.e. the
+ * closed form theta0 = acos(s / sqrt(1 + T^2)) - atan T; kept in [0, theta1]. */
+static double theta0(double i, double phi, double th1)
+{
+    double psi = 0.25 * WS_PI - 0.5 * phi;
+    double arg = cos(psi) / (1.0 - i);
+    double t0;
+    if (arg > 1.0) arg = 1.0;
+    t0 = acos(arg) - psi;
+    if (!(t0 > 0.0)) t0 = 0.0;
+    if (t0 > th1) t0 = th1;
+    return t0;
+}
+
+/* eq. (9): K' = [(1 - i)(sin theta1 - sin theta0)/(theta1 - theta0) - 1] / (1 - i), so that
+ * j1(theta0) = 0. The chord slope is written as cos(mid) sin(h)/h (no 0/0 as theta0 -> theta1). */
+static double k_prime(double q, double th0, double th1)
+{
+    double h = 0.5 * (th1 - th0);
+    double slope = cos(0.5 * (th1 + th0)) * (h > 1e-8 ? sin(h) / h : 1.0 - h * h / 6.0);
+    return (q * slope - 1.0) / q;
+}
+
+/* eq. (8): shear displacement in the front region [theta0, theta1] at i < 0 */
+static double j_1(double r, double q, double kp, double th, double sth, double th1, double sth1)
+{
+    return r * ((th1 - th) * (1.0 + q * kp) - q * (sth1 - sth));
+}
+
+/* eq. (10): shear displacement in the rear region [theta2, theta0] at i < 0 */
+static double j_2(double r, double q, double th, double sth, double th0, double sth0)
+{
+    return r * ((th0 - th) - q * (sth0 - sth));
+}
+
+/* eq. (12): lateral shear displacement j_l = r (1 - i) tan(alpha) (theta1 - theta) */
+static double j_l(double r, double q, double tan_alpha, double th, double th1)
+{
+    return r * q * tan_alpha * (th1 - th);
+}
+
+/* ------------------------------------------------------------------------------------ */
+/* Forces, eqs. (15)-(21)                                                               */
+/* ------------------------------------------------------------------------------------ */
+
+enum { REGION_FRONT = 0, REGION_REAR = 1 };  /* tau_p / tau1, or tau2 */
+
+/* Integrals over the contact, each split into its part per unit cohesion (suffix _c) and its
+ * part per unit `a` (suffix _a): sigma = a P and tau = c tau_c + a tau_a, with
+ * tau_c = tau(1, 0, ., e) = e and tau_a = tau(0, P, ., e) = P tan(phi) e. */
+typedef struct Sums {
+    double Pcos;              /* int P cos                     (W, eqs. 15-16) */
+    double tsin_c, tsin_a;    /* int tau sin                   (W) */
+    double tcos_c[2];         /* int tau cos per region        (H front, R rear) */
+    double tcos_a[2];
+    double Psin_neg;          /* int_{theta2}^{0} P sin        (H, eqs. 17-18) */
+    double Psin_pos;          /* int_{0}^{theta1} P sin        (R, eqs. 19-20) */
+    double t_c, t_a;          /* int tau                       (torque) */
+    double tl_c, tl_a;        /* int tau_l                     (S, eq. 21) */
+} Sums;
+
+typedef struct Segment {
+    double lo, hi;
+    int region;           /* REGION_FRONT or REGION_REAR */
+    int negative;         /* segment lies in theta <= 0 */
+} Segment;
+
+typedef struct Kinematics {
+    double r, K, q, tan_alpha, tanphi;
+    double th0, th1, th2, sth0, sth1, kp;
+    int negative_slip;
+    int lateral;          /* compute the lateral shear (alpha != 0 and wanted) */
+} Kinematics;
+
+/* One segment of the contact with a Gauss-Legendre rule: accumulates into *S. */
+static void integrate_segment(const Kinematics *k, const Segment *seg, GaussRule rule, Sums *S)
+{
+    double m = 0.5 * (seg->hi + seg->lo), h = 0.5 * (seg->hi - seg->lo);
+    double tcos_c = 0.0, tcos_a = 0.0, Psin = 0.0;
+    int n;
+    for (n = 0; n < rule.n; ++n) {
+        double th = m + h * rule.x[n], w = h * rule.w[n];
+        double sth = sin(th), cth = cos(th);
+        double P = sigma(1.0, th, k->th1, k->th2);
+        double j, e, tc, ta;
+        if (!k->negative_slip)
+            j = j_t(k->r, k->q, th, sth, k->th1, k->sth1);
+        else if (seg->region == REGION_FRONT)
+            j = j_1(k->r, k->q, k->kp, th, sth, k->th1, k->sth1);
+        else
+            j = j_2(k->r, k->q, th, sth, k->th0, k->sth0);
+        e = mobilisation(j, k->K);
+        tc = tau(1.0, 0.0, k->tanphi, e) * w;
+        ta = tau(0.0, P, k->tanphi, e) * w;
+        P *= w;
+        S->Pcos += P * cth;
+        S->tsin_c += tc * sth;
+        S->tsin_a += ta * sth;
+        tcos_c += tc * cth;
+        tcos_a += ta * cth;
+        Psin += P * sth;
+        S->t_c += tc;
+        S->t_a += ta;
+        if (k->lateral) {
+            double el = mobilisation_lateral(j_l(k->r, k->q, k->tan_alpha, th, k->th1), k->K);
+            S->tl_c += tau(1.0, 0.0, k->tanphi, el) * w;
+            S->tl_a += tau(0.0, P, k->tanphi, el);
+        }
+    }
+    S->tcos_c[seg->region] += tcos_c;
+    S->tcos_a[seg->region] += tcos_a;
+    if (seg->negative) S->Psin_neg += Psin;
+    else S->Psin_pos += Psin;
+}
+
+static void forces_zero(int status, WheelForces *f)
+{
+    f->theta0 = 0.0;
+    f->a = 0.0;
+    f->W = 0.0;
+    f->H = 0.0;
+    f->R = 0.0;
+    f->F = 0.0;
+    f->S = 0.0;
+    f->T = 0.0;
+    f->status = status;
+}
+
+static int contact_ok(const WheelContact *c)
+{
+    return c && isfinite(c->W) && c->W > 0.0 && c->theta1 > 0.0 && c->theta1 <= 0.5 * WS_PI
+        && c->theta2 < 0.0 && c->theta2 >= -c->theta1 && isfinite(c->Z);
+}
+
+/* The whole of section 6 for one slip on a computed contact. */
+static int forces_core(const WheelGeom *g, const SoilParams *s, const WheelContact *c,
+                       double i, double alpha, int nodes, int lateral, WheelForces *f)
+{
+    Kinematics k;
+    Sums S = {0.0, 0.0, 0.0, {0.0, 0.0}, {0.0, 0.0}, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    Segment seg[3];
+    GaussRule rule;
+    double A, B, a, rb;
+    int nseg = 0, n, status;
+
+    if (!f) return WS_BAD_INPUT;
+    if (!c) { forces_zero(WS_BAD_INPUT, f); return f->status; }
+    status = c->status;
+    if (status & (WS_LIFTED_OFF | WS_BAD_INPUT)) { forces_zero(status, f); return status; }
+    if (!geom_ok(g) || !soil_ok(s) || !contact_ok(c) || !isfinite(i) || !isfinite(alpha)) {
+        forces_zero(status | WS_BAD_INPUT, f);
+        return f->status;
+    }
+    if (i > WS_SLIP_MAX) { i = WS_SLIP_MAX; status |= WS_SLIP_CLAMPED; }
+    if (i < WS_SLIP_MIN) { i = WS_SLIP_MIN; status |= WS_SLIP_CLAMPED; }
+    if (alpha > WS_ALPHA_MAX) { alpha = WS_ALPHA_MAX; status |= WS_ALPHA_CLAMPED; }
+    if (alpha < -WS_ALPHA_MAX) { alpha = -WS_ALPHA_MAX; status |= WS_ALPHA_CLAMPED; }
+
+    k.r = g->r;
+    k.K = s->K;
+    k.tanphi = tan(s->phi);
+    k.q = 1.0 - i;
+    k.tan_alpha = tan(alpha);
+    k.lateral = lateral && alpha != 0.0;
+    k.th1 = c->theta1;
+    k.th2 = c->theta2;
+    k.sth1 = sin(k.th1);
+    k.negative_slip = i < 0.0;
+    k.th0 = k.negative_slip ? theta0(i, s->phi, k.th1) : k.th1;
+    k.sth0 = sin(k.th0);
+    k.kp = k.negative_slip ? k_prime(k.q, k.th0, k.th1) : 0.0;
+
+    /* segments, split at theta = 0 and theta = theta0 */
+    seg[nseg].lo = k.th2; seg[nseg].hi = 0.0; seg[nseg].negative = 1;
+    seg[nseg].region = k.negative_slip ? REGION_REAR : REGION_FRONT; ++nseg;
+    if (!k.negative_slip) {
+        seg[nseg].lo = 0.0; seg[nseg].hi = k.th1; seg[nseg].negative = 0;
+        seg[nseg].region = REGION_FRONT; ++nseg;
+    } else {
+        if (k.th0 > 0.0) {
+            seg[nseg].lo = 0.0; seg[nseg].hi = k.th0; seg[nseg].negative = 0;
+            seg[nseg].region = REGION_REAR; ++nseg;
+        }
+        if (k.th0 < k.th1) {
+            seg[nseg].lo = k.th0; seg[nseg].hi = k.th1; seg[nseg].negative = 0;
+            seg[nseg].region = REGION_FRONT; ++nseg;
+        }
+    }
+    rule = gauss_legendre(nodes > 0 ? nodes : WS_DEFAULT_NODES);
+    for (n = 0; n < nseg; ++n) integrate_segment(&k, &seg[n], rule, &S);
+
+    /* eqs. (15)-(16): W = r b [int sigma cos + int tau sin] = a A + B */
+    rb = g->r * g->b;
+    A = rb * (S.Pcos + S.tsin_a);
+    B = rb * s->c * S.tsin_c;
+    a = (c->W - B) / A;
+
+    f->theta0 = k.th0;
+    f->a = a;
+    f->W = a * A + B;
+    /* eqs. (17)-(18): H = r b [int tau_front cos - int_{theta2}^{0} sigma sin] */
+    f->H = rb * (s->c * S.tcos_c[REGION_FRONT] + a * S.tcos_a[REGION_FRONT] - a * S.Psin_neg);
+    /* eqs. (19)-(20): R = -r b [int_0^{theta1} sigma sin - int_{theta2}^{theta0} tau2 cos] */
+    f->R = -rb * (a * S.Psin_pos - (s->c * S.tcos_c[REGION_REAR] + a * S.tcos_a[REGION_REAR]));
+    f->F = f->H + f->R;
+    /* eq. (21): S = r b int tau_l */
+    f->S = rb * (s->c * S.tl_c + a * S.tl_a);
+    /* torque T = r^2 b int tau */
+    f->T = g->r * rb * (s->c * S.t_c + a * S.t_a);
+    f->status = status;
+
+    if (!(isfinite(f->a) && isfinite(f->W) && isfinite(f->H) && isfinite(f->R)
+          && isfinite(f->F) && isfinite(f->S) && isfinite(f->T))) {
+        forces_zero(status | WS_BAD_INPUT, f);   /* overflow (absurd loads): finite zeros */
+    }
+    return f->status;
+}
+
+int wheel_forces_n(const WheelGeom *g, const SoilParams *s, const WheelContact *c,
+                   double i, double alpha, int nodes, WheelForces *f)
+{
+    return forces_core(g, s, c, i, alpha, nodes, 1, f);
+}
+
+int wheel_forces(const WheelGeom *g, const SoilParams *s, const WheelContact *c,
+                 double i, double alpha, WheelForces *f)
+{
+    return forces_core(g, s, c, i, alpha, 0, 1, f);
+}
+
+double wheel_thrust(const WheelGeom *g, const SoilParams *s, const WheelContact *c, double i)
+{
+    WheelForces f;
+    forces_core(g, s, c, i, 0.0, 0, 0, &f);
+    return f.H;
+}
+
+double wheel_torque(const WheelGeom *g, const SoilParams *s, const WheelContact *c, double i)
+{
+    WheelForces f;
+    forces_core(g, s, c, i, 0.0, 0, 0, &f);
+    return f.T;
+}
+
+int wheel_soil(const WheelGeom *g, const SoilParams *s, double W, double i, double alpha,
+               WheelContact *c, WheelForces *f)
+{
+    WheelContact local;
+    WheelContact *cc = c ? c : &local;
+    wheel_contact(g, s, W, cc);
+    if (!f) return cc->status | WS_BAD_INPUT;
+    return wheel_forces(g, s, cc, i, alpha, f);
+}
