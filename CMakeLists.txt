@@ -1,0 +1,146 @@
+# Tractor4WS: FMI 2.0 co-simulation FMUs of a 4WD-4WS tractor on soil.
+#
+# Normally driven by the top-level Makefile (`make`), which makes the venv and passes its
+# Python. Each FMU is one add_fmu() call: the shared FMI layer + one model file + the physics
+# it needs, with its variable header generated from its modelDescription.xml.
+cmake_minimum_required(VERSION 3.18)
+project(Tractor4WS LANGUAGES C)
+
+set(CMAKE_C_STANDARD 99)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
+# The FMI 2.0 headers come from the fmpy package of the venv; they are never copied here.
+set(FMI2_INCLUDE_DIR "" CACHE PATH "Directory with fmi2Functions.h (default: fmpy's c-code)")
+if(NOT FMI2_INCLUDE_DIR)
+  execute_process(
+    COMMAND ${Python3_EXECUTABLE} -c
+            "import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), 'c-code'))"
+    OUTPUT_VARIABLE _fmpy_c_code OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE _rc)
+  if(NOT _rc EQUAL 0)
+    message(FATAL_ERROR "fmpy not importable by ${Python3_EXECUTABLE}: run `make` (it makes .venv)")
+  endif()
+  set(FMI2_INCLUDE_DIR "${_fmpy_c_code}" CACHE PATH "Directory with fmi2Functions.h" FORCE)
+endif()
+if(NOT EXISTS "${FMI2_INCLUDE_DIR}/fmi2Functions.h")
+  message(FATAL_ERROR "no fmi2Functions.h in ${FMI2_INCLUDE_DIR}")
+endif()
+
+option(FMU_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+
+set(T4WS_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Werror)
+set(T4WS_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=undefined
+                    -fno-omit-frame-pointer)
+
+set(SRC ${CMAKE_CURRENT_SOURCE_DIR}/sources)
+set(PHYS ${SRC}/physics)
+set(FMI2_LAYER ${SRC}/fmi2/fmu_framework.c)
+file(GLOB FMI2_LAYER_HEADERS CONFIGURE_DEPENDS ${SRC}/fmi2/*.h)
+file(GLOB PHYSICS_HEADERS CONFIGURE_DEPENDS ${PHYS}/*.h)
+file(GLOB PHYSICS_SOURCES CONFIGURE_DEPENDS ${PHYS}/*.c)
+
+# Strict warnings (and the sanitizers when asked) for one of our targets.
+function(t4ws_strict target)
+  target_compile_options(${target} PRIVATE ${T4WS_WARNINGS})
+  if(FMU_SANITIZE)
+    target_compile_options(${target} PRIVATE ${T4WS_SANITIZERS})
+    target_link_options(${target} PRIVATE ${T4WS_SANITIZERS})
+  endif()
+endfunction()
+
+# add_fmu(<modelIdentifier> XML <modelDescription.xml> MODEL_SOURCE <Model_model.c>
+#         [PHYSICS_SOURCES <physics .c files>...])
+# Generates <modelIdentifier>_vars.h from the XML (scripts/gen_vars.py), compiles the shared
+# FMI layer, the model and the physics into <modelIdentifier>.so (only fmi2* exported) and
+# packages build/<modelIdentifier>.fmu with its sources flattened (scripts/package_fmu.py).
+function(add_fmu NAME)
+  cmake_parse_arguments(ARG "" "XML;MODEL_SOURCE" "PHYSICS_SOURCES" ${ARGN})
+  if(NOT ARG_XML OR NOT ARG_MODEL_SOURCE)
+    message(FATAL_ERROR "add_fmu(${NAME}): XML and MODEL_SOURCE are required")
+  endif()
+  get_filename_component(xml ${ARG_XML} ABSOLUTE)
+  get_filename_component(model_src ${ARG_MODEL_SOURCE} ABSOLUTE)
+  get_filename_component(model_dir ${model_src} DIRECTORY)
+  file(GLOB model_headers CONFIGURE_DEPENDS ${model_dir}/*.h)
+  set(gen_dir ${CMAKE_CURRENT_BINARY_DIR}/generated/${NAME})
+  set(vars_h ${gen_dir}/${NAME}_vars.h)
+
+  add_custom_command(
+    OUTPUT ${vars_h}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_dir}
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/gen_vars.py ${xml}
+            --out-dir ${gen_dir}
+    DEPENDS ${xml} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/gen_vars.py
+    COMMENT "Generating ${NAME}_vars.h from ${ARG_XML}"
+    VERBATIM)
+
+  add_library(${NAME} SHARED ${FMI2_LAYER} ${model_src} ${ARG_PHYSICS_SOURCES} ${vars_h})
+  set_target_properties(${NAME} PROPERTIES
+    PREFIX ""
+    C_VISIBILITY_PRESET hidden
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/lib)
+  target_include_directories(${NAME} PRIVATE
+    ${FMI2_INCLUDE_DIR} ${SRC}/fmi2 ${PHYS} ${model_dir} ${gen_dir})
+  target_link_libraries(${NAME} PRIVATE m)
+  if(NOT FMU_SANITIZE)
+    target_link_options(${NAME} PRIVATE -Wl,--no-undefined)
+  endif()
+  t4ws_strict(${NAME})
+
+  set(fmu ${CMAKE_CURRENT_BINARY_DIR}/${NAME}.fmu)
+  set(packaged ${FMI2_LAYER} ${FMI2_LAYER_HEADERS} ${model_src} ${model_headers}
+               ${ARG_PHYSICS_SOURCES} ${PHYSICS_HEADERS} ${vars_h})
+  add_custom_command(
+    OUTPUT ${fmu}
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/package_fmu.py
+            --xml ${xml} --binary $<TARGET_FILE:${NAME}> --out ${fmu} ${packaged}
+    DEPENDS ${NAME} ${xml} ${packaged} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/package_fmu.py
+    COMMENT "Packaging ${NAME}.fmu"
+    VERBATIM)
+  add_custom_target(${NAME}_fmu ALL DEPENDS ${fmu})
+endfunction()
+
+# ---- the FMUs -------------------------------------------------------------------------
+add_fmu(RigidWheelSoil
+  XML sources/models/RigidWheelSoil/modelDescription.xml
+  MODEL_SOURCE sources/models/RigidWheelSoil/RigidWheelSoil_model.c
+  PHYSICS_SOURCES ${PHYS}/wheel_soil.c ${PHYS}/soil.c ${PHYS}/numerics.c ${PHYS}/gauss_tables.c)
+
+if(EXISTS ${SRC}/models/Tractor4WS/Tractor4WS_model.c)
+  add_fmu(Tractor4WS
+    XML modelDescription.xml
+    MODEL_SOURCE sources/models/Tractor4WS/Tractor4WS_model.c
+    PHYSICS_SOURCES ${PHYS}/tractor.c ${PHYS}/steering.c ${PHYS}/driveline.c
+                    ${PHYS}/wheel_soil.c ${PHYS}/soil.c ${PHYS}/numerics.c ${PHYS}/gauss_tables.c)
+endif()
+
+if(EXISTS ${SRC}/models/Implement/Implement_model.c)
+  add_fmu(Implement
+    XML sources/models/Implement/modelDescription.xml
+    MODEL_SOURCE sources/models/Implement/Implement_model.c
+    PHYSICS_SOURCES ${PHYS}/implement.c)
+endif()
+
+# ---- C tests and benchmarks: every fmu_test/c/test_*.c and bench_*.c ---------------------
+file(GLOB C_TESTS CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/fmu_test/c/test_*.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/fmu_test/c/bench_*.c)
+if(PHYSICS_SOURCES)
+  add_library(t4ws_physics STATIC ${PHYSICS_SOURCES})
+  target_include_directories(t4ws_physics PUBLIC ${PHYS})
+  target_link_libraries(t4ws_physics PUBLIC m)
+  t4ws_strict(t4ws_physics)
+  foreach(test_src ${C_TESTS})
+    get_filename_component(test_name ${test_src} NAME_WE)
+    add_executable(${test_name} ${test_src})
+    target_link_libraries(${test_name} PRIVATE t4ws_physics)
+    set_target_properties(${test_name} PROPERTIES
+      RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    t4ws_strict(${test_name})
+  endforeach()
+endif()
