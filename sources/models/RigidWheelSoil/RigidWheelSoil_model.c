@@ -1,0 +1,193 @@
+/* RigidWheelSoil: one rigid wheel on soil (MODEL.md section 6) as an FMU.
+ *
+ * Stateless soil-bin test rig: the outputs follow the inputs (normal load, slip, side slip
+ * angle) through wheel_soil(); doStep only recomputes them. This file maps the value array
+ * to the physics' structs and back; the FMI plumbing is fmu_framework.c's.
+ */
+#include <math.h>
+
+#include "RigidWheelSoil_vars.h"
+#include "fmu_model.h"
+#include "soil.h"
+#include "wheel_soil.h"
+
+#define DEG_PER_RAD 57.29577951308232
+#define HALF_PI 1.5707963267948966
+
+static void wheel_geom_from(const double *v, WheelGeom *g)
+{
+    g->r = v[VR_tire_radius];
+    g->b = v[VR_tire_width];
+}
+
+static void soil_from(const double *v, SoilParams *s)
+{
+    int k;
+    s->c = v[VR_soil_cohesion];
+    s->phi = v[VR_soil_frictionAngle];
+    s->K = v[VR_soil_shearModulus];
+    s->sinkage_model = (int)v[VR_soil_sinkageModel];
+    s->kc = v[VR_soil_kc];
+    s->kphi = v[VR_soil_kphi];
+    s->n = v[VR_soil_n];
+    for (k = 0; k < 7; k++) s->poly[k] = v[VR_soil_poly0 + k];
+    s->aw = v[VR_soil_rutRecovery];
+}
+
+/* The pressure-sinkage law must rise with Z over the whole possible sinkage (0, r], or the
+ * sinkage equation (22)-(23) has no unique root. Checked on a fine grid. */
+static int pressure_increasing(const SoilParams *s, double b, double r, double *bad_z)
+{
+    enum { N = 400 };
+    int k;
+    double prev = soil_pressure(s, b, 0.0);
+    for (k = 1; k <= N; k++) {
+        double z = r * (double)k / N;
+        double p = soil_pressure(s, b, z);
+        if (!isfinite(p) || !(p > prev) || !(p > 0.0)) {
+            *bad_z = z;
+            return 0;
+        }
+        prev = p;
+    }
+    return 1;
+}
+
+static FmuStatus validate(FmuContext *ctx, const double *v)
+{
+    WheelGeom g;
+    SoilParams s;
+    double bad_z;
+    FmuStatus st = FMU_OK;
+    wheel_geom_from(v, &g);
+    soil_from(v, &s);
+    if (!(g.r > 0.0)) {
+        fmu_log(ctx, FMU_ERROR, "logStatusError", "tire.radius = %g m: must be > 0", g.r);
+        st = FMU_ERROR;
+    }
+    if (!(g.b > 0.0)) {
+        fmu_log(ctx, FMU_ERROR, "logStatusError", "tire.width = %g m: must be > 0", g.b);
+        st = FMU_ERROR;
+    }
+    if (!(s.K > 0.0)) {
+        fmu_log(ctx, FMU_ERROR, "logStatusError", "soil.shearModulus = %g m: must be > 0", s.K);
+        st = FMU_ERROR;
+    }
+    if (!(s.phi > 0.0 && s.phi < HALF_PI)) {
+        fmu_log(ctx, FMU_ERROR, "logStatusError",
+                "soil.frictionAngle = %g rad (%g deg): must lie in (0, 90 deg)", s.phi,
+                s.phi * DEG_PER_RAD);
+        st = FMU_ERROR;
+    }
+    if (!(s.aw > 0.5 && s.aw <= 1.0)) {
+        fmu_log(ctx, FMU_ERROR, "logStatusError",
+                "soil.rutRecovery = %g: must lie in (0.5, 1] (the exit angle must be negative)",
+                s.aw);
+        st = FMU_ERROR;
+    }
+    if (s.c < 0.0) {
+        fmu_log(ctx, FMU_ERROR, "logStatusError", "soil.cohesion = %g Pa: must be >= 0", s.c);
+        st = FMU_ERROR;
+    }
+    if (st != FMU_OK) return st;   /* the pressure check needs a valid r and b */
+    if (s.sinkage_model == SINKAGE_BEKKER && !(s.n > 0.0 && s.kc / g.b + s.kphi > 0.0)) {
+        fmu_log(ctx, FMU_ERROR, "logStatusError",
+                "Bekker law: needs n > 0 and k_c/b + k_phi > 0 (n = %g, k_c/b + k_phi = %g)",
+                s.n, s.kc / g.b + s.kphi);
+        return FMU_ERROR;
+    }
+    if (!pressure_increasing(&s, g.b, g.r, &bad_z)) {
+        fmu_log(ctx, FMU_ERROR, "logStatusError",
+                "%s pressure-sinkage law is not positive and increasing on (0, r]: fails at "
+                "Z = %g m (set the coefficients before choosing the law)",
+                s.sinkage_model == SINKAGE_POLYNOMIAL ? "polynomial" : "Bekker", bad_z);
+        return FMU_ERROR;
+    }
+    return FMU_OK;
+}
+
+static FmuStatus compute_outputs(FmuContext *ctx, double *v)
+{
+    WheelGeom g;
+    SoilParams s;
+    WheelContact c;
+    WheelForces f;
+    int bits;
+    FmuStatus st = FMU_OK;
+
+    wheel_geom_from(v, &g);
+    soil_from(v, &s);
+    bits = wheel_soil(&g, &s, v[VR_normalLoad], v[VR_slip], v[VR_sideSlipAngle], &c, &f);
+
+    v[VR_sinkage] = c.Z;
+    v[VR_entryAngle] = c.theta1;
+    v[VR_exitAngle] = c.theta2;
+    v[VR_transitionAngle] = f.theta0;
+    v[VR_thrust] = f.H;
+    v[VR_rollingResistance] = f.R;
+    v[VR_tractiveForce] = f.F;
+    v[VR_lateralForce] = f.S;
+    v[VR_torque] = f.T;
+
+    if (bits & WS_LIFTED_OFF) {
+        fmu_log(ctx, FMU_WARNING, "logStatusWarning",
+                "normalLoad = %g N <= 0: the wheel has lifted off, all forces are zero",
+                v[VR_normalLoad]);
+        st = FMU_WARNING;
+    }
+    if (bits & WS_SINKAGE_LIMIT) {
+        fmu_log(ctx, FMU_WARNING, "logStatusWarning",
+                "normalLoad = %g N is more than the soil carries: sinkage held just below the "
+                "radius (Z = %g m)", v[VR_normalLoad], c.Z);
+        st = FMU_WARNING;
+    }
+    if (bits & WS_SLIP_CLAMPED) {
+        fmu_log(ctx, FMU_WARNING, "logStatusWarning", "slip = %g clamped to [%g, %g]",
+                v[VR_slip], WS_SLIP_MIN, WS_SLIP_MAX);
+        st = FMU_WARNING;
+    }
+    if (bits & WS_ALPHA_CLAMPED) {
+        fmu_log(ctx, FMU_WARNING, "logStatusWarning", "sideSlipAngle = %g deg clamped to +-%g deg",
+                v[VR_sideSlipAngle] * DEG_PER_RAD, WS_ALPHA_MAX * DEG_PER_RAD);
+        st = FMU_WARNING;
+    }
+    if (bits & WS_BAD_INPUT) {
+        fmu_log(ctx, FMU_ERROR, "logStatusError",
+                "wheel_soil rejected the geometry, soil or inputs: zero forces");
+        st = FMU_ERROR;
+    }
+    return st;
+}
+
+static FmuStatus initialize(FmuContext *ctx, double *v, void *state, double t0)
+{
+    (void)state;
+    (void)t0;
+    return compute_outputs(ctx, v);
+}
+
+static FmuStatus update_outputs(FmuContext *ctx, double *v, void *state)
+{
+    (void)state;
+    return compute_outputs(ctx, v);
+}
+
+static FmuStatus do_step(FmuContext *ctx, double *v, void *state, double t, double h)
+{
+    (void)state;
+    (void)t;
+    (void)h;
+    return compute_outputs(ctx, v);
+}
+
+const FmuModelDef FMU_MODEL = {
+    FMU_MODEL_IDENTIFIER,
+    FMU_GUID,
+    FMU_VARS,
+    FMU_NVARS,
+    0,   /* stateless */
+    validate,
+    initialize,
+    update_outputs,
+    do_step
+};

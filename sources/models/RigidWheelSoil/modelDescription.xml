@@ -1,0 +1,203 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription
+  fmiVersion="2.0"
+  modelName="RigidWheelSoil"
+  guid="{4bd64ae1-1913-4a49-b0bb-2218bf26ef4a}"
+  description="One rigid wheel on soil (Wong-Reece stresses, MODEL.md section 6): a stateless soil-bin test rig whose outputs follow its inputs"
+  author="Tractor4WS project"
+  version="0.1.0"
+  generationTool="hand-written"
+  variableNamingConvention="structured"
+  numberOfEventIndicators="0">
+
+  <CoSimulation
+    modelIdentifier="RigidWheelSoil"
+    needsExecutionTool="false"
+    canHandleVariableCommunicationStepSize="true"
+    canInterpolateInputs="false"
+    maxOutputDerivativeOrder="0"
+    canRunAsynchronuously="false"
+    canBeInstantiatedOnlyOncePerProcess="false"
+    canNotUseMemoryManagementFunctions="false"
+    canGetAndSetFMUstate="true"
+    canSerializeFMUstate="true"
+    providesDirectionalDerivative="false">
+    <SourceFiles>
+      <File name="fmu_framework.c"/>
+      <File name="RigidWheelSoil_model.c"/>
+      <File name="wheel_soil.c"/>
+      <File name="soil.c"/>
+      <File name="numerics.c"/>
+      <File name="gauss_tables.c"/>
+    </SourceFiles>
+  </CoSimulation>
+
+  <UnitDefinitions>
+    <Unit name="1"/>
+    <Unit name="m"><BaseUnit m="1"/></Unit>
+    <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
+    <Unit name="N.m"><BaseUnit kg="1" m="2" s="-2"/></Unit>
+    <Unit name="Pa"><BaseUnit kg="1" m="-1" s="-2"/></Unit>
+    <Unit name="Pa/m"><BaseUnit kg="1" m="-2" s="-2"/></Unit>
+    <Unit name="Pa/m2"><BaseUnit kg="1" m="-3" s="-2"/></Unit>
+    <Unit name="Pa/m3"><BaseUnit kg="1" m="-4" s="-2"/></Unit>
+    <Unit name="Pa/m4"><BaseUnit kg="1" m="-5" s="-2"/></Unit>
+    <Unit name="Pa/m5"><BaseUnit kg="1" m="-6" s="-2"/></Unit>
+    <Unit name="Pa/m6"><BaseUnit kg="1" m="-7" s="-2"/></Unit>
+    <Unit name="N/m^(n+1)"/>
+    <Unit name="N/m^(n+2)"/>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+      <DisplayUnit name="deg" factor="57.29577951308232"/>
+    </Unit>
+  </UnitDefinitions>
+
+  <TypeDefinitions>
+    <SimpleType name="Angle"><Real quantity="Angle" unit="rad" displayUnit="deg"/></SimpleType>
+    <SimpleType name="Force"><Real quantity="Force" unit="N"/></SimpleType>
+    <SimpleType name="Length"><Real quantity="Length" unit="m"/></SimpleType>
+    <SimpleType name="Pressure"><Real quantity="Pressure" unit="Pa"/></SimpleType>
+    <SimpleType name="Ratio"><Real unit="1"/></SimpleType>
+    <SimpleType name="Torque"><Real quantity="Torque" unit="N.m"/></SimpleType>
+    <SimpleType name="BekkerKc"><Real quantity="BekkerCohesiveModulus" unit="N/m^(n+1)"/></SimpleType>
+    <SimpleType name="BekkerKphi"><Real quantity="BekkerFrictionalModulus" unit="N/m^(n+2)"/></SimpleType>
+    <SimpleType name="Poly0"><Real quantity="PressureSinkageCoefficient0" unit="Pa"/></SimpleType>
+    <SimpleType name="Poly1"><Real quantity="PressureSinkageCoefficient1" unit="Pa/m"/></SimpleType>
+    <SimpleType name="Poly2"><Real quantity="PressureSinkageCoefficient2" unit="Pa/m2"/></SimpleType>
+    <SimpleType name="Poly3"><Real quantity="PressureSinkageCoefficient3" unit="Pa/m3"/></SimpleType>
+    <SimpleType name="Poly4"><Real quantity="PressureSinkageCoefficient4" unit="Pa/m4"/></SimpleType>
+    <SimpleType name="Poly5"><Real quantity="PressureSinkageCoefficient5" unit="Pa/m5"/></SimpleType>
+    <SimpleType name="Poly6"><Real quantity="PressureSinkageCoefficient6" unit="Pa/m6"/></SimpleType>
+    <SimpleType name="SinkageModel">
+      <Enumeration>
+        <Item name="bekker" value="1" description="p = (k_c/b + k_phi) Z^n"/>
+        <Item name="polynomial" value="2" description="p = sum poly_k Z^k (the paper's 6th-order fit)"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
+
+  <LogCategories>
+    <Category name="logEvents" description="lifecycle events (instantiate, state changes)"/>
+    <Category name="logStatusWarning" description="warnings: clamped inputs, lifted-off wheel, sinkage limit"/>
+    <Category name="logStatusError" description="errors: illegal calls, rejected values"/>
+    <Category name="logAll" description="everything"/>
+  </LogCategories>
+
+  <DefaultExperiment startTime="0" stopTime="1" stepSize="0.1"/>
+
+  <ModelVariables>
+    <ScalarVariable name="normalLoad" valueReference="0" causality="input" variability="continuous" description="normal load W on the wheel (W &lt;= 0: lifted off, zero forces)">
+      <Real declaredType="Force" start="5000" min="-1e6" max="1e6"/>
+    </ScalarVariable>
+    <ScalarVariable name="slip" valueReference="1" causality="input" variability="continuous" description="slip i = (V_c - V_f)/V_c: driving &gt; 0, braked or pushed &lt; 0">
+      <Real declaredType="Ratio" start="0.1" min="-50" max="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="sideSlipAngle" valueReference="2" causality="input" variability="continuous" description="side slip angle alpha of the wheel (|alpha| &lt;= 85 deg)">
+      <Real declaredType="Angle" start="0" min="-1.4835298641951802" max="1.4835298641951802"/>
+    </ScalarVariable>
+    <ScalarVariable name="tire.radius" valueReference="3" causality="parameter" variability="fixed" description="wheel radius r">
+      <Real declaredType="Length" start="0.55" min="0.01" max="5"/>
+    </ScalarVariable>
+    <ScalarVariable name="tire.width" valueReference="4" causality="parameter" variability="fixed" description="wheel width b">
+      <Real declaredType="Length" start="0.28" min="0.01" max="2"/>
+    </ScalarVariable>
+    <ScalarVariable name="soil.cohesion" valueReference="5" causality="parameter" variability="tunable" description="soil cohesion c">
+      <Real declaredType="Pressure" start="4140" min="0" max="1e7"/>
+    </ScalarVariable>
+    <ScalarVariable name="soil.frictionAngle" valueReference="6" causality="parameter" variability="tunable" description="internal friction angle phi, in (0, 90 deg)">
+      <Real declaredType="Angle" start="0.22689280275926285" min="0" max="1.5707963267948966"/>
+    </ScalarVariable>
+    <ScalarVariable name="soil.shearModulus" valueReference="7" causality="parameter" variability="tunable" description="shear deformation modulus K (eq. 4), &gt; 0">
+      <Real declaredType="Length" start="0.035" min="0" max="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="soil.sinkageModel" valueReference="8" causality="parameter" variability="tunable" description="pressure-sinkage law: bekker = 1, polynomial = 2">
+      <Enumeration declaredType="SinkageModel" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="soil.kc" valueReference="9" causality="parameter" variability="tunable" description="Bekker cohesive modulus k_c [N/m^(n+1)]">
+      <Real declaredType="BekkerKc" start="13190"/>
+    </ScalarVariable>
+    <ScalarVariable name="soil.kphi" valueReference="10" causality="parameter" variability="tunable" description="Bekker frictional modulus k_phi [N/m^(n+2)]">
+      <Real declaredType="BekkerKphi" start="692150"/>
+    </ScalarVariable>
+    <ScalarVariable name="soil.n" valueReference="11" causality="parameter" variability="tunable" description="Bekker sinkage exponent n, &gt; 0">
+      <Real declaredType="Ratio" start="0.5" min="0" max="5"/>
+    </ScalarVariable>
+    <ScalarVariable name="soil.poly0" valueReference="12" causality="parameter" variability="tunable" description="coefficient of Z^0 of the polynomial pressure-sinkage law p(Z) = sum poly_k Z^k">
+      <Real declaredType="Poly0" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="soil.poly1" valueReference="13" causality="parameter" variability="tunable" description="coefficient of Z^1 of the polynomial pressure-sinkage law p(Z) = sum poly_k Z^k">
+      <Real declaredType="Poly1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="soil.poly2" valueReference="14" causality="parameter" variability="tunable" description="coefficient of Z^2 of the polynomial pressure-sinkage law p(Z) = sum poly_k Z^k">
+      <Real declaredType="Poly2" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="soil.poly3" valueReference="15" causality="parameter" variability="tunable" description="coefficient of Z^3 of the polynomial pressure-sinkage law p(Z) = sum poly_k Z^k">
+      <Real declaredType="Poly3" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="soil.poly4" valueReference="16" causality="parameter" variability="tunable" description="coefficient of Z^4 of the polynomial pressure-sinkage law p(Z) = sum poly_k Z^k">
+      <Real declaredType="Poly4" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="soil.poly5" valueReference="17" causality="parameter" variability="tunable" description="coefficient of Z^5 of the polynomial pressure-sinkage law p(Z) = sum poly_k Z^k">
+      <Real declaredType="Poly5" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="soil.poly6" valueReference="18" causality="parameter" variability="tunable" description="coefficient of Z^6 of the polynomial pressure-sinkage law p(Z) = sum poly_k Z^k">
+      <Real declaredType="Poly6" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="soil.rutRecovery" valueReference="19" causality="parameter" variability="tunable" description="rut recovery ratio a_w = (theta1 - theta2)/(2 theta1), in (0.5, 1]">
+      <Real declaredType="Ratio" start="0.7" min="0.5" max="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="sinkage" valueReference="20" causality="output" variability="continuous" initial="calculated" description="sinkage Z">
+      <Real declaredType="Length"/>
+    </ScalarVariable>
+    <ScalarVariable name="entryAngle" valueReference="21" causality="output" variability="continuous" initial="calculated" description="entry angle theta1">
+      <Real declaredType="Angle"/>
+    </ScalarVariable>
+    <ScalarVariable name="exitAngle" valueReference="22" causality="output" variability="continuous" initial="calculated" description="exit angle theta2 (&lt; 0)">
+      <Real declaredType="Angle"/>
+    </ScalarVariable>
+    <ScalarVariable name="transitionAngle" valueReference="23" causality="output" variability="continuous" initial="calculated" description="transition angle theta0 (= theta1 when slip &gt;= 0)">
+      <Real declaredType="Angle"/>
+    </ScalarVariable>
+    <ScalarVariable name="thrust" valueReference="24" causality="output" variability="continuous" initial="calculated" description="thrust H">
+      <Real declaredType="Force"/>
+    </ScalarVariable>
+    <ScalarVariable name="rollingResistance" valueReference="25" causality="output" variability="continuous" initial="calculated" description="rolling resistance R (&lt;= 0)">
+      <Real declaredType="Force"/>
+    </ScalarVariable>
+    <ScalarVariable name="tractiveForce" valueReference="26" causality="output" variability="continuous" initial="calculated" description="tractive force F = H + R, forward positive">
+      <Real declaredType="Force"/>
+    </ScalarVariable>
+    <ScalarVariable name="lateralForce" valueReference="27" causality="output" variability="continuous" initial="calculated" description="lateral force S, positive to the left of the wheel plane (opposes alpha)">
+      <Real declaredType="Force"/>
+    </ScalarVariable>
+    <ScalarVariable name="torque" valueReference="28" causality="output" variability="continuous" initial="calculated" description="wheel torque T">
+      <Real declaredType="Torque"/>
+    </ScalarVariable>
+  </ModelVariables>
+
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="21"/>
+      <Unknown index="22"/>
+      <Unknown index="23"/>
+      <Unknown index="24"/>
+      <Unknown index="25"/>
+      <Unknown index="26"/>
+      <Unknown index="27"/>
+      <Unknown index="28"/>
+      <Unknown index="29"/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="21"/>
+      <Unknown index="22"/>
+      <Unknown index="23"/>
+      <Unknown index="24"/>
+      <Unknown index="25"/>
+      <Unknown index="26"/>
+      <Unknown index="27"/>
+      <Unknown index="28"/>
+      <Unknown index="29"/>
+    </InitialUnknowns>
+  </ModelStructure>
+
+</fmiModelDescription>
