@@ -1,0 +1,197 @@
+/* Driveline: axle speeds (eq. (25)) and the open differential of each axle (eqs. (26)-(30)),
+ * MODEL.md section 5. See driveline.h for the unknown u and its domain. */
+#include "driveline.h"
+#include "numerics.h"
+
+#include <math.h>
+
+#define DL_TWO_PI 6.283185307179586477
+#define DL_U_EDGE 1e-9       /* u stays this far inside (0, 1): both wheels turn forward */
+#define DL_U_TOL 1e-10       /* root tolerance on u (slip about 2e-10 near i = 0) */
+#define DL_MAXIT 60
+#define DL_STEP_WARM 2e-5    /* first bracket half-width around a warm start (slip ~ 4e-5) */
+#define DL_STEP_COLD 2e-3    /* ... around the equal-slip guess */
+#define DL_GROW 8.0          /* bracket growth per expansion */
+#define DL_VC_MIN 1e-6       /* [m/s] below this circumferential speed the axle does not turn */
+
+void driveline_axle_speeds(double v_n, double lead_ratio, double r_front, double r_rear,
+                           AxleSpeeds *out)
+{
+    /* eq. (25): REV_e RAT_r = v_n / (2 pi r_r); the front turns faster by the lead ratio
+     * kappa = (RAT_f r_f) / (RAT_r r_r) */
+    out->rev_rear = v_n / (DL_TWO_PI * r_rear);
+    out->rev_front = lead_ratio * v_n / (DL_TWO_PI * r_front);
+    out->vc_rear = DL_TWO_PI * r_rear * out->rev_rear;
+    out->vc_front = DL_TWO_PI * r_front * out->rev_front;
+}
+
+typedef struct DiffCtx {
+    const WheelGeom *g;
+    const SoilParams *s;
+    const WheelContact *cl, *cr;
+    double vf_l, vf_r;   /* wheel-centre velocities along the wheel planes [m/s] */
+    double two_vc;       /* 2 V_c,axle [m/s] */
+    int torque;          /* 0: H_l - H_r, 1: T_l - T_r */
+    int evals;
+} DiffCtx;
+
+static double clamp_slip(double i)
+{
+    if (i > WS_SLIP_MAX) return WS_SLIP_MAX;
+    if (i < WS_SLIP_MIN) return WS_SLIP_MIN;
+    return i;
+}
+
+/* eqs. (27)-(28): V_c,l = 2 V_c,axle u, i_l = 1 - V_f,l / V_c,l */
+static double slip_left(const DiffCtx *c, double u)
+{
+    return 1.0 - c->vf_l / (c->two_vc * u);
+}
+
+/* eqs. (26), (29)-(30): V_c,r = 2 V_c,axle - V_c,l, i_r = (V_c,r - V_f,r) / V_c,r */
+static double slip_right(const DiffCtx *c, double u)
+{
+    return 1.0 - c->vf_r / (c->two_vc * (1.0 - u));
+}
+
+/* The differential's residual, left minus right: thrust (the paper's rule) or torque. */
+static double diff_residual(double u, void *vctx)
+{
+    DiffCtx *c = (DiffCtx *)vctx;
+    double il = clamp_slip(slip_left(c, u)), ir = clamp_slip(slip_right(c, u));
+    c->evals += 2;
+    if (c->torque)
+        return wheel_torque(c->g, c->s, c->cl, il) - wheel_torque(c->g, c->s, c->cr, ir);
+    return wheel_thrust(c->g, c->s, c->cl, il) - wheel_thrust(c->g, c->s, c->cr, ir);
+}
+
+static int same_sign(double a, double b)
+{
+    return (a > 0.0) == (b > 0.0);
+}
+
+/* Root of the rising residual on [lo, hi], starting at u0: step away from u0 towards the
+ * root by d, 8 d, 64 d, ... until the sign changes (or a domain end is reached), then
+ * Brent on the last bracket. Returns 0 with the root in *u, or 1 when the residual keeps
+ * its sign up to the end it points to (no root; *u is that end, where |residual| is least). */
+static int solve_rising(DiffCtx *c, double lo, double hi, double u0, double d, double *u)
+{
+    double f0 = diff_residual(u0, c), a = u0, fa = f0;
+    double dir = f0 > 0.0 ? -1.0 : 1.0;
+
+    if (f0 == 0.0) { *u = u0; return 0; }
+    if (isnan(f0)) { *u = u0; return 1; }
+    for (;;) {
+        double b = u0 + dir * d, fb;
+        int at_end = 0;
+        if (b <= lo) { b = lo; at_end = 1; }
+        if (b >= hi) { b = hi; at_end = 1; }
+        fb = diff_residual(b, c);
+        if (fb == 0.0 || !same_sign(fb, f0)) {
+            root_brent(diff_residual, c, a, b, fa, fb, DL_U_TOL, DL_MAXIT, u);
+            return 0;   /* maxit (code 2) still leaves the best estimate in a tight bracket */
+        }
+        if (at_end || isnan(fb)) { *u = b; return 1; }
+        a = b; fa = fb;
+        d *= DL_GROW;
+    }
+}
+
+/* Does the residual change sign on [lo, hi] at all? Two evaluations at the ends. */
+static int has_root(DiffCtx *c, double lo, double hi, double *flo, double *fhi)
+{
+    *flo = diff_residual(lo, c);
+    *fhi = diff_residual(hi, c);
+    return *flo <= 0.0 && *fhi >= 0.0;
+}
+
+static double slip_of_locked_wheel(double vf)
+{
+    return vf > 0.0 ? WS_SLIP_MIN : (vf < 0.0 ? WS_SLIP_MAX : 0.0);
+}
+
+int driveline_axle_slips(const WheelGeom *g, const SoilParams *s,
+                         const WheelContact *cl, const WheelContact *cr,
+                         double vf_l, double vf_r, double vc_axle, int rule,
+                         double i_l_guess, int prefer_torque, AxleSlips *out)
+{
+    DiffCtx c;
+    double lo, hi, u0, d, u, il, ir;
+    int status = DL_OK, none;
+
+    c.g = g; c.s = s; c.cl = cl; c.cr = cr;
+    c.vf_l = isfinite(vf_l) ? vf_l : 0.0;
+    c.vf_r = isfinite(vf_r) ? vf_r : 0.0;
+    c.two_vc = 2.0 * vc_axle;
+    c.torque = 0;
+    c.evals = 0;
+    out->rule = rule == DIFF_EQUAL_TORQUE ? DIFF_EQUAL_TORQUE : DIFF_EQUAL_THRUST;
+
+    if (!(vc_axle > DL_VC_MIN)) {
+        /* the axle does not turn (v_n = 0): both wheels locked, dragged along */
+        out->i_l = slip_of_locked_wheel(c.vf_l);
+        out->i_r = slip_of_locked_wheel(c.vf_r);
+        out->vc_l = out->vc_r = 0.0;
+        out->u = 0.5;
+        out->evals = 0;
+        status = DL_NOT_DRIVEN;
+        if (out->i_l != 0.0 || out->i_r != 0.0) status |= DL_SLIP_SATURATED;
+        out->status = status;
+        return status;
+    }
+
+    /* legal domain: 0 < u < 1, both slips >= WS_SLIP_MIN (eqs. (27)-(30) solved for u) */
+    lo = DL_U_EDGE;
+    hi = 1.0 - DL_U_EDGE;
+    if (c.vf_l > 0.0) lo = fmax(lo, c.vf_l / (c.two_vc * (1.0 - WS_SLIP_MIN)));
+    if (c.vf_r > 0.0) hi = fmin(hi, 1.0 - c.vf_r / (c.two_vc * (1.0 - WS_SLIP_MIN)));
+
+    /* starting point: last step's left slip, else equal slips on both sides */
+    if (isfinite(i_l_guess) && i_l_guess < 1.0 && c.vf_l > 0.0) {
+        u0 = c.vf_l / (c.two_vc * (1.0 - i_l_guess));
+        d = DL_STEP_WARM;
+    } else {
+        u0 = (c.vf_l > 0.0 && c.vf_r > 0.0) ? c.vf_l / (c.vf_l + c.vf_r) : 0.5;
+        d = DL_STEP_COLD;
+    }
+
+    if (!(lo < hi)) {
+        /* both wheels dragged faster than the axle can follow: no legal u */
+        u = fmin(fmax(u0, DL_U_EDGE), 1.0 - DL_U_EDGE);
+        status |= DL_SLIP_SATURATED;
+    } else {
+        u0 = fmin(fmax(u0, lo), hi);
+        if (out->rule == DIFF_EQUAL_THRUST) {
+            if (prefer_torque) {
+                /* the last step needed the fallback: look at the domain ends first */
+                double flo, fhi;
+                none = !has_root(&c, lo, hi, &flo, &fhi);
+                if (!none)
+                    root_brent(diff_residual, &c, lo, hi, flo, fhi, DL_U_TOL, DL_MAXIT, &u);
+            } else {
+                none = solve_rising(&c, lo, hi, u0, d, &u);
+            }
+            if (none) {
+                status |= DL_TORQUE_FALLBACK;
+                out->rule = DIFF_EQUAL_TORQUE;
+            }
+        }
+        if (out->rule == DIFF_EQUAL_TORQUE) {
+            c.torque = 1;
+            if (solve_rising(&c, lo, hi, u0, d, &u))
+                status |= DL_NO_ROOT | DL_SLIP_SATURATED;
+        }
+    }
+
+    il = slip_left(&c, u);
+    ir = slip_right(&c, u);
+    if (il != clamp_slip(il) || ir != clamp_slip(ir)) status |= DL_SLIP_SATURATED;
+    out->i_l = clamp_slip(il);
+    out->i_r = clamp_slip(ir);
+    out->u = u;
+    out->vc_l = c.two_vc * u;
+    out->vc_r = c.two_vc * (1.0 - u);
+    out->evals = c.evals;
+    out->status = status;
+    return status;
+}

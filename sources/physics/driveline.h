@@ -1,0 +1,67 @@
+/* Driveline: axle speeds from the nominal speed and the front-wheel lead (eq. (25)), and the
+ * open differential of each axle (eqs. (26)-(30)), MODEL.md section 5.
+ * Plain C, no FMI types, no allocation, no I/O.
+ *
+ * The differential solve works in u = V_c,l / (2 V_c,axle), the left wheel's share of the
+ * axle's circumferential speed; eq. (26) gives the right wheel 1 - u. The legal domain
+ * "both wheels turn forward", 0 < V_c,l < 2 V_c,axle, is 0 < u < 1; it is narrowed to the
+ * part where both slips stay within [WS_SLIP_MIN, WS_SLIP_MAX] of wheel_soil.h. Left and
+ * right slips follow from u by eqs. (27)-(30):
+ *     i_l = 1 - V_f,l / (2 V_c,axle u),   i_r = 1 - V_f,r / (2 V_c,axle (1 - u)).
+ * Both the thrust and the torque difference (left - right) rise with u.
+ */
+#ifndef DRIVELINE_H
+#define DRIVELINE_H
+
+#include "wheel_soil.h"
+
+enum { DIFF_EQUAL_THRUST = 1, DIFF_EQUAL_TORQUE = 2 };   /* INTERFACE.md driveline.differential */
+
+/* Status bits of driveline_axle_slips (0 = all well). */
+enum {
+    DL_OK             = 0,
+    DL_TORQUE_FALLBACK = 1 << 0, /* equal thrust asked for but H_l = H_r has no root on the
+                                    legal domain: solved by equal torque T_l = T_r instead */
+    DL_NO_ROOT        = 1 << 1,  /* not even equal torque has a root: the domain end with the
+                                    smaller torque difference was taken */
+    DL_SLIP_SATURATED = 1 << 2,  /* a slip reached the edge of its legal range (domain end,
+                                    wheel slip clamp, or an axle that does not turn) */
+    DL_NOT_DRIVEN     = 1 << 3   /* axle circumferential speed <= 0: wheels treated as locked */
+};
+
+/* Circumferential speed of the axle at a straight run, eq. (25): the rear axle turns at
+ * REV_r = v_n / (2 pi r_r), the front at REV_f = kappa v_n / (2 pi r_f), so
+ * V_c,rear = 2 pi r_r REV_r = v_n and V_c,front = 2 pi r_f REV_f = kappa v_n. */
+typedef struct AxleSpeeds {
+    double rev_front, rev_rear;   /* REV_f, REV_r [1/s] */
+    double vc_front, vc_rear;     /* 2 pi r REV [m/s] */
+} AxleSpeeds;
+
+void driveline_axle_speeds(double v_n, double lead_ratio, double r_front, double r_rear,
+                           AxleSpeeds *out);
+
+/* Result of one axle's differential solve. */
+typedef struct AxleSlips {
+    double i_l, i_r;      /* slips of the left and right wheel [1], within the wheel's range */
+    double vc_l, vc_r;    /* circumferential speeds r omega_t [m/s], eqs. (27)-(29) */
+    double u;             /* V_c,l / (2 V_c,axle) */
+    double residual;      /* H_l - H_r (or T_l - T_r under equal torque) at the solution */
+    int rule;             /* DIFF_EQUAL_THRUST or DIFF_EQUAL_TORQUE: the rule actually used */
+    int evals;            /* wheel_thrust / wheel_torque calls spent */
+    int status;           /* DL_* bits */
+} AxleSlips;
+
+/* Solves one axle's open differential (eqs. (26)-(30)) for wheels of geometry g on soil s,
+ * left and right contacts cl, cr (computed once per load with wheel_contact), wheel-centre
+ * velocities along the wheel planes vf_l, vf_r (eq. (24)) and axle circumferential speed
+ * vc_axle. rule: DIFF_EQUAL_THRUST (the paper; falls back to equal torque when no thrust root
+ * exists, DL_TORQUE_FALLBACK) or DIFF_EQUAL_TORQUE.
+ * i_l_guess: the previous step's left slip for a warm start (NaN: none); prefer_torque != 0
+ * says the previous step needed the fallback, so the thrust rule is first checked at the
+ * domain ends only. Always fills *out with finite values; returns the DL_* bits. */
+int driveline_axle_slips(const WheelGeom *g, const SoilParams *s,
+                         const WheelContact *cl, const WheelContact *cr,
+                         double vf_l, double vf_r, double vc_axle, int rule,
+                         double i_l_guess, int prefer_torque, AxleSlips *out);
+
+#endif

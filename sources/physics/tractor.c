@@ -1,0 +1,659 @@
+/* The tractor: wheel kinematics (eq. (24)), normal loads (MODEL.md section 7), equations of
+ * motion (1)-(3), (35), path, initial values (31)-(33) and the Runge-Kutta-Gill step
+ * (section 8). See tractor.h for the conventions and the API. */
+#include "tractor.h"
+#include "numerics.h"
+
+#include <math.h>
+#include <string.h>
+
+#define TR_PI 3.14159265358979323846
+#define TR_DEG (TR_PI / 180.0)
+#define TR_STEP_REL_TOL 1e-9   /* tractor_advance: a remainder within this of hmax is one step */
+
+/* ------------------------------------------------------------------------------------------
+ * Parameters
+ */
+
+void tractor_default(TractorParams *p)
+{
+    p->steering_mode = STEER_FOUR_WHEEL;
+    p->mass = 1900.0;
+    p->yaw_inertia = 1500.0;
+    p->wheelbase = 1.70;
+    p->cg_ratio = 0.45;
+    p->cg_height = 0.70;
+    p->tread_front = 1.10;
+    p->tread_rear = 1.10;
+    p->roll_share_front = 0.0;
+    p->pto_offset = 1.35;
+    p->hitch_offset = 1.20;
+    p->hitch_height = 0.40;
+    p->front_radius = 0.40;
+    p->front_width = 0.20;
+    p->rear_radius = 0.55;
+    p->rear_width = 0.28;
+    p->lead_ratio = 1.02;
+    p->differential = DIFF_EQUAL_THRUST;
+    p->steering_ratio = 9.0;
+    p->rear_gain = 0.25;
+    p->phase_change_angle = 200.0 * TR_DEG;
+    p->steering_lock = 450.0 * TR_DEG;
+    soil_default(&p->soil);
+    p->step_size = 0.01;
+    p->scheme = TRACTOR_SCHEME_PAPER;
+}
+
+static int positive(double x) { return isfinite(x) && x > 0.0; }
+
+const char *tractor_validate(const TractorParams *p)
+{
+    const SoilParams *s = &p->soil;
+    int k;
+    if (p->steering_mode != STEER_TWO_WHEEL && p->steering_mode != STEER_FOUR_WHEEL)
+        return "steeringMode must be twoWheel (1) or fourWheel (2)";
+    if (!positive(p->mass)) return "vehicle.mass must be > 0";
+    if (!positive(p->yaw_inertia)) return "vehicle.yawInertia must be > 0";
+    if (!positive(p->wheelbase)) return "vehicle.wheelbase must be > 0";
+    if (!(isfinite(p->cg_ratio) && p->cg_ratio > 0.0 && p->cg_ratio < 1.0))
+        return "vehicle.cgRatio must lie in (0, 1)";
+    if (!(isfinite(p->cg_height) && p->cg_height >= 0.0)) return "vehicle.cgHeight must be >= 0";
+    if (!positive(p->tread_front)) return "vehicle.treadFront must be > 0";
+    if (!positive(p->tread_rear)) return "vehicle.treadRear must be > 0";
+    if (!(isfinite(p->roll_share_front) && p->roll_share_front >= 0.0
+          && p->roll_share_front <= 1.0))
+        return "vehicle.rollShareFront must lie in [0, 1]";
+    if (!isfinite(p->pto_offset)) return "vehicle.ptoOffset must be finite";
+    if (!isfinite(p->hitch_offset)) return "hitch.offset must be finite";
+    if (!(isfinite(p->hitch_height) && p->hitch_height >= 0.0)) return "hitch.height must be >= 0";
+    if (!positive(p->front_radius)) return "tire.front.radius must be > 0";
+    if (!positive(p->front_width)) return "tire.front.width must be > 0";
+    if (!positive(p->rear_radius)) return "tire.rear.radius must be > 0";
+    if (!positive(p->rear_width)) return "tire.rear.width must be > 0";
+    if (!positive(p->lead_ratio)) return "driveline.leadRatio must be > 0";
+    if (p->differential != DIFF_EQUAL_THRUST && p->differential != DIFF_EQUAL_TORQUE)
+        return "driveline.differential must be equalThrust (1) or equalTorque (2)";
+    if (!positive(p->steering_ratio)) return "steering.ratio must be > 0";
+    if (!isfinite(p->rear_gain)) return "steering.rearGain must be finite";
+    if (!positive(p->phase_change_angle)) return "steering.phaseChangeAngle must be > 0";
+    if (!positive(p->steering_lock)) return "steering.lock must be > 0";
+    if (!(isfinite(s->c) && s->c >= 0.0)) return "soil.cohesion must be >= 0";
+    if (!(isfinite(s->phi) && s->phi > 0.0 && s->phi < 0.5 * TR_PI))
+        return "soil.frictionAngle must lie in (0, 90 deg)";
+    if (!positive(s->K)) return "soil.shearModulus must be > 0";
+    if (s->sinkage_model == SINKAGE_BEKKER) {
+        if (!positive(s->n)) return "soil.n must be > 0";
+        if (!isfinite(s->kc) || !isfinite(s->kphi)) return "soil.kc and soil.kphi must be finite";
+        if (!(s->kc / p->front_width + s->kphi > 0.0) || !(s->kc / p->rear_width + s->kphi > 0.0))
+            return "soil.kc / width + soil.kphi must be > 0 for both tires";
+    } else if (s->sinkage_model == SINKAGE_POLYNOMIAL) {
+        for (k = 0; k < 7; ++k)
+            if (!isfinite(s->poly[k])) return "soil.poly0 ... soil.poly6 must be finite";
+    } else {
+        return "soil.sinkageModel must be bekker (1) or polynomial (2)";
+    }
+    if (!(isfinite(s->aw) && s->aw > 0.5 && s->aw <= 1.0))
+        return "soil.rutRecovery must lie in (0.5, 1]";
+    if (!positive(p->step_size)) return "solver.stepSize must be > 0";
+    if (p->scheme != TRACTOR_SCHEME_PAPER && p->scheme != TRACTOR_SCHEME_CONSISTENT)
+        return "solver.scheme must be paper (1) or consistent (2)";
+    return NULL;
+}
+
+/* A fingerprint of every parameter (FNV-1a over the values): the evaluation cache holds only
+ * while the parameters (tunable soil ones included) have not changed. */
+static unsigned long fnv_double(unsigned long h, double x)
+{
+    unsigned char b[sizeof(double)];
+    size_t k;
+    memcpy(b, &x, sizeof b);
+    for (k = 0; k < sizeof b; ++k) {
+        h ^= b[k];
+        h *= 16777619UL;
+        h &= 0xffffffffUL;
+    }
+    return h;
+}
+
+static unsigned long params_key(const TractorParams *p)
+{
+    const SoilParams *s = &p->soil;
+    double v[] = {
+        (double)p->steering_mode, p->mass, p->yaw_inertia, p->wheelbase, p->cg_ratio,
+        p->cg_height, p->tread_front, p->tread_rear, p->roll_share_front, p->pto_offset,
+        p->hitch_offset, p->hitch_height, p->front_radius, p->front_width, p->rear_radius,
+        p->rear_width, p->lead_ratio, (double)p->differential, p->steering_ratio, p->rear_gain,
+        p->phase_change_angle, p->steering_lock, s->c, s->phi, s->K, (double)s->sinkage_model,
+        s->kc, s->kphi, s->n, s->poly[0], s->poly[1], s->poly[2], s->poly[3], s->poly[4],
+        s->poly[5], s->poly[6], s->aw, p->step_size, (double)p->scheme
+    };
+    unsigned long h = 2166136261UL;
+    size_t k;
+    for (k = 0; k < sizeof v / sizeof v[0]; ++k) h = fnv_double(h, v[k]);
+    return h;
+}
+
+/* ------------------------------------------------------------------------------------------
+ * Geometry and inputs
+ */
+
+typedef struct Geometry {
+    double lf, lr;               /* CG to front / rear axle, l_f = rho_cg L, l_r = L - l_f */
+    double x[TIRE_COUNT], y[TIRE_COUNT]; /* wheel-centre positions (section 1) */
+    WheelGeom wheel[2];          /* front, rear tire */
+    SteeringParams steer;
+} Geometry;
+
+static void geometry(const TractorParams *p, Geometry *g)
+{
+    g->lf = p->cg_ratio * p->wheelbase;
+    g->lr = p->wheelbase - g->lf;
+    g->x[TIRE_FL] = g->lf;  g->y[TIRE_FL] = 0.5 * p->tread_front;
+    g->x[TIRE_FR] = g->lf;  g->y[TIRE_FR] = -0.5 * p->tread_front;
+    g->x[TIRE_RL] = -g->lr; g->y[TIRE_RL] = 0.5 * p->tread_rear;
+    g->x[TIRE_RR] = -g->lr; g->y[TIRE_RR] = -0.5 * p->tread_rear;
+    g->wheel[0].r = p->front_radius; g->wheel[0].b = p->front_width;
+    g->wheel[1].r = p->rear_radius;  g->wheel[1].b = p->rear_width;
+    g->steer.mode = p->steering_mode;
+    g->steer.ratio = p->steering_ratio;
+    g->steer.rear_gain = p->rear_gain;
+    g->steer.theta_c = p->phase_change_angle;
+    g->steer.lock = p->steering_lock;
+    g->steer.lf = g->lf;
+    g->steer.lr = g->lr;
+    g->steer.tf = p->tread_front;
+    g->steer.tr = p->tread_rear;
+}
+
+static double finite_or_zero(double x, unsigned *status)
+{
+    if (isfinite(x)) return x;
+    *status |= TR_BAD_INPUT;
+    return 0.0;
+}
+
+static unsigned sanitize_inputs(const TractorInputs *in, TractorInputs *out)
+{
+    unsigned status = 0;
+    out->steering_wheel_angle = finite_or_zero(in->steering_wheel_angle, &status);
+    out->nominal_speed = finite_or_zero(in->nominal_speed, &status);
+    out->hitch_force_x = finite_or_zero(in->hitch_force_x, &status);
+    out->hitch_force_y = finite_or_zero(in->hitch_force_y, &status);
+    if (out->nominal_speed < 0.0) {   /* reverse driving is not modelled */
+        out->nominal_speed = 0.0;
+        status |= TR_BAD_INPUT;
+    }
+    return status;
+}
+
+static unsigned steering_status(int s)
+{
+    unsigned st = 0;
+    if (s & STEER_LOCK_CLAMPED) st |= TR_STEER_LOCK;
+    if (s & STEER_ANGLE_CLAMPED) st |= TR_STEER_CLAMPED;
+    if (s & STEER_BAD_INPUT) st |= TR_BAD_INPUT;
+    return st;
+}
+
+/* ------------------------------------------------------------------------------------------
+ * Section 7: normal loads from the last step's accelerations and the hitch force
+ */
+static void normal_loads(const TractorParams *p, const Geometry *g, const TractorInputs *in,
+                         double ax, double ay, double W[TIRE_COUNT])
+{
+    double m = p->mass, L = p->wheelbase, h = p->cg_height, hh = p->hitch_height;
+    double pitch = m * ax * h - in->hitch_force_x * hh;   /* longitudinal transfer moment */
+    double roll = m * ay * h - in->hitch_force_y * hh;    /* lateral transfer moment */
+    double Wf = m * TRACTOR_GRAVITY * g->lr / L - pitch / L;
+    double Wr = m * TRACTOR_GRAVITY * g->lf / L + pitch / L;
+    double dWf = p->roll_share_front * roll / p->tread_front;
+    double dWr = (1.0 - p->roll_share_front) * roll / p->tread_rear;
+    /* taken from the left (inner in a left turn), added to the right */
+    W[TIRE_FL] = 0.5 * Wf - dWf;
+    W[TIRE_FR] = 0.5 * Wf + dWf;
+    W[TIRE_RL] = 0.5 * Wr - dWr;
+    W[TIRE_RR] = 0.5 * Wr + dWr;
+}
+
+/* ------------------------------------------------------------------------------------------
+ * One force evaluation at (V, beta, omega)
+ */
+
+/* Kinematics of one wheel, eq. (24) and section 3: wheel-centre velocity
+ * v = (V cos(beta) - omega y, V sin(beta) + omega x); V_f and V_l its components along and
+ * across (to the left of) the wheel plane; alpha = atan2(v_y, v_x) + delta, taken in
+ * (-pi, pi] as atan2(V_l, V_f). Below TRACTOR_V_MIN the direction of a (nearly) resting
+ * wheel is meaningless, so alpha fades out linearly with the wheel speed. */
+static void wheel_kinematics(double V, double beta, double omega, double x, double y,
+                             double delta, double *alpha, double *vf)
+{
+    double vx = V * cos(beta) - omega * y;
+    double vy = V * sin(beta) + omega * x;
+    double c = cos(delta), s = sin(delta);
+    double v_long = vx * c - vy * s;      /* |v| cos(alpha) */
+    double v_lat = vx * s + vy * c;       /* |v| sin(alpha), eq. (11) */
+    double speed = hypot(vx, vy);
+    *vf = v_long;
+    *alpha = atan2(v_lat, v_long);
+    if (speed < TRACTOR_V_MIN) *alpha *= speed / TRACTOR_V_MIN;
+}
+
+static unsigned wheel_status(int ws)
+{
+    unsigned st = 0;
+    if (ws & WS_LIFTED_OFF) st |= TR_WHEEL_LIFTED;
+    if (ws & WS_SINKAGE_LIMIT) st |= TR_SINKAGE_LIMIT;
+    if (ws & WS_SLIP_CLAMPED) st |= TR_SLIP_SATURATED;
+    if (ws & WS_ALPHA_CLAMPED) st |= TR_ALPHA_CLAMPED;
+    if (ws & WS_BAD_INPUT) st |= TR_NUMERIC;
+    return st;
+}
+
+static unsigned driveline_status(int ds, int axle)
+{
+    unsigned st = 0;
+    if (ds & DL_TORQUE_FALLBACK) st |= axle == 0 ? TR_FALLBACK_FRONT : TR_FALLBACK_REAR;
+    if (ds & DL_NO_ROOT) st |= TR_NO_DIFF_ROOT;
+    if (ds & DL_SLIP_SATURATED) st |= TR_SLIP_SATURATED;
+    if (ds & DL_NOT_DRIVEN) st |= TR_NOT_DRIVEN;
+    return st;
+}
+
+/* Warm start carried from one solve to the next. */
+typedef struct SlipGuess {
+    double i_l[2];
+    int fallback[2];
+} SlipGuess;
+
+static unsigned evaluate(const TractorParams *p, const Geometry *g, const TractorInputs *in,
+                         const SteerAngles *sa, double V, double beta, double omega,
+                         double ax, double ay, SlipGuess *guess, TractorEval *e)
+{
+    double W[TIRE_COUNT], alpha[TIRE_COUNT], vf[TIRE_COUNT];
+    WheelContact contact[TIRE_COUNT];
+    AxleSpeeds axle;
+    unsigned status = 0;
+    int a, w;
+
+    normal_loads(p, g, in, ax, ay, W);
+    driveline_axle_speeds(in->nominal_speed, p->lead_ratio, p->front_radius, p->rear_radius,
+                          &axle);   /* eq. (25) */
+    e->force_x = in->hitch_force_x;                    /* the implement joins the sums (sec. 7) */
+    e->force_y = in->hitch_force_y;
+    e->moment_z = -p->hitch_offset * in->hitch_force_y;
+    e->evals = 0;
+
+    for (a = 0; a < 2; ++a) {
+        const WheelGeom *wg = &g->wheel[a];
+        int wl = 2 * a, wr = 2 * a + 1;
+        double vc_axle = a == 0 ? axle.vc_front : axle.vc_rear;
+        AxleSlips slips;
+        double slip[2];
+
+        for (w = wl; w <= wr; ++w) {
+            wheel_kinematics(V, beta, omega, g->x[w], g->y[w], sa->delta[w], &alpha[w], &vf[w]);
+            wheel_contact(wg, &p->soil, W[w], &contact[w]);   /* eqs. (22)-(23) */
+        }
+        /* eqs. (26)-(30): the open differential of this axle */
+        status |= driveline_status(
+            driveline_axle_slips(wg, &p->soil, &contact[wl], &contact[wr], vf[wl], vf[wr],
+                                 vc_axle, p->differential, guess->i_l[a], guess->fallback[a],
+                                 &slips), a);
+        guess->i_l[a] = slips.i_l;
+        guess->fallback[a] = (slips.status & DL_TORQUE_FALLBACK) != 0;
+        e->evals += slips.evals;
+        slip[0] = slips.i_l;
+        slip[1] = slips.i_r;
+
+        for (w = wl; w <= wr; ++w) {
+            TireOutputs *t = &e->tire[w];
+            WheelForces f;
+            double d = sa->delta[w], fx, fy;
+            int ws = wheel_forces(wg, &p->soil, &contact[w], slip[w - wl], alpha[w], &f);
+            if ((ws & WS_LIFTED_OFF) || !(W[w] > 0.0)) {
+                ws |= WS_LIFTED_OFF;
+                f.H = f.R = f.F = f.S = f.T = 0.0;
+            }
+            status |= wheel_status(ws);
+            t->steer_angle = d;
+            t->side_slip_angle = alpha[w];
+            t->slip = slip[w - wl];
+            t->normal_load = W[w] > 0.0 ? W[w] : 0.0;
+            t->thrust = f.H;
+            t->rolling_resistance = f.R;
+            t->tractive_force = f.F;
+            t->lateral_force = f.S;
+            t->sinkage = contact[w].Z;
+            t->entry_angle = contact[w].theta1;
+            t->exit_angle = contact[w].theta2;
+            t->transition_angle = f.theta0;
+            t->torque = f.T;
+            t->long_velocity = vf[w];
+            t->circ_speed = w == wl ? slips.vc_l : slips.vc_r;
+            t->status = ws;
+            /* the wheel's force in vehicle axes and its yaw moment (section 2) */
+            fx = f.F * cos(d) + f.S * sin(d);
+            fy = -f.F * sin(d) + f.S * cos(d);
+            e->force_x += fx;
+            e->force_y += fy;
+            e->moment_z += g->x[w] * fy - g->y[w] * fx;
+        }
+    }
+    e->status = status;
+    return status;
+}
+
+/* eq. (35): the equations of motion (1)-(3) solved for the derivatives. */
+static unsigned derivatives(const TractorParams *p, double V, double beta, double omega,
+                            double Fx, double Fy, double Mz, double d[3])
+{
+    unsigned status = 0;
+    double m = p->mass, cb = cos(beta), sb = sin(beta);
+    d[0] = (Fx * cb + Fy * sb) / m;
+    if (V >= TRACTOR_V_MIN) {
+        d[1] = (-Fx * sb + Fy * cb) / (m * V) - omega;
+    } else {
+        d[1] = 0.0;                   /* singular at V = 0: beta frozen */
+        status |= TR_LOW_SPEED;
+        if (V <= 0.0 && d[0] < 0.0) d[0] = 0.0;   /* no reversing */
+    }
+    d[2] = Mz / p->yaw_inertia;
+    return status;
+}
+
+/* ------------------------------------------------------------------------------------------
+ * The evaluation cache and the outputs
+ */
+
+static void cache_key(const TractorState *st, const TractorInputs *in, double ki[4],
+                      double ks[5])
+{
+    ki[0] = in->steering_wheel_angle; ki[1] = in->nominal_speed;
+    ki[2] = in->hitch_force_x; ki[3] = in->hitch_force_y;
+    ks[0] = st->V; ks[1] = st->beta; ks[2] = st->omega; ks[3] = st->ax; ks[4] = st->ay;
+}
+
+/* The evaluation at the current state (from the cache when it still holds). */
+static const TractorEval *current_eval(const TractorParams *p, const Geometry *g,
+                                       const TractorInputs *in, const SteerAngles *sa,
+                                       unsigned long pkey, TractorState *st, int *evals)
+{
+    double ki[4], ks[5];
+    SlipGuess guess;
+    int k, hit = st->cache_valid && st->cache_key_params == pkey;
+
+    cache_key(st, in, ki, ks);
+    for (k = 0; hit && k < 4; ++k) hit = ki[k] == st->cache_key_inputs[k];
+    for (k = 0; hit && k < 5; ++k) hit = ks[k] == st->cache_key_state[k];
+    if (hit) return &st->cache;
+
+    for (k = 0; k < 2; ++k) {
+        guess.i_l[k] = st->slip_guess[k];
+        guess.fallback[k] = st->fallback_last[k];
+    }
+    evaluate(p, g, in, sa, st->V, st->beta, st->omega, st->ax, st->ay, &guess, &st->cache);
+    for (k = 0; k < 2; ++k) {
+        st->slip_guess[k] = guess.i_l[k];
+        st->fallback_last[k] = guess.fallback[k];
+    }
+    *evals += st->cache.evals;
+    memcpy(st->cache_key_inputs, ki, sizeof ki);
+    memcpy(st->cache_key_state, ks, sizeof ks);
+    st->cache_key_params = pkey;
+    st->cache_valid = 1;
+    return &st->cache;
+}
+
+static void fill_outputs(const TractorParams *p, const TractorState *st, const TractorEval *e,
+                         TractorOutputs *out)
+{
+    double V = st->V, beta = st->beta, omega = st->omega, d[3];
+    int w;
+
+    out->speed = V;
+    out->side_slip_angle = beta;
+    out->yaw_rate = omega;
+    /* eqs. (36)-(37), which reduce to x_c = -V sin(beta)/omega, y_c = V cos(beta)/omega */
+    if (fabs(omega) * TRACTOR_RADIUS_MAX <= fabs(V)) {
+        double sgn = omega < 0.0 ? -1.0 : 1.0;
+        out->turning_radius = TRACTOR_RADIUS_MAX;
+        out->turning_centre_x = -sgn * TRACTOR_RADIUS_MAX * sin(beta);
+        out->turning_centre_y = sgn * TRACTOR_RADIUS_MAX * cos(beta);
+    } else {
+        out->turning_radius = fabs(V) / fabs(omega);
+        out->turning_centre_x = -V * sin(beta) / omega;
+        out->turning_centre_y = V * cos(beta) / omega;
+    }
+    /* a = F / m, from eqs. (1)-(2) */
+    out->acceleration_x = e->force_x / p->mass;
+    out->acceleration_y = e->force_y / p->mass;
+    out->position_x = st->X;
+    out->position_y = st->Y;
+    out->heading = st->psi;
+    out->pto_x = st->X - p->pto_offset * cos(st->psi);
+    out->pto_y = st->Y - p->pto_offset * sin(st->psi);
+    /* eq. (24) at the hitch point (-l_h, 0) */
+    out->hitch_velocity_x = V * cos(beta);
+    out->hitch_velocity_y = V * sin(beta) - omega * p->hitch_offset;
+    derivatives(p, V, beta, omega, e->force_x, e->force_y, e->moment_z, d);
+    out->speed_dot = d[0];
+    out->side_slip_angle_dot = d[1];
+    out->yaw_rate_dot = d[2];
+    out->force_x = e->force_x;
+    out->force_y = e->force_y;
+    out->moment_z = e->moment_z;
+    for (w = 0; w < TIRE_COUNT; ++w) out->tire[w] = e->tire[w];
+}
+
+static unsigned finish(TractorState *st, unsigned status, int evals, TractorOutputs *out)
+{
+    if (out) {
+        out->status = status;
+        out->status_new = status & ~st->status;
+        out->wheel_evals = evals;
+    }
+    st->status = status;
+    st->status_seen |= status;
+    return status;
+}
+
+/* Outputs when the parameters are unusable: the state as it is, no forces. */
+static unsigned refuse(const TractorParams *p, TractorState *st, TractorOutputs *out)
+{
+    if (out) {
+        TractorEval zero;
+        TractorParams safe;
+        memset(&zero, 0, sizeof zero);
+        tractor_default(&safe);   /* finite mass/offsets so the outputs stay finite */
+        (void)p;
+        fill_outputs(&safe, st, &zero, out);
+    }
+    return finish(st, TR_BAD_PARAMS, 0, out);
+}
+
+/* ------------------------------------------------------------------------------------------
+ * Initial values and time stepping
+ */
+
+unsigned tractor_init(const TractorParams *p, const TractorInputs *in, TractorState *st,
+                      TractorOutputs *out)
+{
+    TractorInputs u;
+    Geometry g;
+    SteerAngles sa;
+    double gamma_f, gamma_r;
+    unsigned status;
+    int evals = 0;
+    const TractorEval *e;
+
+    memset(st, 0, sizeof *st);
+    st->slip_guess[0] = st->slip_guess[1] = NAN;   /* no warm start yet */
+    if (tractor_validate(p)) return refuse(p, st, out);
+
+    status = sanitize_inputs(in, &u);
+    geometry(p, &g);
+    status |= steering_status(steering_angles(&g.steer, u.steering_wheel_angle, &sa));
+
+    /* eq. (32): mean directions of the front and rear tire pairs, counter-clockwise positive */
+    gamma_f = -(sa.delta[TIRE_FL] + sa.delta[TIRE_FR]) / 2.0;
+    gamma_r = -(sa.delta[TIRE_RL] + sa.delta[TIRE_RR]) / 2.0;
+    /* eq. (33): the virtual front and rear wheels have no side slip; V_ini = v_n */
+    st->V = u.nominal_speed;
+    st->beta = atan((g.lf * tan(gamma_r) + g.lr * tan(gamma_f)) / (g.lf + g.lr));
+    st->omega = st->V * (tan(gamma_f) * cos(st->beta) - sin(st->beta)) / g.lf;
+    st->X = st->Y = st->psi = 0.0;   /* section 5.4: start at the origin, heading 0 */
+    st->ax = st->ay = 0.0;           /* no previous step: static loads */
+
+    e = current_eval(p, &g, &u, &sa, params_key(p), st, &evals);
+    status |= e->status;
+    if (st->V < TRACTOR_V_MIN) status |= TR_LOW_SPEED;
+    if (out) fill_outputs(p, st, e, out);
+    return finish(st, status, evals, out);
+}
+
+/* Right-hand side for rk_gill_step: y = (V, beta, omega, X, Y, psi). */
+typedef struct StepCtx {
+    const TractorParams *p;
+    const Geometry *g;
+    const TractorInputs *in;
+    const SteerAngles *sa;
+    const TractorEval *e0;      /* the evaluation at the step start */
+    double ax, ay;              /* load transfer held through the step */
+    SlipGuess guess;
+    int consistent;
+    int calls;
+    int evals;
+    unsigned status;
+} StepCtx;
+
+static void step_rhs(double t, const double *y, double *dy, void *vctx)
+{
+    StepCtx *c = (StepCtx *)vctx;
+    const TractorEval *e = c->e0;
+    TractorEval stage;
+    (void)t;
+    if (c->consistent && c->calls > 0) {
+        /* "consistent" scheme: slips, side slip angles and forces at every stage */
+        c->status |= evaluate(c->p, c->g, c->in, c->sa, y[0], y[1], y[2], c->ax, c->ay,
+                              &c->guess, &stage);
+        c->evals += stage.evals;
+        e = &stage;
+    }
+    c->calls++;
+    c->status |= derivatives(c->p, y[0], y[1], y[2], e->force_x, e->force_y, e->moment_z, dy);
+    /* path in ground axes (section 5.4) */
+    dy[3] = y[0] * cos(y[5] + y[1]);
+    dy[4] = y[0] * sin(y[5] + y[1]);
+    dy[5] = y[2];
+}
+
+static unsigned step_core(const TractorParams *p, const Geometry *g, const TractorInputs *in,
+                          const SteerAngles *sa, unsigned long pkey, TractorState *st, double h,
+                          int *evals)
+{
+    StepCtx c;
+    double y[6];
+    int k;
+    const TractorEval *e0 = current_eval(p, g, in, sa, pkey, st, evals);
+
+    c.p = p; c.g = g; c.in = in; c.sa = sa; c.e0 = e0;
+    c.ax = st->ax; c.ay = st->ay;
+    for (k = 0; k < 2; ++k) {
+        c.guess.i_l[k] = st->slip_guess[k];
+        c.guess.fallback[k] = st->fallback_last[k];
+    }
+    c.consistent = p->scheme == TRACTOR_SCHEME_CONSISTENT;
+    c.calls = 0;
+    c.evals = 0;
+    c.status = e0->status;
+
+    y[0] = st->V; y[1] = st->beta; y[2] = st->omega;
+    y[3] = st->X; y[4] = st->Y; y[5] = st->psi;
+    rk_gill_step(step_rhs, &c, 0.0, h, 6, y);
+    *evals += c.evals;
+    for (k = 0; k < 6; ++k)
+        if (!isfinite(y[k])) return c.status | TR_NUMERIC;   /* rejected: state kept */
+
+    /* section 7: the loads of the next evaluation follow this step's accelerations,
+     * a = F / m of the forces at the step start (eqs. (1)-(2)) */
+    st->ax = e0->force_x / p->mass;
+    st->ay = e0->force_y / p->mass;
+    if (y[0] < 0.0) {   /* the model drives forward only */
+        y[0] = 0.0;
+        c.status |= TR_LOW_SPEED;
+    }
+    st->V = y[0];
+    st->beta = remainder(y[1], 2.0 * TR_PI);
+    st->omega = y[2];
+    st->X = y[3]; st->Y = y[4]; st->psi = y[5];
+    if (c.consistent) {
+        for (k = 0; k < 2; ++k) {
+            st->slip_guess[k] = c.guess.i_l[k];
+            st->fallback_last[k] = c.guess.fallback[k];
+        }
+    }
+    st->cache_valid = 0;
+    st->steps++;
+    return c.status;
+}
+
+/* Everything tractor_step and tractor_advance share: the steps, then the outputs. */
+static unsigned run(const TractorParams *p, const TractorInputs *in, TractorState *st,
+                    double H, double hmax, int split, TractorOutputs *out)
+{
+    TractorInputs u;
+    Geometry g;
+    SteerAngles sa;
+    unsigned status;
+    unsigned long pkey;
+    int evals = 0;
+
+    if (tractor_validate(p)) return refuse(p, st, out);
+    status = sanitize_inputs(in, &u);
+    geometry(p, &g);
+    status |= steering_status(steering_angles(&g.steer, u.steering_wheel_angle, &sa));
+    pkey = params_key(p);
+
+    if (H > 0.0 && isfinite(H)) {
+        if (!split) {
+            status |= step_core(p, &g, &u, &sa, pkey, st, H, &evals);
+        } else {
+            long k;
+            if (!(hmax > 0.0) || !isfinite(hmax)) hmax = p->step_size;
+            for (k = 0;; ++k) {
+                /* remaining time from the step count, not a running sum: no drift, and no
+                 * tiny extra step when H is a multiple of hmax up to rounding */
+                double rem = H - (double)k * hmax;
+                int last = rem <= hmax * (1.0 + TR_STEP_REL_TOL);
+                unsigned s = step_core(p, &g, &u, &sa, pkey, st, last ? rem : hmax, &evals);
+                status |= s;
+                if (last || (s & TR_NUMERIC)) break;
+            }
+        }
+    }
+    if (out) {
+        const TractorEval *e = current_eval(p, &g, &u, &sa, pkey, st, &evals);
+        status |= e->status;
+        if (st->V < TRACTOR_V_MIN) status |= TR_LOW_SPEED;
+        fill_outputs(p, st, e, out);
+    }
+    return finish(st, status, evals, out);
+}
+
+unsigned tractor_step(const TractorParams *p, const TractorInputs *in, TractorState *st,
+                      double h, TractorOutputs *out)
+{
+    return run(p, in, st, h, 0.0, 0, out);
+}
+
+unsigned tractor_advance(const TractorParams *p, const TractorInputs *in, TractorState *st,
+                         double H, double hmax, TractorOutputs *out)
+{
+    return run(p, in, st, H, hmax, 1, out);
+}
+
+unsigned tractor_outputs(const TractorParams *p, const TractorInputs *in, TractorState *st,
+                         TractorOutputs *out)
+{
+    return run(p, in, st, 0.0, 0.0, 0, out);
+}

@@ -1,0 +1,192 @@
+/* The 4WD-4WS tractor of Itoh, Oida & Yamazaki (1999): kinematics of each wheel (eq. (24)),
+ * normal loads with load transfer and hitch force (MODEL.md section 7), equations of motion
+ * (1)-(3), (35), path, initial values (31)-(33) and the Runge-Kutta-Gill time step (section 8).
+ * Plain C, no FMI types, no allocation, no I/O, no written globals: all data lives in the
+ * caller's structs, which are POD (no pointers) and may be copied or serialized verbatim.
+ *
+ * Signs as MODEL.md section 1: vehicle axes x forward, y left, origin at the CG; omega > 0
+ * counter-clockwise; beta > 0 when the CG velocity points left of x; steer angles delta > 0
+ * clockwise; a left turn has steering wheel angle < 0, every delta < 0, omega > 0.
+ */
+#ifndef TRACTOR_H
+#define TRACTOR_H
+
+#include "soil.h"
+#include "wheel_soil.h"
+#include "steering.h"
+#include "driveline.h"
+
+enum { TIRE_FL = 0, TIRE_FR = 1, TIRE_RL = 2, TIRE_RR = 3, TIRE_COUNT = 4 };
+
+/* Time schemes (INTERFACE.md / modelDescription.xml solver.scheme). */
+enum {
+    TRACTOR_SCHEME_PAPER = 1,      /* tire slips, side slip angles and forces computed once at
+                                      the start of each step and held through it (the paper) */
+    TRACTOR_SCHEME_CONSISTENT = 2  /* forces re-evaluated at every Runge-Kutta stage */
+};
+
+#define TRACTOR_GRAVITY 9.80665     /* [m/s^2] standard gravity */
+#define TRACTOR_V_MIN 0.01          /* [m/s] below this CG speed beta is frozen (eq. (35) is
+                                       singular at V = 0) and wheel side slip fades out */
+#define TRACTOR_RADIUS_MAX 1.0e6    /* [m] turning radius reported when omega ~ 0 */
+
+/* Status bits (0 = all well). Returned by tractor_init/step/advance/outputs and reported in
+ * TractorOutputs.status; status_new has the bits that were not set in the previous call, so a
+ * caller that logs status_new logs each episode once. */
+enum {
+    TR_OK               = 0,
+    TR_STEER_LOCK       = 1u << 0,  /* |steering wheel angle| beyond steering.lock: lock used */
+    TR_STEER_CLAMPED    = 1u << 1,  /* a mean tire angle beyond 85 deg was clamped */
+    TR_FALLBACK_FRONT   = 1u << 2,  /* front axle: no equal-thrust root, equal torque used */
+    TR_FALLBACK_REAR    = 1u << 3,  /* rear axle: same */
+    TR_NO_DIFF_ROOT     = 1u << 4,  /* an axle had no root even for equal torque (domain end) */
+    TR_WHEEL_LIFTED     = 1u << 5,  /* a wheel's load W <= 0: lifted off, its forces zero */
+    TR_SINKAGE_LIMIT    = 1u << 6,  /* a wheel's sinkage was held just below its radius */
+    TR_SLIP_SATURATED   = 1u << 7,  /* a slip at the edge of its legal range (wheel clamp,
+                                       differential domain end, or an axle not turning) */
+    TR_ALPHA_CLAMPED    = 1u << 8,  /* a tire side slip angle beyond 85 deg was clamped */
+    TR_LOW_SPEED        = 1u << 9,  /* V < TRACTOR_V_MIN: beta frozen; or V held at 0 */
+    TR_BAD_INPUT        = 1u << 10, /* NaN/Inf input (taken as 0) or nominal speed < 0 (taken 0) */
+    TR_BAD_PARAMS       = 1u << 11, /* tractor_validate failed: nothing computed, state kept */
+    TR_NUMERIC          = 1u << 12, /* the step gave a non-finite state: step rejected */
+    TR_NOT_DRIVEN       = 1u << 13  /* nominal speed ~ 0: axles do not turn, wheels locked */
+};
+#define TR_TORQUE_FALLBACK (TR_FALLBACK_FRONT | TR_FALLBACK_REAR)
+
+/* All parameters of INTERFACE.md, SI units (angles in rad). */
+typedef struct TractorParams {
+    int steering_mode;          /* steeringMode: STEER_TWO_WHEEL = 1, STEER_FOUR_WHEEL = 2 */
+    double mass;                /* vehicle.mass m [kg] */
+    double yaw_inertia;         /* vehicle.yawInertia I [kg m^2] */
+    double wheelbase;           /* vehicle.wheelbase L [m] */
+    double cg_ratio;            /* vehicle.cgRatio rho_cg = l_f / L [1], in (0, 1) */
+    double cg_height;           /* vehicle.cgHeight h [m] */
+    double tread_front;         /* vehicle.treadFront t_f [m] */
+    double tread_rear;          /* vehicle.treadRear t_r [m] */
+    double roll_share_front;    /* vehicle.rollShareFront lambda_f [1], 0 = pivoted front axle */
+    double pto_offset;          /* vehicle.ptoOffset l_pto [m], behind the CG */
+    double hitch_offset;        /* hitch.offset l_h [m], behind the CG */
+    double hitch_height;        /* hitch.height h_h [m] */
+    double front_radius;        /* tire.front.radius r_f [m] */
+    double front_width;         /* tire.front.width b_f [m] */
+    double rear_radius;         /* tire.rear.radius r_r [m] */
+    double rear_width;          /* tire.rear.width b_r [m] */
+    double lead_ratio;          /* driveline.leadRatio kappa [1] */
+    int differential;           /* driveline.differential: DIFF_EQUAL_THRUST, DIFF_EQUAL_TORQUE */
+    double steering_ratio;      /* steering.ratio N_s [1] */
+    double rear_gain;           /* steering.rearGain k_r [1] */
+    double phase_change_angle;  /* steering.phaseChangeAngle theta_c [rad] */
+    double steering_lock;       /* steering.lock [rad] */
+    SoilParams soil;            /* soil.* */
+    double step_size;           /* solver.stepSize [s]: largest step of tractor_advance */
+    int scheme;                 /* solver.scheme: TRACTOR_SCHEME_PAPER, _CONSISTENT */
+} TractorParams;
+
+typedef struct TractorInputs {
+    double steering_wheel_angle; /* theta_sw [rad], < 0 turns left */
+    double nominal_speed;        /* v_n [m/s], theoretical forward speed (eq. (25)) */
+    double hitch_force_x;        /* implement force on the tractor at the hitch, vehicle x [N] */
+    double hitch_force_y;        /* ... vehicle y [N] */
+} TractorInputs;
+
+/* One tire, as evaluated (also the outputs tire.<w>.*). */
+typedef struct TireOutputs {
+    double steer_angle;         /* delta [rad] */
+    double side_slip_angle;     /* alpha [rad], eq. (24) */
+    double slip;                /* i [1] */
+    double normal_load;         /* W [N] (0 when lifted off) */
+    double thrust;              /* H [N] */
+    double rolling_resistance;  /* R [N], <= 0 */
+    double tractive_force;      /* F = H + R [N] */
+    double lateral_force;       /* S [N], positive to the left of the wheel plane */
+    double sinkage;             /* Z [m] */
+    double entry_angle;         /* theta1 [rad] */
+    double exit_angle;          /* theta2 [rad] */
+    double transition_angle;    /* theta0 [rad] (= theta1 when i >= 0) */
+    double torque;              /* wheel torque [N m] */
+    double long_velocity;       /* V_f: wheel-centre velocity along the wheel plane [m/s] */
+    double circ_speed;          /* V_c = r omega_t [m/s] */
+    int status;                 /* WS_* bits of wheel_soil.h */
+} TireOutputs;
+
+/* A complete force evaluation at one state (kept in the state as a cache, see below). */
+typedef struct TractorEval {
+    TireOutputs tire[TIRE_COUNT];
+    double force_x, force_y, moment_z;   /* sums of eqs. (1)-(3), hitch included [N, N m] */
+    unsigned status;                     /* TR_* bits */
+    int evals;                           /* wheel_thrust/wheel_torque calls of the solves */
+} TractorEval;
+
+/* Everything that evolves. POD: copy it to save/restore the tractor (FMU state). */
+typedef struct TractorState {
+    double V;                   /* CG speed [m/s] */
+    double beta;                /* CG side slip angle [rad] */
+    double omega;               /* yaw rate [rad/s] */
+    double X, Y;                /* CG position, ground axes [m] */
+    double psi;                 /* heading [rad] */
+    double ax, ay;              /* CG accelerations of the last step, vehicle axes [m/s^2]:
+                                   the load transfer of the next evaluation (section 7) */
+    double slip_guess[2];       /* left slips of the last solve, front and rear (warm start) */
+    int fallback_last[2];       /* the last solve of front/rear used the equal-torque fallback */
+    unsigned status;            /* TR_* bits of the last call */
+    unsigned status_seen;       /* TR_* bits of every call since tractor_init */
+    long steps;                 /* steps taken since tractor_init */
+    /* cache: the evaluation at the current state, valid while the key below still holds
+     * (saves the start-of-step evaluation after an output evaluation) */
+    int cache_valid;
+    double cache_key_inputs[4];
+    double cache_key_state[5];
+    unsigned long cache_key_params;
+    TractorEval cache;
+} TractorState;
+
+typedef struct TractorOutputs {
+    double speed;               /* V [m/s] */
+    double side_slip_angle;     /* beta [rad] */
+    double yaw_rate;            /* omega [rad/s] */
+    double turning_radius;      /* RAD = V / |omega| [m], TRACTOR_RADIUS_MAX when omega ~ 0 */
+    double turning_centre_x;    /* x_c = -V sin(beta) / omega [m], vehicle axes, eqs. (36)-(37) */
+    double turning_centre_y;    /* y_c =  V cos(beta) / omega [m] */
+    double acceleration_x;      /* a_x = F_x / m [m/s^2], vehicle axes */
+    double acceleration_y;      /* a_y = F_y / m [m/s^2] */
+    double position_x, position_y; /* CG, ground axes [m] */
+    double heading;             /* psi [rad] */
+    double pto_x, pto_y;        /* PTO shaft end (l_pto behind the CG), ground axes [m] */
+    double hitch_velocity_x;    /* hitch point velocity, vehicle axes [m/s] */
+    double hitch_velocity_y;
+    double speed_dot;           /* dV/dt [m/s^2], eq. (35), at the reported state */
+    double side_slip_angle_dot; /* dbeta/dt [rad/s] */
+    double yaw_rate_dot;        /* domega/dt [rad/s^2] */
+    double force_x, force_y, moment_z; /* force sums of eqs. (1)-(3), hitch included */
+    TireOutputs tire[TIRE_COUNT];
+    unsigned status;            /* TR_* bits of this call */
+    unsigned status_new;        /* bits of this call not set in the previous call */
+    int wheel_evals;            /* wheel_thrust/wheel_torque calls in this call */
+} TractorOutputs;
+
+/* INTERFACE.md defaults. */
+void tractor_default(TractorParams *p);
+
+/* NULL when p is consistent, else a reason (static string) naming the parameter. */
+const char *tractor_validate(const TractorParams *p);
+
+/* Initial state (eqs. (31)-(33)): V = v_n, beta, omega from the virtual wheels without side
+ * slip; X = Y = psi = 0; static loads for the first evaluation. Fills *out (may be NULL). */
+unsigned tractor_init(const TractorParams *p, const TractorInputs *in, TractorState *st,
+                      TractorOutputs *out);
+
+/* One Runge-Kutta-Gill step of length h of eqs. (35) and the path (scheme p->scheme).
+ * *out (may be NULL) is filled at the state after the step. */
+unsigned tractor_step(const TractorParams *p, const TractorInputs *in, TractorState *st,
+                      double h, TractorOutputs *out);
+
+/* Advances by H in steps of at most hmax (hmax <= 0: p->step_size), the last one shorter;
+ * outputs (may be NULL) at the end. H <= 0 only evaluates the outputs. */
+unsigned tractor_advance(const TractorParams *p, const TractorInputs *in, TractorState *st,
+                         double H, double hmax, TractorOutputs *out);
+
+/* Outputs at the current state and inputs, without advancing. */
+unsigned tractor_outputs(const TractorParams *p, const TractorInputs *in, TractorState *st,
+                         TractorOutputs *out);
+
+#endif
