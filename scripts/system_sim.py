@@ -1,0 +1,440 @@
+#!/usr/bin/env python3
+"""System co-simulation: Tractor4WS pulls an Implement (ASABE D497 draft), with two masters.
+
+    python scripts/system_sim.py                       # all cases, both masters -> out/system/
+    python scripts/system_sim.py --cases straight turn --duration 8 --out out/system
+
+Connections (vehicle axes, SI):
+    tractor.hitch.velocityX/Y  ->  implement.hitch.velocityX/Y
+    implement.hitch.forceX/Y   ->  tractor.hitch.forceX/Y      (a drawbar pull is negative)
+
+Masters
+- ``run_fmpy``: written here on fmpy.fmi2.FMU2Slave, one instance per FMU.
+- ``run_libcosim``: the Open Simulation Platform (libcosimpy) on
+  systems/TractorImplement/OspSystemStructure.xml, the same connections and step.
+
+Coupling algorithm, both masters: fixed communication step h (0.01 s by default, the
+tractor's solver.stepSize), **Jacobi**. This is libcosim's fixed-step algorithm, and the fmpy
+master copies its data flow exactly so the two agree to rounding (in practice bit for bit):
+
+1. instantiate, set the case's start values, setupExperiment (no stop time),
+   enterInitializationMode; read all outputs;
+2. as many rounds as there are FMUs (2): set the pending inputs, read all outputs, transfer
+   outputs to pending inputs (this propagates the initial hitch velocity to the implement
+   and the implement's initial force to the tractor);
+3. set the pending inputs, exitInitializationMode, read outputs, transfer;
+4. each step, for every FMU: set its pending inputs, doStep(t, h), read its outputs; then
+   transfer all outputs to the pending inputs of the next step.
+
+Outputs are read right after each doStep, before the new inputs arrive, so a direct
+feed-through FMU (the implement: force = f(velocity)) delays the signal by one more step:
+the tractor integrates [t_k, t_k+1] with the force of the hitch velocity at t_k-1. At h =
+0.01 s against the tractor's speed time constant (~ m / (d draft/d v) > 1 s) this is
+immaterial; see docs/coupling.md.
+
+Output: per case and master a CSV (``<case>_<master>.csv``, one column per
+``<fmu>.<variable>``) and one PNG with the path, the drawbar pull, speed and slips.
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import math
+import shutil
+import sys
+import tempfile
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Mapping, Sequence
+
+import numpy as np
+
+SCRIPTS_DIR = Path(__file__).resolve().parent
+if str(SCRIPTS_DIR) not in sys.path:
+    sys.path.insert(0, str(SCRIPTS_DIR))
+
+from t4ws import paths  # noqa: E402
+
+REPO_ROOT = paths.REPO_ROOT
+OSP_CONFIG = REPO_ROOT / "systems" / "TractorImplement" / "OspSystemStructure.xml"
+OUT_DIR = REPO_ROOT / "out" / "system"
+
+#: Slave names (as in the OSP file) and the FMU each runs.
+SLAVES = ("tractor", "implement")
+FMU_NAMES = {"tractor": "Tractor4WS", "implement": "Implement"}
+
+#: (source slave, output, target slave, input)
+CONNECTIONS = (
+    ("tractor", "hitch.velocityX", "implement", "hitch.velocityX"),
+    ("tractor", "hitch.velocityY", "implement", "hitch.velocityY"),
+    ("implement", "hitch.forceX", "tractor", "hitch.forceX"),
+    ("implement", "hitch.forceY", "tractor", "hitch.forceY"),
+)
+
+WHEELS = ("fl", "fr", "rl", "rr")
+
+#: Recorded variables (Real) per slave. The tractor's hitch.forceX/Y are the inputs as it saw them.
+RECORD = {
+    "tractor": ["speed", "sideSlipAngle", "yawRate", "position.x", "position.y", "heading",
+                "hitch.velocityX", "hitch.velocityY", "hitch.forceX", "hitch.forceY",
+                "force.x", "force.y", "derivative.speed"]
+               + [f"tire.{w}.{q}" for w in WHEELS for q in ("slip", "normalLoad", "tractiveForce")],
+    "implement": ["hitch.forceX", "hitch.forceY", "draft", "power"],
+}
+
+
+@dataclass
+class SystemCase:
+    """One system run: tractor inputs, implement parameters, time grid."""
+    name: str
+    steering_wheel_deg: float = 0.0
+    nominal_speed: float = 1.0
+    duration: float = 8.0
+    step: float = 0.01
+    tractor: Mapping[str, Any] = field(default_factory=dict)     # extra tractor start values (SI)
+    implement: Mapping[str, Any] = field(default_factory=dict)   # implement parameters
+
+    @property
+    def steps(self) -> int:
+        n = round(self.duration / self.step)
+        if n < 1 or not math.isclose(n * self.step, self.duration, rel_tol=1e-9):
+            raise ValueError(f"duration {self.duration} s is not a whole number of steps of {self.step} s")
+        return n
+
+    def start_values(self) -> dict[str, dict[str, Any]]:
+        """slave -> {variable: value} set before initialization."""
+        tractor = {"steeringWheelAngle": math.radians(self.steering_wheel_deg),
+                   "nominalSpeed": float(self.nominal_speed)}
+        tractor.update(self.tractor)
+        return {"tractor": tractor, "implement": dict(self.implement)}
+
+
+#: The cases the script runs by default.
+CASES = {
+    "straight": SystemCase("straight", steering_wheel_deg=0.0),
+    "straight_raised": SystemCase("straight_raised", steering_wheel_deg=0.0,
+                                  implement={"draft.engaged": False}),
+    "turn": SystemCase("turn", steering_wheel_deg=-250.0),
+}
+
+
+def fmu_paths(build: bool = True) -> dict[str, Path]:
+    """slave -> FMU path in build/ (``make`` runs first if one is missing and build is True)."""
+    get = paths.ensure_built if build else paths.fmu_path
+    return {slave: Path(get(FMU_NAMES[slave])) for slave in SLAVES}
+
+
+# --------------------------------------------------------------------------- fmpy master
+
+class _FmpySlave:
+    """One FMU instance plus libcosim-like caches: outputs read after each call, inputs pending."""
+
+    def __init__(self, name: str, fmu_path: Path, workdir: str):
+        from fmpy import extract, read_model_description
+        from fmpy.fmi2 import FMU2Slave
+
+        self.name = name
+        self.md = read_model_description(str(fmu_path), validate=False)
+        self.vars = {v.name: v for v in self.md.modelVariables}
+        unzipdir = extract(str(fmu_path), unzipdir=tempfile.mkdtemp(prefix=f"{name}_", dir=workdir))
+        self.fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=unzipdir,
+                             modelIdentifier=self.md.coSimulation.modelIdentifier,
+                             instanceName=name)
+        self.fmu.instantiate(loggingOn=False)
+        self.pending: dict[int, float] = {}    # input vr -> value to set before the next call
+        self.outputs: dict[str, float] = {}    # last values read
+
+    def vr(self, name: str) -> int:
+        return self.vars[name].valueReference
+
+    def set_start_values(self, values: Mapping[str, Any]) -> None:
+        for name, value in values.items():
+            var = self.vars[name]
+            if var.type == "Boolean":
+                self.fmu.setBoolean([var.valueReference], [bool(value)])
+            elif var.type in ("Integer", "Enumeration"):
+                self.fmu.setInteger([var.valueReference], [int(value)])
+            else:
+                self.fmu.setReal([var.valueReference], [float(value)])
+
+    def flush_inputs(self) -> None:
+        if self.pending:
+            vrs = list(self.pending)
+            self.fmu.setReal(vrs, [self.pending[v] for v in vrs])
+            self.pending.clear()
+
+    def read(self, names: Sequence[str]) -> None:
+        values = self.fmu.getReal([self.vr(n) for n in names])
+        self.outputs.update(zip(names, values))
+
+
+def _transfer(slaves: Mapping[str, _FmpySlave]) -> None:
+    for src, out, dst, inp in CONNECTIONS:
+        slaves[dst].pending[slaves[dst].vr(inp)] = slaves[src].outputs[out]
+
+
+def run_fmpy(case: SystemCase, fmus: Mapping[str, Path] | None = None) -> dict[str, np.ndarray]:
+    """Run ``case`` with the fmpy Jacobi master (module docstring); columns '<slave>.<var>'."""
+    fmus = fmus or fmu_paths()
+    workdir = tempfile.mkdtemp(prefix="system_sim_")
+    slaves: dict[str, _FmpySlave] = {}
+    reads = {s: sorted(set(RECORD[s]) | {c[1] for c in CONNECTIONS if c[0] == s}) for s in SLAVES}
+    try:
+        for s in SLAVES:
+            slaves[s] = _FmpySlave(s, Path(fmus[s]), workdir)
+        for s, values in case.start_values().items():
+            slaves[s].set_start_values(values)
+        for sl in slaves.values():
+            sl.fmu.setupExperiment(startTime=0.0)
+            sl.fmu.enterInitializationMode()
+            sl.read(reads[sl.name])
+        for _ in range(len(slaves)):            # propagate initial values, as libcosim does
+            for sl in slaves.values():
+                sl.flush_inputs()
+                sl.read(reads[sl.name])
+            _transfer(slaves)
+        for sl in slaves.values():
+            sl.flush_inputs()
+            sl.fmu.exitInitializationMode()
+            sl.read(reads[sl.name])
+        _transfer(slaves)
+
+        rows = [_row(0.0, slaves)]
+        for k in range(case.steps):
+            t, t_next = _time_point(k, case.step), _time_point(k + 1, case.step)
+            for sl in slaves.values():
+                sl.flush_inputs()
+                sl.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=t_next - t)
+                sl.read(reads[sl.name])
+            _transfer(slaves)
+            rows.append(_row(t_next, slaves))
+        for sl in slaves.values():
+            sl.fmu.terminate()
+    finally:
+        for sl in slaves.values():
+            try:
+                sl.fmu.freeInstance()
+            except Exception:  # an instance that failed to instantiate
+                pass
+        shutil.rmtree(workdir, ignore_errors=True)
+    return _columns(rows)
+
+
+def _time_point(k: int, step: float) -> float:
+    """Time of communication point k as libcosim computes it: an exact count of nanoseconds
+    converted to seconds (the step passed to doStep is the difference of two such points, so
+    it may differ from ``step`` in the last bit, as in libcosim)."""
+    return (k * round(step * 1e9)) / 1e9
+
+
+def _row(t: float, slaves: Mapping[str, _FmpySlave]) -> dict[str, float]:
+    row = {"time": t}
+    for s in SLAVES:
+        for name in RECORD[s]:
+            row[f"{s}.{name}"] = slaves[s].outputs[name]
+    return row
+
+
+def _columns(rows: Sequence[Mapping[str, float]]) -> dict[str, np.ndarray]:
+    return {key: np.array([r[key] for r in rows], dtype=float) for key in rows[0]}
+
+
+# --------------------------------------------------------------------------- libcosim master
+
+def osp_config_for(case: SystemCase, fmus: Mapping[str, Path] | None, workdir: str) -> Path:
+    """The OSP file to run: the repository's own when its FMU paths and step fit ``case``,
+    else a copy in ``workdir`` with this case's step and absolute FMU paths."""
+    ns = "http://opensimulationplatform.com/MSMI/OSPSystemStructure"
+    tree = ET.parse(OSP_CONFIG)
+    root = tree.getroot()
+    q = lambda tag: f"{{{ns}}}{tag}"  # noqa: E731
+    base = root.find(q("BaseStepSize"))
+    same_step = base is not None and math.isclose(float(base.text), case.step, rel_tol=1e-12)
+    sims = {s.get("name"): s for s in root.iter(q("Simulator"))}
+    same_fmus = fmus is None or all(
+        (OSP_CONFIG.parent / sims[s].get("source")).resolve() == Path(fmus[s]).resolve()
+        for s in SLAVES)
+    if same_step and same_fmus:
+        return OSP_CONFIG
+    ET.register_namespace("", ns)
+    base.text = repr(case.step)
+    for s in SLAVES:
+        sims[s].set("stepSize", repr(case.step))
+        src = Path(fmus[s]) if fmus is not None else OSP_CONFIG.parent / sims[s].get("source")
+        sims[s].set("source", str(src.resolve()))
+    path = Path(workdir) / "OspSystemStructure.xml"
+    tree.write(path, encoding="utf-8", xml_declaration=True)
+    return path
+
+
+def run_libcosim(case: SystemCase, fmus: Mapping[str, Path] | None = None,
+                 log_level: str = "ERROR") -> dict[str, np.ndarray]:
+    """Run ``case`` with libcosim's fixed-step master from the OSP system structure file."""
+    from libcosimpy.CosimEnums import CosimVariableType
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+    from libcosimpy.CosimObserver import CosimObserver
+
+    log_output_level(CosimLogLevel[log_level])
+    if fmus is None:
+        fmu_paths()   # build if missing; the OSP file points at build/
+    workdir = tempfile.mkdtemp(prefix="system_sim_osp_")
+    try:
+        execution = CosimExecution.from_osp_config_file(str(osp_config_for(case, fmus, workdir)))
+        index = {info.name.decode(): info.index for info in execution.slave_infos()}
+        variables = {s: {v.name.decode(): v for v in execution.slave_variables(index[s])}
+                     for s in SLAVES}
+        for s, values in case.start_values().items():
+            for name, value in values.items():
+                var = variables[s][name]
+                if var.type == CosimVariableType.BOOLEAN.value:
+                    ok = execution.boolean_initial_value(index[s], var.reference, bool(value))
+                elif var.type == CosimVariableType.INTEGER.value:
+                    ok = execution.integer_initial_value(index[s], var.reference, int(value))
+                else:
+                    ok = execution.real_initial_value(index[s], var.reference, float(value))
+                if not ok:
+                    raise RuntimeError(f"libcosim: cannot set the initial value of {s}.{name}")
+        observer = CosimObserver.create_last_value()
+        execution.add_observer(observer)
+        refs = {s: [variables[s][n].reference for n in RECORD[s]] for s in SLAVES}
+        rows = []
+        for _ in range(case.steps):
+            if not execution.step(1):
+                raise RuntimeError(f"libcosim: step failed: {execution.status()}")
+            row = {"time": execution.status().current_time * 1e-9}
+            for s in SLAVES:
+                for name, value in zip(RECORD[s], observer.last_real_values(index[s], refs[s])):
+                    row[f"{s}.{name}"] = value
+            rows.append(row)
+        del execution
+    finally:
+        shutil.rmtree(workdir, ignore_errors=True)
+    return _columns(rows)
+
+
+# --------------------------------------------------------------------------- comparison, output
+
+def compare(fmpy_result: Mapping[str, np.ndarray], cosim_result: Mapping[str, np.ndarray]
+            ) -> dict[str, float]:
+    """Largest |fmpy - libcosim| per column over the common time points (libcosim records
+    from the first step on, fmpy from t = 0)."""
+    t_f, t_c = fmpy_result["time"], cosim_result["time"]
+    offset = int(np.argmin(np.abs(t_f - t_c[0])))
+    n = min(len(t_f) - offset, len(t_c))
+    if not np.allclose(t_f[offset:offset + n], t_c[:n], rtol=0, atol=1e-9):
+        raise ValueError("the two results are not on the same time grid")
+    return {k: float(np.max(np.abs(fmpy_result[k][offset:offset + n] - cosim_result[k][:n])))
+            for k in fmpy_result if k != "time"}
+
+
+def write_csv(result: Mapping[str, np.ndarray], path: Path) -> Path:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    keys = list(result)
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(keys)
+        for i in range(len(result["time"])):
+            w.writerow([repr(float(result[k][i])) for k in keys])
+    return path
+
+
+def plot(results: Mapping[str, Mapping[str, Mapping[str, np.ndarray]]], path: Path) -> Path:
+    """results[case][master] -> one figure: path, drawbar pull, speed, slips."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(2, 2, figsize=(12, 9))
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for c, (case, by_master) in enumerate(results.items()):
+        col = colours[c % len(colours)]
+        for master, r in by_master.items():
+            style = dict(color=col, lw=1.8) if master == "fmpy" else \
+                dict(color=col, lw=0, marker="o", ms=3, markevery=max(1, len(r["time"]) // 25))
+            label = f"{case} ({master})"
+            t = r["time"]
+            ax[0, 0].plot(r["tractor.position.x"], r["tractor.position.y"], label=label, **style)
+            ax[0, 1].plot(t, -r["tractor.hitch.forceX"], label=label, **style)
+            ax[1, 0].plot(t, r["tractor.speed"], label=label, **style)
+            if master == "fmpy":
+                ax[1, 1].plot(t, r["tractor.tire.rl.slip"], color=col, lw=1.8, label=f"{case} rear left")
+                ax[1, 1].plot(t, r["tractor.tire.fl.slip"], color=col, lw=1.0, ls="--",
+                              label=f"{case} front left")
+    ax[0, 0].set(title="Path of the CG", xlabel="X [m]", ylabel="Y [m]")
+    ax[0, 0].set_aspect("equal", adjustable="datalim")
+    ax[0, 1].set(title="Drawbar pull (-hitch.forceX on the tractor)", xlabel="time [s]", ylabel="[N]")
+    ax[1, 0].set(title="Speed V", xlabel="time [s]", ylabel="[m/s]")
+    ax[1, 1].set(title="Tire slip", xlabel="time [s]", ylabel="i [1]")
+    for a in ax.flat:
+        a.grid(True, alpha=0.3)
+        a.legend(fontsize=7)
+    fig.suptitle("Tractor4WS + Implement (ASABE D497): fmpy master (lines) vs libcosim (markers)")
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def run_cases(case_names: Sequence[str] = tuple(CASES), masters: Sequence[str] = ("fmpy", "libcosim"),
+              out_dir: Path = OUT_DIR, duration: float | None = None, step: float | None = None,
+              make_plot: bool = True, fmus: Mapping[str, Path] | None = None) -> dict[str, Any]:
+    """Run the cases with the masters, write CSVs (and the PNG); returns results, max
+    differences per case and the written files."""
+    runners = {"fmpy": run_fmpy, "libcosim": run_libcosim}
+    results: dict[str, dict[str, dict[str, np.ndarray]]] = {}
+    diffs: dict[str, dict[str, float]] = {}
+    files: list[Path] = []
+    for name in case_names:
+        base = CASES[name]
+        case = SystemCase(base.name, base.steering_wheel_deg, base.nominal_speed,
+                          duration if duration is not None else base.duration,
+                          step if step is not None else base.step, base.tractor, base.implement)
+        results[name] = {m: runners[m](case, fmus) for m in masters}
+        for m, r in results[name].items():
+            files.append(write_csv(r, Path(out_dir) / f"{name}_{m}.csv"))
+        if "fmpy" in results[name] and "libcosim" in results[name]:
+            diffs[name] = compare(results[name]["fmpy"], results[name]["libcosim"])
+    if make_plot:
+        files.append(plot(results, Path(out_dir) / "system_sim.png"))
+    return {"results": results, "diffs": diffs, "files": files}
+
+
+def summary(result: Mapping[str, np.ndarray]) -> str:
+    last = {k: v[-1] for k, v in result.items()}
+    return (f"V {last['tractor.speed']:.4f} m/s, draft {last['implement.draft']:.1f} N, "
+            f"slip rl {last['tractor.tire.rl.slip']:.4f} fl {last['tractor.tire.fl.slip']:.4f}, "
+            f"yaw rate {math.degrees(last['tractor.yawRate']):.2f} deg/s, "
+            f"dV/dt {last['tractor.derivative.speed']:.2e} m/s2")
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--cases", nargs="+", choices=list(CASES), default=list(CASES))
+    ap.add_argument("--masters", nargs="+", choices=["fmpy", "libcosim"], default=["fmpy", "libcosim"])
+    ap.add_argument("--duration", type=float, default=None, help="simulated time per case [s]")
+    ap.add_argument("--step", type=float, default=None, help="communication step [s] (default 0.01)")
+    ap.add_argument("--out", type=Path, default=OUT_DIR, help="output directory (default out/system)")
+    ap.add_argument("--no-plot", action="store_true")
+    ap.add_argument("--tolerance", type=float, default=1e-9,
+                    help="largest |fmpy - libcosim| accepted (exit status 1 beyond it)")
+    args = ap.parse_args(argv)
+    run = run_cases(args.cases, args.masters, args.out, args.duration, args.step, not args.no_plot)
+    status = 0
+    for name, by_master in run["results"].items():
+        for m, r in by_master.items():
+            print(f"{name:16s} {m:9s} t = {r['time'][-1]:.2f} s: {summary(r)}")
+        if name in run["diffs"]:
+            worst = max(run["diffs"][name].items(), key=lambda kv: kv[1])
+            verdict = "ok" if worst[1] <= args.tolerance else "MISMATCH"
+            print(f"{name:16s} max |fmpy - libcosim| = {worst[1]:.3e} ({worst[0]}): {verdict}")
+            status |= worst[1] > args.tolerance
+    for f in run["files"]:
+        print(f"wrote {f}")
+    return int(status)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
