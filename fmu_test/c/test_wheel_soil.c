@@ -121,10 +121,80 @@ static void slip_grid(double *sl, int *n)
     *n = m;
 }
 
+/* An independent, deliberately plain evaluation of eqs. (4)-(21) from the library's `a` and
+ * theta0: composite Simpson with 2000 panels per piece, pieces split at 0 and theta0. */
+typedef struct Independent { double W, H, R, S, T; } Independent;
+
+static double ind_tau(const SoilParams *s, double sig, double j)
+{
+    double m = (s->c + sig * tan(s->phi)) * (1.0 - exp(-fabs(j) / s->K));
+    return j < 0.0 ? -m : m;
+}
+
+static void ind_integrand(const WheelGeom *g, const SoilParams *s, const WheelContact *c,
+                          double i, double alpha, double a, double th0, double th, double *v)
+{
+    double r = g->r, t1 = c->theta1, t2 = c->theta2;
+    double sig = a * (th - t1) * (th - t2);
+    double j, tau, jl, taul;
+    int front;
+    if (i >= 0.0) {
+        j = r * ((t1 - th) - (1.0 - i) * (sin(t1) - sin(th)));
+        front = 1;
+    } else if (th >= th0) {
+        double kp = ((1.0 - i) * (sin(t1) - sin(th0)) / (t1 - th0) - 1.0) / (1.0 - i);
+        j = r * ((t1 - th) * (1.0 + (1.0 - i) * kp) - (1.0 - i) * (sin(t1) - sin(th)));
+        front = 1;
+    } else {
+        j = r * ((th0 - th) - (1.0 - i) * (sin(th0) - sin(th)));
+        front = 0;
+    }
+    tau = ind_tau(s, sig, j);
+    jl = r * (1.0 - i) * tan(alpha) * (t1 - th);
+    taul = -ind_tau(s, sig, jl);
+    v[0] = sig * cos(th) + tau * sin(th);                        /* W, eqs. (15)-(16) */
+    v[1] = (front ? tau * cos(th) : 0.0) - (th < 0.0 ? sig * sin(th) : 0.0);   /* H */
+    v[2] = -((th > 0.0 ? sig * sin(th) : 0.0) - (front ? 0.0 : tau * cos(th))); /* R */
+    v[3] = taul;                                                  /* S, eq. (21) */
+    v[4] = r * tau;                                               /* T / (r b) */
+}
+
+static Independent independent(const WheelGeom *g, const SoilParams *s, const WheelContact *c,
+                               double i, double alpha, double a, double th0)
+{
+    double cuts[4];
+    int ncut = 0, p, k, q;
+    double sum[5] = {0, 0, 0, 0, 0};
+    Independent out;
+    cuts[ncut++] = c->theta2;
+    cuts[ncut++] = 0.0;
+    if (i < 0.0 && th0 > 0.0 && th0 < c->theta1) cuts[ncut++] = th0;
+    cuts[ncut++] = c->theta1;
+    for (p = 0; p + 1 < ncut; ++p) {
+        const int N = 2000;
+        double lo = cuts[p], hi = cuts[p + 1], h = (hi - lo) / N;
+        for (k = 0; k <= N; ++k) {
+            double v[5], wgt = (k == 0 || k == N) ? 1.0 : ((k % 2) ? 4.0 : 2.0);
+            double th = lo + k * h;
+            /* keep each piece on its own side of a kink */
+            if (k == 0) th = lo + 1e-15 * (hi - lo);
+            if (k == N) th = hi - 1e-15 * (hi - lo);
+            ind_integrand(g, s, c, i, alpha, a, th0, th, v);
+            for (q = 0; q < 5; ++q) sum[q] += wgt * h / 3.0 * v[q];
+        }
+    }
+    out.W = g->r * g->b * sum[0];
+    out.H = g->r * g->b * sum[1];
+    out.R = g->r * g->b * sum[2];
+    out.S = g->r * g->b * sum[3];
+    out.T = g->r * g->b * sum[4];
+    return out;
+}
+
 static void test_load_balance(void)
 {
-    double sl[64], maxdev = 0.0;
-    int ns, il, is, ia, count = 0;
+    double sl[64], maxdev = 0.0, maxW = 0.0, maxF = 0.0;
+    int ns, il, is, ia, count = 0, ncheck = 0;
     WheelGeom geoms[2] = {{0.55, 0.28}, {0.40, 0.20}};
     int ig;
     char what[160];
@@ -142,10 +212,24 @@ static void test_load_balance(void)
                     wheel_forces(&geoms[ig], &s, &c, sl[is], ia * DEG, &f);
                     maxdev = fmax(maxdev, fabs(f.W - loads[il]) / loads[il]);
                     ++count;
+                    if ((is + ia / 5 + il) % 3 == 0) {   /* a third of the grid, independently */
+                        Independent x = independent(&geoms[ig], &s, &c, sl[is], ia * DEG, f.a,
+                                                    f.theta0);
+                        maxW = fmax(maxW, fabs(x.W - loads[il]) / loads[il]);
+                        maxF = fmax(maxF, rel_dev(f.H, x.H, 1e-3));
+                        maxF = fmax(maxF, rel_dev(f.R, x.R, 1e-3));
+                        maxF = fmax(maxF, rel_dev(f.S, x.S, 1e-3));
+                        maxF = fmax(maxF, rel_dev(f.T, x.T, 1e-3));
+                        ++ncheck;
+                    }
                 }
         }
-    snprintf(what, sizeof what, "max |W_integral - W|/W over %d cases", count);
+    snprintf(what, sizeof what, "library's own W = a A + B vs input, %d cases", count);
     check(maxdev <= 1e-6, what, maxdev, 0.0);
+    snprintf(what, sizeof what, "W re-integrated independently (Simpson) vs input, %d cases", ncheck);
+    check(maxW <= 1e-6, what, maxW, 0.0);
+    snprintf(what, sizeof what, "H, R, S, T vs the independent integration, %d cases", ncheck);
+    check(maxF <= 1e-5, what, maxF, 0.0);
 }
 
 /* ---------------------------------------------------------------------------------- */
@@ -191,7 +275,7 @@ static void soil_polynomial(SoilParams *s)
 static void test_quadrature(void)
 {
     WheelGeom rear = {0.55, 0.28}, front = {0.40, 0.20};
-    SoilParams s, sp, sk;
+    SoilParams s, sp, sk, sk3;
     int count = 0, n;
     double d;
     char what[160];
@@ -200,13 +284,16 @@ static void test_quadrature(void)
     soil_polynomial(&sp);
     soil_default(&sk);
     sk.K = 0.01;
-    for (n = 4; n <= 16; n += 2) {
+    soil_default(&sk3);
+    sk3.K = 0.003;   /* the paper's measured 0.3 cm (section 3.3), which it rejected */
+    for (n = 4; n <= 24; n += 2) {
         int cnt = 0;
         double dr = compare_rules(&rear, &s, n, &cnt);
         double df = compare_rules(&front, &s, n, &cnt);
         double dk = compare_rules(&rear, &sk, n, &cnt);
-        printf("  info: %2d nodes/segment: max rel dev rear %.3g, front %.3g, rear K=1 cm %.3g\n",
-               n, dr, df, dk);
+        double dk3 = compare_rules(&rear, &sk3, n, &cnt);
+        printf("  info: %2d nodes/segment: max rel dev rear %.3g, front %.3g, rear K=1 cm %.3g,"
+               " rear K=3 mm %.3g\n", n, dr, df, dk, dk3);
     }
     d = compare_rules(&rear, &s, 0, &count);
     snprintf(what, sizeof what, "default rule, rear wheel, default soil (%d cases)", count);

@@ -100,6 +100,21 @@ static double sinkage_residual(double th1, void *vctx)
     return soil_pressure(x->s, x->b, Z) * 2.0 * x->s->aw * x->b * x->r * th1 - x->W;
 }
 
+/* Where the bracketing of eq. (23) starts. Bekker: the small-angle root, Z ~ r theta1^2 / 2 in
+ * W = (kc/b + kphi) Z^n 2 a_w b r theta1, a lower bound of the true theta1 (the exact Z is
+ * smaller), so the bracket is usually [guess, 2 guess]. Otherwise a fixed small angle. */
+static double sinkage_start(const WheelGeom *g, const SoilParams *s, double W)
+{
+    double k, t;
+    if (s->sinkage_model != SINKAGE_BEKKER) return theta1_start;
+    k = s->kc / g->b + s->kphi;
+    if (!(k > 0.0) || !(s->n >= 0.0)) return theta1_start;
+    t = pow(W / (2.0 * s->aw * g->b * g->r * k * pow(0.5 * g->r, s->n)), 1.0 / (2.0 * s->n + 1.0));
+    if (!(t > theta1_min)) return theta1_min;
+    if (!(t < 0.5 * theta1_max)) return theta1_start;
+    return t;
+}
+
 static void contact_zero(double W, int status, WheelContact *c)
 {
     c->W = isfinite(W) ? W : 0.0;
@@ -130,7 +145,7 @@ int wheel_contact(const WheelGeom *g, const SoilParams *s, double W, WheelContac
      * may turn down beyond its data, so take the first crossing going up in theta1: from a
      * start angle scan up (doubling) for the first residual >= 0, or, if the residual is
      * already >= 0 there, halve down for a residual < 0. */
-    lo = theta1_start;
+    lo = sinkage_start(g, s, W);
     flo = sinkage_residual(lo, &ctx);
     if (isnan(flo)) {
         contact_zero(0.0, WS_BAD_INPUT, c);
