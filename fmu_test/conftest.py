@@ -1,0 +1,55 @@
+"""Session fixtures: the built FMUs (built on demand with `make`), the shared reference data.
+
+The FMUs come from build/ (``make`` builds them; t4ws.paths.ensure_built runs it when one is
+missing). The reference data live in ../shared/reference beside the clone; tests that need
+them skip with the reason when that folder is absent.
+"""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pytest
+
+from t4ws import paths
+
+REPO_ROOT = paths.REPO_ROOT
+SHARED_REFERENCE = REPO_ROOT.parent / "shared" / "reference"
+
+# fmpy.build runs `cmake`: make the venv's pinned one findable even without a system cmake.
+_venv_bin = REPO_ROOT / ".venv" / "bin"
+if _venv_bin.is_dir():
+    os.environ["PATH"] = f"{_venv_bin}{os.pathsep}{os.environ.get('PATH', '')}"
+
+
+@pytest.fixture(scope="session")
+def build_dir() -> Path:
+    return paths.BUILD_DIR
+
+
+@pytest.fixture(scope="session")
+def rigid_wheel_fmu() -> Path:
+    """build/RigidWheelSoil.fmu, built if missing."""
+    return paths.ensure_built("RigidWheelSoil")
+
+
+@pytest.fixture(scope="session")
+def implement_fmu() -> Path:
+    """build/Implement.fmu, built if missing."""
+    return paths.ensure_built("Implement")
+
+
+@pytest.fixture(scope="session")
+def reference_dir() -> Path:
+    if not SHARED_REFERENCE.is_dir():
+        pytest.skip(f"reference data not found at {SHARED_REFERENCE} "
+                    "(the shared/ folder belongs beside the clone)")
+    return SHARED_REFERENCE
+
+
+@pytest.fixture(scope="session")
+def wheel_reference_csv(reference_dir) -> Path:
+    path = reference_dir / "wheel_reference.csv"
+    if not path.is_file():
+        pytest.skip(f"{path} not found")
+    return path
