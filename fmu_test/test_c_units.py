@@ -1,0 +1,31 @@
+"""The C unit tests: every fmu_test/c/test_*.c is built by `make` into build/<name> and must
+exit with status 0. Each gets the shared wheel reference table as argv[1] when it exists.
+"""
+from __future__ import annotations
+
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from conftest import REPO_ROOT, SHARED_REFERENCE
+from t4ws import paths
+
+C_TESTS = sorted(p.stem for p in (REPO_ROOT / "fmu_test" / "c").glob("test_*.c"))
+
+
+@pytest.fixture(scope="session")
+def built_c_tests(rigid_wheel_fmu) -> Path:
+    """The build dir, after `make` (which ensure_built ran for the FMU) built the C tests."""
+    return paths.BUILD_DIR
+
+
+@pytest.mark.parametrize("name", C_TESTS)
+def test_c_unit_test_exits_with_status_0(built_c_tests, name):
+    exe = built_c_tests / name
+    assert exe.is_file(), f"{exe} was not built: is {name}.c in CMake's glob?"
+    reference = SHARED_REFERENCE / "wheel_reference.csv"
+    args = [str(exe)] + ([str(reference)] if reference.is_file() else [])
+    done = subprocess.run(args, capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, (f"{name} exited with {done.returncode}\n"
+                                  f"stdout:\n{done.stdout[-4000:]}\nstderr:\n{done.stderr[-4000:]}")
