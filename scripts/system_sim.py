@@ -115,7 +115,7 @@ CASES = {
     "straight": SystemCase("straight", steering_wheel_deg=0.0),
     "straight_raised": SystemCase("straight_raised", steering_wheel_deg=0.0,
                                   implement={"draft.engaged": False}),
-    "turn": SystemCase("turn", steering_wheel_deg=-250.0),
+    "turn": SystemCase("turn", steering_wheel_deg=-250.0, duration=16.0),
 }
 
 
