@@ -140,6 +140,18 @@ int driveline_axle_slips(const WheelGeom *g, const SoilParams *s,
         return status;
     }
 
+    if (c.vf_l == c.vf_r && cl->W == cr->W && cl->Z == cr->Z && c.vf_l > 0.0
+        && c.vf_l < c.two_vc * (1.0 - WS_SLIP_MIN) * 0.5) {
+        /* both sides alike (straight ahead): by symmetry u = 1/2 under either rule, exactly,
+         * and left and right keep identical slips (no solver rounding to break symmetry) */
+        out->i_l = out->i_r = clamp_slip(1.0 - c.vf_l / vc_axle);
+        out->u = 0.5;
+        out->vc_l = out->vc_r = vc_axle;
+        out->evals = 0;
+        out->status = out->i_l == 1.0 - c.vf_l / vc_axle ? DL_OK : DL_SLIP_SATURATED;
+        return out->status;
+    }
+
     /* legal domain: 0 < u < 1, both slips >= WS_SLIP_MIN (eqs. (27)-(30) solved for u) */
     lo = DL_U_EDGE;
     hi = 1.0 - DL_U_EDGE;

@@ -1,0 +1,652 @@
+/* Standalone checks of the tractor physics (steering.c, driveline.c, tractor.c on top of
+ * wheel_soil.c): the reference steady turns, the steady-state balances, the symmetries,
+ * eqs. (33) at t = 0, the phase-change identity 4WS == 2WS, the differential rules and the
+ * robustness cases. Prints every check; exits non-zero on any failure.
+ *
+ *   gcc -std=c99 -O2 -Isources/physics fmu_test/c/test_tractor.c \
+ *       sources/physics/[a-z]*.c -lm -o test_tractor
+ *   ./test_tractor /work/shared/reference/tractor_reference.csv
+ */
+#include "tractor.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define PI 3.14159265358979323846
+#define DEG (PI / 180.0)
+
+static int failures = 0;
+
+static void check(int ok, const char *what, double got, double want)
+{
+    printf("%s %-66s got %-14.8g want %.8g\n", ok ? "PASS" : "FAIL", what, got, want);
+    if (!ok) ++failures;
+}
+
+static void check_true(int ok, const char *what)
+{
+    printf("%s %s\n", ok ? "PASS" : "FAIL", what);
+    if (!ok) ++failures;
+}
+
+static int close_to(double got, double want, double rel, double abs_tol)
+{
+    return fabs(got - want) <= rel * fabs(want) + abs_tol;
+}
+
+static TractorInputs inputs(double steer_deg, double speed)
+{
+    TractorInputs in;
+    in.steering_wheel_angle = steer_deg * DEG;
+    in.nominal_speed = speed;
+    in.hitch_force_x = 0.0;
+    in.hitch_force_y = 0.0;
+    return in;
+}
+
+/* init, then n steps of h; returns the OR of all status bits */
+static unsigned simulate(const TractorParams *p, const TractorInputs *in, int n, double h,
+                         TractorState *st, TractorOutputs *out)
+{
+    unsigned s = tractor_init(p, in, st, out);
+    int k;
+    for (k = 0; k < n; ++k) s |= tractor_step(p, in, st, h, out);
+    return s;
+}
+
+static int outputs_finite(const TractorOutputs *o)
+{
+    const double *d = &o->speed;
+    size_t k, n = (size_t)(&o->moment_z - &o->speed) + 1;
+    int w;
+    for (k = 0; k < n; ++k)
+        if (!isfinite(d[k])) return 0;
+    for (w = 0; w < TIRE_COUNT; ++w) {
+        const TireOutputs *t = &o->tire[w];
+        double v[] = { t->steer_angle, t->side_slip_angle, t->slip, t->normal_load, t->thrust,
+                       t->rolling_resistance, t->tractive_force, t->lateral_force, t->sinkage,
+                       t->entry_angle, t->exit_angle, t->transition_angle, t->torque,
+                       t->long_velocity, t->circ_speed };
+        for (k = 0; k < sizeof v / sizeof v[0]; ++k)
+            if (!isfinite(v[k])) return 0;
+    }
+    return 1;
+}
+
+/* ---------------------------------------------------------------------------------------- */
+/* The reference steady turns */
+
+#define MAX_COLS 40
+static const char *const tire_names[TIRE_COUNT] = { "fl", "fr", "rl", "rr" };
+
+static double tire_value(const TireOutputs *t, const char *field)
+{
+    if (!strcmp(field, "normalLoad_N")) return t->normal_load;
+    if (!strcmp(field, "slip")) return t->slip;
+    if (!strcmp(field, "sideSlipAngle_deg")) return t->side_slip_angle / DEG;
+    if (!strcmp(field, "tractiveForce_N")) return t->tractive_force;
+    if (!strcmp(field, "lateralForce_N")) return t->lateral_force;
+    return NAN;
+}
+
+static double column_value(const TractorOutputs *o, const char *col)
+{
+    int w;
+    if (!strcmp(col, "speed_mps")) return o->speed;
+    if (!strcmp(col, "sideSlipAngle_deg")) return o->side_slip_angle / DEG;
+    if (!strcmp(col, "yawRate_degps")) return o->yaw_rate / DEG;
+    for (w = 0; w < TIRE_COUNT; ++w) {
+        size_t n = strlen(tire_names[w]);
+        if (!strncmp(col, tire_names[w], n) && col[n] == '.') return tire_value(&o->tire[w], col + n + 1);
+    }
+    return NAN;
+}
+
+static void steady_state_balances(const TractorParams *p, const TractorOutputs *o,
+                                  const char *label)
+{
+    double fx = 0.0, fy = 0.0, mz = 0.0, load = 0.0, along, normal, mg;
+    double x[TIRE_COUNT], y[TIRE_COUNT], lf = p->cg_ratio * p->wheelbase, lr = p->wheelbase - lf;
+    char what[160];
+    int w;
+    x[0] = x[1] = lf; x[2] = x[3] = -lr;
+    y[0] = 0.5 * p->tread_front; y[1] = -y[0]; y[2] = 0.5 * p->tread_rear; y[3] = -y[2];
+    for (w = 0; w < TIRE_COUNT; ++w) {
+        const TireOutputs *t = &o->tire[w];
+        double d = t->steer_angle;
+        double tx = t->tractive_force * cos(d) + t->lateral_force * sin(d);
+        double ty = -t->tractive_force * sin(d) + t->lateral_force * cos(d);
+        fx += tx; fy += ty; mz += x[w] * ty - y[w] * tx;
+        load += t->normal_load;
+    }
+    along = fx * cos(o->side_slip_angle) + fy * sin(o->side_slip_angle);
+    normal = -fx * sin(o->side_slip_angle) + fy * cos(o->side_slip_angle);
+    mg = p->mass * TRACTOR_GRAVITY;
+    snprintf(what, sizeof what, "%s steady: |dV/dt| [m/s^2]", label);
+    check(fabs(o->speed_dot) < 1e-9, what, o->speed_dot, 0.0);
+    snprintf(what, sizeof what, "%s steady: |dbeta/dt| [rad/s]", label);
+    check(fabs(o->side_slip_angle_dot) < 1e-9, what, o->side_slip_angle_dot, 0.0);
+    snprintf(what, sizeof what, "%s steady: |domega/dt| [rad/s^2]", label);
+    check(fabs(o->yaw_rate_dot) < 1e-9, what, o->yaw_rate_dot, 0.0);
+    snprintf(what, sizeof what, "%s steady: tire forces along the path [N]", label);
+    check(fabs(along) < 1e-6, what, along, 0.0);
+    snprintf(what, sizeof what, "%s steady: tire forces along the CG normal = m V omega [N]", label);
+    check(close_to(normal, p->mass * o->speed * o->yaw_rate, 1e-9, 1e-6), what, normal,
+          p->mass * o->speed * o->yaw_rate);
+    snprintf(what, sizeof what, "%s steady: tire yaw moment [N m]", label);
+    check(fabs(mz) < 1e-6, what, mz, 0.0);
+    snprintf(what, sizeof what, "%s steady: summed tire forces = reported force sums [N]", label);
+    check(fabs(fx - o->force_x) + fabs(fy - o->force_y) + fabs(mz - o->moment_z) < 1e-9, what,
+          fabs(fx - o->force_x) + fabs(fy - o->force_y) + fabs(mz - o->moment_z), 0.0);
+    snprintf(what, sizeof what, "%s: sum of normal loads = m g [N]", label);
+    check(close_to(load, mg, 1e-13, 0.0), what, load, mg);
+    snprintf(what, sizeof what, "%s: a = V omega (-sin(beta), cos(beta)) at steady state [m/s^2]", label);
+    check(close_to(o->acceleration_y, o->speed * o->yaw_rate * cos(o->side_slip_angle), 1e-9, 1e-12)
+          && close_to(o->acceleration_x, -o->speed * o->yaw_rate * sin(o->side_slip_angle), 1e-9, 1e-12),
+          what, o->acceleration_y, o->speed * o->yaw_rate * cos(o->side_slip_angle));
+    snprintf(what, sizeof what, "%s: turning centre x_c = -V sin(beta)/omega [m]", label);
+    check(o->turning_centre_x == -o->speed * sin(o->side_slip_angle) / o->yaw_rate
+          && o->turning_centre_y == o->speed * cos(o->side_slip_angle) / o->yaw_rate
+          && o->turning_radius == o->speed / fabs(o->yaw_rate), what, o->turning_centre_x,
+          -o->speed * sin(o->side_slip_angle) / o->yaw_rate);
+}
+
+static void reference_cases(const char *path)
+{
+    FILE *f = fopen(path, "r");
+    char line[4096], *cols[MAX_COLS], header[4096];
+    int ncols = 0, row = 0;
+    double worst_all = 0.0;
+
+    if (!f) {
+        printf("FAIL cannot open %s\n", path);
+        ++failures;
+        return;
+    }
+    if (!fgets(header, sizeof header, f)) { fclose(f); ++failures; return; }
+    header[strcspn(header, "\r\n")] = 0;
+    for (cols[ncols] = strtok(header, ","); cols[ncols] && ncols < MAX_COLS - 1;
+         cols[++ncols] = strtok(NULL, ","))
+        ;
+    while (fgets(line, sizeof line, f)) {
+        char *field[MAX_COLS], label[96];
+        int n = 0, c;
+        TractorParams p;
+        TractorInputs in;
+        TractorState st;
+        TractorOutputs o;
+        double worst = 0.0;
+        const char *worst_col = "";
+        unsigned seen;
+
+        line[strcspn(line, "\r\n")] = 0;
+        if (!line[0]) continue;
+        for (field[n] = strtok(line, ","); field[n] && n < MAX_COLS - 1; field[++n] = strtok(NULL, ","))
+            ;
+        if (n != ncols) { printf("FAIL row %d has %d fields, header %d\n", row, n, ncols); ++failures; continue; }
+        tractor_default(&p);
+        p.steering_mode = !strcmp(field[0], "twoWheel") ? STEER_TWO_WHEEL : STEER_FOUR_WHEEL;
+        p.cg_ratio = atof(field[3]);
+        in = inputs(atof(field[1]), atof(field[2]));
+        seen = simulate(&p, &in, 600, 0.01, &st, &o);   /* 6 s at 0.01 s */
+        snprintf(label, sizeof label, "%s %+g deg %g m/s", field[0], atof(field[1]), atof(field[2]));
+        printf("---- reference %s after 6 s (status seen 0x%x)\n", label, seen);
+        for (c = 4; c < ncols; ++c) {
+            double want = atof(field[c]), got = column_value(&o, cols[c]);
+            double dev = fabs(got - want) / fabs(want);
+            printf("     %-24s got %-14.8g ref %-14.8g rel dev %.2e\n", cols[c], got, want, dev);
+            if (!(dev <= worst)) { worst = dev; worst_col = cols[c]; }
+        }
+        {
+            char what[160];
+            snprintf(what, sizeof what, "%s: worst column (%s) within 0.5 %%", label, worst_col);
+            check(worst <= 5e-3, what, worst, 0.0);
+        }
+        if (worst > worst_all) worst_all = worst;
+        steady_state_balances(&p, &o, label);
+        ++row;
+    }
+    fclose(f);
+    check(row == 4, "reference rows read", row, 4);
+    printf("     worst relative deviation over all reference columns: %.2e\n", worst_all);
+}
+
+/* ---------------------------------------------------------------------------------------- */
+
+static void steering_checks(void)
+{
+    TractorParams p;
+    SteeringParams sp;
+    SteerAngles a, b;
+    double lf, L;
+    int w, ok;
+
+    tractor_default(&p);
+    lf = p.cg_ratio * p.wheelbase;
+    L = p.wheelbase;
+    sp.mode = STEER_FOUR_WHEEL; sp.ratio = p.steering_ratio; sp.rear_gain = p.rear_gain;
+    sp.theta_c = p.phase_change_angle; sp.lock = p.steering_lock;
+    sp.lf = lf; sp.lr = L - lf; sp.tf = p.tread_front; sp.tr = p.tread_rear;
+
+    steering_angles(&sp, -250.0 * DEG, &a);
+    check(a.delta_f == -250.0 * DEG / 9.0, "steering: delta_f = theta_sw / N_s", a.delta_f, -250.0 * DEG / 9.0);
+    check(close_to(a.delta_r, a.delta_f * 0.25 * (1.0 - 250.0 / 200.0), 1e-15, 0.0),
+          "steering: 4WS rear mean angle, opposite phase beyond theta_c", a.delta_r,
+          a.delta_f * 0.25 * (1.0 - 250.0 / 200.0));
+    check_true(a.delta[0] < a.delta[1] && a.delta[1] < 0.0 && a.delta[2] > 0.0 && a.delta[2] > a.delta[3],
+               "steering: left turn -250 deg: fronts negative (inner larger), rears positive (inner larger)");
+    {
+        /* every axle line passes through one point: intersect fl's line with the others' */
+        double xw[4], yw[4], xc, yc, err = 0.0;
+        xw[0] = xw[1] = lf; xw[2] = xw[3] = lf - L;
+        yw[0] = yw[2] = 0.55; yw[1] = yw[3] = -0.55;
+        /* centre on the virtual wheels' lines: y_c = -L/(tan df - tan dr), x_c = l_f + y_c tan df */
+        yc = -L / (tan(a.delta_f) - tan(a.delta_r));
+        xc = lf + yc * tan(a.delta_f);
+        for (w = 0; w < 4; ++w) err = fmax(err, fabs(tan(a.delta[w]) - (xw[w] - xc) / (yw[w] - yc)));
+        check(err < 1e-14, "steering: Ackermann, all four axle lines through the centre", err, 0.0);
+    }
+    steering_angles(&sp, 250.0 * DEG, &b);
+    ok = 1;
+    for (w = 0; w < 4; ++w) ok &= b.delta[w] == -a.delta[w ^ 1];
+    check_true(ok, "steering: +250 deg is the exact mirror of -250 deg (left/right swapped)");
+    steering_angles(&sp, 0.0, &a);
+    check_true(a.delta[0] == 0.0 && a.delta[1] == 0.0 && a.delta[2] == 0.0 && a.delta[3] == 0.0,
+               "steering: straight ahead, all angles 0");
+    sp.rear_gain = 1.0 / (1.0 - 100.0 / 200.0);   /* delta_r = delta_f at 100 deg: crab */
+    steering_angles(&sp, -100.0 * DEG, &a);
+    check_true(a.delta_r == a.delta_f && a.delta[0] == a.delta_f && a.delta[3] == a.delta_f,
+               "steering: parallel axle lines (crab) give every wheel the common angle");
+    sp.rear_gain = p.rear_gain;
+    steering_angles(&sp, -200.0 * DEG, &a);
+    sp.mode = STEER_TWO_WHEEL;
+    steering_angles(&sp, -200.0 * DEG, &b);
+    ok = 1;
+    for (w = 0; w < 4; ++w) ok &= a.delta[w] == b.delta[w];
+    check_true(ok, "steering: at |theta_sw| = theta_c the 4WS angles equal the 2WS ones exactly");
+    check_true(b.delta[2] == 0.0 && b.delta[3] == 0.0, "steering: 2WS rear angles 0");
+    steering_angles(&sp, -1000.0 * DEG, &a);
+    check_true((a.status & STEER_LOCK_CLAMPED) && a.theta_sw == -p.steering_lock,
+               "steering: beyond the lock: lock used, STEER_LOCK_CLAMPED");
+    steering_angles(&sp, NAN, &a);
+    check_true((a.status & STEER_BAD_INPUT) && a.delta[0] == 0.0, "steering: NaN angle -> straight, STEER_BAD_INPUT");
+}
+
+static void initial_values(void)
+{
+    TractorParams p;
+    TractorInputs in = inputs(-250.0, 1.0);
+    TractorState st;
+    TractorOutputs o;
+    double lf, lr, gf, gr, beta, omega;
+    int mode;
+
+    for (mode = STEER_TWO_WHEEL; mode <= STEER_FOUR_WHEEL; ++mode) {
+        tractor_default(&p);
+        p.steering_mode = mode;
+        tractor_init(&p, &in, &st, &o);
+        lf = p.cg_ratio * p.wheelbase;
+        lr = p.wheelbase - lf;
+        gf = -(o.tire[TIRE_FL].steer_angle + o.tire[TIRE_FR].steer_angle) / 2.0;   /* eq. (32) */
+        gr = -(o.tire[TIRE_RL].steer_angle + o.tire[TIRE_RR].steer_angle) / 2.0;
+        beta = atan((lf * tan(gr) + lr * tan(gf)) / (lf + lr));                    /* eq. (33) */
+        omega = 1.0 * (tan(gf) * cos(beta) - sin(beta)) / lf;
+        check(o.side_slip_angle == beta, mode == 1 ? "init 2WS: beta = eq. (33) exactly" : "init 4WS: beta = eq. (33) exactly", o.side_slip_angle, beta);
+        check(o.yaw_rate == omega, mode == 1 ? "init 2WS: omega = eq. (33) exactly" : "init 4WS: omega = eq. (33) exactly", o.yaw_rate, omega);
+        check_true(o.speed == 1.0 && o.position_x == 0.0 && o.position_y == 0.0 && o.heading == 0.0,
+                   "init: V = v_n, position and heading 0");
+        check_true(outputs_finite(&o) && o.tire[0].normal_load > 0.0 && o.tire[0].thrust != 0.0,
+                   "init: tire forces computed for the outputs");
+    }
+}
+
+static void phase_change_identity(void)
+{
+    TractorParams p2, p4;
+    TractorInputs in = inputs(-200.0, 1.0);
+    TractorState s2, s4;
+    TractorOutputs o2, o4;
+    int w, same;
+    tractor_default(&p2); p2.steering_mode = STEER_TWO_WHEEL;
+    tractor_default(&p4); p4.steering_mode = STEER_FOUR_WHEEL;
+    simulate(&p2, &in, 300, 0.01, &s2, &o2);
+    simulate(&p4, &in, 300, 0.01, &s4, &o4);
+    same = o2.speed == o4.speed && o2.side_slip_angle == o4.side_slip_angle
+        && o2.yaw_rate == o4.yaw_rate && o2.position_x == o4.position_x
+        && o2.position_y == o4.position_y && o2.heading == o4.heading;
+    for (w = 0; w < TIRE_COUNT; ++w)
+        same &= o2.tire[w].steer_angle == o4.tire[w].steer_angle
+             && o2.tire[w].slip == o4.tire[w].slip
+             && o2.tire[w].lateral_force == o4.tire[w].lateral_force
+             && o2.tire[w].tractive_force == o4.tire[w].tractive_force;
+    check_true(same, "theta_sw = -theta_c: 4WS and 2WS identical (bitwise) after 3 s");
+}
+
+static void mirror_and_straight(void)
+{
+    TractorParams p;
+    TractorInputs left = inputs(-300.0, 1.5), right = inputs(300.0, 1.5), straight = inputs(0.0, 1.5);
+    TractorState sl, sr, ss;
+    TractorOutputs ol, or_, os;
+    double dev = 0.0;
+    int w;
+    tractor_default(&p);
+    simulate(&p, &left, 300, 0.01, &sl, &ol);
+    simulate(&p, &right, 300, 0.01, &sr, &or_);
+    dev = fmax(dev, fabs(ol.speed - or_.speed));
+    dev = fmax(dev, fabs(ol.side_slip_angle + or_.side_slip_angle));
+    dev = fmax(dev, fabs(ol.yaw_rate + or_.yaw_rate));
+    dev = fmax(dev, fabs(ol.position_x - or_.position_x));
+    dev = fmax(dev, fabs(ol.position_y + or_.position_y));
+    dev = fmax(dev, fabs(ol.heading + or_.heading));
+    check(dev < 1e-9, "mirror: right turn = left turn with beta, omega, Y, psi negated", dev, 0.0);
+    dev = 0.0;
+    for (w = 0; w < TIRE_COUNT; ++w) {
+        const TireOutputs *a = &ol.tire[w], *b = &or_.tire[w ^ 1];
+        dev = fmax(dev, fabs(a->normal_load - b->normal_load) * 1e-3);
+        dev = fmax(dev, fabs(a->slip - b->slip));
+        dev = fmax(dev, fabs(a->side_slip_angle + b->side_slip_angle));
+        dev = fmax(dev, fabs(a->steer_angle + b->steer_angle));
+        dev = fmax(dev, fabs(a->tractive_force - b->tractive_force) * 1e-3);
+        dev = fmax(dev, fabs(a->lateral_force + b->lateral_force) * 1e-3);
+    }
+    check(dev < 1e-8, "mirror: left/right tires swap (loads, slips, forces; angles negated)", dev, 0.0);
+
+    simulate(&p, &straight, 300, 0.01, &ss, &os);
+    check(fabs(os.side_slip_angle) + fabs(os.yaw_rate) + fabs(os.position_y) + fabs(os.heading) < 1e-14,
+          "straight ahead: beta = omega = Y = psi = 0", fabs(os.side_slip_angle) + fabs(os.yaw_rate), 0.0);
+    dev = 0.0;
+    for (w = 0; w < TIRE_COUNT; w += 2) {
+        dev = fmax(dev, fabs(os.tire[w].normal_load - os.tire[w + 1].normal_load));
+        dev = fmax(dev, fabs(os.tire[w].slip - os.tire[w + 1].slip));
+        dev = fmax(dev, fabs(os.tire[w].tractive_force - os.tire[w + 1].tractive_force));
+        dev = fmax(dev, fabs(os.tire[w].lateral_force) + fabs(os.tire[w].side_slip_angle));
+    }
+    check(dev < 1e-12, "straight ahead: left and right tires identical, no lateral force", dev, 0.0);
+    check(os.turning_radius == TRACTOR_RADIUS_MAX, "straight ahead: turning radius is the finite cap",
+          os.turning_radius, TRACTOR_RADIUS_MAX);
+    check(close_to(os.pto_x, os.position_x - p.pto_offset, 1e-15, 1e-15) && os.pto_y == 0.0,
+          "straight ahead: PTO end l_pto behind the CG", os.pto_x, os.position_x - p.pto_offset);
+}
+
+static void advance_checks(void)
+{
+    TractorParams p;
+    TractorInputs in = inputs(-250.0, 1.0);
+    TractorState a, b;
+    TractorOutputs oa, ob;
+    int k;
+    double dev;
+    tractor_default(&p);
+    tractor_init(&p, &in, &a, &oa);
+    tractor_advance(&p, &in, &a, 0.1, 0.01, &oa);
+    check(a.steps == 10, "advance: 0.1 s at hmax 0.01 s takes exactly 10 steps", (double)a.steps, 10);
+    tractor_advance(&p, &in, &a, 0.3, 0.1, &oa);
+    check(a.steps == 13, "advance: 0.3 s at hmax 0.1 s takes 3 steps (no tiny extra step)", (double)a.steps, 13);
+    tractor_advance(&p, &in, &a, 0.025, 0.01, &oa);
+    check(a.steps == 16, "advance: 0.025 s at hmax 0.01 s: 2 full steps and a short one", (double)a.steps, 16);
+
+    tractor_init(&p, &in, &a, &oa);
+    tractor_init(&p, &in, &b, &ob);
+    tractor_advance(&p, &in, &a, 0.5, 0.01, &oa);
+    for (k = 0; k < 50; ++k) tractor_step(&p, &in, &b, 0.01, &ob);
+    dev = fabs(oa.speed - ob.speed) + fabs(oa.side_slip_angle - ob.side_slip_angle) + fabs(oa.yaw_rate - ob.yaw_rate);
+    check(dev < 1e-12, "advance(0.5 s) = 50 single steps", dev, 0.0);
+
+    tractor_init(&p, &in, &a, &oa);
+    tractor_advance(&p, &in, &a, 0.0, 0.01, &oa);
+    check_true(a.steps == 0 && oa.speed == 1.0, "advance: H = 0 only evaluates the outputs");
+}
+
+static void scheme_and_differential(void)
+{
+    TractorParams p;
+    TractorInputs in = inputs(-250.0, 1.0);
+    TractorState sp, sc, st;
+    TractorOutputs op, oc, ot;
+    double dev;
+    tractor_default(&p);
+    simulate(&p, &in, 800, 0.01, &sp, &op);
+    p.scheme = TRACTOR_SCHEME_CONSISTENT;
+    simulate(&p, &in, 800, 0.01, &sc, &oc);
+    dev = fabs(op.speed - oc.speed) + fabs(op.side_slip_angle - oc.side_slip_angle) + fabs(op.yaw_rate - oc.yaw_rate);
+    check(dev < 1e-7, "consistent scheme reaches the same steady turn as the paper scheme", dev, 0.0);
+    check(fabs(oc.speed_dot) + fabs(oc.side_slip_angle_dot) + fabs(oc.yaw_rate_dot) < 1e-7,
+          "consistent scheme: steady state", fabs(oc.speed_dot) + fabs(oc.side_slip_angle_dot) + fabs(oc.yaw_rate_dot), 0.0);
+
+    /* the thrust rule: H_l = H_r on both axles */
+    dev = fabs(op.tire[0].thrust - op.tire[1].thrust) + fabs(op.tire[2].thrust - op.tire[3].thrust);
+    check(dev < 1e-5, "equal thrust: |H_l - H_r| summed over the axles [N]", dev, 0.0);
+    tractor_default(&p);
+    p.differential = DIFF_EQUAL_TORQUE;
+    simulate(&p, &in, 600, 0.01, &st, &ot);
+    dev = fabs(ot.tire[0].torque - ot.tire[1].torque) + fabs(ot.tire[2].torque - ot.tire[3].torque);
+    check(dev < 1e-5, "equal torque option: |T_l - T_r| summed over the axles [N m]", dev, 0.0);
+    check(fabs(ot.speed_dot) + fabs(ot.side_slip_angle_dot) + fabs(ot.yaw_rate_dot) < 1e-8,
+          "equal torque option: steady state", fabs(ot.speed_dot), 0.0);
+    printf("     equal torque steady turn: V %.6g m/s, beta %.6g deg, omega %.6g deg/s (equal thrust: %.6g, %.6g, %.6g)\n",
+           ot.speed, ot.side_slip_angle / DEG, ot.yaw_rate / DEG, op.speed, op.side_slip_angle / DEG, op.yaw_rate / DEG);
+    {
+        /* differential kinematics, eqs. (26)-(30): V_c,l + V_c,r = 2 V_c,axle */
+        double s = op.tire[2].circ_speed + op.tire[3].circ_speed;
+        check(close_to(s, 2.0 * in.nominal_speed, 1e-14, 0.0), "differential: V_c,rl + V_c,rr = 2 v_n (eq. 26)", s, 2.0);
+        s = op.tire[0].circ_speed + op.tire[1].circ_speed;
+        check(close_to(s, 2.0 * p.lead_ratio * in.nominal_speed, 1e-14, 0.0), "differential: V_c,fl + V_c,fr = 2 kappa v_n (eq. 25)", s, 2.0 * p.lead_ratio);
+        s = (op.tire[0].circ_speed - op.tire[0].long_velocity) / op.tire[0].circ_speed;
+        check(close_to(s, op.tire[0].slip, 1e-12, 1e-14), "slip i = (V_c - V_f)/V_c (fl)", s, op.tire[0].slip);
+    }
+}
+
+/* The equal-torque fallback at the differential level: a pushed left wheel whose thrust
+ * saturates at strongly negative slip. */
+static void fallback_checks(void)
+{
+    SoilParams s;
+    WheelGeom g = { 0.55, 0.28 };
+    WheelContact cl, cr;
+    AxleSlips a;
+    double vf_l = 2.0, vf_r = 1.95, vc = 1.0, tl, tr;
+    int st;
+    soil_default(&s);
+    wheel_contact(&g, &s, 5000.0, &cl);
+    wheel_contact(&g, &s, 2000.0, &cr);
+    st = driveline_axle_slips(&g, &s, &cl, &cr, vf_l, vf_r, vc, DIFF_EQUAL_THRUST, NAN, 0, &a);
+    printf("     pushed axle: status 0x%x rule %d i_l %.6g i_r %.6g evals %d\n", (unsigned)st, a.rule, a.i_l, a.i_r, a.evals);
+    check_true((st & DL_TORQUE_FALLBACK) && a.rule == DIFF_EQUAL_TORQUE,
+               "differential: pushed wheel, no equal-thrust root -> equal-torque fallback");
+    tl = wheel_torque(&g, &s, &cl, a.i_l);
+    tr = wheel_torque(&g, &s, &cr, a.i_r);
+    check(fabs(tl - tr) < 1e-4, "differential fallback: T_l = T_r [N m]", tl - tr, 0.0);
+    check(close_to(a.vc_l + a.vc_r, 2.0 * vc, 1e-14, 0.0), "differential fallback: V_c,l + V_c,r = 2 V_c", a.vc_l + a.vc_r, 2.0 * vc);
+    st = driveline_axle_slips(&g, &s, &cl, &cr, vf_l, vf_r, vc, DIFF_EQUAL_THRUST, a.i_l, 1, &a);
+    check_true((st & DL_TORQUE_FALLBACK) != 0, "differential fallback again with the hint (ends checked first)");
+    printf("     with hint: evals %d\n", a.evals);
+
+    st = driveline_axle_slips(&g, &s, &cl, &cr, 1.0, 0.9, vc, DIFF_EQUAL_THRUST, NAN, 0, &a);
+    tl = wheel_thrust(&g, &s, &cl, a.i_l);
+    tr = wheel_thrust(&g, &s, &cr, a.i_r);
+    check(st == DL_OK && fabs(tl - tr) < 1e-4, "differential: ordinary case solves H_l = H_r [N]", tl - tr, 0.0);
+    printf("     ordinary axle, cold start: evals %d\n", a.evals);
+    st = driveline_axle_slips(&g, &s, &cl, &cr, 1.0, 0.9, vc, DIFF_EQUAL_THRUST, a.i_l + 1e-4, 0, &a);
+    printf("     ordinary axle, warm start 1e-4 off: evals %d\n", a.evals);
+    st = driveline_axle_slips(&g, &s, &cl, &cr, 1.0, 0.9, 0.0, DIFF_EQUAL_THRUST, NAN, 0, &a);
+    check_true((st & DL_NOT_DRIVEN) && a.i_l == WS_SLIP_MIN, "differential: axle not turning -> locked wheels");
+}
+
+static void episode_logging(void)
+{
+    TractorParams p;
+    TractorInputs in = inputs(-450.0, 3.0);
+    TractorState st;
+    TractorOutputs o;
+    int k, rising = 0, news = 0;
+    unsigned prev;
+    tractor_default(&p);
+    prev = tractor_init(&p, &in, &st, &o);
+    for (k = 0; k < 300; ++k) {
+        unsigned s = tractor_step(&p, &in, &st, 0.01, &o);
+        rising += (s & TR_TORQUE_FALLBACK) && !(prev & TR_TORQUE_FALLBACK);
+        news += (o.status_new & TR_TORQUE_FALLBACK) != 0;
+        prev = s;
+    }
+    printf("     4WS -450 deg 3 m/s: status seen 0x%x, fallback episodes %d\n", st.status_seen, rising);
+    check(news == rising, "status_new flags each episode once (fallback)", news, rising);
+    check_true(outputs_finite(&o), "4WS -450 deg 3 m/s (spin): outputs finite");
+}
+
+static void robustness(void)
+{
+    TractorParams p;
+    TractorInputs in;
+    TractorState st, keep;
+    TractorOutputs o;
+    unsigned s;
+
+    tractor_default(&p);
+    in = inputs(-250.0, 0.0);
+    s = simulate(&p, &in, 200, 0.01, &st, &o);
+    check_true(outputs_finite(&o) && (s & TR_LOW_SPEED) && (s & TR_NOT_DRIVEN) && o.speed >= 0.0,
+               "v_n = 0 (V -> 0): finite, TR_LOW_SPEED and TR_NOT_DRIVEN");
+    printf("     v_n = 0 after 2 s: V %.3g beta %.3g omega %.3g\n", o.speed, o.side_slip_angle, o.yaw_rate);
+
+    in = inputs(-250.0, 1.0);
+    in.hitch_force_x = -3.0e4;   /* far more than the soil can take: dragged backwards */
+    s = simulate(&p, &in, 500, 0.01, &st, &o);
+    check_true(outputs_finite(&o) && o.speed >= 0.0, "30 kN drawbar pull (tractor dragged backwards): finite");
+    printf("     dragged: status 0x%x V %.3g m/s, beta %.4g deg\n", s, o.speed, o.side_slip_angle / DEG);
+
+    in = inputs(-1.0e5, 1.0);
+    s = simulate(&p, &in, 100, 0.01, &st, &o);
+    check_true(outputs_finite(&o) && (s & TR_STEER_LOCK), "huge steering wheel angle: lock, finite");
+
+    in = inputs(-250.0, 1.0);
+    in.steering_wheel_angle = NAN; in.nominal_speed = INFINITY; in.hitch_force_y = NAN;
+    s = simulate(&p, &in, 10, 0.01, &st, &o);
+    check_true(outputs_finite(&o) && (s & TR_BAD_INPUT), "NaN/Inf inputs: TR_BAD_INPUT, finite");
+
+    in = inputs(-450.0, 3.0);
+    p.cg_height = 6.0;
+    s = simulate(&p, &in, 300, 0.01, &st, &o);
+    check_true(outputs_finite(&o) && (s & TR_WHEEL_LIFTED), "huge cgHeight: wheel lift-off flagged, finite");
+    p.cg_height = 0.7;
+    in = inputs(-450.0, 30.0);
+    s = simulate(&p, &in, 300, 0.01, &st, &o);
+    check_true(outputs_finite(&o), "30 m/s at full lock: finite");
+    printf("     30 m/s: status seen 0x%x\n", s);
+
+    in = inputs(-250.0, 1.0);
+    simulate(&p, &in, 10, 0.01, &st, &o);
+    keep = st;
+    p.cg_ratio = 1.0;
+    s = tractor_step(&p, &in, &st, 0.01, &o);
+    check_true(s == TR_BAD_PARAMS && st.V == keep.V && st.X == keep.X && outputs_finite(&o),
+               "invalid parameters: TR_BAD_PARAMS, state kept, outputs finite");
+}
+
+static void validation(void)
+{
+    TractorParams p, q;
+    const char *why;
+    tractor_default(&p);
+    why = tractor_validate(&p);
+    check_true(why == NULL, "validate: defaults accepted");
+#define REJECT(field, value)                                                    \
+    do {                                                                        \
+        q = p; q.field = value; why = tractor_validate(&q);                     \
+        printf("%s validate rejects %s = %g: %s\n", why ? "PASS" : "FAIL", #field, \
+               (double)(value), why ? why : "(accepted)");                      \
+        if (!why) ++failures;                                                   \
+    } while (0)
+    REJECT(cg_ratio, 0.0);
+    REJECT(cg_ratio, 1.0);
+    REJECT(cg_ratio, NAN);
+    REJECT(mass, 0.0);
+    REJECT(mass, -1.0);
+    REJECT(yaw_inertia, 0.0);
+    REJECT(wheelbase, 0.0);
+    REJECT(tread_front, 0.0);
+    REJECT(tread_rear, -1.0);
+    REJECT(front_radius, 0.0);
+    REJECT(rear_radius, NAN);
+    REJECT(front_width, 0.0);
+    REJECT(rear_width, -0.1);
+    REJECT(steering_ratio, 0.0);
+    REJECT(phase_change_angle, 0.0);
+    REJECT(steering_lock, 0.0);
+    REJECT(lead_ratio, 0.0);
+    REJECT(roll_share_front, 1.5);
+    REJECT(step_size, 0.0);
+    REJECT(steering_mode, 3);
+    REJECT(differential, 0);
+    REJECT(scheme, 7);
+    REJECT(soil.K, 0.0);
+    REJECT(soil.phi, 0.0);
+    REJECT(soil.aw, 0.4);
+    REJECT(soil.n, 0.0);
+    REJECT(soil.c, NAN);
+#undef REJECT
+}
+
+static void hitch_checks(void)
+{
+    TractorParams p;
+    TractorInputs in = inputs(0.0, 1.0);
+    TractorState st;
+    TractorOutputs o;
+    double lf, lr, wf, want, tire_fx = 0.0;
+    int w;
+    tractor_default(&p);
+    in.hitch_force_x = -1500.0;
+    simulate(&p, &in, 1500, 0.01, &st, &o);
+    lf = p.cg_ratio * p.wheelbase; lr = p.wheelbase - lf;
+    wf = o.tire[0].normal_load + o.tire[1].normal_load;
+    want = p.mass * TRACTOR_GRAVITY * lr / p.wheelbase - (p.mass * st.ax * p.cg_height - in.hitch_force_x * p.hitch_height) / p.wheelbase;
+    check(close_to(wf, want, 1e-12, 0.0), "drawbar pull: front axle load of section 7", wf, want);
+    check(wf < p.mass * TRACTOR_GRAVITY * lr / p.wheelbase, "drawbar pull unloads the front axle", wf, p.mass * TRACTOR_GRAVITY * lr / p.wheelbase);
+    for (w = 0; w < TIRE_COUNT; ++w) tire_fx += o.tire[w].tractive_force;
+    check(close_to(tire_fx, -in.hitch_force_x, 1e-8, 1e-6), "drawbar pull: steady, tire tractive forces balance the draft [N]", tire_fx, -in.hitch_force_x);
+    printf("     straight with 1.5 kN draft: V %.6g m/s, rear slip %.6g\n", o.speed, o.tire[2].slip);
+    in = inputs(0.0, 1.0);
+    in.hitch_force_y = 200.0;
+    tractor_init(&p, &in, &st, &o);
+    {
+        double fx = 0.0, fy = 0.0, mz = 0.0, xw[4], yw[4];
+        xw[0] = xw[1] = lf; xw[2] = xw[3] = -lr;
+        yw[0] = yw[2] = 0.55; yw[1] = yw[3] = -0.55;
+        for (w = 0; w < TIRE_COUNT; ++w) {
+            double d = o.tire[w].steer_angle, F = o.tire[w].tractive_force, S = o.tire[w].lateral_force;
+            double tx = F * cos(d) + S * sin(d), ty = -F * sin(d) + S * cos(d);
+            fx += tx; fy += ty; mz += xw[w] * ty - yw[w] * tx;
+        }
+        check(close_to(o.moment_z - mz, -p.hitch_offset * in.hitch_force_y, 1e-12, 1e-9)
+              && close_to(o.force_y - fy, 200.0, 1e-12, 1e-9) && fabs(o.force_x - fx) < 1e-9,
+              "hitch side force joins F_y and the yaw moment -l_h F_hy", o.moment_z - mz,
+              -p.hitch_offset * in.hitch_force_y);
+        check(close_to(o.tire[TIRE_RL].normal_load - o.tire[TIRE_RR].normal_load,
+                       2.0 * in.hitch_force_y * p.hitch_height / p.tread_rear, 1e-9, 1e-9), "hitch side force: lateral transfer (F_hy h_h) to the left",
+              o.tire[TIRE_RL].normal_load - o.tire[TIRE_RR].normal_load, 2.0 * in.hitch_force_y * p.hitch_height / p.tread_rear);
+    }
+    check(o.hitch_velocity_y == o.speed * sin(o.side_slip_angle) - o.yaw_rate * p.hitch_offset,
+          "hitch velocity v_y = V sin(beta) - omega l_h", o.hitch_velocity_y, 0.0);
+}
+
+int main(int argc, char **argv)
+{
+    const char *ref = argc > 1 ? argv[1] : "/work/shared/reference/tractor_reference.csv";
+    steering_checks();
+    initial_values();
+    reference_cases(ref);
+    phase_change_identity();
+    mirror_and_straight();
+    advance_checks();
+    scheme_and_differential();
+    fallback_checks();
+    episode_logging();
+    hitch_checks();
+    robustness();
+    validation();
+    printf("%s: %d failure(s)\n", failures ? "FAILED" : "ALL PASSED", failures);
+    return failures ? 1 : 0;
+}
