@@ -10,6 +10,7 @@
 from __future__ import annotations
 
 import csv
+import dataclasses
 import math
 
 import numpy as np
@@ -178,9 +179,7 @@ def system_fmus(tractor_fmu, implement_fmu):
 
 @pytest.mark.parametrize("case", ["straight", "turn"])
 def test_fmpy_master_and_libcosim_agree(system_fmus, case):
-    base = system_sim.CASES[case]
-    c = system_sim.SystemCase(base.name, base.steering_wheel_deg, base.nominal_speed,
-                              duration=3.0, implement=base.implement)
+    c = dataclasses.replace(system_sim.CASES[case], duration=3.0)
     a = system_sim.run_fmpy(c, system_fmus)
     b = system_sim.run_libcosim(c, system_fmus)
     assert len(b["time"]) == c.steps and len(a["time"]) == c.steps + 1
@@ -192,8 +191,8 @@ def test_fmpy_master_and_libcosim_agree(system_fmus, case):
 
 @pytest.fixture(scope="module")
 def straight_system(system_fmus):
-    c = system_sim.SystemCase("straight", duration=8.0)
-    return system_sim.run_fmpy(c, system_fmus)
+    return system_sim.run_fmpy(dataclasses.replace(system_sim.CASES["straight"], duration=8.0),
+                               system_fmus)
 
 
 def test_system_steady_draft_is_d497_and_balanced(straight_system):
@@ -209,17 +208,15 @@ def test_system_steady_draft_is_d497_and_balanced(straight_system):
 
 
 def test_system_implement_slows_the_tractor(system_fmus, straight_system):
-    c = system_sim.CASES["straight_raised"]
-    raised = system_sim.run_fmpy(system_sim.SystemCase(c.name, duration=8.0, implement=c.implement),
-                                 system_fmus)
+    raised = system_sim.run_fmpy(
+        dataclasses.replace(system_sim.CASES["straight_raised"], duration=8.0), system_fmus)
     assert raised["implement.draft"][-1] == 0.0
     assert straight_system["tractor.speed"][-1] < raised["tractor.speed"][-1] - 0.01
     assert straight_system["tractor.tire.rl.slip"][-1] > raised["tractor.tire.rl.slip"][-1]
 
 
 def test_system_turn_goes_left_with_a_draft(system_fmus):
-    c = system_sim.CASES["turn"]
-    r = system_sim.run_fmpy(system_sim.SystemCase(c.name, c.steering_wheel_deg, duration=4.0),
+    r = system_sim.run_fmpy(dataclasses.replace(system_sim.CASES["turn"], duration=4.0),
                             system_fmus)
     assert r["tractor.yawRate"][-1] > 0.0 and r["tractor.position.y"][-1] > 0.0
     assert np.all(r["implement.draft"][1:] > 0.0)

@@ -39,6 +39,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import dataclasses
 import math
 import shutil
 import sys
@@ -388,10 +389,9 @@ def run_cases(case_names: Sequence[str] = tuple(CASES), masters: Sequence[str] =
     diffs: dict[str, dict[str, float]] = {}
     files: list[Path] = []
     for name in case_names:
-        base = CASES[name]
-        case = SystemCase(base.name, base.steering_wheel_deg, base.nominal_speed,
-                          duration if duration is not None else base.duration,
-                          step if step is not None else base.step, base.tractor, base.implement)
+        case = dataclasses.replace(CASES[name], **{k: v for k, v in
+                                                  (("duration", duration), ("step", step))
+                                                  if v is not None})
         results[name] = {m: runners[m](case, fmus) for m in masters}
         for m, r in results[name].items():
             files.append(write_csv(r, Path(out_dir) / f"{name}_{m}.csv"))
