@@ -661,9 +661,10 @@ static fmi2Status set_values(Instance *inst, const char *fname, const fmi2ValueR
     size_t k;
     int params_changed = 0;
     fmi2Status st = fmi2OK;
-    double *cand = inst->candidate;
+    double *cand;
 
     if (!check_call(inst, fname, MASK_Set)) return fmi2Error;
+    cand = inst->candidate;
     if (nvr == 0) return fmi2OK;
     if (!vr || !values) {
         LOG_ERROR(inst, "%s: NULL vr or value array with nvr = %lu", fname, (unsigned long)nvr);
