@@ -39,11 +39,14 @@
     <Unit name="N.m"><BaseUnit kg="1" m="2" s="-2"/></Unit>
     <Unit name="rad/s2"><BaseUnit s="-2" rad="1"/></Unit>
   </UnitDefinitions>
+  <!-- Choices are Integer types with the items in their description, not FMI Enumerations:
+         libcosim (Open Simulation Platform) ignores Enumeration variables, so a master there could
+         not select 2WS. The values are those INTERFACE.md gives the enumeration items. -->
   <TypeDefinitions>
-    <SimpleType name="SteeringMode"><Enumeration><Item name="twoWheel" value="1" description="2WS: front tires steer"/><Item name="fourWheel" value="2" description="4WS: rear tires steer too"/></Enumeration></SimpleType>
-    <SimpleType name="Differential"><Enumeration><Item name="equalThrust" value="1" description="equal left/right thrust (the paper)"/><Item name="equalTorque" value="2" description="equal left/right torque"/></Enumeration></SimpleType>
-    <SimpleType name="SinkageModel"><Enumeration><Item name="bekker" value="1" description="p = (kc/b + kphi) Z^n"/><Item name="polynomial" value="2" description="p = sum poly_k Z^k"/></Enumeration></SimpleType>
-    <SimpleType name="Scheme"><Enumeration><Item name="paper" value="1" description="tire forces held through each step"/><Item name="consistent" value="2" description="forces at every Runge-Kutta stage"/></Enumeration></SimpleType>
+    <SimpleType name="SteeringMode" description="twoWheel = 1 (2WS: front tires steer), fourWheel = 2 (4WS: rear tires steer too)"><Integer min="1" max="2"/></SimpleType>
+    <SimpleType name="Differential" description="equalThrust = 1 (equal left/right thrust, the paper), equalTorque = 2 (equal left/right torque)"><Integer min="1" max="2"/></SimpleType>
+    <SimpleType name="SinkageModel" description="bekker = 1 (p = (kc/b + kphi) Z^n), polynomial = 2 (p = sum poly_k Z^k)"><Integer min="1" max="2"/></SimpleType>
+    <SimpleType name="Scheme" description="paper = 1 (tire forces held through each step), consistent = 2 (forces at every Runge-Kutta stage)"><Integer min="1" max="2"/></SimpleType>
   </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Events and notes"/>
@@ -71,7 +74,7 @@
     </ScalarVariable>
     <!-- 5 -->
     <ScalarVariable name="steeringMode" valueReference="4" causality="parameter" variability="fixed" description="Steering system: twoWheel = 1 (2WS), fourWheel = 2 (4WS)">
-      <Enumeration declaredType="SteeringMode" start="2"/>
+      <Integer declaredType="SteeringMode" start="2"/>
     </ScalarVariable>
     <!-- 6 -->
     <ScalarVariable name="vehicle.mass" valueReference="5" causality="parameter" variability="fixed" description="Tractor mass m">
@@ -139,7 +142,7 @@
     </ScalarVariable>
     <!-- 22 -->
     <ScalarVariable name="driveline.differential" valueReference="21" causality="parameter" variability="fixed" description="Open differential rule: equalThrust = 1 (the paper; equal torque where no thrust root), equalTorque = 2">
-      <Enumeration declaredType="Differential" start="1"/>
+      <Integer declaredType="Differential" start="1"/>
     </ScalarVariable>
     <!-- 23 -->
     <ScalarVariable name="steering.ratio" valueReference="22" causality="parameter" variability="fixed" description="Overall steering ratio N_s: delta_f = theta_sw / N_s">
@@ -171,7 +174,7 @@
     </ScalarVariable>
     <!-- 30 -->
     <ScalarVariable name="soil.sinkageModel" valueReference="29" causality="parameter" variability="tunable" description="Pressure-sinkage law: bekker = 1, polynomial = 2">
-      <Enumeration declaredType="SinkageModel" start="1"/>
+      <Integer declaredType="SinkageModel" start="1"/>
     </ScalarVariable>
     <!-- 31 -->
     <ScalarVariable name="soil.kc" valueReference="30" causality="parameter" variability="tunable" description="Bekker cohesive modulus k_c">
@@ -223,7 +226,7 @@
     </ScalarVariable>
     <!-- 43 -->
     <ScalarVariable name="solver.scheme" valueReference="42" causality="parameter" variability="fixed" description="Time scheme: paper = 1 (tire forces held through each step, as in the paper), consistent = 2 (forces re-evaluated at every Runge-Kutta stage)">
-      <Enumeration declaredType="Scheme" start="1"/>
+      <Integer declaredType="Scheme" start="1"/>
     </ScalarVariable>
     <!-- 44 -->
     <ScalarVariable name="speed" valueReference="43" causality="output" variability="continuous" description="Speed V of the CG">

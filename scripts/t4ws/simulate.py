@@ -24,6 +24,7 @@ from typing import Any, Iterable, Mapping, Sequence
 import numpy as np
 
 from . import paths
+from .choices import variable_choices
 
 WHEELS = ("fl", "fr", "rl", "rr")
 
@@ -65,20 +66,20 @@ class LoadedFMU:
     unzipdir: str
     model_description: Any
     variables: dict = field(default_factory=dict)   # name -> fmpy ScalarVariable
+    choices: dict = field(default_factory=dict)     # name -> {item: value}, t4ws.choices
 
     @property
     def outputs(self) -> list[str]:
         return [v.name for v in self.model_description.modelVariables if v.causality == "output"]
 
     def enum_value(self, name: str, value: Any) -> int:
-        """An enumeration value given as its item name ('twoWheel') or integer."""
+        """A named choice given as its item name ('twoWheel') or integer (see t4ws.choices)."""
         if isinstance(value, str) and not value.strip().lstrip("-").isdigit():
-            items = self.variables[name].declaredType.items
-            for item in items:
-                if item.name == value:
-                    return int(item.value)
-            raise ValueError(f"{name}: no enumeration item {value!r} "
-                             f"(items: {', '.join(i.name for i in items)})")
+            items = self.choices.get(name, {})
+            if value in items:
+                return items[value]
+            raise ValueError(f"{name}: no choice {value!r} "
+                             f"(choices: {', '.join(items) or 'none'})")
         return int(value)
 
 
@@ -114,7 +115,8 @@ def load_fmu(fmu_path: str | os.PathLike | None = None) -> LoadedFMU:
                 unzipdir = extract(str(path), unzipdir=tempfile.mkdtemp(prefix="t4ws_fmu_"))
                 _tempdirs.append(unzipdir)
             md = read_model_description(unzipdir, validate=False)
-            loaded = LoadedFMU(path, unzipdir, md, {v.name: v for v in md.modelVariables})
+            loaded = LoadedFMU(path, unzipdir, md, {v.name: v for v in md.modelVariables},
+                               variable_choices(os.path.join(unzipdir, "modelDescription.xml")))
             _cache[key] = loaded
     return loaded
 
@@ -157,7 +159,7 @@ def start_values_for(loaded: LoadedFMU, steering_wheel_deg: float, speed: float,
             raise KeyError(f"{loaded.path.name} has no variable {name!r}")
         if var.causality not in ("parameter", "input"):
             raise ValueError(f"{name} is an {var.causality}, not a parameter or input")
-        if var.type == "Enumeration":
+        if var.type == "Enumeration" or name in loaded.choices:
             values[name] = loaded.enum_value(name, value)
         elif var.type == "Integer":
             values[name] = int(value)
