@@ -56,6 +56,7 @@ if str(SCRIPTS_DIR) not in sys.path:
     sys.path.insert(0, str(SCRIPTS_DIR))
 
 from t4ws import paths  # noqa: E402
+from t4ws.simulate import load_fmu  # noqa: E402
 
 REPO_ROOT = paths.REPO_ROOT
 OSP_CONFIG = REPO_ROOT / "systems" / "TractorImplement" / "OspSystemStructure.xml"
@@ -120,10 +121,9 @@ CASES = {
 }
 
 
-def fmu_paths(build: bool = True) -> dict[str, Path]:
-    """slave -> FMU path in build/ (``make`` runs first if one is missing and build is True)."""
-    get = paths.ensure_built if build else paths.fmu_path
-    return {slave: Path(get(FMU_NAMES[slave])) for slave in SLAVES}
+def fmu_paths() -> dict[str, Path]:
+    """slave -> FMU path in build/ (``make`` runs first if one is missing)."""
+    return {slave: Path(paths.ensure_built(FMU_NAMES[slave])) for slave in SLAVES}
 
 
 # --------------------------------------------------------------------------- fmpy master
@@ -131,17 +131,15 @@ def fmu_paths(build: bool = True) -> dict[str, Path]:
 class _FmpySlave:
     """One FMU instance plus libcosim-like caches: outputs read after each call, inputs pending."""
 
-    def __init__(self, name: str, fmu_path: Path, workdir: str):
-        from fmpy import extract, read_model_description
+    def __init__(self, name: str, fmu_path: Path):
         from fmpy.fmi2 import FMU2Slave
 
+        loaded = load_fmu(fmu_path)          # extracted once per process
+        md = loaded.model_description
         self.name = name
-        self.md = read_model_description(str(fmu_path), validate=False)
-        self.vars = {v.name: v for v in self.md.modelVariables}
-        unzipdir = extract(str(fmu_path), unzipdir=tempfile.mkdtemp(prefix=f"{name}_", dir=workdir))
-        self.fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=unzipdir,
-                             modelIdentifier=self.md.coSimulation.modelIdentifier,
-                             instanceName=name)
+        self.vars = loaded.variables
+        self.fmu = FMU2Slave(guid=md.guid, unzipDirectory=loaded.unzipdir,
+                             modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
         self.fmu.instantiate(loggingOn=False)
         self.pending: dict[int, float] = {}    # input vr -> value to set before the next call
         self.outputs: dict[str, float] = {}    # last values read
@@ -178,12 +176,11 @@ def _transfer(slaves: Mapping[str, _FmpySlave]) -> None:
 def run_fmpy(case: SystemCase, fmus: Mapping[str, Path] | None = None) -> dict[str, np.ndarray]:
     """Run ``case`` with the fmpy Jacobi master (module docstring); columns '<slave>.<var>'."""
     fmus = fmus or fmu_paths()
-    workdir = tempfile.mkdtemp(prefix="system_sim_")
     slaves: dict[str, _FmpySlave] = {}
     reads = {s: sorted(set(RECORD[s]) | {c[1] for c in CONNECTIONS if c[0] == s}) for s in SLAVES}
     try:
         for s in SLAVES:
-            slaves[s] = _FmpySlave(s, Path(fmus[s]), workdir)
+            slaves[s] = _FmpySlave(s, Path(fmus[s]))
         for s, values in case.start_values().items():
             slaves[s].set_start_values(values)
         for sl in slaves.values():
@@ -218,7 +215,6 @@ def run_fmpy(case: SystemCase, fmus: Mapping[str, Path] | None = None) -> dict[s
                 sl.fmu.freeInstance()
             except Exception:  # an instance that failed to instantiate
                 pass
-        shutil.rmtree(workdir, ignore_errors=True)
     return _columns(rows)
 
 
