@@ -503,13 +503,25 @@ static void robustness(void)
     TractorState st, keep;
     TractorOutputs o;
     unsigned s;
+    int k;
 
     tractor_default(&p);
     in = inputs(-250.0, 0.0);
     s = simulate(&p, &in, 200, 0.01, &st, &o);
-    check_true(outputs_finite(&o) && (s & TR_LOW_SPEED) && (s & TR_NOT_DRIVEN) && o.speed >= 0.0,
-               "v_n = 0 (V -> 0): finite, TR_LOW_SPEED and TR_NOT_DRIVEN");
-    printf("     v_n = 0 after 2 s: V %.3g beta %.3g omega %.3g\n", o.speed, o.side_slip_angle, o.yaw_rate);
+    check_true(outputs_finite(&o) && (s & TR_LOW_SPEED) && (s & TR_NOT_DRIVEN) && o.speed == 0.0
+               && o.yaw_rate == 0.0 && o.position_x == 0.0 && o.position_y == 0.0,
+               "v_n = 0 from the start: held at rest (V = omega = 0, no creep), TR_LOW_SPEED, TR_NOT_DRIVEN");
+    in = inputs(-250.0, 1.0);
+    simulate(&p, &in, 200, 0.01, &st, &o);
+    in.nominal_speed = 0.0;   /* engine stopped while turning: locked wheels brake it */
+    for (k = 0; k < 300; ++k) s = tractor_step(&p, &in, &st, 0.01, &o);
+    check_true(outputs_finite(&o) && o.speed == 0.0 && o.yaw_rate == 0.0,
+               "v_n 1 -> 0 while turning (V -> 0): comes to rest, finite");
+    printf("     at rest %.3g m from the start, heading %.4g deg, status 0x%x\n", hypot(o.position_x, o.position_y), o.heading / DEG, s);
+    in.nominal_speed = 0.5;   /* and drives off again from rest */
+    for (k = 0; k < 300; ++k) s = tractor_step(&p, &in, &st, 0.01, &o);
+    check_true(outputs_finite(&o) && o.speed > 0.3, "drives off again from rest (v_n 0 -> 0.5 m/s)");
+    printf("     after 3 s: V %.4g m/s, beta %.4g deg, omega %.4g deg/s, status 0x%x\n", o.speed, o.side_slip_angle / DEG, o.yaw_rate / DEG, s);
 
     in = inputs(-250.0, 1.0);
     in.hitch_force_x = -3.0e4;   /* far more than the soil can take: dragged backwards */

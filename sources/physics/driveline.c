@@ -8,6 +8,9 @@
 #define DL_TWO_PI 6.283185307179586477
 #define DL_U_EDGE 1e-9       /* u stays this far inside (0, 1): both wheels turn forward */
 #define DL_U_TOL 1e-10       /* root tolerance on u (slip about 2e-10 near i = 0) */
+#define DL_RES_REL 1e-8      /* a starting point whose residual is below this fraction of
+                                |X_l| + |X_r| is taken as the root (X thrust or torque): no
+                                bracket needed when the warm start is already converged */
 #define DL_MAXIT 60
 #define DL_STEP_WARM 2e-5    /* first bracket half-width around a warm start (slip ~ 4e-5) */
 #define DL_STEP_COLD 2e-3    /* ... around the equal-slip guess */
@@ -33,6 +36,7 @@ typedef struct DiffCtx {
     double two_vc;       /* 2 V_c,axle [m/s] */
     int torque;          /* 0: H_l - H_r, 1: T_l - T_r */
     int evals;
+    double scale;        /* |X_l| + |X_r| of the last evaluation */
 } DiffCtx;
 
 static double clamp_slip(double i)
@@ -59,10 +63,17 @@ static double diff_residual(double u, void *vctx)
 {
     DiffCtx *c = (DiffCtx *)vctx;
     double il = clamp_slip(slip_left(c, u)), ir = clamp_slip(slip_right(c, u));
+    double xl, xr;
     c->evals += 2;
-    if (c->torque)
-        return wheel_torque(c->g, c->s, c->cl, il) - wheel_torque(c->g, c->s, c->cr, ir);
-    return wheel_thrust(c->g, c->s, c->cl, il) - wheel_thrust(c->g, c->s, c->cr, ir);
+    if (c->torque) {
+        xl = wheel_torque(c->g, c->s, c->cl, il);
+        xr = wheel_torque(c->g, c->s, c->cr, ir);
+    } else {
+        xl = wheel_thrust(c->g, c->s, c->cl, il);
+        xr = wheel_thrust(c->g, c->s, c->cr, ir);
+    }
+    c->scale = fabs(xl) + fabs(xr);
+    return xl - xr;
 }
 
 static int same_sign(double a, double b)
@@ -79,7 +90,7 @@ static int solve_rising(DiffCtx *c, double lo, double hi, double u0, double d, d
     double f0 = diff_residual(u0, c), a = u0, fa = f0;
     double dir = f0 > 0.0 ? -1.0 : 1.0;
 
-    if (f0 == 0.0) { *u = u0; return 0; }
+    if (fabs(f0) <= DL_RES_REL * c->scale) { *u = u0; return 0; }
     if (isnan(f0)) { *u = u0; return 1; }
     for (;;) {
         double b = u0 + dir * d, fb;
@@ -125,6 +136,7 @@ int driveline_axle_slips(const WheelGeom *g, const SoilParams *s,
     c.two_vc = 2.0 * vc_axle;
     c.torque = 0;
     c.evals = 0;
+    c.scale = 0.0;
     out->rule = rule == DIFF_EQUAL_TORQUE ? DIFF_EQUAL_TORQUE : DIFF_EQUAL_THRUST;
 
     if (!(vc_axle > DL_VC_MIN)) {

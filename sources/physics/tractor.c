@@ -5,6 +5,7 @@
 #include "numerics.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <string.h>
 
 #define TR_PI 3.14159265358979323846
@@ -100,22 +101,17 @@ const char *tractor_validate(const TractorParams *p)
     return NULL;
 }
 
-/* A fingerprint of every parameter (FNV-1a over the values): the evaluation cache holds only
- * while the parameters (tunable soil ones included) have not changed. */
-static unsigned long fnv_double(unsigned long h, double x)
+/* A fingerprint of every parameter (FNV-1a over the 64-bit patterns of the values): the
+ * evaluation cache holds only while the parameters (the tunable soil ones included) have
+ * not changed. */
+static uint64_t fnv_double(uint64_t h, double x)
 {
-    unsigned char b[sizeof(double)];
-    size_t k;
-    memcpy(b, &x, sizeof b);
-    for (k = 0; k < sizeof b; ++k) {
-        h ^= b[k];
-        h *= 16777619UL;
-        h &= 0xffffffffUL;
-    }
-    return h;
+    uint64_t bits;
+    memcpy(&bits, &x, sizeof bits);
+    return (h ^ bits) * 1099511628211ULL;
 }
 
-static unsigned long params_key(const TractorParams *p)
+static uint64_t params_key(const TractorParams *p)
 {
     const SoilParams *s = &p->soil;
     double v[] = {
@@ -127,7 +123,7 @@ static unsigned long params_key(const TractorParams *p)
         s->kc, s->kphi, s->n, s->poly[0], s->poly[1], s->poly[2], s->poly[3], s->poly[4],
         s->poly[5], s->poly[6], s->aw, p->step_size, (double)p->scheme
     };
-    unsigned long h = 2166136261UL;
+    uint64_t h = 14695981039346656037ULL;
     size_t k;
     for (k = 0; k < sizeof v / sizeof v[0]; ++k) h = fnv_double(h, v[k]);
     return h;
@@ -183,6 +179,7 @@ static unsigned sanitize_inputs(const TractorInputs *in, TractorInputs *out)
         out->nominal_speed = 0.0;
         status |= TR_BAD_INPUT;
     }
+    if (out->nominal_speed < TRACTOR_VN_STOP) out->nominal_speed = 0.0;
     return status;
 }
 
@@ -343,21 +340,26 @@ static unsigned evaluate(const TractorParams *p, const Geometry *g, const Tracto
     return status;
 }
 
-/* eq. (35): the equations of motion (1)-(3) solved for the derivatives. */
+/* eq. (35): the equations of motion (1)-(3) solved for the derivatives.
+ * Below TRACTOR_V_MIN eq. (35) is singular in beta: beta is frozen. The model drives forward
+ * only, so V does not fall below 0; and a tractor whose axles do not turn (v_n = 0) is held
+ * at rest by its locked wheels (the slip-based tire model has no static friction, and would
+ * otherwise let a resting tractor creep or spin in place). */
 static unsigned derivatives(const TractorParams *p, double V, double beta, double omega,
-                            double Fx, double Fy, double Mz, double d[3])
+                            double Fx, double Fy, double Mz, int not_driven, double d[3])
 {
     unsigned status = 0;
     double m = p->mass, cb = cos(beta), sb = sin(beta);
     d[0] = (Fx * cb + Fy * sb) / m;
+    d[2] = Mz / p->yaw_inertia;
     if (V >= TRACTOR_V_MIN) {
         d[1] = (-Fx * sb + Fy * cb) / (m * V) - omega;
     } else {
-        d[1] = 0.0;                   /* singular at V = 0: beta frozen */
+        d[1] = 0.0;
         status |= TR_LOW_SPEED;
-        if (V <= 0.0 && d[0] < 0.0) d[0] = 0.0;   /* no reversing */
+        if (not_driven) d[0] = d[2] = 0.0;
+        else if (V <= 0.0 && d[0] < 0.0) d[0] = 0.0;
     }
-    d[2] = Mz / p->yaw_inertia;
     return status;
 }
 
@@ -376,7 +378,7 @@ static void cache_key(const TractorState *st, const TractorInputs *in, double ki
 /* The evaluation at the current state (from the cache when it still holds). */
 static const TractorEval *current_eval(const TractorParams *p, const Geometry *g,
                                        const TractorInputs *in, const SteerAngles *sa,
-                                       unsigned long pkey, TractorState *st, int *evals)
+                                       uint64_t pkey, TractorState *st, int *evals)
 {
     double ki[4], ks[5];
     SlipGuess guess;
@@ -405,7 +407,7 @@ static const TractorEval *current_eval(const TractorParams *p, const Geometry *g
 }
 
 static void fill_outputs(const TractorParams *p, const TractorState *st, const TractorEval *e,
-                         TractorOutputs *out)
+                         int not_driven, TractorOutputs *out)
 {
     double V = st->V, beta = st->beta, omega = st->omega, d[3];
     int w;
@@ -435,7 +437,8 @@ static void fill_outputs(const TractorParams *p, const TractorState *st, const T
     /* eq. (24) at the hitch point (-l_h, 0) */
     out->hitch_velocity_x = V * cos(beta);
     out->hitch_velocity_y = V * sin(beta) - omega * p->hitch_offset;
-    derivatives(p, V, beta, omega, e->force_x, e->force_y, e->moment_z, d);
+    derivatives(p, V, beta, omega, e->force_x, e->force_y, e->moment_z,
+                not_driven, d);
     out->speed_dot = d[0];
     out->side_slip_angle_dot = d[1];
     out->yaw_rate_dot = d[2];
@@ -466,7 +469,7 @@ static unsigned refuse(const TractorParams *p, TractorState *st, TractorOutputs 
         memset(&zero, 0, sizeof zero);
         tractor_default(&safe);   /* finite mass/offsets so the outputs stay finite */
         (void)p;
-        fill_outputs(&safe, st, &zero, out);
+        fill_outputs(&safe, st, &zero, 0, out);
     }
     return finish(st, TR_BAD_PARAMS, 0, out);
 }
@@ -507,7 +510,7 @@ unsigned tractor_init(const TractorParams *p, const TractorInputs *in, TractorSt
     e = current_eval(p, &g, &u, &sa, params_key(p), st, &evals);
     status |= e->status;
     if (st->V < TRACTOR_V_MIN) status |= TR_LOW_SPEED;
-    if (out) fill_outputs(p, st, e, out);
+    if (out) fill_outputs(p, st, e, u.nominal_speed == 0.0, out);
     return finish(st, status, evals, out);
 }
 
@@ -540,7 +543,8 @@ static void step_rhs(double t, const double *y, double *dy, void *vctx)
         e = &stage;
     }
     c->calls++;
-    c->status |= derivatives(c->p, y[0], y[1], y[2], e->force_x, e->force_y, e->moment_z, dy);
+    c->status |= derivatives(c->p, y[0], y[1], y[2], e->force_x, e->force_y, e->moment_z,
+                             c->in->nominal_speed == 0.0, dy);
     /* path in ground axes (section 5.4) */
     dy[3] = y[0] * cos(y[5] + y[1]);
     dy[4] = y[0] * sin(y[5] + y[1]);
@@ -548,7 +552,7 @@ static void step_rhs(double t, const double *y, double *dy, void *vctx)
 }
 
 static unsigned step_core(const TractorParams *p, const Geometry *g, const TractorInputs *in,
-                          const SteerAngles *sa, unsigned long pkey, TractorState *st, double h,
+                          const SteerAngles *sa, uint64_t pkey, TractorState *st, double h,
                           int *evals)
 {
     StepCtx c;
@@ -582,6 +586,11 @@ static unsigned step_core(const TractorParams *p, const Geometry *g, const Tract
         y[0] = 0.0;
         c.status |= TR_LOW_SPEED;
     }
+    if (in->nominal_speed == 0.0 && y[0] < TRACTOR_V_MIN) {
+        y[0] = 0.0;     /* axles not turning: the locked wheels hold the tractor at rest */
+        y[2] = 0.0;
+        c.status |= TR_LOW_SPEED;
+    }
     st->V = y[0];
     st->beta = remainder(y[1], 2.0 * TR_PI);
     st->omega = y[2];
@@ -605,7 +614,7 @@ static unsigned run(const TractorParams *p, const TractorInputs *in, TractorStat
     Geometry g;
     SteerAngles sa;
     unsigned status;
-    unsigned long pkey;
+    uint64_t pkey;
     int evals = 0;
 
     if (tractor_validate(p)) return refuse(p, st, out);
@@ -635,7 +644,7 @@ static unsigned run(const TractorParams *p, const TractorInputs *in, TractorStat
         const TractorEval *e = current_eval(p, &g, &u, &sa, pkey, st, &evals);
         status |= e->status;
         if (st->V < TRACTOR_V_MIN) status |= TR_LOW_SPEED;
-        fill_outputs(p, st, e, out);
+        fill_outputs(p, st, e, u.nominal_speed == 0.0, out);
     }
     return finish(st, status, evals, out);
 }

@@ -11,6 +11,8 @@
 #ifndef TRACTOR_H
 #define TRACTOR_H
 
+#include <stdint.h>
+
 #include "soil.h"
 #include "wheel_soil.h"
 #include "steering.h"
@@ -28,6 +30,9 @@ enum {
 #define TRACTOR_GRAVITY 9.80665     /* [m/s^2] standard gravity */
 #define TRACTOR_V_MIN 0.01          /* [m/s] below this CG speed beta is frozen (eq. (35) is
                                        singular at V = 0) and wheel side slip fades out */
+#define TRACTOR_VN_STOP 1e-6        /* [m/s] nominal speeds below this are taken as 0: the axles
+                                       do not turn, and below TRACTOR_V_MIN the locked wheels
+                                       hold the tractor at rest (V = omega = 0) */
 #define TRACTOR_RADIUS_MAX 1.0e6    /* [m] turning radius reported when omega ~ 0 */
 
 /* Status bits (0 = all well). Returned by tractor_init/step/advance/outputs and reported in
@@ -45,7 +50,8 @@ enum {
     TR_SLIP_SATURATED   = 1u << 7,  /* a slip at the edge of its legal range (wheel clamp,
                                        differential domain end, or an axle not turning) */
     TR_ALPHA_CLAMPED    = 1u << 8,  /* a tire side slip angle beyond 85 deg was clamped */
-    TR_LOW_SPEED        = 1u << 9,  /* V < TRACTOR_V_MIN: beta frozen; or V held at 0 */
+    TR_LOW_SPEED        = 1u << 9,  /* V < TRACTOR_V_MIN: beta frozen (V held >= 0; with the
+                                       axles not turning the tractor is held at rest) */
     TR_BAD_INPUT        = 1u << 10, /* NaN/Inf input (taken as 0) or nominal speed < 0 (taken 0) */
     TR_BAD_PARAMS       = 1u << 11, /* tractor_validate failed: nothing computed, state kept */
     TR_NUMERIC          = 1u << 12, /* the step gave a non-finite state: step rejected */
@@ -136,7 +142,7 @@ typedef struct TractorState {
     int cache_valid;
     double cache_key_inputs[4];
     double cache_key_state[5];
-    unsigned long cache_key_params;
+    uint64_t cache_key_params;
     TractorEval cache;
 } TractorState;
 
@@ -176,7 +182,21 @@ unsigned tractor_init(const TractorParams *p, const TractorInputs *in, TractorSt
                       TractorOutputs *out);
 
 /* One Runge-Kutta-Gill step of length h of eqs. (35) and the path (scheme p->scheme).
- * *out (may be NULL) is filled at the state after the step. */
+ * *out (may be NULL) is filled at the state after the step.
+ *
+ * The step, as in the paper (section 8):
+ *   1. E0 = the force evaluation at the step start: wheel kinematics (24) from (V, beta,
+ *      omega), normal loads (section 7) from the accelerations (ax, ay) of the last step,
+ *      the differential slip solves (25)-(30), the wheel forces, their sums F_x, F_y, M_z.
+ *   2. Runge-Kutta-Gill on y = (V, beta, omega, X, Y, psi): scheme paper holds E0's F_x,
+ *      F_y, M_z through all four stages (the trigonometry of (35) and the path still follow
+ *      the stage values); scheme consistent re-evaluates the forces at stages 2-4 (loads
+ *      still from the last step's accelerations).
+ *   3. (ax, ay) := (F_x, F_y) / m of E0, which is a_x = dV/dt cos(beta) - V (dbeta/dt +
+ *      omega) sin(beta), a_y likewise, by eqs. (1)-(2): the loads of the next step.
+ * The output evaluation at the new state uses those (ax, ay), so it is exactly the next
+ * step's E0; it is kept in the state and reused while inputs and parameters are unchanged,
+ * so outputs every step cost no extra evaluation. */
 unsigned tractor_step(const TractorParams *p, const TractorInputs *in, TractorState *st,
                       double h, TractorOutputs *out);
 
