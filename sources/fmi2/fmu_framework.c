@@ -57,7 +57,7 @@ typedef enum {
                                    ST_TERMINATED | ST_ERROR)
 #define MASK_Set                  (ST_INSTANTIATED | ST_INITIALIZATION | ST_STEP_COMPLETE)
 #define MASK_GetFMUstate          ST_ANY_BUT_FATAL
-#define MASK_SetFMUstate          ST_ANY_BUT_FATAL
+#define MASK_SetFMUstate          (ST_ANY_BUT_FATAL & ~ST_ERROR)
 #define MASK_FreeFMUstate         ST_ANY_BUT_FATAL
 #define MASK_Serialize            ST_ANY_BUT_FATAL
 #define MASK_DoStep               ST_STEP_COMPLETE
@@ -698,7 +698,7 @@ static fmi2Status set_values(Instance *inst, const char *fname, const fmi2ValueR
             return fmi2Error;
         }
         if (x < var->min || x > var->max) {
-            if (var->causality == FMU_INPUT && var->type == FMU_REAL) {
+            if (var->causality == FMU_INPUT && var->type != FMU_ENUMERATION) {
                 double clamped = x < var->min ? var->min : var->max;
                 LOG_WARNING(inst, "%s: input %s = %.17g outside its range [%g, %g]: clamped to %g",
                             fname, var->name, x, var->min, var->max, clamped);
