@@ -416,6 +416,25 @@ static void scheme_and_differential(void)
     check(fabs(oc.speed_dot) + fabs(oc.side_slip_angle_dot) + fabs(oc.yaw_rate_dot) < 1e-7,
           "consistent scheme: steady state", fabs(oc.speed_dot) + fabs(oc.side_slip_angle_dot) + fabs(oc.yaw_rate_dot), 0.0);
 
+    {
+        /* in the transient the schemes differ: held forces are first order in h, the
+         * consistent scheme is Runge-Kutta-Gill proper */
+        double e_paper, e_cons, ref_beta;
+        TractorState s1;
+        TractorOutputs o1;
+        tractor_default(&p);
+        p.scheme = TRACTOR_SCHEME_CONSISTENT;
+        simulate(&p, &in, 10000, 0.0001, &s1, &o1);
+        ref_beta = o1.side_slip_angle;
+        simulate(&p, &in, 100, 0.01, &s1, &o1);
+        e_cons = fabs(o1.side_slip_angle - ref_beta);
+        p.scheme = TRACTOR_SCHEME_PAPER;
+        simulate(&p, &in, 100, 0.01, &s1, &o1);
+        e_paper = fabs(o1.side_slip_angle - ref_beta);
+        printf("     beta at t = 1 s, h = 0.01 s vs h = 1e-4 s consistent: paper scheme off by %.3g rad, consistent by %.3g rad\n",
+               e_paper, e_cons);
+        check(e_cons < e_paper, "transient: the consistent scheme is closer to the converged solution", e_cons, e_paper);
+    }
     /* the thrust rule: H_l = H_r on both axles */
     dev = fabs(op.tire[0].thrust - op.tire[1].thrust) + fabs(op.tire[2].thrust - op.tire[3].thrust);
     check(dev < 1e-5, "equal thrust: |H_l - H_r| summed over the axles [N]", dev, 0.0);
@@ -542,6 +561,22 @@ static void robustness(void)
     p.cg_height = 6.0;
     s = simulate(&p, &in, 300, 0.01, &st, &o);
     check_true(outputs_finite(&o) && (s & TR_WHEEL_LIFTED), "huge cgHeight: wheel lift-off flagged, finite");
+    {
+        int w, lifted = 0, zero = 1;
+        TractorState s2 = st;
+        TractorOutputs o2;
+        for (k = 0; k < 300 && !lifted; ++k) {
+            tractor_step(&p, &in, &s2, 0.01, &o2);
+            for (w = 0; w < TIRE_COUNT; ++w) {
+                const TireOutputs *t = &o2.tire[w];
+                if (!(t->status & WS_LIFTED_OFF)) continue;
+                ++lifted;
+                zero &= t->normal_load == 0.0 && t->tractive_force == 0.0 && t->lateral_force == 0.0
+                     && t->thrust == 0.0 && t->torque == 0.0;
+            }
+        }
+        check_true(lifted > 0 && zero, "huge cgHeight: a lifted wheel reports W = 0 and zero forces");
+    }
     p.cg_height = 0.7;
     in = inputs(-450.0, 30.0);
     s = simulate(&p, &in, 300, 0.01, &st, &o);
