@@ -104,23 +104,33 @@ static double column_value(const TractorOutputs *o, const char *col)
     return NAN;
 }
 
-static void steady_state_balances(const TractorParams *p, const TractorOutputs *o,
-                                  const char *label)
+/* The tire forces in vehicle axes summed independently of tractor.c (section 2). */
+static void tire_force_sums(const TractorParams *p, const TractorOutputs *o, double *fx,
+                            double *fy, double *mz)
 {
-    double fx = 0.0, fy = 0.0, mz = 0.0, load = 0.0, along, normal, mg;
-    double x[TIRE_COUNT], y[TIRE_COUNT], lf = p->cg_ratio * p->wheelbase, lr = p->wheelbase - lf;
-    char what[160];
+    double lf = p->cg_ratio * p->wheelbase, lr = p->wheelbase - lf;
+    double x[TIRE_COUNT], y[TIRE_COUNT];
     int w;
     x[0] = x[1] = lf; x[2] = x[3] = -lr;
     y[0] = 0.5 * p->tread_front; y[1] = -y[0]; y[2] = 0.5 * p->tread_rear; y[3] = -y[2];
+    *fx = *fy = *mz = 0.0;
     for (w = 0; w < TIRE_COUNT; ++w) {
         const TireOutputs *t = &o->tire[w];
         double d = t->steer_angle;
         double tx = t->tractive_force * cos(d) + t->lateral_force * sin(d);
         double ty = -t->tractive_force * sin(d) + t->lateral_force * cos(d);
-        fx += tx; fy += ty; mz += x[w] * ty - y[w] * tx;
-        load += t->normal_load;
+        *fx += tx; *fy += ty; *mz += x[w] * ty - y[w] * tx;
     }
+}
+
+static void steady_state_balances(const TractorParams *p, const TractorOutputs *o,
+                                  const char *label)
+{
+    double fx, fy, mz, load = 0.0, along, normal, mg;
+    char what[160];
+    int w;
+    tire_force_sums(p, o, &fx, &fy, &mz);
+    for (w = 0; w < TIRE_COUNT; ++w) load += o->tire[w].normal_load;
     along = fx * cos(o->side_slip_angle) + fy * sin(o->side_slip_angle);
     normal = -fx * sin(o->side_slip_angle) + fy * cos(o->side_slip_angle);
     mg = p->mass * TRACTOR_GRAVITY;
@@ -140,6 +150,8 @@ static void steady_state_balances(const TractorParams *p, const TractorOutputs *
     snprintf(what, sizeof what, "%s steady: summed tire forces = reported force sums [N]", label);
     check(fabs(fx - o->force_x) + fabs(fy - o->force_y) + fabs(mz - o->moment_z) < 1e-9, what,
           fabs(fx - o->force_x) + fabs(fy - o->force_y) + fabs(mz - o->moment_z), 0.0);
+    printf("     %s: normal - m V omega = %.3g N, sum W - m g = %.3g N\n", label,
+           normal - p->mass * o->speed * o->yaw_rate, load - mg);
     snprintf(what, sizeof what, "%s: sum of normal loads = m g [N]", label);
     check(close_to(load, mg, 1e-13, 0.0), what, load, mg);
     snprintf(what, sizeof what, "%s: a = V omega (-sin(beta), cos(beta)) at steady state [m/s^2]", label);
@@ -659,14 +671,8 @@ static void hitch_checks(void)
     in.hitch_force_y = 200.0;
     tractor_init(&p, &in, &st, &o);
     {
-        double fx = 0.0, fy = 0.0, mz = 0.0, xw[4], yw[4];
-        xw[0] = xw[1] = lf; xw[2] = xw[3] = -lr;
-        yw[0] = yw[2] = 0.55; yw[1] = yw[3] = -0.55;
-        for (w = 0; w < TIRE_COUNT; ++w) {
-            double d = o.tire[w].steer_angle, F = o.tire[w].tractive_force, S = o.tire[w].lateral_force;
-            double tx = F * cos(d) + S * sin(d), ty = -F * sin(d) + S * cos(d);
-            fx += tx; fy += ty; mz += xw[w] * ty - yw[w] * tx;
-        }
+        double fx, fy, mz;
+        tire_force_sums(&p, &o, &fx, &fy, &mz);
         check(close_to(o.moment_z - mz, -p.hitch_offset * in.hitch_force_y, 1e-12, 1e-9)
               && close_to(o.force_y - fy, 200.0, 1e-12, 1e-9) && fabs(o.force_x - fx) < 1e-9,
               "hitch side force joins F_y and the yaw moment -l_h F_hy", o.moment_z - mz,
