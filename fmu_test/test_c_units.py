@@ -1,5 +1,8 @@
 """The C unit tests: every fmu_test/c/test_*.c is built by `make` into build/<name> and must
-exit with status 0. Each gets the shared wheel reference table as argv[1] when it exists.
+exit with status 0.
+
+argv[1] is a table of ../shared/reference when it exists: test_<x> gets <x>_reference.csv if
+there is one (test_tractor: tractor_reference.csv), every other test wheel_reference.csv.
 """
 from __future__ import annotations
 
@@ -14,6 +17,11 @@ from t4ws import paths
 C_TESTS = sorted(p.stem for p in (REPO_ROOT / "fmu_test" / "c").glob("test_*.c"))
 
 
+def reference_for(name: str) -> Path:
+    own = SHARED_REFERENCE / f"{name[len('test_'):]}_reference.csv"
+    return own if own.is_file() else SHARED_REFERENCE / "wheel_reference.csv"
+
+
 @pytest.fixture(scope="session")
 def built_c_tests(rigid_wheel_fmu) -> Path:
     """The build dir, after `make` (which ensure_built ran for the FMU) built the C tests."""
@@ -24,7 +32,7 @@ def built_c_tests(rigid_wheel_fmu) -> Path:
 def test_c_unit_test_exits_with_status_0(built_c_tests, name):
     exe = built_c_tests / name
     assert exe.is_file(), f"{exe} was not built: is {name}.c in CMake's glob?"
-    reference = SHARED_REFERENCE / "wheel_reference.csv"
+    reference = reference_for(name)
     args = [str(exe)] + ([str(reference)] if reference.is_file() else [])
     done = subprocess.run(args, capture_output=True, text=True, timeout=600)
     assert done.returncode == 0, (f"{name} exited with {done.returncode}\n"
