@@ -152,10 +152,11 @@ int driveline_axle_slips(const WheelGeom *g, const SoilParams *s,
         return status;
     }
 
-    if (c.vf_l == c.vf_r && cl->W == cr->W && cl->Z == cr->Z && c.vf_l > 0.0
+    if (c.vf_l == c.vf_r && cl->W == cr->W && cl->Z == cr->Z
         && c.vf_l < c.two_vc * (1.0 - WS_SLIP_MIN) * 0.5) {
         /* both sides alike (straight ahead): by symmetry u = 1/2 under either rule, exactly,
-         * and left and right keep identical slips (no solver rounding to break symmetry) */
+         * and left and right keep identical slips (no solver rounding to break symmetry);
+         * the bound on vf keeps the slip >= WS_SLIP_MIN */
         out->i_l = out->i_r = clamp_slip(1.0 - c.vf_l / vc_axle);
         out->u = 0.5;
         out->vc_l = out->vc_r = vc_axle;

@@ -328,7 +328,7 @@ static unsigned evaluate(const TractorParams *p, const Geometry *g, const Tracto
             t->long_velocity = vf[w];
             t->circ_speed = w == wl ? slips.vc_l : slips.vc_r;
             t->status = ws;
-            /* the wheel's force in vehicle axes and its yaw moment (section 2) */
+            /* the wheel's force in vehicle axes and its yaw moment, summed for eqs. (1)-(3) */
             fx = f.F * cos(d) + f.S * sin(d);
             fy = -f.F * sin(d) + f.S * cos(d);
             e->force_x += fx;
