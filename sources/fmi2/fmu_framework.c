@@ -584,6 +584,7 @@ static fmi2Status get_prepare(Instance *inst, const char *fname, const fmi2Value
     return refresh_outputs(inst, fname);
 }
 
+/* fmi2GetXXX: legal in initializationMode, stepComplete, stepFailed, terminated and error. */
 FMI2_Export fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                                    fmi2Real value[])
 {
@@ -728,6 +729,8 @@ static fmi2Status set_values(Instance *inst, const char *fname, const fmi2ValueR
     return st;
 }
 
+/* fmi2SetXXX: legal in instantiated and initializationMode (inputs and all parameters) and
+ * stepComplete (inputs and tunable parameters). */
 FMI2_Export fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                                    const fmi2Real value[])
 {
@@ -794,7 +797,7 @@ FMI2_Export fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
     return fmi2OK;
 }
 
-/* Legal in every state but fatal. */
+/* Legal in every state but error and fatal. */
 FMI2_Export fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate)
 {
     Instance *inst = (Instance *)c;
@@ -1047,6 +1050,7 @@ FMI2_Export fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte s
 /* ------------------------------------------------------------------------------------ */
 /* Not provided                                                                         */
 
+/* Legal in every state but fatal, and always fmi2Error: nothing of this is provided. */
 FMI2_Export fmi2Status fmi2GetDirectionalDerivative(fmi2Component c,
                                                     const fmi2ValueReference vUnknown_ref[],
                                                     size_t nUnknown,
