@@ -8,7 +8,7 @@ BUILD   := build
 JOBS    ?= 2
 MAKEFLAGS += --no-print-directory
 
-.PHONY: all fmus run test sanitize clean
+.PHONY: all fmus run test sanitize clean distclean
 
 all: $(STAMP)
 	@test -f $(BUILD)/CMakeCache.txt || \
@@ -39,3 +39,7 @@ sanitize: $(STAMP)
 
 clean:
 	rm -rf $(BUILD) out
+
+# also the venv
+distclean: clean
+	rm -rf $(VENV)
