@@ -154,18 +154,40 @@ def plot_figure11(figure: str, rows: list[dict], path: Path) -> None:
 # --------------------------------------------------------------------------- fig 12
 
 def _one_circle(mode: str, angle: float, speed: float, duration: float, fmu_path) -> dict:
-    """A steady turn first (for omega), then a run long enough for one full circle."""
+    """One full circle of the steady turn, moved so that it starts at the origin, heading 0.
+
+    The paper draws the paths of the steady turn from its steady beta, omega and V, starting
+    at the origin. Here the FMU runs ``duration`` s to settle (the start transient at 3 m/s
+    lasts about 15 s), then one more circle (2 pi / |omega|); that last circle is rotated
+    and shifted so that the CG starts at (0, 0) with heading 0.
+    """
     first = steady_turn(angle, speed, mode, duration=duration, fmu_path=fmu_path)
-    omega = first.get("omega", math.nan) if "omega" in first else math.nan
-    total = full_circle_duration(omega, settle=3.0, margin=1.15)
-    res = simulate_turn(angle, speed, mode, duration=total, output_interval=0.02, fmu_path=fmu_path,
+    omega = first.get("omega", math.nan)
+    circle = full_circle_duration(omega, settle=0.0, margin=1.05)
+    res = simulate_turn(angle, speed, mode, duration=duration + circle, output_interval=0.01,
+                        fmu_path=fmu_path,
                         outputs=["position.x", "position.y", "pto.x", "pto.y", "heading",
                                  "speed", "sideSlipAngle", "yawRate", "turningRadius"])
-    heading = np.abs(np.asarray(res["heading"]))
-    full = np.nonzero(heading >= 2.0 * math.pi)[0]
-    end = int(full[0]) + 1 if full.size else len(res)
+    start = int(np.searchsorted(res["time"], duration - 1e-9))
+    seg = res[start:]
+    psi0 = float(seg["heading"][0])
+    x0, y0 = float(seg["position.x"][0]), float(seg["position.y"][0])
+    turned = np.abs(np.asarray(seg["heading"]) - psi0)
+    full = np.nonzero(turned >= 2.0 * math.pi)[0]
+    end = int(full[0]) + 1 if full.size else len(seg)
+    seg = seg[:end]
+    c, s_ = math.cos(-psi0), math.sin(-psi0)
+
+    def moved(xs, ys):
+        dx, dy = np.asarray(xs) - x0, np.asarray(ys) - y0
+        return c * dx - s_ * dy, s_ * dx + c * dy
+
+    cg_x, cg_y = moved(seg["position.x"], seg["position.y"])
+    pto_x, pto_y = moved(seg["pto.x"], seg["pto.y"])
     return {"mode": mode, "steering_wheel_deg": angle, "speed": speed, "steady": first,
-            "result": res[:end], "full_circle": bool(full.size), "duration": total}
+            "time": np.asarray(seg["time"]) - float(seg["time"][0]), "cg": (cg_x, cg_y),
+            "pto": (pto_x, pto_y), "heading": np.asarray(seg["heading"]) - psi0,
+            "full_circle": bool(full.size)}
 
 
 def run_fig12(duration: float, fmu_path, out: Path) -> list[dict]:
@@ -177,24 +199,24 @@ def run_fig12(duration: float, fmu_path, out: Path) -> list[dict]:
     # CSV of the paths
     path_rows, summary = [], []
     for run in runs:
-        r = run["result"]
-        for k in range(len(r)):
+        (cx, cy), (px, py) = run["cg"], run["pto"]
+        for k in range(0, len(cx), 2):
             path_rows.append({"mode": run["mode"], "steering_wheel_deg": run["steering_wheel_deg"],
-                              "speed": run["speed"], "time": float(r["time"][k]),
-                              "cg.x": float(r["position.x"][k]), "cg.y": float(r["position.y"][k]),
-                              "pto.x": float(r["pto.x"][k]), "pto.y": float(r["pto.y"][k]),
-                              "heading_deg": math.degrees(float(r["heading"][k]))})
+                              "speed": run["speed"], "time": float(run["time"][k]),
+                              "cg.x": float(cx[k]), "cg.y": float(cy[k]),
+                              "pto.x": float(px[k]), "pto.y": float(py[k]),
+                              "heading_deg": math.degrees(float(run["heading"][k]))})
         st = run["steady"]
-        cx, cy = r["position.x"], r["position.y"]
         summary.append({
             "mode": run["mode"], "steering_wheel_deg": run["steering_wheel_deg"], "speed": run["speed"],
             "reached": st.get("reached"), "reason": st.get("reason"),
             "steady_radius": st.get("radius"), "beta_deg": st.get("beta_deg"),
             "omega_deg_s": st.get("omega_deg_s"), "full_circle": run["full_circle"],
-            "circle_time_s": float(r["time"][-1]),
+            "circle_time_s": float(run["time"][-1]),
             "cg_extent_x": float(np.max(cx) - np.min(cx)), "cg_extent_y": float(np.max(cy) - np.min(cy)),
             "cg_min_y": float(np.min(cy)), "cg_max_y": float(np.max(cy)),
-            "pto_min_y": float(np.min(r["pto.y"])), "pto_max_y": float(np.max(r["pto.y"])),
+            "pto_extent_x": float(np.max(px) - np.min(px)), "pto_extent_y": float(np.max(py) - np.min(py)),
+            "pto_min_y": float(np.min(py)), "pto_max_y": float(np.max(py)),
         })
     write_table(path_rows, out / "fig12_paths.csv", parquet=False)
     write_table(summary, out / "fig12.csv", parquet=False)
@@ -203,10 +225,9 @@ def run_fig12(duration: float, fmu_path, out: Path) -> list[dict]:
     colours = {"twoWheel": "tab:blue", "fourWheel": "tab:red"}
     for ax, angle in zip(axes, ANGLES_12):
         for run in (r for r in runs if r["steering_wheel_deg"] == angle):
-            r, m = run["result"], run["mode"]
-            c = colours[m]
-            ax.plot(r["position.x"], r["position.y"], "-", color=c, label=f"{MODE_LABEL[m]} CG")
-            ax.plot(r["pto.x"], r["pto.y"], "--", color=c, label=f"{MODE_LABEL[m]} PTO end")
+            m, c = run["mode"], colours[run["mode"]]
+            ax.plot(*run["cg"], "-", color=c, label=f"{MODE_LABEL[m]} CG")
+            ax.plot(*run["pto"], "--", color=c, label=f"{MODE_LABEL[m]} PTO end")
             if not run["steady"].get("reached"):
                 ax.text(0.02, 0.02 if m == "twoWheel" else 0.07,
                         f"{MODE_LABEL[m]}: {run['steady'].get('reason')}", transform=ax.transAxes,
@@ -219,7 +240,7 @@ def run_fig12(duration: float, fmu_path, out: Path) -> list[dict]:
         ax.set_ylabel("Y (m)")
         ax.set_title(f"θsw = {angle:g}°, {SPEED_12:g} m/s")
         ax.legend(fontsize=8, loc="upper right")
-    fig.suptitle("Fig. 12: paths of the CG and the PTO shaft end over one full circle")
+    fig.suptitle("Fig. 12: paths of the CG and the PTO shaft end over one full circle of the steady turn")
     fig.tight_layout()
     fig.savefig(out / "fig12.png", dpi=90)
     plt.close(fig)
@@ -237,7 +258,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--workers", type=int, default=None, help="local worker processes (default: CPU count)")
     parser.add_argument("--scheduler", default=None, metavar="ADDRESS",
                         help="Dask scheduler address for the Fig. 11 sweeps (default: local processes)")
-    parser.add_argument("--duration", type=float, default=10.0,
+    parser.add_argument("--duration", type=float, default=20.0,
                         help="simulated time of each steady turn, s (default: %(default)s)")
     parser.add_argument("--fmu", default=None, help="FMU (default: build/Tractor4WS.fmu, built if missing)")
     args = parser.parse_args(argv)
