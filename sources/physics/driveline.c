@@ -7,10 +7,11 @@
 
 #define DL_TWO_PI 6.283185307179586477
 #define DL_U_EDGE 1e-9       /* u stays this far inside (0, 1): both wheels turn forward */
-#define DL_U_TOL 1e-10       /* root tolerance on u (slip about 2e-10 near i = 0) */
-#define DL_RES_REL 1e-8      /* a starting point whose residual is below this fraction of
-                                |X_l| + |X_r| is taken as the root (X thrust or torque): no
-                                bracket needed when the warm start is already converged */
+/* Tolerances (DL_DEFAULT_TOL = tol in driveline.h): a point whose residual is below
+ * tol (|X_l| + |X_r|) is taken as the root (X thrust or torque), so no bracket is needed when
+ * the warm start is already converged; Brent stops at a bracket of tol / 100 on u (slip about
+ * 2e-10 near i = 0 for the default). */
+#define DL_U_TOL_PER_TOL 1e-2
 #define DL_MAXIT 60
 #define DL_STEP_WARM 2e-5    /* first bracket half-width around a warm start (slip ~ 4e-5) */
 #define DL_STEP_COLD 2e-3    /* ... around the equal-slip guess */
@@ -37,6 +38,8 @@ typedef struct DiffCtx {
     int torque;          /* 0: H_l - H_r, 1: T_l - T_r */
     int evals;
     double scale;        /* |X_l| + |X_r| of the last evaluation */
+    double res_rel;      /* residual tolerance, relative to scale */
+    double u_tol;        /* bracket tolerance on u */
 } DiffCtx;
 
 static double clamp_slip(double i)
@@ -90,7 +93,7 @@ static int solve_rising(DiffCtx *c, double lo, double hi, double u0, double d, d
     double f0 = diff_residual(u0, c), a = u0, fa = f0;
     double dir = f0 > 0.0 ? -1.0 : 1.0;
 
-    if (fabs(f0) <= DL_RES_REL * c->scale) { *u = u0; return 0; }
+    if (fabs(f0) <= c->res_rel * c->scale) { *u = u0; return 0; }
     if (isnan(f0)) { *u = u0; return 1; }
     for (;;) {
         double b = u0 + dir * d, fb;
@@ -99,7 +102,7 @@ static int solve_rising(DiffCtx *c, double lo, double hi, double u0, double d, d
         if (b >= hi) { b = hi; at_end = 1; }
         fb = diff_residual(b, c);
         if (fb == 0.0 || !same_sign(fb, f0)) {
-            root_brent(diff_residual, c, a, b, fa, fb, DL_U_TOL, DL_MAXIT, u);
+            root_brent(diff_residual, c, a, b, fa, fb, c->u_tol, DL_MAXIT, u);
             return 0;   /* maxit (code 2) still leaves the best estimate in a tight bracket */
         }
         if (at_end || isnan(fb)) { *u = b; return 1; }
@@ -126,10 +129,22 @@ int driveline_axle_slips(const WheelGeom *g, const SoilParams *s,
                          double vf_l, double vf_r, double vc_axle, int rule,
                          double i_l_guess, int prefer_torque, AxleSlips *out)
 {
+    return driveline_axle_slips_tol(g, s, cl, cr, vf_l, vf_r, vc_axle, rule, i_l_guess,
+                                    prefer_torque, 0.0, out);
+}
+
+int driveline_axle_slips_tol(const WheelGeom *g, const SoilParams *s,
+                             const WheelContact *cl, const WheelContact *cr,
+                             double vf_l, double vf_r, double vc_axle, int rule,
+                             double i_l_guess, int prefer_torque, double tol, AxleSlips *out)
+{
     DiffCtx c;
     double lo, hi, u0, d, u, il, ir;
     int status = DL_OK, none;
 
+    if (!(tol > 0.0)) tol = DL_DEFAULT_TOL;
+    c.res_rel = tol;
+    c.u_tol = tol * DL_U_TOL_PER_TOL;
     c.g = g; c.s = s; c.cl = cl; c.cr = cr;
     c.vf_l = isfinite(vf_l) ? vf_l : 0.0;
     c.vf_r = isfinite(vf_r) ? vf_r : 0.0;
@@ -192,7 +207,7 @@ int driveline_axle_slips(const WheelGeom *g, const SoilParams *s,
                 double flo, fhi;
                 none = !has_root(&c, lo, hi, &flo, &fhi);
                 if (!none)
-                    root_brent(diff_residual, &c, lo, hi, flo, fhi, DL_U_TOL, DL_MAXIT, &u);
+                    root_brent(diff_residual, &c, lo, hi, flo, fhi, c.u_tol, DL_MAXIT, &u);
             } else {
                 none = solve_rising(&c, lo, hi, u0, d, &u);
             }

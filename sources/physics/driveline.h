@@ -64,4 +64,15 @@ int driveline_axle_slips(const WheelGeom *g, const SoilParams *s,
                          double vf_l, double vf_r, double vc_axle, int rule,
                          double i_l_guess, int prefer_torque, AxleSlips *out);
 
+/* Default relative tolerance of the slip solve: a slip is accepted when the residual is below
+ * tol (|X_l| + |X_r|) or the bracket on u is narrower than tol / 100. */
+#define DL_DEFAULT_TOL 1e-8
+
+/* The same with the solve's tolerance given (tol <= 0 or NaN: DL_DEFAULT_TOL), for accuracy
+ * studies. */
+int driveline_axle_slips_tol(const WheelGeom *g, const SoilParams *s,
+                             const WheelContact *cl, const WheelContact *cr,
+                             double vf_l, double vf_r, double vc_axle, int rule,
+                             double i_l_guess, int prefer_torque, double tol, AxleSlips *out);
+
 #endif

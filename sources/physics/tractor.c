@@ -43,6 +43,8 @@ void tractor_default(TractorParams *p)
     soil_default(&p->soil);
     p->step_size = 0.01;
     p->scheme = TRACTOR_SCHEME_PAPER;
+    p->quadrature_nodes = 0;
+    p->slip_tolerance = 0.0;
 }
 
 static int positive(double x) { return isfinite(x) && x > 0.0; }
@@ -121,7 +123,8 @@ static uint64_t params_key(const TractorParams *p)
         p->rear_width, p->lead_ratio, (double)p->differential, p->steering_ratio, p->rear_gain,
         p->phase_change_angle, p->steering_lock, s->c, s->phi, s->K, (double)s->sinkage_model,
         s->kc, s->kphi, s->n, s->poly[0], s->poly[1], s->poly[2], s->poly[3], s->poly[4],
-        s->poly[5], s->poly[6], s->aw, p->step_size, (double)p->scheme
+        s->poly[5], s->poly[6], s->aw, p->step_size, (double)p->scheme,
+        (double)p->quadrature_nodes, p->slip_tolerance
     };
     uint64_t h = 14695981039346656037ULL;
     size_t k;
@@ -289,13 +292,14 @@ static unsigned evaluate(const TractorParams *p, const Geometry *g, const Tracto
 
         for (w = wl; w <= wr; ++w) {
             wheel_kinematics(V, beta, omega, g->x[w], g->y[w], sa->delta[w], &alpha[w], &vf[w]);
-            wheel_contact(wg, &p->soil, W[w], &contact[w]);   /* eqs. (22)-(23) */
+            wheel_contact_n(wg, &p->soil, W[w], p->quadrature_nodes, NAN,
+                            &contact[w]);   /* eqs. (22)-(23) */
         }
         /* eqs. (26)-(30): the open differential of this axle */
         status |= driveline_status(
-            driveline_axle_slips(wg, &p->soil, &contact[wl], &contact[wr], vf[wl], vf[wr],
-                                 vc_axle, p->differential, guess->i_l[a], guess->fallback[a],
-                                 &slips), a);
+            driveline_axle_slips_tol(wg, &p->soil, &contact[wl], &contact[wr], vf[wl], vf[wr],
+                                     vc_axle, p->differential, guess->i_l[a],
+                                     guess->fallback[a], p->slip_tolerance, &slips), a);
         guess->i_l[a] = slips.i_l;
         guess->fallback[a] = (slips.status & DL_TORQUE_FALLBACK) != 0;
         e->evals += slips.evals;

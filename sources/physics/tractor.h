@@ -86,6 +86,9 @@ typedef struct TractorParams {
     SoilParams soil;            /* soil.* */
     double step_size;           /* solver.stepSize [s]: largest step of tractor_advance */
     int scheme;                 /* solver.scheme: TRACTOR_SCHEME_PAPER, _CONSISTENT */
+    /* numerics, not in the FMU interface (accuracy studies, scripts/bench.py): */
+    int quadrature_nodes;       /* Gauss-Legendre nodes per contact segment, 0 = default rule */
+    double slip_tolerance;      /* relative tolerance of the slip solves, 0 = DL_DEFAULT_TOL */
 } TractorParams;
 
 typedef struct TractorInputs {

@@ -126,11 +126,19 @@ static void contact_zero(double W, int status, WheelContact *c)
 
 int wheel_contact(const WheelGeom *g, const SoilParams *s, double W, WheelContact *c)
 {
+    return wheel_contact_n(g, s, W, 0, NAN, c);
+}
+
+int wheel_contact_n(const WheelGeom *g, const SoilParams *s, double W, int nodes,
+                    double theta1_guess, WheelContact *c)
+{
     SinkageCtx ctx;
     double lo, hi, flo, fhi, th1;
     int status = WS_OK;
 
     if (!c) return WS_BAD_INPUT;
+    c->nodes = nodes > 0 ? nodes : 0;
+    (void)theta1_guess;
     if (!geom_ok(g) || !soil_ok(s) || !isfinite(W)) {
         contact_zero(0.0, WS_BAD_INPUT, c);
         return c->status;
@@ -414,6 +422,7 @@ static int forces_core(const WheelGeom *g, const SoilParams *s, const WheelConta
             seg[nseg].region = REGION_FRONT; ++nseg;
         }
     }
+    if (nodes <= 0) nodes = c->nodes;
     rule = gauss_legendre(nodes > 0 ? nodes : WS_DEFAULT_NODES);
     for (n = 0; n < nseg; ++n) integrate_segment(&k, &seg[n], rule, &S);
 

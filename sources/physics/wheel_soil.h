@@ -38,6 +38,8 @@ typedef struct WheelContact {
     double Z;        /* sinkage [m] */
     double theta1;   /* entry angle [rad] */
     double theta2;   /* exit angle [rad], theta1 (1 - 2 a_w) */
+    int nodes;       /* Gauss-Legendre nodes per segment the force functions use on this
+                        contact (0: the default rule); see wheel_contact_n */
     int status;      /* WS_* bits */
 } WheelContact;
 
@@ -55,6 +57,13 @@ typedef struct WheelForces {
 
 /* Sinkage and angles for load W (eqs. (22)-(23)). Always fills *c with finite values. */
 int wheel_contact(const WheelGeom *g, const SoilParams *s, double W, WheelContact *c);
+
+/* The same, for accuracy studies and warm starts: the force functions then integrate this
+ * contact with `nodes` Gauss-Legendre nodes per segment (<= 0: the default rule), and the
+ * sinkage solve starts from theta1_guess, the entry angle of a previous contact of the same
+ * wheel (NaN or <= 0: none). The result does not depend on the guess beyond rounding. */
+int wheel_contact_n(const WheelGeom *g, const SoilParams *s, double W, int nodes,
+                    double theta1_guess, WheelContact *c);
 
 /* All forces for slip i and side slip angle alpha [rad] on a computed contact.
  * Always fills *f with finite values; returns the WS_* bits (also in f->status, with c->status). */

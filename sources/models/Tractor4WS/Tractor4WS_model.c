@@ -26,6 +26,7 @@ static void params_from(const double *v, TractorParams *p)
 {
     SoilParams *s = &p->soil;
     int k;
+    tractor_default(p);   /* what the XML does not set (the numerics' controls) keeps its default */
     p->steering_mode = (int)v[VR_steeringMode];
     p->mass = v[VR_vehicle_mass];
     p->yaw_inertia = v[VR_vehicle_yawInertia];
