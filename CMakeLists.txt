@@ -144,3 +144,8 @@ if(PHYSICS_SOURCES)
     t4ws_strict(${test_name})
   endforeach()
 endif()
+# The FMU benchmark driver dlopen()s an FMU: it needs the FMI headers and libdl, not the physics.
+if(TARGET bench_fmu_driver)
+  target_include_directories(bench_fmu_driver PRIVATE ${FMI2_INCLUDE_DIR})
+  target_link_libraries(bench_fmu_driver PRIVATE ${CMAKE_DL_LIBS})
+endif()

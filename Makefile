@@ -8,7 +8,7 @@ BUILD   := build
 JOBS    ?= 2
 MAKEFLAGS += --no-print-directory
 
-.PHONY: all fmus run test sanitize clean distclean
+.PHONY: all fmus run test bench sanitize clean distclean
 
 all: $(STAMP)
 	@test -f $(BUILD)/CMakeCache.txt || \
@@ -29,6 +29,14 @@ run: all
 
 test: all
 	$(PY) -m pytest fmu_test
+
+# Performance figures (not a test): the FMU through a C driver (on the FMU extracted to
+# build/bench/) and through fmpy, wheel and slip-solve costs, accuracy against fine numerics,
+# a 200-case sweep on 1 and 2 workers; also written to out/bench/bench.txt. docs/performance.md
+bench: all
+	rm -rf $(BUILD)/bench/Tractor4WS
+	$(PY) -m zipfile -e $(BUILD)/Tractor4WS.fmu $(BUILD)/bench/Tractor4WS
+	$(PY) scripts/bench.py --fmu-dir $(BUILD)/bench/Tractor4WS --out out/bench/bench.txt
 
 # ASan + UBSan variants of the FMUs and C tests in build/sanitize/.
 sanitize: $(STAMP)

@@ -1,0 +1,267 @@
+#!/usr/bin/env python3
+"""Performance figures of Tractor4WS (`make bench`; figures, not a test).
+
+    python scripts/bench.py --fmu-dir build/bench/Tractor4WS      # `make bench` does this
+    python scripts/bench.py --fmu-dir build/bench/Tractor4WS --sweep-cases 0   # no sweep
+
+On the reference turn (4WS, steering wheel -250 deg, nominal speed 1.0 m/s, 10 s):
+
+1. the FMU's own cost per internal step and real-time factor at solver.stepSize 0.01 s and
+   0.001 s, from build/bench_fmu_driver (C, dlopen()s the extracted FMU, fmi2DoStep loop);
+2. the same through fmpy: an FMU2Slave loop (doStep + getReal of the same 8 outputs) and
+   simulate_fmu, as ratios to the C driver measured in this run (the master's overhead);
+3. the cost of one wheel-soil evaluation and of one differential slip solve (cold and
+   warm-started), and the accuracy of the default numerics against 64 Gauss-Legendre nodes
+   per segment and a slip tolerance of 1e-13, from build/bench_physics;
+4. a sweep of --sweep-cases steady turns (t4ws.sweep.run_sweep) on 1 and 2 local workers.
+
+Prints a table and writes it to --out (default out/bench/bench.txt). Timings are the best
+of a few repetitions; the machine (CPU model, nproc) is printed with them.
+"""
+from __future__ import annotations
+
+import argparse
+import datetime
+import math
+import os
+import platform
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+from t4ws import paths  # noqa: E402
+
+DEG = math.pi / 180.0
+DURATION = 10.0
+OUTPUTS = ["speed", "sideSlipAngle", "yawRate", "position.x", "position.y", "force.x",
+           "force.y", "moment.z"]   # what bench_fmu_driver reads per step
+
+
+def results(lines: str) -> list[dict]:
+    """The "RESULT <kind> k=v ..." lines of a C bench."""
+    rows = []
+    for line in lines.splitlines():
+        if not line.startswith("RESULT "):
+            continue
+        parts = line.split()
+        row = {"kind": parts[1]}
+        for kv in parts[2:]:
+            if "=" not in kv:
+                row["name"] = kv
+                continue
+            k, v = kv.split("=", 1)
+            row[k] = float(v)
+        rows.append(row)
+    return rows
+
+
+def run_c(exe: Path, *args: str) -> tuple[str, list[dict]]:
+    if not exe.is_file():
+        raise SystemExit(f"{exe} missing: run `make` first")
+    done = subprocess.run([str(exe), *args], capture_output=True, text=True, check=True)
+    return done.stdout, results(done.stdout)
+
+
+# --------------------------------------------------------------------------- fmpy
+
+def fmpy_loop(fmu_dir: Path, step: float, comm: float, reps: int = 3) -> float:
+    """Best wall time of the doStep loop (+ getReal of OUTPUTS) through fmpy's FMU2Slave."""
+    from fmpy import read_model_description
+    from fmpy.fmi2 import FMU2Slave
+
+    md = read_model_description(str(fmu_dir / "modelDescription.xml"))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    outs = [vr[n] for n in OUTPUTS]
+    n = int(round(DURATION / comm))
+    best = math.inf
+    for _ in range(reps):
+        fmu = FMU2Slave(guid=md.guid, unzipDirectory=str(fmu_dir),
+                        modelIdentifier=md.coSimulation.modelIdentifier, instanceName="bench")
+        fmu.instantiate()
+        fmu.setupExperiment(startTime=0.0, stopTime=DURATION)
+        fmu.setInteger([vr["steeringMode"]], [2])
+        fmu.setReal([vr["solver.stepSize"], vr["steeringWheelAngle"], vr["nominalSpeed"]],
+                    [step, -250.0 * DEG, 1.0])
+        fmu.enterInitializationMode()
+        fmu.exitInitializationMode()
+        t0 = time.perf_counter()
+        for k in range(n):
+            fmu.doStep(currentCommunicationPoint=k * comm, communicationStepSize=comm)
+            fmu.getReal(outs)
+        best = min(best, time.perf_counter() - t0)
+        fmu.terminate()
+        fmu.freeInstance()
+    return best
+
+
+def fmpy_simulate(fmu_dir: Path, step: float, comm: float, outputs, reps: int = 3) -> float:
+    """Best wall time of one simulate_fmu call (setup and recording included)."""
+    from fmpy import read_model_description, simulate_fmu
+
+    md = read_model_description(str(fmu_dir / "modelDescription.xml"))
+    best = math.inf
+    for _ in range(reps):
+        t0 = time.perf_counter()
+        simulate_fmu(str(fmu_dir), validate=False, model_description=md, start_time=0.0,
+                     stop_time=DURATION, output_interval=comm, fmi_type="CoSimulation",
+                     start_values={"steeringMode": 2, "solver.stepSize": step,
+                                   "steeringWheelAngle": -250.0 * DEG, "nominalSpeed": 1.0},
+                     output=outputs)
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
+# --------------------------------------------------------------------------- sweep
+
+def sweep_cases(count: int) -> list[dict]:
+    """count steady turns: modes x speeds 0.5 .. 2.75 m/s x steering -45 .. -450 deg, cycled."""
+    import itertools
+
+    from t4ws.sweep import grid_cases
+
+    grid = grid_cases({"mode": ["twoWheel", "fourWheel"],
+                       "speed": [0.5 + 0.25 * k for k in range(10)],
+                       "steering_wheel_deg": [-45.0 * k for k in range(1, 11)]},
+                      fixed={"duration": DURATION})
+    return list(itertools.islice(itertools.cycle(grid), count))
+
+
+def time_sweep(cases, fmu: str, workers: int) -> tuple[float, int]:
+    from t4ws.sweep import run_sweep
+
+    t0 = time.perf_counter()
+    rows = run_sweep(cases, fmu_path=fmu, workers=workers, progress=False)
+    return time.perf_counter() - t0, sum(bool(r.get("reached")) for r in rows)
+
+
+# --------------------------------------------------------------------------- report
+
+def machine() -> str:
+    model = platform.processor() or "?"
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                model = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return f"{model}, nproc {os.cpu_count()}, {platform.system()} {platform.release()}"
+
+
+def git_rev() -> str:
+    try:
+        return subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
+                              text=True, cwd=paths.REPO_ROOT).stdout.strip() or "?"
+    except OSError:
+        return "?"
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--fmu-dir", default="build/bench/Tractor4WS",
+                    help="the extracted Tractor4WS.fmu (default: %(default)s)")
+    ap.add_argument("--fmu", default=None, help="the FMU for the sweep (default: build/Tractor4WS.fmu)")
+    ap.add_argument("--build", default="build", help="where the C benches are (default: %(default)s)")
+    ap.add_argument("--sweep-cases", type=int, default=200, help="0: no sweep (default: %(default)s)")
+    ap.add_argument("--out", default="out/bench/bench.txt")
+    args = ap.parse_args(argv)
+
+    fmu_dir = Path(args.fmu_dir).resolve()
+    build = Path(args.build)
+    lines: list[str] = []
+
+    def say(text: str = "") -> None:
+        print(text, flush=True)
+        lines.append(text)
+
+    say(f"Tractor4WS benchmark, {datetime.datetime.now(datetime.timezone.utc):%Y-%m-%d %H:%M} UTC,"
+        f" git {git_rev()}")
+    say(f"machine: {machine()}")
+    say("reference turn: 4WS, steering wheel -250 deg, nominal speed 1.0 m/s, 10 s simulated")
+    say()
+
+    # 1. C driver over the FMU
+    _, drv = run_c(build / "bench_fmu_driver", str(fmu_dir))
+    c_by = {(r["step"], r["comm"]): r for r in drv}
+
+    # 2. fmpy on the same configurations
+    fmpy_rows = []
+    for (step, comm), r in sorted(c_by.items(), reverse=True):
+        wall = fmpy_loop(fmu_dir, step, comm)
+        fmpy_rows.append(("FMU2Slave loop", step, comm, wall, wall / r["wall_s"]))
+    for outputs, label in ((OUTPUTS, "simulate_fmu, 8 outputs"), (None, "simulate_fmu, all outputs")):
+        r = c_by[(0.01, 0.01)]
+        wall = fmpy_simulate(fmu_dir, 0.01, 0.01, outputs)
+        fmpy_rows.append((label, 0.01, 0.01, wall, wall / r["wall_s"]))
+
+    say("1. The FMU per internal step (C driver: dlopen + fmi2DoStep + fmi2GetReal of 8 outputs)")
+    say(f"   {'solver.stepSize':>15} {'comm step':>10} {'steps':>7} {'us/step':>9} "
+        f"{'real-time factor':>17}")
+    for (step, comm), r in sorted(c_by.items(), reverse=True):
+        say(f"   {step:>15g} {comm:>10g} {int(r['internal_steps']):>7d} {r['us_per_step']:>9.2f} "
+            f"{r['rtf']:>17.0f}")
+    say()
+    say("2. The same through fmpy (master overhead = wall time / C driver's, same run)")
+    say(f"   {'master':<26} {'stepSize':>8} {'comm':>6} {'wall ms':>9} {'us/step':>9} "
+        f"{'RTF':>7} {'x C driver':>10}")
+    for label, step, comm, wall, ratio in fmpy_rows:
+        steps = DURATION / step
+        say(f"   {label:<26} {step:>8g} {comm:>6g} {1e3 * wall:>9.1f} {1e6 * wall / steps:>9.2f} "
+            f"{DURATION / wall:>7.0f} {ratio:>10.1f}")
+    say()
+
+    # 3. physics
+    _, phys = run_c(build / "bench_physics")
+    physics_rows = [r for r in phys if r["kind"] == "physics"]
+    names = {"wheel_contact": "wheel_contact (sinkage, cold)",
+             "wheel_contact_warm": "wheel_contact (warm start)",
+             "wheel_forces": "wheel_forces (all forces)",
+             "wheel_thrust": "wheel_thrust (H only)",
+             "solve_cold": "slip solve, cold",
+             "solve_warm": "slip solve, warm (last step)",
+             "solve_steady": "slip solve, warm, converged"}
+    say("3. Physics costs (bench_physics; ns per call, wheel calls per solve)")
+    keys = ["wheel_contact", "wheel_contact_warm", "wheel_forces", "wheel_thrust", "solve_cold",
+            "solve_warm", "solve_steady"]
+    order = {k: i for i, k in enumerate(keys)}
+    for r in sorted(physics_rows, key=lambda r: order.get(r.get("name", ""), 99)):
+        k = r.get("name", "")
+        extra = f"  ({r['calls']:.2f} wheel calls)" if r["calls"] > 0 else ""
+        say(f"   {names.get(k, k):<34} {r['ns']:>9.1f} ns{extra}")
+    acc = next(r for r in phys if r["kind"] == "accuracy")
+    say()
+    say("4. Accuracy: steady states of 4 turns (4WS/2WS -250, 4WS -450, 2WS +150 deg), default vs "
+        "64 nodes/segment + slip tol 1e-13")
+    say(f"   max rel. error: V, beta, omega {acc['state']:.2e}; tire F, S {acc['force']:.2e} "
+        f"(1 N floor); slips {acc['slip']:.2e}  (fine run costs {acc['fine_cost']:.1f}x)")
+    say()
+
+    # 4. sweep
+    if args.sweep_cases > 0:
+        fmu = str(Path(args.fmu).resolve()) if args.fmu else str(paths.ensure_built())
+        cases = sweep_cases(args.sweep_cases)
+        say(f"5. Sweep of {len(cases)} steady turns ({DURATION:g} s each, output interval 0.01 s,"
+            " t4ws.sweep.run_sweep, local processes)")
+        walls = {}
+        for workers in (1, 2):
+            wall, reached = time_sweep(cases, fmu, workers)
+            walls[workers] = wall
+            say(f"   {workers} worker{'s' if workers > 1 else ' '}: {wall:7.2f} s wall, "
+                f"{len(cases) / wall:6.1f} cases/s, {1e3 * wall / len(cases):6.1f} ms/case, "
+                f"{reached} reached steady state")
+        say(f"   speed-up 2 vs 1 worker: {walls[1] / walls[2]:.2f}x")
+        say()
+
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text("\n".join(lines) + "\n")
+    print(f"wrote {out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
