@@ -53,6 +53,8 @@ def main(argv: list[str] | None = None) -> int:
                         help="local worker processes (default: CPU count; 1 = in this process)")
     parser.add_argument("--scheduler", default=None, metavar="ADDRESS",
                         help="Dask scheduler address, e.g. tcp://host:8786 (default: run locally)")
+    parser.add_argument("--chunksize", type=int, default=None,
+                        help="cases per task (default: about 8 tasks per worker, at most 16 cases each)")
     parser.add_argument("--fmu", default=None, help="FMU to run (default: build/Tractor4WS.fmu, built if missing)")
     parser.add_argument("--no-progress", action="store_true", help="no progress line on stderr")
     parser.add_argument("--no-parquet", action="store_true", help="CSV only, even if pyarrow is installed")
@@ -67,7 +69,7 @@ def main(argv: list[str] | None = None) -> int:
 
     t0 = time.perf_counter()
     rows = run_sweep(cases, workers=args.workers, scheduler=args.scheduler, fmu_path=args.fmu,
-                     progress=False if args.no_progress else None)
+                     progress=False if args.no_progress else None, chunksize=args.chunksize)
     elapsed = time.perf_counter() - t0
     written = write_table(rows, args.out, parquet=False if args.no_parquet else None)
     steady = sum(1 for r in rows if r.get("reached"))

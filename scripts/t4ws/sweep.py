@@ -201,25 +201,36 @@ def _init_worker(fmu_path: str) -> None:
     load_fmu(fmu_path)  # extract once per worker process
 
 
-def _run_indexed(args: tuple[int, dict, str]) -> tuple[int, dict]:
-    index, case, fmu_path = args
-    return index, run_case(case, fmu_path)
+def _run_chunk(chunk: list[tuple[int, dict]], fmu_path: str) -> list[tuple[int, dict]]:
+    return [(index, run_case(case, fmu_path)) for index, case in chunk]
 
 
-def _run_local(cases: list[dict], fmu_path: str, workers: int, progress: Progress) -> list[dict]:
+def _chunks(cases: list[dict], size: int) -> list[list[tuple[int, dict]]]:
+    indexed = list(enumerate(cases))
+    return [indexed[k:k + size] for k in range(0, len(indexed), max(1, size))]
+
+
+def _auto_chunksize(n_cases: int, workers: int) -> int:
+    """About 8 tasks per worker, at most 16 cases a task: little overhead, fair balance."""
+    return max(1, min(16, n_cases // max(1, 8 * workers)))
+
+
+def _run_local(cases: list[dict], fmu_path: str, workers: int, progress: Progress,
+               chunksize: int | None = None) -> list[dict]:
     rows: list[dict | None] = [None] * len(cases)
     if workers <= 1:
         for i, case in enumerate(cases):
             rows[i] = run_case(case, fmu_path)
             progress.update(rows[i])
         return rows  # type: ignore[return-value]
+    size = chunksize or _auto_chunksize(len(cases), workers)
     with ProcessPoolExecutor(max_workers=workers, initializer=_init_worker,
                              initargs=(fmu_path,)) as pool:
-        futures = [pool.submit(_run_indexed, (i, c, fmu_path)) for i, c in enumerate(cases)]
+        futures = [pool.submit(_run_chunk, chunk, fmu_path) for chunk in _chunks(cases, size)]
         for fut in as_completed(futures):
-            i, row = fut.result()
-            rows[i] = row
-            progress.update(row)
+            for i, row in fut.result():
+                rows[i] = row
+                progress.update(row)
     return rows  # type: ignore[return-value]
 
 
@@ -252,8 +263,9 @@ def _worker_fmu_file(fmu_bytes: bytes, digest: str, name: str) -> str:
         return path
 
 
-def _dask_task(index: int, case: dict, fmu_bytes: bytes, digest: str, name: str) -> tuple[int, dict]:
-    return index, run_case(case, _worker_fmu_file(fmu_bytes, digest, name))
+def _dask_task(chunk: list[tuple[int, dict]], fmu_bytes: bytes, digest: str,
+               name: str) -> list[tuple[int, dict]]:
+    return _run_chunk(chunk, _worker_fmu_file(fmu_bytes, digest, name))
 
 
 def package_zip() -> bytes:
@@ -280,7 +292,8 @@ def _ensure_package_on_workers(client) -> None:
         client.upload_file(egg)
 
 
-def _run_dask(cases: list[dict], fmu_path: str, scheduler, progress: Progress) -> list[dict]:
+def _run_dask(cases: list[dict], fmu_path: str, scheduler, progress: Progress,
+              chunksize: int | None = None) -> list[dict]:
     from distributed import Client, as_completed as dask_as_completed
 
     own_client = not hasattr(scheduler, "submit")
@@ -290,14 +303,17 @@ def _run_dask(cases: list[dict], fmu_path: str, scheduler, progress: Progress) -
         data = Path(fmu_path).read_bytes()
         digest = hashlib.sha256(data).hexdigest()
         shipped = client.scatter(data, broadcast=True, hash=False)
-        futures = [client.submit(_dask_task, i, c, shipped, digest, Path(fmu_path).name,
-                                 pure=False, key=f"t4ws-case-{digest[:8]}-{i}-{time.time_ns()}")
-                   for i, c in enumerate(cases)]
+        n_workers = max(1, len(client.scheduler_info().get("workers", {})))
+        size = chunksize or _auto_chunksize(len(cases), n_workers)
+        stamp = time.time_ns()
+        futures = [client.submit(_dask_task, chunk, shipped, digest, Path(fmu_path).name,
+                                 pure=False, key=f"t4ws-cases-{digest[:8]}-{stamp}-{chunk[0][0]}")
+                   for chunk in _chunks(cases, size)]
         rows: list[dict | None] = [None] * len(cases)
         for fut in dask_as_completed(futures):
-            i, row = fut.result()
-            rows[i] = row
-            progress.update(row)
+            for i, row in fut.result():
+                rows[i] = row
+                progress.update(row)
             fut.release()
         return rows  # type: ignore[return-value]
     finally:
@@ -308,7 +324,7 @@ def _run_dask(cases: list[dict], fmu_path: str, scheduler, progress: Progress) -
 # --------------------------------------------------------------------------- API
 
 def run_sweep(cases: Iterable[Mapping[str, Any]], workers: int | None = None, scheduler=None,
-              fmu_path=None, progress: bool | None = None) -> list[dict]:
+              fmu_path=None, progress: bool | None = None, chunksize: int | None = None) -> list[dict]:
     """Run all cases; return one row per case, in case order.
 
     workers : local processes (default: os.cpu_count(); 1 runs in this process).
@@ -316,13 +332,14 @@ def run_sweep(cases: Iterable[Mapping[str, Any]], workers: int | None = None, sc
         when given, the cases run on that cluster and ``workers`` is ignored.
     fmu_path : the FMU (default: build/Tractor4WS.fmu, built if missing).
     progress : a progress line on stderr (default: for sweeps of 20 cases or more).
+    chunksize : cases per task (default: about 8 tasks per worker, at most 16 cases each).
     """
     cases = [dict(c) for c in cases]
     fmu = str(Path(fmu_path).resolve()) if fmu_path is not None else str(paths.ensure_built())
     bar = Progress(len(cases), enabled=(len(cases) >= 20) if progress is None else progress)
     if scheduler:
-        return _run_dask(cases, fmu, scheduler, bar)
-    return _run_local(cases, fmu, workers or os.cpu_count() or 1, bar)
+        return _run_dask(cases, fmu, scheduler, bar, chunksize)
+    return _run_local(cases, fmu, workers or os.cpu_count() or 1, bar, chunksize)
 
 
 def table_columns(rows: Sequence[Mapping[str, Any]]) -> list[str]:
