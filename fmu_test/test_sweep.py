@@ -169,3 +169,38 @@ def test_dask_local_cluster_gives_the_numbers_of_a_local_run(fmu):
         workers_used = len(client.scheduler_info()["workers"])
     assert workers_used == 2
     _assert_same_rows(local, on_dask, tol=1e-12)
+
+
+# --------------------------------------------------------------------------- the CLIs
+
+def _script(name):
+    return str(paths.REPO_ROOT / "scripts" / name)
+
+
+def test_sweep_cli_writes_one_row_per_case(fmu, tmp_path):
+    import subprocess
+    import sys
+
+    out = tmp_path / "t.csv"
+    done = subprocess.run([sys.executable, _script("sweep.py"), "--set", "steering_wheel_deg=-150,-450",
+                           "--set", "mode=2WS,4WS", "--set", "duration=3", "--workers", "1",
+                           "--fmu", str(fmu), "--out", str(out), "--no-parquet"],
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    rows = read_table(out)
+    assert [(r["steering_wheel_deg"], r["mode"]) for r in rows] == [
+        (-150, "twoWheel"), (-150, "fourWheel"), (-450, "twoWheel"), (-450, "fourWheel")]
+    assert all("reason" in r and "omega_deg_s" in r for r in rows)
+
+
+def test_reproduce_paper_cli_fig12(fmu, tmp_path):
+    import subprocess
+    import sys
+
+    done = subprocess.run([sys.executable, _script("reproduce_paper.py"), "fig12", "--duration", "12",
+                           "--fmu", str(fmu), "--out", str(tmp_path)],
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert (tmp_path / "fig12.png").stat().st_size > 10_000
+    summary = read_table(tmp_path / "fig12.csv")
+    assert len(summary) == 4 and all(r["full_circle"] for r in summary)
