@@ -151,6 +151,32 @@ def plot_figure11(figure: str, rows: list[dict], path: Path) -> None:
     plt.close(fig)
 
 
+def markdown_table(figure: str, rows: list[dict]) -> str:
+    """beta / omega of one figure as a markdown table: x down, (mode, series) across."""
+    if figure == "fig11a":
+        xkey, skey, series, xname, sfmt = "steering_wheel_deg", "speed", SPEEDS_11A, "θsw (deg)", "{:g} m/s"
+    elif figure == "fig11b":
+        xkey, skey, series, xname, sfmt = "speed", "steering_wheel_deg", ANGLES_11BC, "v (m/s)", "{:g}°"
+    else:
+        xkey, skey, series, xname, sfmt = "vehicle.cgRatio", "steering_wheel_deg", ANGLES_11BC, "l_f/L", "{:g}°"
+    xs = sorted({r[xkey] for r in rows}, key=abs)
+    by = {(r["mode"], r[skey], r[xkey]): r for r in rows}
+    lines = []
+    for key, unit in (("beta_deg", "β (deg)"), ("omega_deg_s", "ω (deg/s)")):
+        head = [f"{unit} / {xname}"] + [f"{MODE_LABEL[m]} {sfmt.format(s)}" for m in MODES for s in series]
+        lines += ["| " + " | ".join(head) + " |", "|" + "---:|" * len(head)]
+        for x in xs:
+            cells = [f"{x:g}"]
+            for m in MODES:
+                for s in series:
+                    r = by.get((m, s, x))
+                    cells.append(f"{r[key]:.2f}" if r and r.get("reached") else
+                                 (f"— ({r['reason']})" if r else ""))
+            lines.append("| " + " | ".join(cells) + " |")
+        lines.append("")
+    return "\n".join(lines)
+
+
 # --------------------------------------------------------------------------- fig 12
 
 def _one_circle(mode: str, angle: float, speed: float, duration: float, fmu_path) -> dict:
@@ -278,8 +304,10 @@ def main(argv: list[str] | None = None) -> int:
         t0 = time.perf_counter()
         rows = run_sweep(cases, workers=args.workers, scheduler=args.scheduler, fmu_path=fmu)
         print(f"{len(cases)} steady turns in {time.perf_counter() - t0:.1f} s", file=sys.stderr)
+        tables = []
         for f in sweeps:
             sel = [r for r, o in zip(rows, owner) if o == f]
+            tables.append(f"### {f}\n\n" + markdown_table(f, sel))
             table = summary_rows(f, sel)
             write_table([{k: r[k] for k in SUMMARY} for r in table], out / f"{f}.csv", parquet=False)
             write_table(table, out / f"{f}_full.csv", parquet=False)
@@ -289,6 +317,7 @@ def main(argv: list[str] | None = None) -> int:
             for r in bad:
                 print(f"   no steady state: {MODE_LABEL[r['mode']]} {r['steering_wheel_deg']:g} deg "
                       f"{r['speed']:g} m/s cg {r.get('vehicle.cgRatio', '-')}: {r['reason']}")
+        (out / "tables.md").write_text("\n".join(tables))
     if "fig12" in figures:
         summary = run_fig12(args.duration, fmu, out)
         print(f"fig12 -> {out / 'fig12.png'}")
