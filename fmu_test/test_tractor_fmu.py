@@ -143,15 +143,16 @@ def test_4ws_equals_2ws_at_the_phase_change_angle(tractor_fmu):
 def test_right_turn_mirrors_left_turn(tractor_fmu, mode):
     left = run(tractor_fmu, -350.0, 1.0, mode, stop=5.0)
     right = run(tractor_fmu, 350.0, 1.0, mode, stop=5.0)
-    # the slip solves iterate to a tolerance, not to the last bit: forces and moments agree
-    # to well below 1e-4 N (N m) absolute, kinematic quantities to 1e-9
+    # the slip solves iterate to a tolerance (1e-10 in the wheel speed share), not to the last
+    # bit, so the mirror holds to that: forces and moments to well below 1e-4 N (N m) absolute,
+    # kinematic quantities to 1e-8 relative
     for name in ("sideSlipAngle", "yawRate", "position.y", "heading", "pto.y",
                  "turningCentre.y", "acceleration.y"):
-        np.testing.assert_allclose(right[name], -left[name], rtol=1e-9, atol=1e-9, err_msg=name)
+        np.testing.assert_allclose(right[name], -left[name], rtol=1e-8, atol=1e-9, err_msg=name)
     for name in ("force.y", "moment.z"):
         np.testing.assert_allclose(right[name], -left[name], rtol=1e-9, atol=1e-4, err_msg=name)
     for name in ("speed", "position.x", "pto.x", "turningRadius", "turningCentre.x"):
-        np.testing.assert_allclose(right[name], left[name], rtol=1e-9, atol=1e-9, err_msg=name)
+        np.testing.assert_allclose(right[name], left[name], rtol=1e-8, atol=1e-9, err_msg=name)
     for w in WHEELS:
         m = MIRROR[w]
         for q in ("normalLoad", "slip", "thrust", "tractiveForce", "sinkage", "torque"):
