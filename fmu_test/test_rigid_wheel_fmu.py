@@ -10,6 +10,7 @@ import csv
 import math
 import shutil
 import zipfile
+import xml.etree.ElementTree as ET
 
 import numpy as np
 import pytest
@@ -17,6 +18,7 @@ from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.validation import validate_fmu
 
 from fmu_slave import DISCARD, ERROR, OK, WARNING, Slave
+from t4ws.choices import type_items
 
 OUTPUTS = ["sinkage", "entryAngle", "exitAngle", "transitionAngle", "thrust",
            "rollingResistance", "tractiveForce", "lateralForce", "torque"]
@@ -54,7 +56,11 @@ def test_interface_is_the_one_of_interface_md(rigid_wheel_fmu):
     assert by_name["tire.radius"].variability == "fixed"
     assert all(v.variability == "tunable" for v in md.modelVariables
                if v.name.startswith("soil."))
-    assert by_name["soil.sinkageModel"].type == "Enumeration"
+    # a named choice as an Integer (libcosim ignores FMI Enumerations), items in the XML
+    assert by_name["soil.sinkageModel"].type == "Integer"
+    with zipfile.ZipFile(rigid_wheel_fmu) as z:
+        xml = z.read("modelDescription.xml").decode()
+    assert type_items(ET.fromstring(xml))["SinkageModel"] == {"bekker": 1, "polynomial": 2}
     angle = by_name["sideSlipAngle"].declaredType
     assert (angle.unit, angle.displayUnit) == ("rad", "deg")
     assert md.coSimulation.canGetAndSetFMUstate and md.coSimulation.canSerializeFMUstate

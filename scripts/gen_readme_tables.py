@@ -50,11 +50,12 @@ def render_table(xml_path, md):
              "| name | causality | variability | unit | start | min | max | description |",
              "|---|---|---|---|---|---|---|---|"]
     for v in md["variables"]:
-        unit = v.unit or ("enum" if v.kind == "Enumeration" else v.kind)
+        choices = items.get(v.declared_type, {})
+        unit = v.unit or ("enum" if v.kind == "Enumeration" or choices else v.kind)
         start = _num(v.start) if v.causality in ("input", "parameter") else ""
         lo, hi = _num(v.min), _num(v.max)
-        if v.kind == "Enumeration" and start:
-            start = f"{int(v.start)} ({items.get(v.declared_type, {}).get(int(v.start), '?')})"
+        if choices and start:
+            start = f"{int(v.start)} ({choices.get(int(v.start), '?')})"
         elif v.kind == "Boolean" and start:
             start, lo, hi = ("true" if v.start else "false"), "", ""
         factor = factors.get(v.unit, {}).get(v.display_unit)

@@ -22,6 +22,8 @@ import sys
 import xml.etree.ElementTree as ET
 
 TYPES = ("Real", "Integer", "Enumeration", "Boolean", "String")
+# one item of an Integer type's description: "twoWheel = 1 (2WS ...), fourWheel = 2 (...)"
+CHOICE_ITEM = re.compile(r"([A-Za-z_]\w*)\s*=\s*(-?\d+)")
 CAUSALITIES = ("parameter", "calculatedParameter", "input", "output", "local", "independent")
 VARIABILITIES = ("constant", "fixed", "tunable", "discrete", "continuous")
 
@@ -79,6 +81,10 @@ def load_model_description(path):
         if elem.tag == "Enumeration":
             info["items"] = [(it.get("name"), int(it.get("value")), it.get("description", ""))
                              for it in elem.findall("Item")]
+        elif elem.tag == "Integer":
+            # named choices declared as an Integer type (libcosim ignores Enumerations):
+            # the items are listed in the type's description as "name = value (...)"
+            info["items"] = [(n, int(v), "") for n, v in CHOICE_ITEM.findall(st.get("description", ""))]
         simple_types[st.get("name")] = info
 
     units = {}
@@ -113,18 +119,18 @@ def load_model_description(path):
         lo, hi = -math.inf, math.inf
         if "min" in attrs:
             lo = _float(attrs["min"], f"{name} min")
-        elif kind == "Enumeration" and declared["items"]:
+        elif declared["items"]:
             lo = min(v for _, v, _ in declared["items"])
         if "max" in attrs:
             hi = _float(attrs["max"], f"{name} max")
-        elif kind == "Enumeration" and declared["items"]:
+        elif declared["items"]:
             hi = max(v for _, v, _ in declared["items"])
         if kind == "Boolean":
             lo, hi = 0.0, 1.0
         start = _parse_start(kind, elem.get("start"), name)
         if start is not None and not lo <= start <= hi:
             problems.append(f"{name}: start {start} outside [{lo}, {hi}]")
-        if kind == "Enumeration" and start is not None and declared["items"] and \
+        if start is not None and declared["items"] and \
                 int(start) not in [v for _, v, _ in declared["items"]]:
             problems.append(f"{name}: start {start} is not an item of {elem.get('declaredType')}")
         if causality in ("parameter", "input") and start is None:

@@ -68,11 +68,10 @@
     <SimpleType name="Poly4"><Real quantity="PressureSinkageCoefficient4" unit="Pa/m4"/></SimpleType>
     <SimpleType name="Poly5"><Real quantity="PressureSinkageCoefficient5" unit="Pa/m5"/></SimpleType>
     <SimpleType name="Poly6"><Real quantity="PressureSinkageCoefficient6" unit="Pa/m6"/></SimpleType>
-    <SimpleType name="SinkageModel">
-      <Enumeration>
-        <Item name="bekker" value="1" description="p = (k_c/b + k_phi) Z^n"/>
-        <Item name="polynomial" value="2" description="p = sum poly_k Z^k (the paper's 6th-order fit)"/>
-      </Enumeration>
+    <!-- A named choice as an Integer type with its items in the description, not an FMI
+         Enumeration: libcosim (Open Simulation Platform) ignores Enumeration variables. -->
+    <SimpleType name="SinkageModel" description="bekker = 1 (p = (k_c/b + k_phi) Z^n), polynomial = 2 (p = sum poly_k Z^k, the paper's 6th-order fit)">
+      <Integer min="1" max="2"/>
     </SimpleType>
   </TypeDefinitions>
 
@@ -111,7 +110,7 @@
       <Real declaredType="Length" start="0.035" min="0" max="1"/>
     </ScalarVariable>
     <ScalarVariable name="soil.sinkageModel" valueReference="8" causality="parameter" variability="tunable" description="pressure-sinkage law: bekker = 1, polynomial = 2">
-      <Enumeration declaredType="SinkageModel" start="1"/>
+      <Integer declaredType="SinkageModel" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="soil.kc" valueReference="9" causality="parameter" variability="tunable" description="Bekker cohesive modulus k_c [N/m^(n+1)]">
       <Real declaredType="BekkerKc" start="13190"/>
