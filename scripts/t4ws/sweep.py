@@ -124,6 +124,9 @@ def split_case(case: Mapping[str, Any]) -> tuple[dict, dict]:
         else:
             params[key] = value
     run["mode"] = normalize_mode(run["mode"])
+    for key in ("steering_wheel_deg", "speed", "duration", "output_interval", "window"):
+        if key in run:
+            run[key] = float(run[key])
     return run, params
 
 
