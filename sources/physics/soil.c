@@ -2,6 +2,7 @@
 #include "soil.h"
 
 #include <math.h>
+#include <stddef.h>
 
 void soil_default(SoilParams *s)
 {
@@ -31,4 +32,50 @@ double soil_pressure(const SoilParams *s, double b, double Z)
     }
     if (!(Z > 0.0) || !(b > 0.0)) return 0.0;
     return (s->kc / b + s->kphi) * pow(Z, s->n);
+}
+
+/* The pressure-sinkage law must be positive and rise with Z over the whole possible sinkage
+ * (0, r], or the sinkage equation (22)-(23) has no unique root. Checked on a fine grid. */
+static int pressure_rises(const SoilParams *s, double b, double r)
+{
+    enum { N = 400 };
+    int k;
+    double prev = soil_pressure(s, b, 0.0);
+    for (k = 1; k <= N; k++) {
+        double p = soil_pressure(s, b, r * (double)k / N);
+        if (!isfinite(p) || !(p > prev) || !(p > 0.0)) return 0;
+        prev = p;
+    }
+    return 1;
+}
+
+const char *soil_check(const SoilParams *s, double b, double r)
+{
+    int k;
+    if (!s) return "no soil parameters";
+    if (!(isfinite(s->c) && s->c >= 0.0)) return "soil.cohesion must be >= 0";
+    if (!(isfinite(s->phi) && s->phi > 0.0 && s->phi < 0.5 * 3.14159265358979323846))
+        return "soil.frictionAngle must lie in (0, 90 deg)";
+    if (!(isfinite(s->K) && s->K > 0.0)) return "soil.shearModulus must be > 0";
+    if (!(isfinite(s->aw) && s->aw > 0.5 && s->aw <= 1.0))
+        return "soil.rutRecovery must lie in (0.5, 1] (the exit angle must be negative)";
+    if (s->sinkage_model == SINKAGE_BEKKER) {
+        if (!(isfinite(s->n) && s->n > 0.0)) return "soil.n must be > 0";
+        if (!isfinite(s->kc) || !isfinite(s->kphi)) return "soil.kc and soil.kphi must be finite";
+        if (!(b > 0.0) || !(s->kc / b + s->kphi > 0.0))
+            return "soil.kc / width + soil.kphi must be > 0";
+    } else if (s->sinkage_model == SINKAGE_POLYNOMIAL) {
+        for (k = 0; k < 7; ++k)
+            if (!isfinite(s->poly[k])) return "soil.poly0 ... soil.poly6 must be finite";
+    } else {
+        return "soil.sinkageModel must be bekker (1) or polynomial (2)";
+    }
+    if (!(r > 0.0 && b > 0.0)) return "the wheel needs a positive radius and width";
+    if (!pressure_rises(s, b, r))
+        return s->sinkage_model == SINKAGE_POLYNOMIAL
+                   ? "the polynomial pressure-sinkage law (soil.poly0 ... soil.poly6) must be "
+                     "positive and increasing with sinkage on (0, r] (set the coefficients before "
+                     "choosing soil.sinkageModel = polynomial)"
+                   : "the Bekker pressure-sinkage law must be positive and increasing with sinkage";
+    return NULL;
 }

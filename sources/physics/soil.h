@@ -24,4 +24,11 @@ void soil_default(SoilParams *s);
  * (Bekker: p = (kc/b + kphi) Z^n; polynomial: the paper's eq. after (21)). */
 double soil_pressure(const SoilParams *s, double b, double Z);
 
+/* NULL when the soil is usable under a wheel of width b and radius r, else a reason naming the
+ * offending soil.* parameter (a static string): c >= 0, phi in (0, 90 deg), K > 0, a known
+ * sinkage law with finite coefficients (Bekker: n > 0, kc/b + kphi > 0), a pressure that is
+ * positive and rises with Z on (0, r] (else eqs. (22)-(23) have no unique root), and
+ * a_w in (0.5, 1] (the exit angle must be negative). */
+const char *soil_check(const SoilParams *s, double b, double r);
+
 #endif

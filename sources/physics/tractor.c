@@ -52,7 +52,7 @@ static int positive(double x) { return isfinite(x) && x > 0.0; }
 const char *tractor_validate(const TractorParams *p)
 {
     const SoilParams *s = &p->soil;
-    int k;
+    const char *why;
     if (p->steering_mode != STEER_TWO_WHEEL && p->steering_mode != STEER_FOUR_WHEEL)
         return "steeringMode must be twoWheel (1) or fourWheel (2)";
     if (!positive(p->mass)) return "vehicle.mass must be > 0";
@@ -80,23 +80,11 @@ const char *tractor_validate(const TractorParams *p)
     if (!isfinite(p->rear_gain)) return "steering.rearGain must be finite";
     if (!positive(p->phase_change_angle)) return "steering.phaseChangeAngle must be > 0";
     if (!positive(p->steering_lock)) return "steering.lock must be > 0";
-    if (!(isfinite(s->c) && s->c >= 0.0)) return "soil.cohesion must be >= 0";
-    if (!(isfinite(s->phi) && s->phi > 0.0 && s->phi < 0.5 * TR_PI))
-        return "soil.frictionAngle must lie in (0, 90 deg)";
-    if (!positive(s->K)) return "soil.shearModulus must be > 0";
-    if (s->sinkage_model == SINKAGE_BEKKER) {
-        if (!positive(s->n)) return "soil.n must be > 0";
-        if (!isfinite(s->kc) || !isfinite(s->kphi)) return "soil.kc and soil.kphi must be finite";
-        if (!(s->kc / p->front_width + s->kphi > 0.0) || !(s->kc / p->rear_width + s->kphi > 0.0))
-            return "soil.kc / width + soil.kphi must be > 0 for both tires";
-    } else if (s->sinkage_model == SINKAGE_POLYNOMIAL) {
-        for (k = 0; k < 7; ++k)
-            if (!isfinite(s->poly[k])) return "soil.poly0 ... soil.poly6 must be finite";
-    } else {
-        return "soil.sinkageModel must be bekker (1) or polynomial (2)";
-    }
-    if (!(isfinite(s->aw) && s->aw > 0.5 && s->aw <= 1.0))
-        return "soil.rutRecovery must lie in (0.5, 1]";
+    /* the soil must carry both tire sizes (one set of rules, shared with RigidWheelSoil) */
+    why = soil_check(s, p->front_width, p->front_radius);
+    if (why) return why;
+    why = soil_check(s, p->rear_width, p->rear_radius);
+    if (why) return why;
     if (!positive(p->step_size)) return "solver.stepSize must be > 0";
     if (p->scheme != TRACTOR_SCHEME_PAPER && p->scheme != TRACTOR_SCHEME_CONSISTENT)
         return "solver.scheme must be paper (1) or consistent (2)";

@@ -12,7 +12,6 @@
 #include "wheel_soil.h"
 
 #define DEG_PER_RAD 57.29577951308232
-#define HALF_PI 1.5707963267948966
 
 static void wheel_geom_from(const double *v, WheelGeom *g)
 {
@@ -34,73 +33,27 @@ static void soil_from(const double *v, SoilParams *s)
     s->aw = v[VR_soil_rutRecovery];
 }
 
-/* The pressure-sinkage law must rise with Z over the whole possible sinkage (0, r], or the
- * sinkage equation (22)-(23) has no unique root. Checked on a fine grid. */
-static int pressure_increasing(const SoilParams *s, double b, double r, double *bad_z)
-{
-    enum { N = 400 };
-    int k;
-    double prev = soil_pressure(s, b, 0.0);
-    for (k = 1; k <= N; k++) {
-        double z = r * (double)k / N;
-        double p = soil_pressure(s, b, z);
-        if (!isfinite(p) || !(p > prev) || !(p > 0.0)) {
-            *bad_z = z;
-            return 0;
-        }
-        prev = p;
-    }
-    return 1;
-}
-
 static FmuStatus validate(FmuContext *ctx, const double *v)
 {
     WheelGeom g;
     SoilParams s;
-    double bad_z;
-    FmuStatus st = FMU_OK;
+    const char *why;
     wheel_geom_from(v, &g);
     soil_from(v, &s);
     if (!(g.r > 0.0)) {
         fmu_log(ctx, FMU_ERROR, "logStatusError", "tire.radius = %g m: must be > 0", g.r);
-        st = FMU_ERROR;
+        return FMU_ERROR;
     }
     if (!(g.b > 0.0)) {
         fmu_log(ctx, FMU_ERROR, "logStatusError", "tire.width = %g m: must be > 0", g.b);
-        st = FMU_ERROR;
-    }
-    if (!(s.K > 0.0)) {
-        fmu_log(ctx, FMU_ERROR, "logStatusError", "soil.shearModulus = %g m: must be > 0", s.K);
-        st = FMU_ERROR;
-    }
-    if (!(s.phi > 0.0 && s.phi < HALF_PI)) {
-        fmu_log(ctx, FMU_ERROR, "logStatusError",
-                "soil.frictionAngle = %g rad (%g deg): must lie in (0, 90 deg)", s.phi,
-                s.phi * DEG_PER_RAD);
-        st = FMU_ERROR;
-    }
-    if (!(s.aw > 0.5 && s.aw <= 1.0)) {
-        fmu_log(ctx, FMU_ERROR, "logStatusError",
-                "soil.rutRecovery = %g: must lie in (0.5, 1] (the exit angle must be negative)",
-                s.aw);
-        st = FMU_ERROR;
-    }
-    if (s.c < 0.0) {
-        fmu_log(ctx, FMU_ERROR, "logStatusError", "soil.cohesion = %g Pa: must be >= 0", s.c);
-        st = FMU_ERROR;
-    }
-    if (st != FMU_OK) return st;   /* the pressure check needs a valid r and b */
-    if (s.sinkage_model == SINKAGE_BEKKER && !(s.n > 0.0 && s.kc / g.b + s.kphi > 0.0)) {
-        fmu_log(ctx, FMU_ERROR, "logStatusError",
-                "Bekker law: needs n > 0 and k_c/b + k_phi > 0 (n = %g, k_c/b + k_phi = %g)",
-                s.n, s.kc / g.b + s.kphi);
         return FMU_ERROR;
     }
-    if (!pressure_increasing(&s, g.b, g.r, &bad_z)) {
+    why = soil_check(&s, g.b, g.r);
+    if (why) {
         fmu_log(ctx, FMU_ERROR, "logStatusError",
-                "%s pressure-sinkage law is not positive and increasing on (0, r]: fails at "
-                "Z = %g m (set the coefficients before choosing the law)",
-                s.sinkage_model == SINKAGE_POLYNOMIAL ? "polynomial" : "Bekker", bad_z);
+                "%s (soil: c = %g Pa, phi = %g deg, K = %g m, sinkage law %d, kc = %g, "
+                "kphi = %g, n = %g, a_w = %g)", why, s.c, s.phi * DEG_PER_RAD, s.K,
+                s.sinkage_model, s.kc, s.kphi, s.n, s.aw);
         return FMU_ERROR;
     }
     return FMU_OK;
