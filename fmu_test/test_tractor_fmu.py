@@ -415,3 +415,19 @@ def test_libcosim_and_fmpy_agree(tractor_fmu, mode):
     c = libcosim_run(tractor_fmu, start, names, stop=5.0, step=0.01)
     for n in names:
         assert c[n] == pytest.approx(float(r[n][-1]), rel=1e-9, abs=1e-12), n
+
+
+def test_polynomial_soil_must_rise_with_sinkage(tractor_fmu):
+    """The soil rules are the wheel's (soil_check): a zero polynomial is refused with a reason;
+    a rising one is accepted and changes the sinkage."""
+    s = Slave(tractor_fmu)
+    assert s.setup() == OK and s.enter_init() == OK
+    assert s.set(soil__sinkageModel=2) == ERROR
+    assert any("polynomial" in m for m in s.logged(ERROR))
+    # p(Z) = 2e6 Z + 1e7 Z^2 [Pa]: stiffer than the default Bekker soil at these sinkages
+    assert s.set(soil__poly1=2e6, soil__poly2=1e7) == OK
+    assert s.set(soil__sinkageModel=2) == OK
+    assert s.exit_init() == OK
+    _, v = s.get("tire.rr.sinkage", "tire.fl.sinkage")
+    assert 0.0 < v["tire.rr.sinkage"] < 0.05 and 0.0 < v["tire.fl.sinkage"] < 0.05
+    s.free()
