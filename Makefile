@@ -22,10 +22,12 @@ $(STAMP): requirements.txt
 	$(PY) -m pip install --disable-pip-version-check -q -r requirements.txt
 	touch $@
 
-# The main job. Hook: the tractor turn (scripts/tractor_turn.py) runs here once it exists.
+# The main job: wheel forces vs slip, the reference turn (4WS and 2WS), the tractor pulling
+# an implement (fmpy master and libcosim); tables on stdout, CSV and PNG into out/.
 run: all
 	$(PY) scripts/wheel_demo.py --out out
-	@if [ -f scripts/tractor_turn.py ]; then $(PY) scripts/tractor_turn.py --out out; fi
+	$(PY) scripts/tractor_turn.py --out out
+	$(PY) scripts/system_sim.py --out out/system
 
 test: all
 	$(PY) -m pytest fmu_test
