@@ -66,7 +66,7 @@ function(add_fmu NAME)
   get_filename_component(xml ${ARG_XML} ABSOLUTE)
   get_filename_component(model_src ${ARG_MODEL_SOURCE} ABSOLUTE)
   get_filename_component(model_dir ${model_src} DIRECTORY)
-  file(GLOB model_headers CONFIGURE_DEPENDS ${model_dir}/*.h)
+  file(GLOB model_headers CONFIGURE_DEPENDS ${model_dir}/*.h ${SRC}/models/common/*.h)
   set(gen_dir ${CMAKE_CURRENT_BINARY_DIR}/generated/${NAME})
   set(vars_h ${gen_dir}/${NAME}_vars.h)
 
@@ -85,7 +85,7 @@ function(add_fmu NAME)
     C_VISIBILITY_PRESET hidden
     LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/lib)
   target_include_directories(${NAME} PRIVATE
-    ${FMI2_INCLUDE_DIR} ${SRC}/fmi2 ${PHYS} ${model_dir} ${gen_dir})
+    ${FMI2_INCLUDE_DIR} ${SRC}/fmi2 ${PHYS} ${model_dir} ${SRC}/models/common ${gen_dir})
   target_link_libraries(${NAME} PRIVATE m)
   if(NOT FMU_SANITIZE)
     target_link_options(${NAME} PRIVATE -Wl,--no-undefined)
@@ -149,3 +149,23 @@ if(TARGET bench_fmu_driver)
   target_include_directories(bench_fmu_driver PRIVATE ${FMI2_INCLUDE_DIR})
   target_link_libraries(bench_fmu_driver PRIVATE ${CMAKE_DL_LIBS})
 endif()
+
+# ---- robustness driver: fmu_stress_<FMU> dlopen()s that FMU's .so (plain, sanitized or under
+# valgrind) and fuzzes its FMI API, or runs it on many threads (fmu_test/c/fmu_stress.c). Built
+# once per FMU with the FMU's generated variable table. `make fuzz`, `make sanitize-test`,
+# `make valgrind` run them.
+find_package(Threads REQUIRED)
+foreach(fmu_name RigidWheelSoil Tractor4WS Implement)
+  if(TARGET ${fmu_name})
+    set(stress fmu_stress_${fmu_name})
+    add_executable(${stress} ${CMAKE_CURRENT_SOURCE_DIR}/fmu_test/c/fmu_stress.c
+                   ${CMAKE_CURRENT_BINARY_DIR}/generated/${fmu_name}/${fmu_name}_vars.h)
+    target_compile_definitions(${stress} PRIVATE "VARS_HEADER=\"${fmu_name}_vars.h\"")
+    target_include_directories(${stress} PRIVATE ${FMI2_INCLUDE_DIR} ${SRC}/fmi2
+                               ${CMAKE_CURRENT_BINARY_DIR}/generated/${fmu_name})
+    target_link_libraries(${stress} PRIVATE ${CMAKE_DL_LIBS} Threads::Threads m)
+    set_target_properties(${stress} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    add_dependencies(${stress} ${fmu_name})
+    t4ws_strict(${stress})
+  endif()
+endforeach()

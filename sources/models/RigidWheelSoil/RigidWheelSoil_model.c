@@ -10,6 +10,7 @@
 #include "fmu_model.h"
 #include "soil.h"
 #include "wheel_soil.h"
+#include "soil_values.h"
 
 #define DEG_PER_RAD 57.29577951308232
 
@@ -19,27 +20,13 @@ static void wheel_geom_from(const double *v, WheelGeom *g)
     g->b = v[VR_tire_width];
 }
 
-static void soil_from(const double *v, SoilParams *s)
-{
-    int k;
-    s->c = v[VR_soil_cohesion];
-    s->phi = v[VR_soil_frictionAngle];
-    s->K = v[VR_soil_shearModulus];
-    s->sinkage_model = (int)v[VR_soil_sinkageModel];
-    s->kc = v[VR_soil_kc];
-    s->kphi = v[VR_soil_kphi];
-    s->n = v[VR_soil_n];
-    for (k = 0; k < 7; k++) s->poly[k] = v[VR_soil_poly0 + k];
-    s->aw = v[VR_soil_rutRecovery];
-}
-
 static FmuStatus validate(FmuContext *ctx, const double *v)
 {
     WheelGeom g;
     SoilParams s;
     const char *why;
     wheel_geom_from(v, &g);
-    soil_from(v, &s);
+    soil_from_values(v, &s);
     if (!(g.r > 0.0)) {
         fmu_log(ctx, FMU_ERROR, "logStatusError", "tire.radius = %g m: must be > 0", g.r);
         return FMU_ERROR;
@@ -69,7 +56,7 @@ static FmuStatus compute_outputs(FmuContext *ctx, double *v)
     FmuStatus st = FMU_OK;
 
     wheel_geom_from(v, &g);
-    soil_from(v, &s);
+    soil_from_values(v, &s);
     bits = wheel_soil(&g, &s, v[VR_normalLoad], v[VR_slip], v[VR_sideSlipAngle], &c, &f);
 
     v[VR_sinkage] = c.Z;

@@ -15,6 +15,7 @@
 #include "Tractor4WS_vars.h"
 #include "fmu_model.h"
 #include "tractor.h"
+#include "soil_values.h"
 
 /* The model's working data: POD, copied and serialized verbatim by the FMI layer. */
 typedef struct ModelState {
@@ -24,8 +25,6 @@ typedef struct ModelState {
 
 static void params_from(const double *v, TractorParams *p)
 {
-    SoilParams *s = &p->soil;
-    int k;
     tractor_default(p);   /* what the XML does not set (the numerics' controls) keeps its default */
     p->steering_mode = (int)v[VR_steeringMode];
     p->mass = v[VR_vehicle_mass];
@@ -49,15 +48,7 @@ static void params_from(const double *v, TractorParams *p)
     p->rear_gain = v[VR_steering_rearGain];
     p->phase_change_angle = v[VR_steering_phaseChangeAngle];
     p->steering_lock = v[VR_steering_lock];
-    s->c = v[VR_soil_cohesion];
-    s->phi = v[VR_soil_frictionAngle];
-    s->K = v[VR_soil_shearModulus];
-    s->sinkage_model = (int)v[VR_soil_sinkageModel];
-    s->kc = v[VR_soil_kc];
-    s->kphi = v[VR_soil_kphi];
-    s->n = v[VR_soil_n];
-    for (k = 0; k < 7; k++) s->poly[k] = v[VR_soil_poly0 + k];
-    s->aw = v[VR_soil_rutRecovery];
+    soil_from_values(v, &p->soil);
     p->step_size = v[VR_solver_stepSize];
     p->scheme = (int)v[VR_solver_scheme];
 }

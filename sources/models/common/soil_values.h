@@ -1,0 +1,29 @@
+/* The soil.* variables, which every FMU with soil declares under the same names
+ * (INTERFACE.md), mapped to the physics' SoilParams in one place.
+ *
+ * Include after the FMU's generated <Model>_vars.h: the function compiles against that FMU's
+ * own VR_soil_* value references, so each FMU gets its own copy of this one definition. */
+#ifndef SOIL_VALUES_H
+#define SOIL_VALUES_H
+
+#include "soil.h"
+
+static void soil_from_values(const double *v, SoilParams *s)
+{
+    int k;
+    s->c = v[VR_soil_cohesion];
+    s->phi = v[VR_soil_frictionAngle];
+    s->K = v[VR_soil_shearModulus];
+    s->sinkage_model = (int)v[VR_soil_sinkageModel];
+    s->kc = v[VR_soil_kc];
+    s->kphi = v[VR_soil_kphi];
+    s->n = v[VR_soil_n];
+    /* soil.poly0 ... soil.poly6 are declared consecutively (checked at compile time) */
+    for (k = 0; k < 7; k++) s->poly[k] = v[VR_soil_poly0 + k];
+    s->aw = v[VR_soil_rutRecovery];
+}
+
+typedef char soil_poly_block[(VR_soil_poly6 - VR_soil_poly0 == 6 && VR_soil_poly3 - VR_soil_poly0 == 3)
+                             ? 1 : -1];
+
+#endif
