@@ -197,9 +197,12 @@ static FmuStatus initialize(FmuContext *ctx, double *v, void *state, double t0)
     TractorInputs in;
     TractorOutputs out;
     unsigned status;
+    unsigned logged = m->logged;   /* initialize runs again at exitInitializationMode: a
+                                      condition it already reported is not reported twice */
     params_from(v, &p);
     inputs_from(v, &in);
     memset(m, 0, sizeof *m);
+    m->logged = logged;
     status = tractor_init(&p, &in, &m->tractor, &out);
     if (status & TR_BAD_PARAMS) return report(ctx, m, status, t0);
     outputs_to(v, &out);
