@@ -2,6 +2,8 @@
  * modelDescription.xml) mapped onto the pure physics of implement.c. Stateless: the hitch
  * force follows the hitch velocity directly (outputs depend on the inputs, see the XML's
  * ModelStructure), so initialize, update_outputs and do_step all compute the same thing. */
+#include <math.h>
+
 #include "Implement_vars.h"
 #include "fmu_model.h"
 #include "implement.h"
@@ -24,12 +26,27 @@ static void params_from(const double *v, ImplementParams *p)
     p->engaged = v[VR_draft_engaged] != 0.0;
 }
 
+/* No hitch speed of a tractor comes near this; the draft must stay finite up to it. */
+#define IMPLEMENT_SPEED_BOUND 100.0   /* m/s */
+
+static int force_is_finite(const ImplementForce *f)
+{
+    return isfinite(f->fx) && isfinite(f->fy) && isfinite(f->draft) && isfinite(f->power);
+}
+
 static FmuStatus implement_validate(FmuContext *ctx, const double *v)
 {
     ImplementParams p;
+    ImplementForce f;
     const char *why;
     params_from(v, &p);
     why = implement_check(&p);
+    if (!why) {
+        f = implement_hitch_force(&p, IMPLEMENT_SPEED_BOUND, 0.0);
+        if (!force_is_finite(&f))
+            why = "the draft overflows (is not finite) at a hitch speed of 100 m/s: "
+                  "the coefficients, width or depth are too large";
+    }
     if (why) {
         fmu_log(ctx, FMU_ERROR, "logStatusError",
                 "Implement: %s (draft.A %g, draft.B %g, draft.C %g, draft.soilFactor %g, "
@@ -40,13 +57,20 @@ static FmuStatus implement_validate(FmuContext *ctx, const double *v)
     return FMU_OK;
 }
 
-/* Outputs from the inputs; `note` logs the entry into the low-speed fade. */
-static void compute_outputs(FmuContext *ctx, double *v, ImplementState *s, int note)
+/* Outputs from the inputs; `note` logs the entry into the low-speed fade. A hitch velocity
+ * so large that the draft overflows is an error (the outputs keep their last values). */
+static FmuStatus compute_outputs(FmuContext *ctx, double *v, ImplementState *s, int note)
 {
     ImplementParams p;
     ImplementForce f;
     params_from(v, &p);
     f = implement_hitch_force(&p, v[VR_hitch_velocityX], v[VR_hitch_velocityY]);
+    if (!force_is_finite(&f)) {
+        fmu_log(ctx, FMU_ERROR, "logStatusError",
+                "Implement: hitch velocity (%g, %g) m/s gives a non-finite draft",
+                v[VR_hitch_velocityX], v[VR_hitch_velocityY]);
+        return FMU_ERROR;
+    }
     v[VR_hitch_forceX] = f.fx;
     v[VR_hitch_forceY] = f.fy;
     v[VR_draft] = f.draft;
@@ -56,27 +80,25 @@ static void compute_outputs(FmuContext *ctx, double *v, ImplementState *s, int n
                 "Implement: hitch speed below draft.smoothingSpeed %g m/s: the draft fades "
                 "smoothly to 0 at standstill (now %g N)", p.smoothing_speed, f.draft);
     s->in_low_speed = f.low_speed;
+    return FMU_OK;
 }
 
 static FmuStatus implement_initialize(FmuContext *ctx, double *v, void *state, double t0)
 {
     (void)t0;
-    compute_outputs(ctx, v, (ImplementState *)state, 0);
-    return FMU_OK;
+    return compute_outputs(ctx, v, (ImplementState *)state, 0);
 }
 
 static FmuStatus implement_update_outputs(FmuContext *ctx, double *v, void *state)
 {
-    compute_outputs(ctx, v, (ImplementState *)state, 1);
-    return FMU_OK;
+    return compute_outputs(ctx, v, (ImplementState *)state, 1);
 }
 
 static FmuStatus implement_do_step(FmuContext *ctx, double *v, void *state, double t, double h)
 {
     (void)t;
     (void)h;
-    compute_outputs(ctx, v, (ImplementState *)state, 1);
-    return FMU_OK;
+    return compute_outputs(ctx, v, (ImplementState *)state, 1);
 }
 
 const FmuModelDef FMU_MODEL = {
