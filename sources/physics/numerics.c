@@ -6,6 +6,33 @@
 #include <float.h>
 #include <math.h>
 
+/* 2^(j/64) for exp_nonpositive (numerics.h), correctly rounded: computed with Python's decimal
+ * module at 60 digits, float(Decimal(2) ** (Decimal(j) / 64)). */
+const double exp2_frac_table[64] = {
+    1, 1.0108892860517005, 1.0218971486541166,
+    1.0330248790212284, 1.0442737824274138, 1.0556451783605572,
+    1.0671404006768237, 1.0787607977571199, 1.0905077326652577,
+    1.1023825833078409, 1.1143867425958924, 1.1265216186082418,
+    1.1387886347566916, 1.1511892299529827, 1.1637248587775775,
+    1.1763969916502812, 1.189207115002721, 1.2021567314527031,
+    1.215247359980469, 1.22848053610687, 1.241857812073484,
+    1.2553807570246911, 1.2690509571917332, 1.2828700160787783,
+    1.2968395546510096, 1.3109612115247644, 1.3252366431597413,
+    1.3396675240533029, 1.3542555469368927, 1.3690024229745905,
+    1.383909881963832, 1.3989796725383112, 1.4142135623730951,
+    1.42961333839197, 1.4451808069770467, 1.460917794180647,
+    1.4768261459394993, 1.4929077282912648, 1.5091644275934228,
+    1.5255981507445384, 1.5422108254079407, 1.5590044002378369,
+    1.5759808451078865, 1.593142151342267, 1.6104903319492543,
+    1.6280274218573478, 1.6457554781539649, 1.6636765803267364,
+    1.681792830507429, 1.7001063537185235, 1.7186192981224779,
+    1.7373338352737062, 1.7562521603732995, 1.7753764925265212,
+    1.7947090750031072, 1.8142521755003989, 1.8340080864093424,
+    1.8539791250833855, 1.8741676341103, 1.8945759815869656,
+    1.9152065613971474, 1.9360617934922943, 1.9571441241754002,
+    1.9784560263879509,
+};
+
 GaussRule gauss_legendre(int n)
 {
     GaussRule g;
@@ -25,6 +52,12 @@ GaussRule gauss_legendre(int n)
  * monotone f it closes on the jump. Signs are compared, never multiplied (no overflow). */
 int root_brent(RootFn f, void *ctx, double a, double b, double fa, double fb,
                double xtol, int maxit, double *x)
+{
+    return root_brent_ftol(f, ctx, a, b, fa, fb, xtol, 0.0, maxit, x);
+}
+
+int root_brent_ftol(RootFn f, void *ctx, double a, double b, double fa, double fb,
+                    double xtol, double ftol, int maxit, double *x)
 {
     double c, fc, d, e;
     int it;
@@ -89,6 +122,10 @@ int root_brent(RootFn f, void *ctx, double a, double b, double fa, double fb,
         if (isnan(fb)) {                       /* f failed: give back the last good point */
             *x = a;
             return 2;
+        }
+        if (fabs(fb) <= ftol) {                /* small enough residual: done */
+            *x = b;
+            return 0;
         }
     }
     *x = b;

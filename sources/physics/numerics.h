@@ -24,6 +24,58 @@ typedef double (*RootFn)(double x, void *ctx);
 int root_brent(RootFn f, void *ctx, double a, double b, double fa, double fb,
                double xtol, int maxit, double *x);
 
+/* The same, also stopping as soon as a point with |f| <= ftol has been evaluated (ftol <= 0:
+ * only the bracket tolerance, i.e. root_brent). */
+int root_brent_ftol(RootFn f, void *ctx, double a, double b, double fa, double fb,
+                    double xtol, double ftol, int maxit, double *x);
+
+/* Kernels for the wheel-soil quadrature loop, inlined so that the loop makes no calls. Not
+ * replacements for libm in general: each covers the range the loop needs, to within a few ulp
+ * of libm (fmu_test/c/test_kernels.c checks them). Plain C99 arithmetic, no -ffast-math. */
+
+/* 2^(j/64), j = 0..63, correctly rounded (numerics.c). */
+extern const double exp2_frac_table[64];
+
+/* exp(x) for x <= 0 (0 below -708, NaN passes through): x = (k/64) ln2 + r with |r| <= ln2/128,
+ * e^x = 2^floor(k/64) 2^((k mod 64)/64) e^r, e^r - 1 by its Taylor series to r^6 (truncation
+ * < 3e-20) in a shallow (Estrin-like) form; 2^floor(k/64) built in the exponent bits. */
+static inline double exp_nonpositive(double x)
+{
+    const double inv_ln2_64 = 92.332482616893658;              /* 64 / ln 2 */
+    const double ln2_64_hi = 6.93147180369123816490e-01 / 64.0; /* 32 significant bits */
+    const double ln2_64_lo = 1.90821492927058770002e-10 / 64.0;
+    const double shifter = 6755399441055744.0;                 /* 1.5 * 2^52: rounds */
+    double kd, r, r2, p, t;
+    unsigned long long K;
+    union { double d; unsigned long long u; } scale;
+    if (!(x > -708.0)) return x != x ? x : 0.0;
+    kd = (x * inv_ln2_64 + shifter) - shifter;     /* k = round(64 x / ln 2), -65400 <= k <= 0 */
+    r = (x - kd * ln2_64_hi) - kd * ln2_64_lo;
+    r2 = r * r;
+    p = r + r2 * ((0.5 + r * (1.0 / 6.0))
+                  + r2 * ((1.0 / 24.0 + r * (1.0 / 120.0)) + r2 * (1.0 / 720.0)));
+    K = (unsigned long long)((long long)kd + 64 * 1100);   /* k shifted positive */
+    scale.u = ((K >> 6) - 1100 + 1023) << 52;             /* 2^floor(k/64), a normal number */
+    t = exp2_frac_table[K & 63];
+    return (t + t * p) * scale.d;
+}
+
+/* sin(y) and cos(y) for |y| <= 0.8 (half a contact segment), Taylor series to y^17 and y^18
+ * (truncation < 1e-19), evaluated in pairs of coefficients to keep the dependency chains short. */
+static inline void sincos_short(double y, double *s, double *c)
+{
+    double y2 = y * y, y4 = y2 * y2, y8 = y4 * y4, ps, pc;
+    ps = ((-1.0 / 6.0 + y2 * (1.0 / 120.0)) + y4 * (-1.0 / 5040.0 + y2 * (1.0 / 362880.0)))
+       + y8 * ((-1.0 / 39916800.0 + y2 * (1.0 / 6227020800.0))
+               + y4 * (-1.0 / 1307674368000.0 + y2 * (1.0 / 355687428096000.0)));
+    *s = y + y * y2 * ps;
+    pc = ((0.5 - y2 * (1.0 / 24.0)) + y4 * (1.0 / 720.0 - y2 * (1.0 / 40320.0)))
+       + y8 * ((1.0 / 3628800.0 - y2 * (1.0 / 479001600.0))
+               + y4 * ((1.0 / 87178291200.0 - y2 * (1.0 / 20922789888000.0))
+                       + y4 * (1.0 / 6402373705728000.0)));
+    *c = 1.0 - y2 * pc;
+}
+
 /* Runge-Kutta-Gill step for y' = f(t, y), n <= RKG_MAX_DIM equations (MODEL.md section 8). */
 #define RKG_MAX_DIM 16
 typedef void (*OdeFn)(double t, const double *y, double *dydt, void *ctx);

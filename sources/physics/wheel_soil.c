@@ -115,6 +115,39 @@ static double sinkage_start(const WheelGeom *g, const SoilParams *s, double W)
     return t;
 }
 
+/* eq. (23) for Bekker's law by Newton's method, in the log form
+ *     F(theta1) = 2 n ln sin(theta1/2) + ln theta1 + ln(k (2r)^n 2 a_w b r / W) = 0
+ * (k = kc/b + kphi, from k Z^n 2 a_w b r theta1 = W with Z = 2 r sin^2(theta1/2)). F rises
+ * and is concave on (0, pi), so after the first step every iterate lies left of the root and
+ * climbs to it monotonically: from a warm start (the entry angle of the wheel's last contact)
+ * two steps reach the last bits. Stops when the step is below 1e-9 theta1 (the error left is
+ * then ~ step^2 / theta1, ~1e-18 theta1). Returns 0 (so the caller brackets) when n <= 0,
+ * k <= 0, or an iterate leaves (theta1_min, theta1_max) (the sinkage limit). */
+static int sinkage_newton_bekker(const WheelGeom *g, const SoilParams *s, double W, double th,
+                                 double *root)
+{
+    double k = s->kc / g->b + s->kphi, n = s->n, C;
+    int it;
+    if (!(k > 0.0) || !(n > 0.0) || !(th > theta1_min) || !(th < theta1_max)) return 0;
+    C = log(k * pow(2.0 * g->r, n) * 2.0 * s->aw * g->b * g->r / W);
+    if (!isfinite(C)) return 0;
+    for (it = 0; it < 50; ++it) {
+        double h = 0.5 * th, sh = sin(h), ch = cos(h);
+        double F = 2.0 * n * log(sh) + log(th) + C;
+        double dF = n * ch / sh + 1.0 / th;
+        double step = F / dF, next = th - step;
+        if (!isfinite(next)) return 0;
+        if (!(next > theta1_min)) next = 0.5 * th;   /* far right of the root: come back */
+        if (!(next < theta1_max)) return 0;
+        th = next;
+        if (fabs(step) <= 1e-9 * th) {
+            *root = th;
+            return 1;
+        }
+    }
+    return 0;
+}
+
 static void contact_zero(double W, int status, WheelContact *c)
 {
     c->W = isfinite(W) ? W : 0.0;
@@ -138,13 +171,24 @@ int wheel_contact_n(const WheelGeom *g, const SoilParams *s, double W, int nodes
 
     if (!c) return WS_BAD_INPUT;
     c->nodes = nodes > 0 ? nodes : 0;
-    (void)theta1_guess;
     if (!geom_ok(g) || !soil_ok(s) || !isfinite(W)) {
         contact_zero(0.0, WS_BAD_INPUT, c);
         return c->status;
     }
     if (W <= 0.0) {
         contact_zero(W, WS_LIFTED_OFF, c);
+        return c->status;
+    }
+
+    if (s->sinkage_model == SINKAGE_BEKKER
+        && sinkage_newton_bekker(g, s, W,
+                                 theta1_guess > 0.0 ? theta1_guess : sinkage_start(g, s, W),
+                                 &th1)) {
+        c->W = W;
+        c->theta1 = th1;
+        c->theta2 = theta2_of_theta1(th1, s->aw);
+        c->Z = sinkage_of_theta1(g->r, th1);
+        c->status = status;
         return c->status;
     }
 
@@ -214,17 +258,18 @@ static double tau(double c, double sig, double tanphi, double e)
     return (c + sig * tanphi) * e;
 }
 
-/* eq. (4), (13): signed mobilisation e(j) = sign(j) (1 - exp(-|j|/K)) of tau_p, tau1, tau2 */
-static double mobilisation(double j, double K)
+/* eq. (4), (13): signed mobilisation e(j) = sign(j) (1 - exp(-|j|/K)) of tau_p, tau1, tau2
+ * (inv_K = 1/K; the exponential by the inlined kernel of numerics.h) */
+static double mobilisation(double j, double inv_K)
 {
-    double m = 1.0 - exp(-fabs(j) / K);
+    double m = 1.0 - exp_nonpositive(-fabs(j) * inv_K);
     return j < 0.0 ? -m : m;
 }
 
 /* eq. (14): lateral mobilisation, tau_l = -sign(j_l) (c + sigma tan phi)(1 - exp(-|j_l|/K)) */
-static double mobilisation_lateral(double jl, double K)
+static double mobilisation_lateral(double jl, double inv_K)
 {
-    return -mobilisation(jl, K);
+    return -mobilisation(jl, inv_K);
 }
 
 /* eq. (6): tangential shear displacement at slip i >= 0 */
@@ -274,7 +319,6 @@ static double j_l(double r, double q, double tan_alpha, double th, double th1)
 {
     return r * q * tan_alpha * (th1 - th);
 }
-
 /* ------------------------------------------------------------------------------------ */
 /* Forces, eqs. (15)-(21)                                                               */
 /* ------------------------------------------------------------------------------------ */
@@ -292,7 +336,6 @@ typedef struct Sums {
     double Psin_neg;          /* int_{theta2}^{0} P sin        (H, eqs. 17-18) */
     double Psin_pos;          /* int_{0}^{theta1} P sin        (R, eqs. 19-20) */
     double t_c, t_a;          /* int tau                       (torque) */
-    double tl_c, tl_a;        /* int tau_l                     (S, eq. 21) */
 } Sums;
 
 typedef struct Segment {
@@ -302,51 +345,89 @@ typedef struct Segment {
 } Segment;
 
 typedef struct Kinematics {
-    double r, K, q, tan_alpha, tanphi;
+    double r, inv_K, q, tanphi;
     double th0, th1, th2, sth0, sth1, kp;
     int negative_slip;
-    int lateral;          /* compute the lateral shear (alpha != 0 and wanted) */
+    int nseg;
+    Segment seg[3];       /* the contact split at theta = 0 and theta = theta0 */
+    GaussRule rule;
 } Kinematics;
 
-/* One segment of the contact with a Gauss-Legendre rule: accumulates into *S. */
-static void integrate_segment(const Kinematics *k, const Segment *seg, GaussRule rule, Sums *S)
+/* The tangential sums of the nodes of one segment (kept in registers while the loop runs). */
+typedef struct NodeSums {
+    double Pcos, tsin_c, tsin_a, tcos_c, tcos_a, Psin, t_c, t_a;
+} NodeSums;
+
+/* One node of the tangential pass: theta, its weight and sin, cos. */
+static inline void tangential_node(const Kinematics *k, int region, double th, double w,
+                                   double sth, double cth, NodeSums *a)
+{
+    double P = sigma(1.0, th, k->th1, k->th2), j, e, tc, ta;
+    if (!k->negative_slip)
+        j = j_t(k->r, k->q, th, sth, k->th1, k->sth1);
+    else if (region == REGION_FRONT)
+        j = j_1(k->r, k->q, k->kp, th, sth, k->th1, k->sth1);
+    else
+        j = j_2(k->r, k->q, th, sth, k->th0, k->sth0);
+    e = mobilisation(j, k->inv_K);
+    tc = tau(1.0, 0.0, k->tanphi, e) * w;
+    ta = tau(0.0, P, k->tanphi, e) * w;
+    P *= w;
+    a->Pcos += P * cth;
+    a->tsin_c += tc * sth;
+    a->tsin_a += ta * sth;
+    a->tcos_c += tc * cth;
+    a->tcos_a += ta * cth;
+    a->Psin += P * sth;
+    a->t_c += tc;
+    a->t_a += ta;
+}
+
+/* The tangential pass over one segment: accumulates the sums of W, H, R, T into *S.
+ * The Gauss-Legendre nodes come in mirror pairs m -+ y (the tables are exactly symmetric), so
+ * one sin/cos of y serves both through the addition theorems with sin m, cos m; one exp per
+ * node; no calls (numerics.h kernels). */
+static void integrate_tangential(const Kinematics *k, const Segment *seg, Sums *S)
+{
+    double m = 0.5 * (seg->hi + seg->lo), h = 0.5 * (seg->hi - seg->lo), sm, cm;
+    NodeSums a = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    int n, N = k->rule.n;
+    sincos_short(m, &sm, &cm);   /* |m|, |y| <= theta1 / 2 <= 0.77 (contact_ok) */
+    for (n = 0; n < N / 2; ++n) {
+        double y = h * k->rule.x[n], w = h * k->rule.w[n], sy, cy;
+        sincos_short(y, &sy, &cy);
+        tangential_node(k, seg->region, m + y, w, sm * cy + cm * sy, cm * cy - sm * sy, &a);
+        tangential_node(k, seg->region, m - y, w, sm * cy - cm * sy, cm * cy + sm * sy, &a);
+    }
+    if (N & 1) tangential_node(k, seg->region, m, h * k->rule.w[N / 2], sm, cm, &a);
+    S->Pcos += a.Pcos;
+    S->tsin_c += a.tsin_c;
+    S->tsin_a += a.tsin_a;
+    S->t_c += a.t_c;
+    S->t_a += a.t_a;
+    S->tcos_c[seg->region] += a.tcos_c;
+    S->tcos_a[seg->region] += a.tcos_a;
+    if (seg->negative) S->Psin_neg += a.Psin;
+    else S->Psin_pos += a.Psin;
+}
+
+/* The lateral pass over one segment, eqs. (12), (14), (21): int tau_l per unit cohesion and
+ * per unit a. Needs no sin/cos: one exp per node. */
+static void integrate_lateral(const Kinematics *k, const Segment *seg, double tan_alpha,
+                              double *tl_c, double *tl_a)
 {
     double m = 0.5 * (seg->hi + seg->lo), h = 0.5 * (seg->hi - seg->lo);
-    double tcos_c = 0.0, tcos_a = 0.0, Psin = 0.0;
+    double sc = 0.0, sa = 0.0;
     int n;
-    for (n = 0; n < rule.n; ++n) {
-        double th = m + h * rule.x[n], w = h * rule.w[n];
-        double sth = sin(th), cth = cos(th);
-        double P = sigma(1.0, th, k->th1, k->th2);
-        double j, e, tc, ta;
-        if (!k->negative_slip)
-            j = j_t(k->r, k->q, th, sth, k->th1, k->sth1);
-        else if (seg->region == REGION_FRONT)
-            j = j_1(k->r, k->q, k->kp, th, sth, k->th1, k->sth1);
-        else
-            j = j_2(k->r, k->q, th, sth, k->th0, k->sth0);
-        e = mobilisation(j, k->K);
-        tc = tau(1.0, 0.0, k->tanphi, e) * w;
-        ta = tau(0.0, P, k->tanphi, e) * w;
-        P *= w;
-        S->Pcos += P * cth;
-        S->tsin_c += tc * sth;
-        S->tsin_a += ta * sth;
-        tcos_c += tc * cth;
-        tcos_a += ta * cth;
-        Psin += P * sth;
-        S->t_c += tc;
-        S->t_a += ta;
-        if (k->lateral) {
-            double el = mobilisation_lateral(j_l(k->r, k->q, k->tan_alpha, th, k->th1), k->K);
-            S->tl_c += tau(1.0, 0.0, k->tanphi, el) * w;
-            S->tl_a += tau(0.0, P, k->tanphi, el);
-        }
+    for (n = 0; n < k->rule.n; ++n) {
+        double th = m + h * k->rule.x[n], w = h * k->rule.w[n];
+        double P = sigma(1.0, th, k->th1, k->th2) * w;
+        double el = mobilisation_lateral(j_l(k->r, k->q, tan_alpha, th, k->th1), k->inv_K);
+        sc += tau(1.0, 0.0, k->tanphi, el) * w;
+        sa += tau(0.0, P, k->tanphi, el);
     }
-    S->tcos_c[seg->region] += tcos_c;
-    S->tcos_a[seg->region] += tcos_a;
-    if (seg->negative) S->Psin_neg += Psin;
-    else S->Psin_pos += Psin;
+    *tl_c += sc;
+    *tl_a += sa;
 }
 
 static void forces_zero(int status, WheelForces *f)
@@ -362,69 +443,84 @@ static void forces_zero(int status, WheelForces *f)
     f->status = status;
 }
 
+static void tangential_zero(double i, int status, WheelTangential *t)
+{
+    t->i = isfinite(i) ? i : 0.0;
+    t->theta0 = 0.0;
+    t->a = 0.0;
+    t->W = 0.0;
+    t->H = 0.0;
+    t->R = 0.0;
+    t->T = 0.0;
+    t->nodes = 0;
+    t->status = status;
+}
+
 static int contact_ok(const WheelContact *c)
 {
     return c && isfinite(c->W) && c->W > 0.0 && c->theta1 > 0.0 && c->theta1 <= 0.5 * WS_PI
         && c->theta2 < 0.0 && c->theta2 >= -c->theta1 && isfinite(c->Z);
 }
 
-/* The whole of section 6 for one slip on a computed contact. */
-static int forces_core(const WheelGeom *g, const SoilParams *s, const WheelContact *c,
-                       double i, double alpha, int nodes, int lateral, WheelForces *f)
+/* Kinematics of the contact at slip i (already clamped), its segments and rule. */
+static void kinematics(const WheelGeom *g, const SoilParams *s, const WheelContact *c, double i,
+                       int nodes, Kinematics *k)
 {
-    Kinematics k;
-    Sums S = {0.0, 0.0, 0.0, {0.0, 0.0}, {0.0, 0.0}, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-    Segment seg[3];
-    GaussRule rule;
-    double A, B, a, rb;
-    int nseg = 0, n, status;
-
-    if (!f) return WS_BAD_INPUT;
-    if (!c) { forces_zero(WS_BAD_INPUT, f); return f->status; }
-    status = c->status;
-    if (status & (WS_LIFTED_OFF | WS_BAD_INPUT)) { forces_zero(status, f); return status; }
-    if (!geom_ok(g) || !soil_ok(s) || !contact_ok(c) || !isfinite(i) || !isfinite(alpha)) {
-        forces_zero(status | WS_BAD_INPUT, f);
-        return f->status;
-    }
-    if (i > WS_SLIP_MAX) { i = WS_SLIP_MAX; status |= WS_SLIP_CLAMPED; }
-    if (i < WS_SLIP_MIN) { i = WS_SLIP_MIN; status |= WS_SLIP_CLAMPED; }
-    if (alpha > WS_ALPHA_MAX) { alpha = WS_ALPHA_MAX; status |= WS_ALPHA_CLAMPED; }
-    if (alpha < -WS_ALPHA_MAX) { alpha = -WS_ALPHA_MAX; status |= WS_ALPHA_CLAMPED; }
-
-    k.r = g->r;
-    k.K = s->K;
-    k.tanphi = tan(s->phi);
-    k.q = 1.0 - i;
-    k.tan_alpha = tan(alpha);
-    k.lateral = lateral && alpha != 0.0;
-    k.th1 = c->theta1;
-    k.th2 = c->theta2;
-    k.sth1 = sin(k.th1);
-    k.negative_slip = i < 0.0;
-    k.th0 = k.negative_slip ? theta0(i, s->phi, k.th1) : k.th1;
-    k.sth0 = sin(k.th0);
-    k.kp = k.negative_slip ? k_prime(k.q, k.th0, k.th1) : 0.0;
+    k->r = g->r;
+    k->inv_K = 1.0 / s->K;
+    k->tanphi = tan(s->phi);
+    k->q = 1.0 - i;
+    k->th1 = c->theta1;
+    k->th2 = c->theta2;
+    k->sth1 = sin(k->th1);
+    k->negative_slip = i < 0.0;
+    k->th0 = k->negative_slip ? theta0(i, s->phi, k->th1) : k->th1;
+    k->sth0 = k->negative_slip ? sin(k->th0) : k->sth1;
+    k->kp = k->negative_slip ? k_prime(k->q, k->th0, k->th1) : 0.0;
 
     /* segments, split at theta = 0 and theta = theta0 */
-    seg[nseg].lo = k.th2; seg[nseg].hi = 0.0; seg[nseg].negative = 1;
-    seg[nseg].region = k.negative_slip ? REGION_REAR : REGION_FRONT; ++nseg;
-    if (!k.negative_slip) {
-        seg[nseg].lo = 0.0; seg[nseg].hi = k.th1; seg[nseg].negative = 0;
-        seg[nseg].region = REGION_FRONT; ++nseg;
+    k->nseg = 0;
+    k->seg[k->nseg].lo = k->th2; k->seg[k->nseg].hi = 0.0; k->seg[k->nseg].negative = 1;
+    k->seg[k->nseg].region = k->negative_slip ? REGION_REAR : REGION_FRONT; ++k->nseg;
+    if (!k->negative_slip) {
+        k->seg[k->nseg].lo = 0.0; k->seg[k->nseg].hi = k->th1; k->seg[k->nseg].negative = 0;
+        k->seg[k->nseg].region = REGION_FRONT; ++k->nseg;
     } else {
-        if (k.th0 > 0.0) {
-            seg[nseg].lo = 0.0; seg[nseg].hi = k.th0; seg[nseg].negative = 0;
-            seg[nseg].region = REGION_REAR; ++nseg;
+        if (k->th0 > 0.0) {
+            k->seg[k->nseg].lo = 0.0; k->seg[k->nseg].hi = k->th0; k->seg[k->nseg].negative = 0;
+            k->seg[k->nseg].region = REGION_REAR; ++k->nseg;
         }
-        if (k.th0 < k.th1) {
-            seg[nseg].lo = k.th0; seg[nseg].hi = k.th1; seg[nseg].negative = 0;
-            seg[nseg].region = REGION_FRONT; ++nseg;
+        if (k->th0 < k->th1) {
+            k->seg[k->nseg].lo = k->th0; k->seg[k->nseg].hi = k->th1;
+            k->seg[k->nseg].negative = 0;
+            k->seg[k->nseg].region = REGION_FRONT; ++k->nseg;
         }
     }
     if (nodes <= 0) nodes = c->nodes;
-    rule = gauss_legendre(nodes > 0 ? nodes : WS_DEFAULT_NODES);
-    for (n = 0; n < nseg; ++n) integrate_segment(&k, &seg[n], rule, &S);
+    k->rule = gauss_legendre(nodes > 0 ? nodes : WS_DEFAULT_NODES);
+}
+
+int wheel_tangential(const WheelGeom *g, const SoilParams *s, const WheelContact *c, double i,
+                     int nodes, WheelTangential *t)
+{
+    Kinematics k;
+    Sums S = {0.0, 0.0, 0.0, {0.0, 0.0}, {0.0, 0.0}, 0.0, 0.0, 0.0, 0.0};
+    double A, B, a, rb;
+    int n, status;
+
+    if (!t) return WS_BAD_INPUT;
+    if (!c) { tangential_zero(i, WS_BAD_INPUT, t); return t->status; }
+    status = c->status;
+    if (status & (WS_LIFTED_OFF | WS_BAD_INPUT)) { tangential_zero(i, status, t); return status; }
+    if (!geom_ok(g) || !soil_ok(s) || !contact_ok(c) || !isfinite(i)) {
+        tangential_zero(i, status | WS_BAD_INPUT, t);
+        return t->status;
+    }
+    if (i > WS_SLIP_MAX) { i = WS_SLIP_MAX; status |= WS_SLIP_CLAMPED; }
+    if (i < WS_SLIP_MIN) { i = WS_SLIP_MIN; status |= WS_SLIP_CLAMPED; }
+
+    kinematics(g, s, c, i, nodes, &k);
+    for (n = 0; n < k.nseg; ++n) integrate_tangential(&k, &k.seg[n], &S);
 
     /* eqs. (15)-(16): W = r b [int sigma cos + int tau sin] = a A + B */
     rb = g->r * g->b;
@@ -432,23 +528,56 @@ static int forces_core(const WheelGeom *g, const SoilParams *s, const WheelConta
     B = rb * s->c * S.tsin_c;
     a = (c->W - B) / A;
 
-    f->theta0 = k.th0;
-    f->a = a;
-    f->W = a * A + B;
+    t->i = i;
+    t->theta0 = k.th0;
+    t->a = a;
+    t->W = a * A + B;
     /* eqs. (17)-(18): H = r b [int tau_front cos - int_{theta2}^{0} sigma sin] */
-    f->H = rb * (s->c * S.tcos_c[REGION_FRONT] + a * S.tcos_a[REGION_FRONT] - a * S.Psin_neg);
+    t->H = rb * (s->c * S.tcos_c[REGION_FRONT] + a * S.tcos_a[REGION_FRONT] - a * S.Psin_neg);
     /* eqs. (19)-(20): R = -r b [int_0^{theta1} sigma sin - int_{theta2}^{theta0} tau2 cos] */
-    f->R = -rb * (a * S.Psin_pos - (s->c * S.tcos_c[REGION_REAR] + a * S.tcos_a[REGION_REAR]));
-    f->F = f->H + f->R;
-    /* eq. (21): S = r b int tau_l */
-    f->S = rb * (s->c * S.tl_c + a * S.tl_a);
+    t->R = -rb * (a * S.Psin_pos - (s->c * S.tcos_c[REGION_REAR] + a * S.tcos_a[REGION_REAR]));
     /* torque T = r^2 b int tau */
-    f->T = g->r * rb * (s->c * S.t_c + a * S.t_a);
-    f->status = status;
+    t->T = g->r * rb * (s->c * S.t_c + a * S.t_a);
+    t->nodes = k.rule.n;
+    t->status = status;
+    if (!(isfinite(t->a) && isfinite(t->W) && isfinite(t->H) && isfinite(t->R)
+          && isfinite(t->T))) {
+        tangential_zero(i, status | WS_BAD_INPUT, t);   /* overflow (absurd loads) */
+    }
+    return t->status;
+}
 
-    if (!(isfinite(f->a) && isfinite(f->W) && isfinite(f->H) && isfinite(f->R)
-          && isfinite(f->F) && isfinite(f->S) && isfinite(f->T))) {
-        forces_zero(status | WS_BAD_INPUT, f);   /* overflow (absurd loads): finite zeros */
+int wheel_forces_finish(const WheelGeom *g, const SoilParams *s, const WheelContact *c,
+                        const WheelTangential *t, double alpha, WheelForces *f)
+{
+    Kinematics k;
+    double tl_c = 0.0, tl_a = 0.0, rb;
+    int n, status;
+
+    if (!f) return WS_BAD_INPUT;
+    if (!t || !c) { forces_zero(WS_BAD_INPUT, f); return f->status; }
+    status = t->status;
+    if (status & (WS_LIFTED_OFF | WS_BAD_INPUT)) { forces_zero(status, f); return status; }
+    if (!isfinite(alpha)) { forces_zero(status | WS_BAD_INPUT, f); return f->status; }
+    if (alpha > WS_ALPHA_MAX) { alpha = WS_ALPHA_MAX; status |= WS_ALPHA_CLAMPED; }
+    if (alpha < -WS_ALPHA_MAX) { alpha = -WS_ALPHA_MAX; status |= WS_ALPHA_CLAMPED; }
+
+    f->theta0 = t->theta0;
+    f->a = t->a;
+    f->W = t->W;
+    f->H = t->H;
+    f->R = t->R;
+    f->F = t->H + t->R;
+    f->T = t->T;
+    f->S = 0.0;
+    f->status = status;
+    if (alpha != 0.0) {
+        /* eq. (21): S = r b int tau_l, on the segments and rule of the tangential pass */
+        kinematics(g, s, c, t->i, t->nodes, &k);
+        for (n = 0; n < k.nseg; ++n) integrate_lateral(&k, &k.seg[n], tan(alpha), &tl_c, &tl_a);
+        rb = g->r * g->b;
+        f->S = rb * (s->c * tl_c + t->a * tl_a);
+        if (!isfinite(f->S)) forces_zero(status | WS_BAD_INPUT, f);
     }
     return f->status;
 }
@@ -456,27 +585,30 @@ static int forces_core(const WheelGeom *g, const SoilParams *s, const WheelConta
 int wheel_forces_n(const WheelGeom *g, const SoilParams *s, const WheelContact *c,
                    double i, double alpha, int nodes, WheelForces *f)
 {
-    return forces_core(g, s, c, i, alpha, nodes, 1, f);
+    WheelTangential t;
+    if (!f) return WS_BAD_INPUT;
+    wheel_tangential(g, s, c, i, nodes, &t);
+    return wheel_forces_finish(g, s, c, &t, alpha, f);
 }
 
 int wheel_forces(const WheelGeom *g, const SoilParams *s, const WheelContact *c,
                  double i, double alpha, WheelForces *f)
 {
-    return forces_core(g, s, c, i, alpha, 0, 1, f);
+    return wheel_forces_n(g, s, c, i, alpha, 0, f);
 }
 
 double wheel_thrust(const WheelGeom *g, const SoilParams *s, const WheelContact *c, double i)
 {
-    WheelForces f;
-    forces_core(g, s, c, i, 0.0, 0, 0, &f);
-    return f.H;
+    WheelTangential t;
+    wheel_tangential(g, s, c, i, 0, &t);
+    return t.H;
 }
 
 double wheel_torque(const WheelGeom *g, const SoilParams *s, const WheelContact *c, double i)
 {
-    WheelForces f;
-    forces_core(g, s, c, i, 0.0, 0, 0, &f);
-    return f.T;
+    WheelTangential t;
+    wheel_tangential(g, s, c, i, 0, &t);
+    return t.T;
 }
 
 int wheel_soil(const WheelGeom *g, const SoilParams *s, double W, double i, double alpha,

@@ -70,6 +70,27 @@ int wheel_contact_n(const WheelGeom *g, const SoilParams *s, double W, int nodes
 int wheel_forces(const WheelGeom *g, const SoilParams *s, const WheelContact *c,
                  double i, double alpha, WheelForces *f);
 
+/* The tangential part of a force evaluation: everything but the lateral force S (eqs. (15)-(20)
+ * and the torque) for one slip on one contact. The differential solve keeps the part of its
+ * last trial slip, so that the final forces cost only the lateral integral. Read-only for
+ * callers; filled with finite values always. */
+typedef struct WheelTangential {
+    double i;        /* the slip it is for, after the clamp to [WS_SLIP_MIN, WS_SLIP_MAX] */
+    double theta0, a, W, H, R, T;   /* as in WheelForces */
+    int nodes;       /* Gauss-Legendre nodes per segment used */
+    int status;      /* WS_* bits (contact and slip) */
+} WheelTangential;
+
+/* The tangential part for slip i (nodes <= 0: the contact's rule). Returns the WS_* bits. */
+int wheel_tangential(const WheelGeom *g, const SoilParams *s, const WheelContact *c, double i,
+                     int nodes, WheelTangential *t);
+
+/* All forces from a tangential part t computed on the same contact c: adds the lateral force
+ * at side slip alpha. Identical to wheel_forces(g, s, c, t->i, alpha, f), which is this after
+ * wheel_tangential. */
+int wheel_forces_finish(const WheelGeom *g, const SoilParams *s, const WheelContact *c,
+                        const WheelTangential *t, double alpha, WheelForces *f);
+
 /* Thrust H alone (what the differential solve needs), cheaper than wheel_forces. */
 double wheel_thrust(const WheelGeom *g, const SoilParams *s, const WheelContact *c, double i);
 

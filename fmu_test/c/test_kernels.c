@@ -1,0 +1,76 @@
+/* The inlined kernels of numerics.h against libm: exp_nonpositive on [-745, 0] and
+ * sincos_short on [-0.8, 0.8], each within a few ulp (relative 1e-15; sin near 0 relative to
+ * |y|), plus the edge values (0, -708 boundary, -inf, NaN).
+ *
+ *   build/test_kernels          exit status 0 when all checks pass
+ */
+#include "numerics.h"
+
+#include <math.h>
+#include <stdio.h>
+
+static int failures = 0;
+
+static void check(int ok, const char *what, double got, double want)
+{
+    printf("%s  %-58s got %.17g  want %.17g\n", ok ? "PASS" : "FAIL", what, got, want);
+    if (!ok) ++failures;
+}
+
+static unsigned long long rng = 0x9E3779B97F4A7C15ULL;
+static double uniform(double lo, double hi)
+{
+    rng ^= rng << 13;
+    rng ^= rng >> 7;
+    rng ^= rng << 17;
+    return lo + (hi - lo) * (double)(rng >> 11) / 9007199254740992.0;
+}
+
+int main(void)
+{
+    double worst_exp = 0.0, worst_sin = 0.0, worst_cos = 0.0, at_exp = 0.0, at_sin = 0.0;
+    double s, c;
+    long k;
+
+    for (k = 0; k < 2000000; ++k) {
+        /* exponents spread over the whole range, dense near 0 where 1 - e matters */
+        double x = k % 2 ? uniform(-708.0, 0.0) : -exp(uniform(-40.0, 2.0));
+        double got = exp_nonpositive(x), want = exp(x);
+        double d = fabs(got - want) / want;
+        if (d > worst_exp) { worst_exp = d; at_exp = x; }
+    }
+    printf("exp_nonpositive: worst relative error %.3g at x = %.17g\n", worst_exp, at_exp);
+    check(worst_exp <= 1e-15, "exp_nonpositive within 1e-15 of exp on [-708, 0]", worst_exp, 1e-15);
+    check(exp_nonpositive(0.0) == 1.0, "exp_nonpositive(0) == 1", exp_nonpositive(0.0), 1.0);
+    check(exp_nonpositive(-0.0) == 1.0, "exp_nonpositive(-0) == 1", exp_nonpositive(-0.0), 1.0);
+    check(exp_nonpositive(-709.0) == 0.0 && exp_nonpositive(-HUGE_VAL) == 0.0,
+          "exp_nonpositive below -708 and at -inf is 0", exp_nonpositive(-709.0), 0.0);
+    check(isnan(exp_nonpositive(NAN)), "exp_nonpositive(NaN) is NaN", exp_nonpositive(NAN), NAN);
+    check(1.0 - exp_nonpositive(-40.0) == 1.0, "1 - exp_nonpositive(-40) == 1 (saturated shear)",
+          1.0 - exp_nonpositive(-40.0), 1.0);
+
+    for (k = 0; k < 2000000; ++k) {
+        double y = k % 2 ? uniform(-0.8, 0.8) : uniform(-1e-3, 1e-3);
+        double ds, dc;
+        sincos_short(y, &s, &c);
+        ds = fabs(s - sin(y)) / fmax(fabs(sin(y)), 1e-300);
+        dc = fabs(c - cos(y)) / cos(y);
+        if (ds > worst_sin) { worst_sin = ds; at_sin = y; }
+        if (dc > worst_cos) worst_cos = dc;
+    }
+    printf("sincos_short: worst relative error sin %.3g (at %.17g), cos %.3g\n", worst_sin, at_sin,
+           worst_cos);
+    check(worst_sin <= 1e-15, "sincos_short: sin within 1e-15 of sin on [-0.8, 0.8]", worst_sin, 1e-15);
+    check(worst_cos <= 1e-15, "sincos_short: cos within 1e-15 of cos on [-0.8, 0.8]", worst_cos, 1e-15);
+    sincos_short(0.0, &s, &c);
+    check(s == 0.0 && c == 1.0, "sincos_short(0) = (0, 1)", s, 0.0);
+    sincos_short(-0.5, &s, &c);
+    {
+        double s2, c2;
+        sincos_short(0.5, &s2, &c2);
+        check(s == -s2 && c == c2, "sincos_short is odd/even exactly", s + s2, 0.0);
+    }
+
+    printf(failures ? "FAILED: %d failure(s)\n" : "OK: %d failure(s)\n", failures);
+    return failures ? 1 : 0;
+}
