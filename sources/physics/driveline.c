@@ -13,6 +13,7 @@
  * 2e-10 near i = 0 for the default). */
 #define DL_U_TOL_PER_TOL 1e-2
 #define DL_MAXIT 60
+#define DL_SECANT_STEPS 4    /* secant steps from a warm start before bracketing outward */
 #define DL_STEP_WARM 2e-5    /* first bracket half-width around a warm start (slip ~ 4e-5) */
 #define DL_STEP_COLD 2e-3    /* ... around the equal-slip guess */
 #define DL_GROW 8.0          /* bracket growth per expansion */
@@ -40,6 +41,7 @@ typedef struct DiffCtx {
     double scale;        /* |X_l| + |X_r| of the last evaluation */
     double res_rel;      /* residual tolerance, relative to scale */
     double u_tol;        /* bracket tolerance on u */
+    WheelTangential last[2];   /* left and right wheel at the last trial */
 } DiffCtx;
 
 static double clamp_slip(double i)
@@ -68,12 +70,14 @@ static double diff_residual(double u, void *vctx)
     double il = clamp_slip(slip_left(c, u)), ir = clamp_slip(slip_right(c, u));
     double xl, xr;
     c->evals += 2;
+    wheel_tangential(c->g, c->s, c->cl, il, 0, &c->last[0]);
+    wheel_tangential(c->g, c->s, c->cr, ir, 0, &c->last[1]);
     if (c->torque) {
-        xl = wheel_torque(c->g, c->s, c->cl, il);
-        xr = wheel_torque(c->g, c->s, c->cr, ir);
+        xl = c->last[0].T;
+        xr = c->last[1].T;
     } else {
-        xl = wheel_thrust(c->g, c->s, c->cl, il);
-        xr = wheel_thrust(c->g, c->s, c->cr, ir);
+        xl = c->last[0].H;
+        xr = c->last[1].H;
     }
     c->scale = fabs(xl) + fabs(xr);
     return xl - xr;
@@ -111,6 +115,51 @@ static int solve_rising(DiffCtx *c, double lo, double hi, double u0, double d, d
     }
 }
 
+/* Root of the rising residual near a warm start u0, by safeguarded secant steps (MODEL.md
+ * section 5 asks for a bracketing finder because H jumps at i = 0: the bracketing is kept).
+ * The first step uses the slope the last solve left (*slope > 0), else a probe at u0 +- d;
+ * then secant steps through the last two points. A point with a residual below the tolerance
+ * is the root. Once the sign has changed, Brent takes the bracket (it closes on a jump as well);
+ * a step that would leave the domain, a slope that is not positive, or DL_SECANT_STEPS steps
+ * without a sign change hand over to solve_rising from the last point. On return *slope is the
+ * latest secant slope (the next solve's first step). Returns as solve_rising. */
+static int solve_secant(DiffCtx *c, double lo, double hi, double u0, double d, double *slope,
+                        double *u)
+{
+    double x0 = u0, f0 = diff_residual(u0, c), s = *slope, ftol;
+    int k;
+
+    if (isnan(f0)) { *u = u0; return 1; }
+    ftol = c->res_rel * c->scale;
+    if (fabs(f0) <= ftol) { *u = u0; return 0; }
+    for (k = 0; k < DL_SECANT_STEPS; ++k) {
+        double x1, f1;
+        if (isfinite(s) && s > 0.0) x1 = x0 - f0 / s;
+        else x1 = x0 + (f0 > 0.0 ? -d : d);   /* no slope yet: probe towards the root */
+        if (!(x1 > lo && x1 < hi)) break;     /* leave the domain ends to solve_rising */
+        f1 = diff_residual(x1, c);
+        if (isnan(f1)) break;
+        if (fabs(f1) <= c->res_rel * c->scale) {
+            if (x1 != x0 && (f1 - f0) / (x1 - x0) > 0.0) s = (f1 - f0) / (x1 - x0);
+            *slope = s;
+            *u = x1;
+            return 0;
+        }
+        if (x1 != x0) s = (f1 - f0) / (x1 - x0);
+        if (!same_sign(f0, f1)) {
+            *slope = s > 0.0 ? s : *slope;
+            if (x0 < x1) root_brent_ftol(diff_residual, c, x0, x1, f0, f1, c->u_tol, ftol,
+                                         DL_MAXIT, u);
+            else root_brent_ftol(diff_residual, c, x1, x0, f1, f0, c->u_tol, ftol, DL_MAXIT, u);
+            return 0;
+        }
+        x0 = x1;
+        f0 = f1;
+    }
+    if (isfinite(s) && s > 0.0) *slope = s;
+    return solve_rising(c, lo, hi, x0, d, u);
+}
+
 /* Does the residual change sign on [lo, hi] at all? Two evaluations at the ends. */
 static int has_root(DiffCtx *c, double lo, double hi, double *flo, double *fhi)
 {
@@ -138,8 +187,22 @@ int driveline_axle_slips_tol(const WheelGeom *g, const SoilParams *s,
                              double vf_l, double vf_r, double vc_axle, int rule,
                              double i_l_guess, int prefer_torque, double tol, AxleSlips *out)
 {
+    DiffWarmStart warm;
+    warm.i_l = i_l_guess;
+    warm.slope = 0.0;
+    warm.prefer_torque = prefer_torque;
+    return driveline_axle_slips_warm(g, s, cl, cr, vf_l, vf_r, vc_axle, rule, tol, &warm, out);
+}
+
+int driveline_axle_slips_warm(const WheelGeom *g, const SoilParams *s,
+                              const WheelContact *cl, const WheelContact *cr,
+                              double vf_l, double vf_r, double vc_axle, int rule, double tol,
+                              DiffWarmStart *warm, AxleSlips *out)
+{
     DiffCtx c;
     double lo, hi, u0, d, u, il, ir;
+    double i_l_guess = warm->i_l, slope = warm->slope;
+    int prefer_torque = warm->prefer_torque;
     int status = DL_OK, none;
 
     if (!(tol > 0.0)) tol = DL_DEFAULT_TOL;
@@ -152,6 +215,7 @@ int driveline_axle_slips_tol(const WheelGeom *g, const SoilParams *s,
     c.torque = 0;
     c.evals = 0;
     c.scale = 0.0;
+    out->have_tangential = 0;
     out->rule = rule == DIFF_EQUAL_TORQUE ? DIFF_EQUAL_TORQUE : DIFF_EQUAL_THRUST;
 
     if (!(vc_axle > DL_VC_MIN)) {
@@ -164,6 +228,8 @@ int driveline_axle_slips_tol(const WheelGeom *g, const SoilParams *s,
         status = DL_NOT_DRIVEN;
         if (out->i_l != 0.0 || out->i_r != 0.0) status |= DL_SLIP_SATURATED;
         out->status = status;
+        warm->i_l = out->i_l;
+        warm->prefer_torque = 0;
         return status;
     }
 
@@ -177,6 +243,8 @@ int driveline_axle_slips_tol(const WheelGeom *g, const SoilParams *s,
         out->vc_l = out->vc_r = vc_axle;
         out->evals = 0;
         out->status = out->i_l == 1.0 - c.vf_l / vc_axle ? DL_OK : DL_SLIP_SATURATED;
+        warm->i_l = out->i_l;
+        warm->prefer_torque = 0;
         return out->status;
     }
 
@@ -209,7 +277,7 @@ int driveline_axle_slips_tol(const WheelGeom *g, const SoilParams *s,
                 if (!none)
                     root_brent(diff_residual, &c, lo, hi, flo, fhi, c.u_tol, DL_MAXIT, &u);
             } else {
-                none = solve_rising(&c, lo, hi, u0, d, &u);
+                none = solve_secant(&c, lo, hi, u0, d, &slope, &u);
             }
             if (none) {
                 status |= DL_TORQUE_FALLBACK;
@@ -217,8 +285,10 @@ int driveline_axle_slips_tol(const WheelGeom *g, const SoilParams *s,
             }
         }
         if (out->rule == DIFF_EQUAL_TORQUE) {
+            /* the slope carried over is the torque residual's only if the last solve used it */
+            if (!(prefer_torque || rule == DIFF_EQUAL_TORQUE)) slope = 0.0;
             c.torque = 1;
-            if (solve_rising(&c, lo, hi, u0, d, &u))
+            if (solve_secant(&c, lo, hi, u0, d, &slope, &u))
                 status |= DL_NO_ROOT | DL_SLIP_SATURATED;
         }
     }
@@ -233,5 +303,13 @@ int driveline_axle_slips_tol(const WheelGeom *g, const SoilParams *s,
     out->vc_r = c.two_vc * (1.0 - u);
     out->evals = c.evals;
     out->status = status;
+    if (c.evals > 0) {
+        out->have_tangential = 1;
+        out->tangential[0] = c.last[0];
+        out->tangential[1] = c.last[1];
+    }
+    warm->i_l = out->i_l;
+    warm->slope = slope;
+    warm->prefer_torque = (status & DL_TORQUE_FALLBACK) != 0;
     return status;
 }

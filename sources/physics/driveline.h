@@ -49,6 +49,10 @@ typedef struct AxleSlips {
     int rule;             /* DIFF_EQUAL_THRUST or DIFF_EQUAL_TORQUE: the rule actually used */
     int evals;            /* wheel_thrust / wheel_torque calls spent */
     int status;           /* DL_* bits */
+    /* the tangential parts of the solve's last trial (left, right): when their slips equal
+     * i_l and i_r, wheel_forces_finish gives the wheel forces without a new tangential pass */
+    int have_tangential;
+    WheelTangential tangential[2];
 } AxleSlips;
 
 /* Solves one axle's open differential (eqs. (26)-(30)) for wheels of geometry g on soil s,
@@ -64,6 +68,15 @@ int driveline_axle_slips(const WheelGeom *g, const SoilParams *s,
                          double vf_l, double vf_r, double vc_axle, int rule,
                          double i_l_guess, int prefer_torque, AxleSlips *out);
 
+/* The warm start of one axle's solve, carried from one solve to the next: the caller keeps it
+ * (zeroed with i_l = NaN: none) and driveline_axle_slips_warm updates it. */
+typedef struct DiffWarmStart {
+    double i_l;          /* left slip of the last solve (NaN: none) */
+    double slope;        /* slope of the residual in u the last solve found (<= 0: none): the
+                            first secant step of the next solve */
+    int prefer_torque;   /* the last solve needed the equal-torque fallback */
+} DiffWarmStart;
+
 /* Default relative tolerance of the slip solve: a slip is accepted when the residual is below
  * tol (|X_l| + |X_r|) or the bracket on u is narrower than tol / 100. */
 #define DL_DEFAULT_TOL 1e-8
@@ -74,5 +87,13 @@ int driveline_axle_slips_tol(const WheelGeom *g, const SoilParams *s,
                              const WheelContact *cl, const WheelContact *cr,
                              double vf_l, double vf_r, double vc_axle, int rule,
                              double i_l_guess, int prefer_torque, double tol, AxleSlips *out);
+
+/* The same with the whole warm start (the last solve's slip, residual slope and rule), which is
+ * updated for the next solve; what the tractor uses. From a warm start the solve takes secant
+ * steps with the last slope and brackets (Brent) once the residual changes sign. */
+int driveline_axle_slips_warm(const WheelGeom *g, const SoilParams *s,
+                              const WheelContact *cl, const WheelContact *cr,
+                              double vf_l, double vf_r, double vc_axle, int rule, double tol,
+                              DiffWarmStart *warm, AxleSlips *out);
 
 #endif

@@ -249,9 +249,31 @@ static unsigned driveline_status(int ds, int axle)
 
 /* Warm start carried from one solve to the next. */
 typedef struct SlipGuess {
-    double i_l[2];
-    int fallback[2];
+    DiffWarmStart axle[2];       /* front, rear */
+    double theta1[TIRE_COUNT];   /* entry angles, for the sinkage solves (0: none) */
 } SlipGuess;
+
+static void guess_from_state(const TractorState *st, SlipGuess *g)
+{
+    int k;
+    for (k = 0; k < 2; ++k) {
+        g->axle[k].i_l = st->slip_guess[k];
+        g->axle[k].slope = st->slip_slope[k];
+        g->axle[k].prefer_torque = st->fallback_last[k];
+    }
+    for (k = 0; k < TIRE_COUNT; ++k) g->theta1[k] = st->theta1_guess[k];
+}
+
+static void guess_to_state(const SlipGuess *g, TractorState *st)
+{
+    int k;
+    for (k = 0; k < 2; ++k) {
+        st->slip_guess[k] = g->axle[k].i_l;
+        st->slip_slope[k] = g->axle[k].slope;
+        st->fallback_last[k] = g->axle[k].prefer_torque;
+    }
+    for (k = 0; k < TIRE_COUNT; ++k) st->theta1_guess[k] = g->theta1[k];
+}
 
 static unsigned evaluate(const TractorParams *p, const Geometry *g, const TractorInputs *in,
                          const SteerAngles *sa, double V, double beta, double omega,
@@ -280,16 +302,15 @@ static unsigned evaluate(const TractorParams *p, const Geometry *g, const Tracto
 
         for (w = wl; w <= wr; ++w) {
             wheel_kinematics(V, beta, omega, g->x[w], g->y[w], sa->delta[w], &alpha[w], &vf[w]);
-            wheel_contact_n(wg, &p->soil, W[w], p->quadrature_nodes, NAN,
+            wheel_contact_n(wg, &p->soil, W[w], p->quadrature_nodes, guess->theta1[w],
                             &contact[w]);   /* eqs. (22)-(23) */
+            guess->theta1[w] = contact[w].theta1;
         }
         /* eqs. (26)-(30): the open differential of this axle */
         status |= driveline_status(
-            driveline_axle_slips_tol(wg, &p->soil, &contact[wl], &contact[wr], vf[wl], vf[wr],
-                                     vc_axle, p->differential, guess->i_l[a],
-                                     guess->fallback[a], p->slip_tolerance, &slips), a);
-        guess->i_l[a] = slips.i_l;
-        guess->fallback[a] = (slips.status & DL_TORQUE_FALLBACK) != 0;
+            driveline_axle_slips_warm(wg, &p->soil, &contact[wl], &contact[wr], vf[wl], vf[wr],
+                                      vc_axle, p->differential, p->slip_tolerance,
+                                      &guess->axle[a], &slips), a);
         e->evals += slips.evals;
         slip[0] = slips.i_l;
         slip[1] = slips.i_r;
@@ -298,7 +319,12 @@ static unsigned evaluate(const TractorParams *p, const Geometry *g, const Tracto
             TireOutputs *t = &e->tire[w];
             WheelForces f;
             double d = sa->delta[w], fx, fy;
-            int ws = wheel_forces(wg, &p->soil, &contact[w], slip[w - wl], alpha[w], &f);
+            const WheelTangential *tg = &slips.tangential[w - wl];
+            int ws;
+            if (slips.have_tangential && tg->i == slip[w - wl])   /* the solve's last trial */
+                ws = wheel_forces_finish(wg, &p->soil, &contact[w], tg, alpha[w], &f);
+            else
+                ws = wheel_forces(wg, &p->soil, &contact[w], slip[w - wl], alpha[w], &f);
             if ((ws & WS_LIFTED_OFF) || !(W[w] > 0.0)) {
                 ws |= WS_LIFTED_OFF;
                 f.H = f.R = f.F = f.S = f.T = 0.0;
@@ -381,15 +407,9 @@ static const TractorEval *current_eval(const TractorParams *p, const Geometry *g
     for (k = 0; hit && k < 5; ++k) hit = ks[k] == st->cache_key_state[k];
     if (hit) return &st->cache;
 
-    for (k = 0; k < 2; ++k) {
-        guess.i_l[k] = st->slip_guess[k];
-        guess.fallback[k] = st->fallback_last[k];
-    }
+    guess_from_state(st, &guess);
     evaluate(p, g, in, sa, st->V, st->beta, st->omega, st->ax, st->ay, &guess, &st->cache);
-    for (k = 0; k < 2; ++k) {
-        st->slip_guess[k] = guess.i_l[k];
-        st->fallback_last[k] = guess.fallback[k];
-    }
+    guess_to_state(&guess, st);
     *evals += st->cache.evals;
     memcpy(st->cache_key_inputs, ki, sizeof ki);
     memcpy(st->cache_key_state, ks, sizeof ks);
@@ -554,10 +574,7 @@ static unsigned step_core(const TractorParams *p, const Geometry *g, const Tract
 
     c.p = p; c.g = g; c.in = in; c.sa = sa; c.e0 = e0;
     c.ax = st->ax; c.ay = st->ay;
-    for (k = 0; k < 2; ++k) {
-        c.guess.i_l[k] = st->slip_guess[k];
-        c.guess.fallback[k] = st->fallback_last[k];
-    }
+    guess_from_state(st, &c.guess);
     c.consistent = p->scheme == TRACTOR_SCHEME_CONSISTENT;
     c.calls = 0;
     c.evals = 0;
@@ -587,12 +604,7 @@ static unsigned step_core(const TractorParams *p, const Geometry *g, const Tract
     st->beta = remainder(y[1], 2.0 * TR_PI);
     st->omega = y[2];
     st->X = y[3]; st->Y = y[4]; st->psi = y[5];
-    if (c.consistent) {
-        for (k = 0; k < 2; ++k) {
-            st->slip_guess[k] = c.guess.i_l[k];
-            st->fallback_last[k] = c.guess.fallback[k];
-        }
-    }
+    if (c.consistent) guess_to_state(&c.guess, st);
     st->cache_valid = 0;
     st->steps++;
     return c.status;

@@ -136,6 +136,9 @@ typedef struct TractorState {
     double ax, ay;              /* CG accelerations of the last step, vehicle axes [m/s^2]:
                                    the load transfer of the next evaluation (section 7) */
     double slip_guess[2];       /* left slips of the last solve, front and rear (warm start) */
+    double slip_slope[2];       /* residual slopes of the last solve (warm start; 0: none) */
+    double theta1_guess[TIRE_COUNT]; /* entry angles of the last evaluation (warm start of the
+                                   sinkage solves; 0: none) */
     int fallback_last[2];       /* the last solve of front/rear used the equal-torque fallback */
     unsigned status;            /* TR_* bits of the last call */
     unsigned status_seen;       /* TR_* bits of every call since tractor_init */
