@@ -108,7 +108,8 @@ struct FmuInstance {
     int logging_on;
     int category_on[N_CATEGORIES];
     Snapshot s;                 /* the instance's current data */
-    double *candidate;          /* scratch copy of v, to validate a change before accepting it */
+    double *candidate;          /* scratch copy of v: a change validated before it is accepted,
+                                 * or the values before a model call, restored if it fails */
 };
 typedef struct FmuInstance Instance;
 
@@ -225,6 +226,19 @@ static fmi2Status model_result(Instance *inst, FmuStatus st, const char *what)
         log_message(inst, fmi2Fatal, "logStatusError", "%s: fatal error", what);
     }
     return to_fmi2(st);
+}
+
+/* A model call that fails (fmi2Error or worse) must not leave half-computed (possibly
+ * non-finite) values behind: the values are saved before it and put back after a failure,
+ * so what a master reads, or an FMU state copies, after an error is the last good data. */
+static void values_save(Instance *inst)
+{
+    memcpy(inst->candidate, inst->s.v, FMU_MODEL.nvars * sizeof(double));
+}
+
+static void values_restore_if_failed(Instance *inst, FmuStatus st)
+{
+    if (st >= FMU_ERROR) memcpy(inst->s.v, inst->candidate, FMU_MODEL.nvars * sizeof(double));
 }
 
 /* ------------------------------------------------------------------------------------ */
@@ -472,10 +486,13 @@ FMI2_Export fmi2Status fmi2EnterInitializationMode(fmi2Component c)
 /* Initial outputs from the current values: validate, then initialize (idempotent). */
 static fmi2Status initialize_model(Instance *inst)
 {
+    FmuStatus ms;
     fmi2Status st = to_fmi2(FMU_MODEL.validate ? FMU_MODEL.validate(inst, inst->s.v) : FMU_OK);
     if (st >= fmi2Error) return st;
-    st = worst(st, to_fmi2(FMU_MODEL.initialize(inst, inst->s.v, inst->s.model_state,
-                                                inst->s.start_time)));
+    values_save(inst);
+    ms = FMU_MODEL.initialize(inst, inst->s.v, inst->s.model_state, inst->s.start_time);
+    values_restore_if_failed(inst, ms);
+    st = worst(st, to_fmi2(ms));
     if (st < fmi2Error) inst->s.dirty = 0;
     return st;
 }
@@ -550,7 +567,11 @@ static fmi2Status refresh_outputs(Instance *inst, const char *fname)
                       fname);
     } else if (inst->s.state == ST_STEP_COMPLETE) {
         if (FMU_MODEL.update_outputs) {
-            st = to_fmi2(FMU_MODEL.update_outputs(inst, inst->s.v, inst->s.model_state));
+            FmuStatus ms;
+            values_save(inst);
+            ms = FMU_MODEL.update_outputs(inst, inst->s.v, inst->s.model_state);
+            values_restore_if_failed(inst, ms);
+            st = to_fmi2(ms);
             if (st >= fmi2Error)
                 LOG_ERROR(inst, "%s: the outputs could not be updated from the inputs", fname);
         }
@@ -1126,7 +1147,9 @@ FMI2_Export fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunication
                   inst->s.stop_time);
         return fmi2Error;
     }
+    values_save(inst);
     ms = FMU_MODEL.do_step(inst, inst->s.v, inst->s.model_state, t, h);
+    values_restore_if_failed(inst, ms);
     if (ms == FMU_DISCARD) {
         inst->s.state = ST_STEP_FAILED;
         LOG_WARNING(inst, "fmi2DoStep: the step from %g by %g was discarded by the model", t, h);
