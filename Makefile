@@ -8,7 +8,7 @@ BUILD   := build
 JOBS    ?= 2
 MAKEFLAGS += --no-print-directory
 
-.PHONY: all fmus run test bench sanitize clean distclean
+.PHONY: all fmus run test bench sanitize sanitize-test fuzz valgrind clean distclean
 
 all: $(STAMP)
 	@test -f $(BUILD)/CMakeCache.txt || \
@@ -46,6 +46,37 @@ sanitize: $(STAMP)
 	  $(CMAKE) -S . -B $(BUILD)/sanitize -DFMU_SANITIZE=ON -DCMAKE_BUILD_TYPE=Debug \
 	    -DPython3_EXECUTABLE=$(abspath $(PY))
 	$(CMAKE) --build $(BUILD)/sanitize -j $(JOBS)
+
+# Robustness (docs: fmu_test/c/fmu_stress.c): every FMU's binary driven by fmu_stress_<FMU>,
+# random call orders and values (fuzz) and parallel threads (bitwise equal to sequential runs).
+FMU_NAMES     := RigidWheelSoil Tractor4WS Implement
+FUZZ_CASES    ?= 5000
+FUZZ_SEED     ?= 1
+SANITIZE_CASES ?= 2000
+VALGRIND_CASES ?= 200
+VALGRIND      := valgrind -q --tool=memcheck --error-exitcode=99 --leak-check=full \
+                 --show-leak-kinds=definite,indirect,possible \
+                 --errors-for-leak-kinds=definite,indirect,possible
+export ASAN_OPTIONS  ?= detect_leaks=1:abort_on_error=1
+export UBSAN_OPTIONS ?= print_stacktrace=1:halt_on_error=1
+
+fuzz: all
+	@for m in $(FMU_NAMES); do \
+	  $(BUILD)/fmu_stress_$$m fuzz $(BUILD)/lib/$$m.so $(FUZZ_CASES) $(FUZZ_SEED) || exit 1; done
+
+# The ASan + UBSan build: its fuzz driver on its own FMU binaries, and the threads check.
+sanitize-test: sanitize
+	@for m in $(FMU_NAMES); do \
+	  $(BUILD)/sanitize/fmu_stress_$$m fuzz $(BUILD)/sanitize/lib/$$m.so $(SANITIZE_CASES) \
+	    $(FUZZ_SEED) && \
+	  $(BUILD)/sanitize/fmu_stress_$$m threads $(BUILD)/sanitize/lib/$$m.so 2 100 || exit 1; done
+
+# memcheck on the plain build: no invalid access, no leak (any kind but still-reachable).
+valgrind: all
+	@command -v valgrind >/dev/null || { echo "valgrind not installed (apt-get install -y valgrind)"; exit 1; }
+	@for m in $(FMU_NAMES); do \
+	  $(VALGRIND) $(BUILD)/fmu_stress_$$m fuzz $(BUILD)/lib/$$m.so $(VALGRIND_CASES) $(FUZZ_SEED) && \
+	  $(VALGRIND) $(BUILD)/fmu_stress_$$m threads $(BUILD)/lib/$$m.so 2 20 || exit 1; done
 
 clean:
 	rm -rf $(BUILD) out
