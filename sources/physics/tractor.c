@@ -504,6 +504,8 @@ unsigned tractor_init(const TractorParams *p, const TractorInputs *in, TractorSt
     memset(st, 0, sizeof *st);
     st->slip_guess[0] = st->slip_guess[1] = NAN;   /* no warm start yet */
     if (tractor_validate(p)) return refuse(p, st, out);
+    st->params_ok = 1;
+    st->params_ok_key = params_key(p);
 
     status = sanitize_inputs(in, &u);
     geometry(p, &g);
@@ -621,11 +623,17 @@ static unsigned run(const TractorParams *p, const TractorInputs *in, TractorStat
     uint64_t pkey;
     int evals = 0;
 
-    if (tractor_validate(p)) return refuse(p, st, out);
+    /* tractor_validate (the soil check samples p(Z) on a grid) only when the parameters'
+     * fingerprint differs from the last set that passed */
+    pkey = params_key(p);
+    if (!(st->params_ok && st->params_ok_key == pkey)) {
+        if (tractor_validate(p)) return refuse(p, st, out);
+        st->params_ok = 1;
+        st->params_ok_key = pkey;
+    }
     status = sanitize_inputs(in, &u);
     geometry(p, &g);
     status |= steering_status(steering_angles(&g.steer, u.steering_wheel_angle, &sa));
-    pkey = params_key(p);
 
     if (H > 0.0 && isfinite(H)) {
         if (!split) {

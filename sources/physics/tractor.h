@@ -149,6 +149,9 @@ typedef struct TractorState {
     double cache_key_inputs[4];
     double cache_key_state[5];
     uint64_t cache_key_params;
+    /* the parameters with this fingerprint passed tractor_validate (checked once per set) */
+    int params_ok;
+    uint64_t params_ok_key;
     TractorEval cache;
 } TractorState;
 
