@@ -209,15 +209,14 @@ static void normal_loads(const TractorParams *p, const Geometry *g, const Tracto
 
 /* Kinematics of one wheel, eq. (24) and section 3: wheel-centre velocity
  * v = (V cos(beta) - omega y, V sin(beta) + omega x); V_f and V_l its components along and
- * across (to the left of) the wheel plane; alpha = atan2(v_y, v_x) + delta, taken in
+ * across (to the left of) the wheel plane (c, s: cos and sin of the steer angle delta); alpha = atan2(v_y, v_x) + delta, taken in
  * (-pi, pi] as atan2(V_l, V_f). Below TRACTOR_V_MIN the direction of a (nearly) resting
  * wheel is meaningless, so alpha fades out linearly with the wheel speed. */
 static void wheel_kinematics(double V, double beta, double omega, double x, double y,
-                             double delta, double *alpha, double *vf)
+                             double c, double s, double *alpha, double *vf)
 {
     double vx = V * cos(beta) - omega * y;
     double vy = V * sin(beta) + omega * x;
-    double c = cos(delta), s = sin(delta);
     double v_long = vx * c - vy * s;      /* |v| cos(alpha) */
     double v_lat = vx * s + vy * c;       /* |v| sin(alpha), eq. (11) */
     double speed = hypot(vx, vy);
@@ -279,7 +278,7 @@ static unsigned evaluate(const TractorParams *p, const Geometry *g, const Tracto
                          const SteerAngles *sa, double V, double beta, double omega,
                          double ax, double ay, SlipGuess *guess, TractorEval *e)
 {
-    double W[TIRE_COUNT], alpha[TIRE_COUNT], vf[TIRE_COUNT];
+    double W[TIRE_COUNT], alpha[TIRE_COUNT], vf[TIRE_COUNT], cd[TIRE_COUNT], sd[TIRE_COUNT];
     WheelContact contact[TIRE_COUNT];
     AxleSpeeds axle;
     unsigned status = 0;
@@ -301,7 +300,9 @@ static unsigned evaluate(const TractorParams *p, const Geometry *g, const Tracto
         double slip[2];
 
         for (w = wl; w <= wr; ++w) {
-            wheel_kinematics(V, beta, omega, g->x[w], g->y[w], sa->delta[w], &alpha[w], &vf[w]);
+            cd[w] = cos(sa->delta[w]);
+            sd[w] = sin(sa->delta[w]);
+            wheel_kinematics(V, beta, omega, g->x[w], g->y[w], cd[w], sd[w], &alpha[w], &vf[w]);
             wheel_contact_n(wg, &p->soil, W[w], p->quadrature_nodes, guess->theta1[w],
                             &contact[w]);   /* eqs. (22)-(23) */
             guess->theta1[w] = contact[w].theta1;
@@ -347,8 +348,8 @@ static unsigned evaluate(const TractorParams *p, const Geometry *g, const Tracto
             t->circ_speed = w == wl ? slips.vc_l : slips.vc_r;
             t->status = ws;
             /* the wheel's force in vehicle axes and its yaw moment, summed for eqs. (1)-(3) */
-            fx = f.F * cos(d) + f.S * sin(d);
-            fy = -f.F * sin(d) + f.S * cos(d);
+            fx = f.F * cd[w] + f.S * sd[w];
+            fy = -f.F * sd[w] + f.S * cd[w];
             e->force_x += fx;
             e->force_y += fy;
             e->moment_z += g->x[w] * fy - g->y[w] * fx;

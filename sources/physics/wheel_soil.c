@@ -132,8 +132,9 @@ static int sinkage_newton_bekker(const WheelGeom *g, const SoilParams *s, double
     C = log(k * pow(2.0 * g->r, n) * 2.0 * s->aw * g->b * g->r / W);
     if (!isfinite(C)) return 0;
     for (it = 0; it < 50; ++it) {
-        double h = 0.5 * th, sh = sin(h), ch = cos(h);
-        double F = 2.0 * n * log(sh) + log(th) + C;
+        double h = 0.5 * th, sh, ch, F;
+        sincos_short(h, &sh, &ch);   /* h < theta1_max / 2 = 0.77 */
+        F = 2.0 * n * log(sh) + log(th) + C;
         double dF = n * ch / sh + 1.0 / th;
         double step = F / dF, next = th - step;
         if (!isfinite(next)) return 0;
@@ -154,6 +155,21 @@ static void contact_zero(double W, int status, WheelContact *c)
     c->Z = 0.0;
     c->theta1 = 0.0;
     c->theta2 = 0.0;
+    c->sin_theta1 = 0.0;
+    c->tan_phi = 0.0;
+    c->status = status;
+}
+
+/* The contact from its entry angle (section 6.2), with what every force pass needs of it. */
+static void contact_set(const WheelGeom *g, const SoilParams *s, double W, double th1, int status,
+                        WheelContact *c)
+{
+    c->W = W;
+    c->theta1 = th1;
+    c->theta2 = theta2_of_theta1(th1, s->aw);
+    c->Z = sinkage_of_theta1(g->r, th1);
+    c->sin_theta1 = sin(th1);
+    c->tan_phi = tan(s->phi);
     c->status = status;
 }
 
@@ -184,11 +200,7 @@ int wheel_contact_n(const WheelGeom *g, const SoilParams *s, double W, int nodes
         && sinkage_newton_bekker(g, s, W,
                                  theta1_guess > 0.0 ? theta1_guess : sinkage_start(g, s, W),
                                  &th1)) {
-        c->W = W;
-        c->theta1 = th1;
-        c->theta2 = theta2_of_theta1(th1, s->aw);
-        c->Z = sinkage_of_theta1(g->r, th1);
-        c->status = status;
+        contact_set(g, s, W, th1, status, c);
         return c->status;
     }
 
@@ -231,11 +243,7 @@ int wheel_contact_n(const WheelGeom *g, const SoilParams *s, double W, int nodes
     } else {
         root_brent(sinkage_residual, &ctx, lo, hi, flo, fhi, 1e-15 * lo, 200, &th1);
     }
-    c->W = W;
-    c->theta1 = th1;
-    c->theta2 = theta2_of_theta1(th1, s->aw);
-    c->Z = sinkage_of_theta1(g->r, th1);
-    c->status = status;
+    contact_set(g, s, W, th1, status, c);
     if (!(isfinite(c->Z) && isfinite(c->theta1) && c->theta1 > 0.0)) {
         contact_zero(0.0, WS_BAD_INPUT, c);   /* absurd geometry (overflow): finite zeros */
     }
@@ -412,19 +420,42 @@ static void integrate_tangential(const Kinematics *k, const Segment *seg, Sums *
 }
 
 /* The lateral pass over one segment, eqs. (12), (14), (21): int tau_l per unit cohesion and
- * per unit a. Needs no sin/cos: one exp per node. */
+ * per unit a. No sin/cos. j_l is linear in theta, so on a mirror pair of nodes m -+ y the
+ * exponentials are E0 e^(-+c y) with E0 = e^(-c (theta1 - m)): one exp per pair and one for
+ * the segment, the partner by a division. When c (theta1 - lo) is so large that those factors
+ * would underflow, one exp per node instead. */
 static void integrate_lateral(const Kinematics *k, const Segment *seg, double tan_alpha,
                               double *tl_c, double *tl_a)
 {
     double m = 0.5 * (seg->hi + seg->lo), h = 0.5 * (seg->hi - seg->lo);
+    double rqt = k->r * k->q * tan_alpha;          /* j_l = rqt (theta1 - theta), eq. (12) */
+    double cj = fabs(rqt) * k->inv_K;
+    double sgn = rqt < 0.0 ? 1.0 : -1.0;           /* eq. (14): tau_l against j_l */
     double sc = 0.0, sa = 0.0;
-    int n;
-    for (n = 0; n < k->rule.n; ++n) {
-        double th = m + h * k->rule.x[n], w = h * k->rule.w[n];
-        double P = sigma(1.0, th, k->th1, k->th2) * w;
-        double el = mobilisation_lateral(j_l(k->r, k->q, tan_alpha, th, k->th1), k->inv_K);
-        sc += tau(1.0, 0.0, k->tanphi, el) * w;
-        sa += tau(0.0, P, k->tanphi, el);
+    int n, N = k->rule.n;
+    if (cj * (k->th1 - seg->lo) < 700.0) {
+        double E0 = exp_nonpositive(-cj * (k->th1 - m));
+        for (n = 0; n < N / 2; ++n) {
+            double y = -h * k->rule.x[n], w = h * k->rule.w[n];   /* x_n < 0: y > 0 */
+            double g = exp_nonpositive(-cj * y);
+            double el = sgn * (1.0 - E0 * g), er = sgn * (1.0 - E0 / g);
+            double Pl = sigma(1.0, m - y, k->th1, k->th2), Pr = sigma(1.0, m + y, k->th1, k->th2);
+            sc += tau(1.0, 0.0, k->tanphi, el) * w + tau(1.0, 0.0, k->tanphi, er) * w;
+            sa += tau(0.0, Pl * w, k->tanphi, el) + tau(0.0, Pr * w, k->tanphi, er);
+        }
+        if (N & 1) {
+            double w = h * k->rule.w[N / 2], e = sgn * (1.0 - E0);
+            sc += tau(1.0, 0.0, k->tanphi, e) * w;
+            sa += tau(0.0, sigma(1.0, m, k->th1, k->th2) * w, k->tanphi, e);
+        }
+    } else {
+        for (n = 0; n < N; ++n) {
+            double th = m + h * k->rule.x[n], w = h * k->rule.w[n];
+            double P = sigma(1.0, th, k->th1, k->th2) * w;
+            double el = mobilisation_lateral(j_l(k->r, k->q, tan_alpha, th, k->th1), k->inv_K);
+            sc += tau(1.0, 0.0, k->tanphi, el) * w;
+            sa += tau(0.0, P, k->tanphi, el);
+        }
     }
     *tl_c += sc;
     *tl_a += sa;
@@ -463,20 +494,23 @@ static int contact_ok(const WheelContact *c)
 }
 
 /* Kinematics of the contact at slip i (already clamped), its segments and rule. */
+/* th0_known: the transition angle when already known (the lateral pass, from the tangential
+ * one), else NaN; the lateral pass needs only the segments, not sin theta0 and K'. */
 static void kinematics(const WheelGeom *g, const SoilParams *s, const WheelContact *c, double i,
-                       int nodes, Kinematics *k)
+                       int nodes, double th0_known, Kinematics *k)
 {
+    int tangential = isnan(th0_known);
     k->r = g->r;
     k->inv_K = 1.0 / s->K;
-    k->tanphi = tan(s->phi);
+    k->tanphi = c->tan_phi;
     k->q = 1.0 - i;
     k->th1 = c->theta1;
     k->th2 = c->theta2;
-    k->sth1 = sin(k->th1);
+    k->sth1 = c->sin_theta1;
     k->negative_slip = i < 0.0;
-    k->th0 = k->negative_slip ? theta0(i, s->phi, k->th1) : k->th1;
-    k->sth0 = k->negative_slip ? sin(k->th0) : k->sth1;
-    k->kp = k->negative_slip ? k_prime(k->q, k->th0, k->th1) : 0.0;
+    k->th0 = !k->negative_slip ? k->th1 : (tangential ? theta0(i, s->phi, k->th1) : th0_known);
+    k->sth0 = k->negative_slip && tangential ? sin(k->th0) : k->sth1;
+    k->kp = k->negative_slip && tangential ? k_prime(k->q, k->th0, k->th1) : 0.0;
 
     /* segments, split at theta = 0 and theta = theta0 */
     k->nseg = 0;
@@ -519,7 +553,7 @@ int wheel_tangential(const WheelGeom *g, const SoilParams *s, const WheelContact
     if (i > WS_SLIP_MAX) { i = WS_SLIP_MAX; status |= WS_SLIP_CLAMPED; }
     if (i < WS_SLIP_MIN) { i = WS_SLIP_MIN; status |= WS_SLIP_CLAMPED; }
 
-    kinematics(g, s, c, i, nodes, &k);
+    kinematics(g, s, c, i, nodes, NAN, &k);
     for (n = 0; n < k.nseg; ++n) integrate_tangential(&k, &k.seg[n], &S);
 
     /* eqs. (15)-(16): W = r b [int sigma cos + int tau sin] = a A + B */
@@ -573,7 +607,7 @@ int wheel_forces_finish(const WheelGeom *g, const SoilParams *s, const WheelCont
     f->status = status;
     if (alpha != 0.0) {
         /* eq. (21): S = r b int tau_l, on the segments and rule of the tangential pass */
-        kinematics(g, s, c, t->i, t->nodes, &k);
+        kinematics(g, s, c, t->i, t->nodes, t->theta0, &k);
         for (n = 0; n < k.nseg; ++n) integrate_lateral(&k, &k.seg[n], tan(alpha), &tl_c, &tl_a);
         rb = g->r * g->b;
         f->S = rb * (s->c * tl_c + t->a * tl_a);

@@ -40,6 +40,8 @@ typedef struct WheelContact {
     double theta2;   /* exit angle [rad], theta1 (1 - 2 a_w) */
     int nodes;       /* Gauss-Legendre nodes per segment the force functions use on this
                         contact (0: the default rule); see wheel_contact_n */
+    double sin_theta1;  /* sin(theta1), and tan(phi) of the soil it was computed for: */
+    double tan_phi;     /* what every force pass on this contact needs */
     int status;      /* WS_* bits */
 } WheelContact;
 
