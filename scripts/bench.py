@@ -67,7 +67,7 @@ def run_c(exe: Path, *args: str) -> tuple[str, list[dict]]:
 
 # --------------------------------------------------------------------------- fmpy
 
-def fmpy_loop(fmu_dir: Path, step: float, comm: float, reps: int = 3) -> float:
+def fmpy_loop(fmu_dir: Path, step: float, comm: float, reps: int = 5) -> float:
     """Best wall time of the doStep loop (+ getReal of OUTPUTS) through fmpy's FMU2Slave."""
     from fmpy import read_model_description
     from fmpy.fmi2 import FMU2Slave
@@ -222,11 +222,12 @@ def main(argv=None) -> int:
              "wheel_forces": "wheel_forces (all forces)",
              "wheel_thrust": "wheel_thrust (H only)",
              "solve_cold": "slip solve, cold",
-             "solve_warm": "slip solve, warm (last step)",
+             "solve_warm_slip": "slip solve, warm (last slip only)",
+             "solve_warm": "slip solve, warm (slip + slope)",
              "solve_steady": "slip solve, warm, converged"}
     say("3. Physics costs (bench_physics; ns per call, wheel calls per solve)")
     keys = ["wheel_contact", "wheel_contact_warm", "wheel_forces", "wheel_thrust", "solve_cold",
-            "solve_warm", "solve_steady"]
+            "solve_warm_slip", "solve_warm", "solve_steady"]
     order = {k: i for i, k in enumerate(keys)}
     for r in sorted(physics_rows, key=lambda r: order.get(r.get("name", ""), 99)):
         k = r.get("name", "")

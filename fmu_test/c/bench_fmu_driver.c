@@ -287,9 +287,9 @@ int main(int argc, char **argv)
     if (argc >= 6) {
         bench(&m, atof(argv[2]), atof(argv[3]), atof(argv[4]), atoi(argv[5]));
     } else {
-        bench(&m, 0.01, 0.01, 10.0, 7);
-        bench(&m, 0.001, 0.001, 10.0, 5);
-        bench(&m, 0.001, 0.01, 10.0, 5);
+        bench(&m, 0.01, 0.01, 10.0, 25);
+        bench(&m, 0.001, 0.001, 10.0, 7);
+        bench(&m, 0.001, 0.01, 10.0, 7);
     }
     dlclose(m.api.lib);
     return 0;

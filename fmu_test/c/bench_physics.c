@@ -1,9 +1,10 @@
 /* Benchmark of the physics under the Tractor4WS FMU, for `make bench` (scripts/bench.py):
  *   1. the cost of one wheel-soil evaluation: wheel_contact (cold, and warm-started from the
  *      entry angle of a load 1 % off), wheel_forces, wheel_thrust, on 4096 varied inputs;
- *   2. the cost of one differential slip solve, cold and warm-started, on the axle states of
- *      the reference turn (4WS, steering wheel -250 deg, 1.0 m/s, 10 s at h = 0.01 s), each
- *      solve warm-started from the slip of the step before, as the tractor does;
+ *   2. the cost of one differential slip solve on the axle states of the reference turn (4WS,
+ *      steering wheel -250 deg, 1.0 m/s, 10 s at h = 0.01 s): cold, warm-started from the slip
+ *      of the step before, warm-started with slip and residual slope carried from solve to solve
+ *      (as the tractor does), and at a converged state (the steady part of a run);
  *   3. the accuracy of the default numerics: steady states (10 s) of four turns against a run
  *      with 64 Gauss-Legendre nodes per segment and a slip tolerance of 1e-13.
  * Lines starting with "RESULT" are for scripts/bench.py. Timings: best of 5 runs.
@@ -115,9 +116,10 @@ static void bench_solve(void)
     TractorState st;
     TractorOutputs out;
     int a, k, rep, mode;
-    const char *label[3] = {"cold (equal-slip start)", "warm (last step's slip)",
+    const char *label[4] = {"cold (equal-slip start)", "warm (last step's slip only)",
+                            "warm (slip + residual slope, as tractor)",
                             "warm, converged (same state)"};
-    const char *key[3] = {"solve_cold", "solve_warm", "solve_steady"};
+    const char *key[4] = {"solve_cold", "solve_warm_slip", "solve_warm", "solve_steady"};
 
     tractor_default(&p);
     in.steering_wheel_angle = -250.0 * DEG;
@@ -139,7 +141,7 @@ static void bench_solve(void)
 
     printf("one differential slip solve (equal thrust), over the %d axle states of the "
            "reference turn:\n", 2 * NSTEP);
-    for (mode = 0; mode < 3; ++mode) {
+    for (mode = 0; mode < 4; ++mode) {
         double best = 1e300;
         long calls = 0;
         for (rep = 0; rep < REPS; ++rep) {
@@ -149,6 +151,10 @@ static void bench_solve(void)
                 WheelGeom g;
                 g.r = a == 0 ? p.front_radius : p.rear_radius;
                 g.b = a == 0 ? p.front_width : p.rear_width;
+                DiffWarmStart warm;   /* mode 2: carried from solve to solve */
+                warm.i_l = ax[a][0].slip_l;
+                warm.slope = 0.0;
+                warm.prefer_torque = 0;
                 for (k = 1; k < NSTEP; ++k) {
                     const AxleCase *c = &ax[a][k];
                     WheelContact cl, cr;
@@ -156,8 +162,12 @@ static void bench_solve(void)
                     double guess = mode == 0 ? NAN : (mode == 1 ? ax[a][k - 1].slip_l : c->slip_l);
                     wheel_contact(&g, &p.soil, c->W[0], &cl);
                     wheel_contact(&g, &p.soil, c->W[1], &cr);
-                    driveline_axle_slips(&g, &p.soil, &cl, &cr, c->vf[0], c->vf[1], c->vc,
-                                         DIFF_EQUAL_THRUST, guess, 0, &sl);
+                    if (mode == 2)
+                        driveline_axle_slips_warm(&g, &p.soil, &cl, &cr, c->vf[0], c->vf[1],
+                                                  c->vc, DIFF_EQUAL_THRUST, 0.0, &warm, &sl);
+                    else
+                        driveline_axle_slips(&g, &p.soil, &cl, &cr, c->vf[0], c->vf[1], c->vc,
+                                             DIFF_EQUAL_THRUST, guess, 0, &sl);
                     acc += sl.i_l;
                     calls += sl.evals;
                 }
