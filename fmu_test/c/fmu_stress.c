@@ -14,7 +14,7 @@
  *       is not "%s", a non-finite Real read with fmi2OK/fmi2Warning, a rejected set that
  *       changed the instance (its serialized state), memory left allocated after
  *       fmi2FreeInstance, or a crash (the tools).
- *   fmu_stress_<Model> threads <Model.so> <threads> [steps]
+ *   fmu_stress_<Model> threads <Model.so> <threads> [steps] [step size]
  *       the same deterministic runs, first one after another, then on <threads> pthreads at
  *       once (each thread stepping two instances interleaved): the outputs must be bitwise
  *       the same. Prints the CPU/wall ratio of the parallel part (> 1: they really overlapped).
@@ -743,6 +743,7 @@ static int fuzz(long cases, uint64_t seed, long first, int verbose)
 typedef struct Run {
     unsigned seed;
     long steps;
+    double h;
     uint64_t hash;
     int ok;
 } Run;
@@ -793,7 +794,7 @@ static int step_run(Instance2 *in, long step)
     fmi2Real val[FMU_NVARS];
     size_t n = 0;
     unsigned i;
-    double h = 0.01, t = (double)step * h;
+    double h = in->run->h, t = (double)step * h;
     for (i = 0; i < FMU_NVARS; i++) {
         if (FMU_VARS[i].causality == FMU_INPUT && is_real(i)) {
             fmi2ValueReference r = i;
@@ -842,7 +843,7 @@ static void *thread_main(void *p)
     return NULL;
 }
 
-static int threads(int nthreads, long steps)
+static int threads(int nthreads, long steps, double h)
 {
     int n = 2 * nthreads, i, bad = 0;
     Run *seq = (Run *)calloc((size_t)n, sizeof(Run));
@@ -853,6 +854,7 @@ static int threads(int nthreads, long steps)
     for (i = 0; i < n; i++) {
         seq[i].seed = par[i].seed = (unsigned)(i + 1);
         seq[i].steps = par[i].steps = steps;
+        seq[i].h = par[i].h = h;
     }
     w0 = now_s(CLOCK_MONOTONIC);
     for (i = 0; i < n; i++) run_alone(&seq[i]);
@@ -874,9 +876,10 @@ static int threads(int nthreads, long steps)
             bad++;
         }
     }
-    printf("THREADS %s: %d runs of %ld steps on %d threads (2 instances interleaved each), "
+    printf("THREADS %s: %d runs of %ld steps of %g s on %d threads (2 instances interleaved "
+           "each), "
            "%d differ; sequential %.3f s, parallel %.3f s wall, %.3f s CPU (CPU/wall %.2f)\n",
-           FMU_MODEL_IDENTIFIER, n, steps, nthreads, bad, wall_seq, w1, c1,
+           FMU_MODEL_IDENTIFIER, n, steps, h, nthreads, bad, wall_seq, w1, c1,
            w1 > 0 ? c1 / w1 : 0.0);
     if (blocks_alive() != 0) {
         printf("FAIL %ld blocks still allocated\n", blocks_alive());
@@ -893,7 +896,8 @@ int main(int argc, char **argv)
     int rc;
     if (argc < 4 || (strcmp(argv[1], "fuzz") && strcmp(argv[1], "threads"))) {
         fprintf(stderr, "usage: %s fuzz <FMU.so> <cases> [seed] [first_case]\n"
-                        "       %s threads <FMU.so> <threads> [steps]\n", argv[0], argv[0]);
+                        "       %s threads <FMU.so> <threads> [steps] [step size]\n", argv[0],
+                argv[0]);
         return 2;
     }
     load_api(argv[2]);
@@ -903,7 +907,8 @@ int main(int argc, char **argv)
         rc = fuzz(cases, argc > 4 ? strtoull(argv[4], NULL, 10) : 1u, first,
                   cases == 1 && argc > 5);
     } else {
-        rc = threads((int)strtol(argv[3], NULL, 10), argc > 4 ? strtol(argv[4], NULL, 10) : 200);
+        rc = threads((int)strtol(argv[3], NULL, 10), argc > 4 ? strtol(argv[4], NULL, 10) : 200,
+                     argc > 5 ? strtod(argv[5], NULL) : 0.01);
     }
     dlclose(api.lib);
     return rc;
