@@ -53,3 +53,20 @@ def wheel_reference_csv(reference_dir) -> Path:
     if not path.is_file():
         pytest.skip(f"{path} not found")
     return path
+
+
+#: Every FMU of the project: the checks that hold for any FMU run on each of them.
+ALL_FMUS = ("RigidWheelSoil", "Tractor4WS", "Implement")
+
+
+@pytest.fixture(scope="session", params=ALL_FMUS)
+def any_fmu(request) -> Path:
+    """build/<FMU>.fmu for each FMU of the project in turn, built if missing."""
+    return paths.ensure_built(request.param)
+
+
+@pytest.fixture(scope="session")
+def any_fmu_dir(any_fmu, tmp_path_factory) -> Path:
+    """any_fmu extracted once per session."""
+    from fmpy import extract
+    return Path(extract(str(any_fmu), str(tmp_path_factory.mktemp(any_fmu.stem))))

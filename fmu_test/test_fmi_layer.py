@@ -1,6 +1,6 @@
 """The shared FMI layer at the C ABI, with what fmpy's own classes never pass: NULL callback
 functions, a NULL logger, NULL memory callbacks, a NULL instance, NULL arrays with n = 0.
-Raw ctypes on the RigidWheelSoil binary; every FMU of the project has the same layer.
+Raw ctypes on each FMU's binary (the any_fmu fixture): every FMU of the project has this layer.
 """
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ from ctypes import (CFUNCTYPE, POINTER, Structure, byref, c_char, c_char_p, c_do
                     c_size_t, c_uint, c_void_p)
 
 import pytest
-from fmpy import extract, read_model_description
+from fmpy import read_model_description
 
 OK, WARNING, DISCARD, ERROR = 0, 1, 2, 3
 LOGGER = CFUNCTYPE(None, c_void_p, c_char_p, c_int, c_char_p, c_char_p)
@@ -23,11 +23,16 @@ class Callbacks(Structure):
                 ("stepFinished", STEP_FINISHED), ("componentEnvironment", c_void_p)]
 
 
-@pytest.fixture(scope="module")
-def lib_and_md(rigid_wheel_fmu, tmp_path_factory):
-    unzipdir = extract(str(rigid_wheel_fmu), str(tmp_path_factory.mktemp("abi")))
-    md = read_model_description(str(rigid_wheel_fmu))
-    lib = ctypes.CDLL(f"{unzipdir}/binaries/linux64/RigidWheelSoil.so")
+#: Per FMU: an input, a value for it, and an output that is then positive after a step.
+DRIVEN = {"RigidWheelSoil": ("slip", 0.2, "thrust"),     # a driven wheel pulls
+          "Tractor4WS": ("nominalSpeed", 1.0, "speed"),   # the tractor moves
+          "Implement": ("hitch.velocityX", 1.0, "draft")}  # the implement resists
+
+
+@pytest.fixture
+def lib_and_md(any_fmu, any_fmu_dir):
+    md = read_model_description(str(any_fmu))
+    lib = ctypes.CDLL(f"{any_fmu_dir}/binaries/linux64/{md.coSimulation.modelIdentifier}.so")
     lib.fmi2Instantiate.restype = c_void_p
     lib.fmi2Instantiate.argtypes = [c_char_p, c_int, c_char_p, c_char_p, POINTER(Callbacks),
                                     c_int, c_int]
@@ -73,18 +78,19 @@ def test_null_logger_and_memory_callbacks_run_a_whole_simulation(lib_and_md):
     c = lib.fmi2Instantiate(b"bare", 1, md.guid.encode(), None, byref(cb), 0, 1)
     assert c
     vr = {v.name: v.valueReference for v in md.modelVariables}
+    name_in, value_in, name_out = DRIVEN[md.coSimulation.modelIdentifier]
     try:
         assert lib.fmi2DoStep(c, 0.0, 0.1, 1) == ERROR     # illegal, and no logger to tell
         assert lib.fmi2SetupExperiment(c, 0, 0.0, 0.0, 1, 1.0) == OK
         assert lib.fmi2EnterInitializationMode(c) == OK
-        ref = (c_uint * 1)(vr["slip"])
+        ref = (c_uint * 1)(vr[name_in])
         assert lib.fmi2SetReal(c, ref, 1, (c_double * 1)(float("nan"))) == ERROR
-        assert lib.fmi2SetReal(c, ref, 1, (c_double * 1)(0.2)) == OK
-        assert lib.fmi2ExitInitializationMode(c) == OK
-        assert lib.fmi2DoStep(c, 0.0, 0.5, 1) == OK
-        thrust = (c_double * 1)()
-        assert lib.fmi2GetReal(c, (c_uint * 1)(vr["thrust"]), 1, thrust) == OK
-        assert thrust[0] > 0, "a driven wheel (slip 0.2) has positive thrust"
+        assert lib.fmi2SetReal(c, ref, 1, (c_double * 1)(value_in)) == OK
+        assert lib.fmi2ExitInitializationMode(c) <= WARNING
+        assert lib.fmi2DoStep(c, 0.0, 0.5, 1) <= WARNING
+        out = (c_double * 1)()
+        assert lib.fmi2GetReal(c, (c_uint * 1)(vr[name_out]), 1, out) <= WARNING
+        assert out[0] > 0, f"{name_in} = {value_in} gives a positive {name_out}"
         state = c_void_p()
         assert lib.fmi2GetFMUstate(c, byref(state)) == OK
         size = c_size_t()

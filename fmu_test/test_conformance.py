@@ -1,0 +1,687 @@
+"""FMI 2.0 co-simulation conformance and robustness of every FMU of the project (issue #5).
+
+Each test runs on each FMU (the ``any_fmu`` fixture of conftest.py) through fmpy's low-level
+FMU2Slave (fmu_slave.Slave returns every status and collects the log): capability flags and
+exports, status inquiries, unsupported functions, FMU state (also across instances and
+processes), reset, many instances (also on threads), communication points, instantiation
+edge cases, bad values; then the same FMUs under libcosim (Open Simulation Platform) and
+fmu-manipulation-toolbox's checker, and the C driver fmu_test/c/fmu_stress.c (threads, a
+short fuzz; `make fuzz`, `make sanitize-test` and `make valgrind` run the long ones).
+
+"Bitwise" below means: all Real variables after every step, compared as bytes.
+"""
+from __future__ import annotations
+
+import math
+import os
+import struct
+import subprocess
+import sys
+import threading
+import time
+import zipfile
+from ctypes import POINTER, byref, c_double, c_int, c_uint, c_void_p
+from pathlib import Path
+
+import pytest
+from fmpy import read_model_description
+from fmpy.fmi2 import fmi2CoSimulation, fmi2ModelExchange
+
+from fmu_slave import DISCARD, ERROR, OK, WARNING, Slave, status_of
+from t4ws import paths
+
+DEG = math.pi / 180.0
+FMU_TEST = Path(__file__).resolve().parent
+
+#: Inputs that make each FMU do something (the other inputs keep their start values).
+DRIVE = {
+    "RigidWheelSoil": {"slip": 0.2, "sideSlipAngle": 0.05},
+    "Tractor4WS": {"steeringWheelAngle": -250 * DEG},
+    "Implement": {"hitch.velocityX": 1.2, "hitch.velocityY": 0.1},
+}
+
+#: Every function of the FMI 2.0 co-simulation API (common + co-simulation sections).
+CS_API = [
+    "fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2SetDebugLogging", "fmi2Instantiate",
+    "fmi2FreeInstance", "fmi2SetupExperiment", "fmi2EnterInitializationMode",
+    "fmi2ExitInitializationMode", "fmi2Terminate", "fmi2Reset", "fmi2GetReal",
+    "fmi2GetInteger", "fmi2GetBoolean", "fmi2GetString", "fmi2SetReal", "fmi2SetInteger",
+    "fmi2SetBoolean", "fmi2SetString", "fmi2GetFMUstate", "fmi2SetFMUstate",
+    "fmi2FreeFMUstate", "fmi2SerializedFMUstateSize", "fmi2SerializeFMUstate",
+    "fmi2DeSerializeFMUstate", "fmi2GetDirectionalDerivative", "fmi2SetRealInputDerivatives",
+    "fmi2GetRealOutputDerivatives", "fmi2DoStep", "fmi2CancelStep", "fmi2GetStatus",
+    "fmi2GetRealStatus", "fmi2GetIntegerStatus", "fmi2GetBooleanStatus",
+    "fmi2GetStringStatus",
+]
+
+DO_STEP_STATUS, PENDING_STATUS, LAST_SUCCESSFUL_TIME, TERMINATED = 0, 1, 2, 3
+
+
+# ---- a generic master's run: the same on every FMU ---------------------------------------
+
+def identifier(s: Slave) -> str:
+    return s.md.coSimulation.modelIdentifier
+
+
+def real_vrs(s: Slave) -> list[int]:
+    return [v.valueReference for v in s.md.modelVariables if v.type == "Real"]
+
+
+def real_inputs(s: Slave):
+    return [v for v in s.md.modelVariables if v.causality == "input" and v.type == "Real"]
+
+
+def input_value(s: Slave, var, t: float, seed: int) -> float:
+    """A smooth input signal per variable and seed, around DRIVE's value or the start."""
+    base = DRIVE[identifier(s)].get(var.name, float(var.start or 0.0))
+    return base + 0.1 * (abs(base) + 0.1) * math.sin(0.7 * t + seed + var.valueReference)
+
+
+def start(s: Slave, seed: int = 0, stop: float | None = None):
+    assert s.setup(0.0, stop) == OK
+    assert s.enter_init() == OK
+    ins = real_inputs(s)
+    assert s.set_real_vr([v.valueReference for v in ins],
+                         [input_value(s, v, 0.0, seed) for v in ins]) <= WARNING
+    assert s.exit_init() <= WARNING
+
+
+def run(s: Slave, seed: int = 0, steps: int = 10, h: float = 0.05, t0: float = 0.0) -> bytes:
+    """Step with varying inputs; all Reals after every step, as bytes."""
+    ins = real_inputs(s)
+    vrs = real_vrs(s)
+    out = []
+    for k in range(steps):
+        t = t0 + k * h
+        assert s.set_real_vr([v.valueReference for v in ins],
+                             [input_value(s, v, t, seed) for v in ins]) <= WARNING
+        assert s.do_step(t, h) <= WARNING, s.logged()
+        st, values = s.get_real_vr(vrs)
+        assert st <= WARNING
+        assert all(math.isfinite(x) for x in values)
+        out.append(struct.pack(f"{len(values)}d", *values))
+    return b"".join(out)
+
+
+def state_bytes(s: Slave) -> bytes:
+    """The instance's whole mutable data (its serialized FMU state)."""
+    st, state = s.get_state()
+    assert st == OK
+    st, data = s.serialize(state)
+    assert st == OK
+    s.free_state(state)
+    return data
+
+
+def new_slave(fmu, unzipdir, name="instance", **kw) -> Slave:
+    return Slave(fmu, unzipdir=str(unzipdir), instance_name=name, **kw)
+
+
+@pytest.fixture
+def slave(any_fmu, any_fmu_dir):
+    s = new_slave(any_fmu, any_fmu_dir)
+    yield s
+    s.free()
+
+
+# ---- capability flags and exports ---------------------------------------------------------
+
+def test_capability_flags_are_set_and_true(any_fmu):
+    with zipfile.ZipFile(any_fmu) as z:
+        xml = z.read("modelDescription.xml").decode()
+    for flag in ("canHandleVariableCommunicationStepSize", "canGetAndSetFMUstate",
+                 "canSerializeFMUstate"):
+        assert f'{flag}="true"' in xml, f"{flag} must be declared true"
+    assert 'canBeInstantiatedOnlyOncePerProcess="false"' in xml
+    cs = read_model_description(str(any_fmu)).coSimulation
+    assert cs.canHandleVariableCommunicationStepSize and cs.canGetAndSetFMUstate
+    assert cs.canSerializeFMUstate and not cs.canBeInstantiatedOnlyOncePerProcess
+    assert not cs.providesDirectionalDerivative and not cs.canInterpolateInputs
+
+
+def test_every_co_simulation_function_is_exported_and_nothing_else(any_fmu, any_fmu_dir):
+    so = any_fmu_dir / "binaries" / "linux64" / f"{any_fmu.stem}.so"
+    out = subprocess.run(["nm", "-D", "--defined-only", str(so)], capture_output=True,
+                         text=True, check=True).stdout
+    symbols = {line.split()[-1] for line in out.splitlines() if line.strip()}
+    assert set(CS_API) <= symbols, sorted(set(CS_API) - symbols)
+    assert all(s.startswith("fmi2") for s in symbols), sorted(symbols)
+
+
+# ---- status inquiries and what is not provided -------------------------------------------
+
+def test_status_inquiries_answer_as_the_standard_says(slave):
+    from fmpy.fmi2 import fmi2Boolean, fmi2Integer, fmi2Real, fmi2Status, fmi2String
+    f, c = slave.fmu, slave.c
+    real, flag, integer, status, string = (fmi2Real(), fmi2Boolean(7), fmi2Integer(),
+                                           fmi2Status(), fmi2String())
+    # before any step: not allowed (instantiated), with a reason
+    assert status_of(f.fmi2GetRealStatus, c, LAST_SUCCESSFUL_TIME, byref(real)) == ERROR
+    assert any("not allowed" in m for m in slave.logged(ERROR))
+    start(slave)
+    run(slave, steps=3, h=0.1)
+    assert status_of(f.fmi2GetRealStatus, c, LAST_SUCCESSFUL_TIME, byref(real)) == OK
+    assert real.value == pytest.approx(0.3, abs=1e-12)
+    assert status_of(f.fmi2GetBooleanStatus, c, TERMINATED, byref(flag)) == OK
+    assert flag.value == 0, "the FMU never asks to end the simulation"
+    # no asynchronous steps: every other kind is fmi2Discard (the standard's answer for a
+    # status the slave cannot give), for every function
+    for kind in (DO_STEP_STATUS, PENDING_STATUS, LAST_SUCCESSFUL_TIME, TERMINATED):
+        assert status_of(f.fmi2GetStatus, c, kind, byref(status)) == DISCARD
+        assert status_of(f.fmi2GetIntegerStatus, c, kind, byref(integer)) == DISCARD
+        assert status_of(f.fmi2GetStringStatus, c, kind, byref(string)) == DISCARD
+    for kind in (DO_STEP_STATUS, PENDING_STATUS, TERMINATED):
+        assert status_of(f.fmi2GetRealStatus, c, kind, byref(real)) == DISCARD
+    for kind in (DO_STEP_STATUS, PENDING_STATUS, LAST_SUCCESSFUL_TIME):
+        assert status_of(f.fmi2GetBooleanStatus, c, kind, byref(flag)) == DISCARD
+    assert slave.terminate() == OK
+    assert status_of(f.fmi2GetRealStatus, c, LAST_SUCCESSFUL_TIME, byref(real)) == OK
+
+
+def test_unsupported_functions_are_logged_errors(slave):
+    dll = slave.fmu.dll
+    vr = (c_uint * 1)(0)
+    x, dx = (c_double * 1)(1.0), (c_double * 1)()
+    order = (c_int * 1)(1)
+    start(slave)
+    calls = {
+        "fmi2GetDirectionalDerivative": (
+            [c_void_p, POINTER(c_uint), c_int, POINTER(c_uint), c_int, POINTER(c_double),
+             POINTER(c_double)], (slave.c, vr, 1, vr, 1, x, dx)),
+        "fmi2SetRealInputDerivatives": (
+            [c_void_p, POINTER(c_uint), c_int, POINTER(c_int), POINTER(c_double)],
+            (slave.c, vr, 1, order, x)),
+        "fmi2GetRealOutputDerivatives": (
+            [c_void_p, POINTER(c_uint), c_int, POINTER(c_int), POINTER(c_double)],
+            (slave.c, vr, 1, order, dx)),
+    }
+    for name, (argtypes, args) in calls.items():
+        fn = getattr(dll, name)
+        fn.argtypes, fn.restype = argtypes, c_int
+        slave.clear_log()
+        assert fn(*args) == ERROR, name
+        assert any(name in m for m in slave.logged(ERROR)), (name, slave.messages)
+    assert run(slave, steps=2), "the instance is still usable"
+
+
+# ---- FMU state -------------------------------------------------------------------------------
+
+def test_restoring_a_state_and_stepping_again_is_bitwise_identical(slave):
+    start(slave, seed=1)
+    run(slave, seed=1, steps=5)
+    st, state = slave.get_state()
+    assert st == OK
+    first = run(slave, seed=1, steps=8, t0=0.25)
+    assert slave.set_state(state) == OK
+    assert run(slave, seed=1, steps=8, t0=0.25) == first
+    # fmi2GetFMUstate into an existing state overwrites it; free sets it to NULL
+    assert slave.fmu.fmi2GetFMUstate(slave.c, byref(state)) == OK
+    again = run(slave, seed=1, steps=3, t0=0.65)
+    assert slave.set_state(state) == OK
+    assert run(slave, seed=1, steps=3, t0=0.65) == again
+    assert slave.free_state(state) == OK and not state.value
+
+
+def test_a_state_restores_the_state_machine_too(slave):
+    start(slave, stop=1.0)
+    run(slave, steps=2)
+    _, state = slave.get_state()
+    expected = run(slave, steps=4, t0=0.1)
+    assert slave.terminate() == OK
+    assert slave.do_step(0.3, 0.05) == ERROR                 # terminated
+    assert slave.set_state(state) == OK                      # back to stepComplete at 0.1
+    assert run(slave, steps=4, t0=0.1) == expected
+    slave.free_state(state)
+
+
+def test_a_serialized_state_continues_in_another_instance(any_fmu, any_fmu_dir, slave):
+    start(slave, seed=2)
+    run(slave, seed=2, steps=4)
+    _, state = slave.get_state()
+    _, data = slave.serialize(state)
+    expected = run(slave, seed=2, steps=6, t0=0.2)
+    other = new_slave(any_fmu, any_fmu_dir, "other")
+    try:
+        st, copy = other.deserialize(data)
+        assert st == OK and other.set_state(copy) == OK
+        assert run(other, seed=2, steps=6, t0=0.2) == expected
+        other.free_state(copy)
+    finally:
+        other.free()
+    slave.free_state(state)
+
+
+def produce_state_file(fmu: str, out_dir: str) -> None:
+    """(Run in a separate Python process.) Start, step, serialize the state to state.bin and
+    the continuation's outputs to expected.bin."""
+    s = Slave(fmu, instance_name="producer")
+    start(s, seed=3)
+    run(s, seed=3, steps=4)
+    _, state = s.get_state()
+    _, data = s.serialize(state)
+    Path(out_dir, "state.bin").write_bytes(data)
+    Path(out_dir, "expected.bin").write_bytes(run(s, seed=3, steps=6, t0=0.2))
+    s.free_state(state)
+    s.free()
+
+
+def test_a_serialized_state_crosses_a_process_boundary(any_fmu, any_fmu_dir, tmp_path):
+    code = (f"import sys; sys.path[:0] = [{str(FMU_TEST)!r}, {str(paths.REPO_ROOT / 'scripts')!r}]\n"
+            f"import test_conformance as t; t.produce_state_file({str(any_fmu)!r}, "
+            f"{str(tmp_path)!r})\n")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          cwd=tmp_path)
+    assert done.returncode == 0, done.stderr[-3000:]
+    s = new_slave(any_fmu, any_fmu_dir, "consumer")
+    try:
+        st, state = s.deserialize((tmp_path / "state.bin").read_bytes())
+        assert st == OK and s.set_state(state) == OK
+        assert run(s, seed=3, steps=6, t0=0.2) == (tmp_path / "expected.bin").read_bytes()
+        s.free_state(state)
+    finally:
+        s.free()
+
+
+# ---- reset and many instances ----------------------------------------------------------------
+
+def test_reset_gives_the_run_of_a_fresh_instance_bitwise(any_fmu, any_fmu_dir, slave):
+    fresh = new_slave(any_fmu, any_fmu_dir, "fresh")
+    try:
+        start(fresh, seed=4)
+        expected = run(fresh, seed=4, steps=12)
+    finally:
+        fresh.free()
+    start(slave, seed=5)                      # something else first, then reset mid-run
+    run(slave, seed=5, steps=7)
+    assert slave.reset() == OK
+    start(slave, seed=4)
+    assert run(slave, seed=4, steps=12) == expected
+    assert slave.terminate() == OK and slave.reset() == OK   # and after terminate
+    start(slave, seed=4)
+    assert run(slave, seed=4, steps=12) == expected
+
+
+def test_many_interleaved_instances_are_independent_bitwise(any_fmu, any_fmu_dir):
+    n, steps, h = 6, 8, 0.05
+    alone = []
+    for i in range(n):
+        s = new_slave(any_fmu, any_fmu_dir, f"alone{i}")
+        start(s, seed=i)
+        alone.append(run(s, seed=i, steps=steps, h=h))
+        s.free()
+    slaves = [new_slave(any_fmu, any_fmu_dir, f"mixed{i}") for i in range(n)]
+    try:
+        for i, s in enumerate(slaves):
+            start(s, seed=i)
+        mixed = [b""] * n
+        for k in range(steps):                # round robin, one step each
+            for i, s in enumerate(slaves):
+                mixed[i] += run(s, seed=i, steps=1, h=h, t0=k * h)
+        # run() with steps=1 and t0 = k h uses the same inputs as the k-th step of run()
+        assert mixed == alone
+    finally:
+        for s in slaves:
+            s.free()
+
+
+def overlap(a: list, b: list) -> float:
+    """Total time during which an interval of `a` and one of `b` both run."""
+    total, j = 0.0, 0
+    for start_a, end_a in a:
+        while j < len(b) and b[j][1] <= start_a:
+            j += 1
+        k = j
+        while k < len(b) and b[k][0] < end_a:
+            total += max(0.0, min(end_a, b[k][1]) - max(start_a, b[k][0]))
+            k += 1
+    return total
+
+
+def test_python_threads_give_the_sequential_runs_bitwise(any_fmu, any_fmu_dir):
+    n, steps, h = 3, 60, 0.1
+    sequential = []
+    for i in range(n):
+        s = new_slave(any_fmu, any_fmu_dir, f"seq{i}")
+        start(s, seed=i)
+        sequential.append(run(s, seed=i, steps=steps, h=h))
+        s.free()
+    slaves = [new_slave(any_fmu, any_fmu_dir, f"thread{i}") for i in range(n)]
+    results: list = [b""] * n
+
+    def work(i):
+        try:
+            results[i] = run(slaves[i], seed=i, steps=steps, h=h)
+        except Exception as e:   # noqa: BLE001 - compared (and so reported) below
+            results[i] = e
+
+    for i, s in enumerate(slaves):
+        start(s, seed=i)
+    threads = [threading.Thread(target=work, args=(i,)) for i in range(n)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for s in slaves:
+        s.free()
+    assert results == sequential
+
+
+def python_runs_during_a_long_step(load_library, fmu, unzipdir, h=500.0) -> tuple[int, float]:
+    """One thread makes a single long fmi2DoStep (Tractor4WS, h = 500 s: 5 10^4 internal
+    steps) through the library as loaded by `load_library` (ctypes.CDLL or ctypes.PyDLL)
+    while the main thread runs a Python loop. Returns how many loop iterations ran inside the
+    call (leaving out 20 ms at either end, more than a GIL switch interval) and the call's
+    duration. Were the GIL held through the call, the loop could not run at all."""
+    import ctypes
+    s = new_slave(fmu, unzipdir, "long_step")
+    start(s)
+    so = Path(unzipdir) / "binaries" / "linux64" / f"{fmu.stem}.so"
+    do_step = load_library(str(so)).fmi2DoStep   # the same loaded library, another binding
+    do_step.argtypes = [c_void_p, c_double, c_double, c_int]
+    do_step.restype = c_int
+    call: dict = {}
+
+    def step():
+        call["enter"] = time.perf_counter()
+        call["status"] = do_step(s.c, 0.0, h, 1)
+        call["exit"] = time.perf_counter()
+
+    worker = threading.Thread(target=step)
+    ticks = []
+    worker.start()
+    while worker.is_alive():
+        ticks.append(time.perf_counter())
+    worker.join()
+    s.free()
+    assert call["status"] <= WARNING
+    inside = [t for t in ticks if call["enter"] + 0.02 < t < call["exit"] - 0.02]
+    return len(inside), call["exit"] - call["enter"]
+
+
+def test_python_threads_really_run_the_fmu_concurrently(tractor_fmu_dir):
+    """fmpy loads the FMU with ctypes.CDLL, which releases the GIL during each call: other
+    Python threads run while one is inside fmi2DoStep (on another core, or preempted on a
+    busy one: CPU/wall time ratios would depend on the machine's load, this does not). The
+    control: the same call through ctypes.PyDLL, which keeps the GIL, lets nothing run."""
+    import ctypes
+    fmu, unzipdir = tractor_fmu_dir
+    released, duration = python_runs_during_a_long_step(ctypes.CDLL, fmu, unzipdir)
+    held, held_duration = python_runs_during_a_long_step(ctypes.PyDLL, fmu, unzipdir)
+    print(f"Python loop iterations inside one {duration * 1e3:.0f} ms fmi2DoStep: {released} "
+          f"with the GIL released (CDLL, as fmpy), {held} in {held_duration * 1e3:.0f} ms "
+          f"with it held (PyDLL)")
+    assert min(duration, held_duration) > 0.08, "the step is too short for the test"
+    assert released > 100 and held == 0
+
+
+@pytest.fixture(scope="module")
+def tractor_fmu_dir(tmp_path_factory):
+    from fmpy import extract
+    fmu = paths.ensure_built("Tractor4WS")
+    return fmu, Path(extract(str(fmu), str(tmp_path_factory.mktemp("tractor_threads"))))
+
+
+def test_c_driver_pthreads_are_bitwise_the_sequential_runs(any_fmu):
+    driver = paths.BUILD_DIR / f"fmu_stress_{any_fmu.stem}"
+    so = paths.BUILD_DIR / "lib" / f"{any_fmu.stem}.so"
+    if not driver.is_file():
+        pytest.fail(f"{driver} missing: run `make`")
+    done = subprocess.run([str(driver), "threads", str(so), "2", "1000", "0.1"],
+                          capture_output=True, text=True, timeout=300)
+    print(done.stdout)
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert " 0 differ" in done.stdout
+
+
+def test_c_driver_short_fuzz_finds_nothing(any_fmu):
+    """A short run of the fuzz driver (`make fuzz` runs 5000 cases per FMU)."""
+    driver = paths.BUILD_DIR / f"fmu_stress_{any_fmu.stem}"
+    so = paths.BUILD_DIR / "lib" / f"{any_fmu.stem}.so"
+    done = subprocess.run([str(driver), "fuzz", str(so), "500", "20261214"],
+                          capture_output=True, text=True, timeout=300)
+    print(done.stdout[-2000:])
+    assert done.returncode == 0, done.stdout[-5000:] + done.stderr[-2000:]
+    assert " 0 failures" in done.stdout
+
+
+# ---- communication points ----------------------------------------------------------------------
+
+def test_communication_points_are_compared_with_a_tolerance(slave):
+    start(slave, stop=1.0)
+    before = state_bytes(slave)
+    for t, h, why in [(0.001, 0.1, "does not match"), (-0.1, 0.1, "does not match"),
+                      (math.nan, 0.1, "does not match"), (0.0, 0.0, "positive"),
+                      (0.0, -0.1, "positive"), (0.0, math.nan, "positive"),
+                      (0.0, math.inf, "positive"), (0.0, 1.5, "stop time")]:
+        slave.clear_log()
+        assert slave.do_step(t, h) == ERROR, (t, h)
+        assert any(why in m for m in slave.logged(ERROR)), (t, h, slave.messages)
+        assert state_bytes(slave) == before, "a refused doStep changes nothing"
+    # ten steps of 0.1 reach the stop time 1.0 although 0.1 + ... + 0.1 != 1.0 in binary;
+    # the communication points are given as k/10, not as the FMU's accumulated time
+    for k in range(10):
+        assert slave.do_step(k / 10, 0.1) <= WARNING, (k, slave.logged(ERROR))
+    assert slave.do_step(1.0, 1e-3) == ERROR     # past the stop time
+    assert any("stop time" in m for m in slave.logged(ERROR))
+
+
+def test_variable_communication_step_sizes(slave):
+    start(slave)
+    t = 0.0
+    for h in (0.01, 0.2, 0.003, 0.05, 1e-6, 0.1):
+        assert slave.do_step(t, h) <= WARNING, h
+        t += h
+    from fmpy.fmi2 import fmi2Real
+    value = fmi2Real()
+    assert slave.fmu.fmi2GetRealStatus(slave.c, LAST_SUCCESSFUL_TIME, byref(value)) == OK
+    assert value.value == pytest.approx(t, abs=1e-12)
+
+
+# ---- instantiation -------------------------------------------------------------------------------
+
+def test_refused_instantiations_give_null_and_a_reason(any_fmu, any_fmu_dir):
+    s = new_slave(any_fmu, any_fmu_dir, instantiate=False)
+    guid = s.md.guid.encode()
+    for name, kind, g, reason in [(b"x", fmi2CoSimulation, b"{not-the-guid}", "wrong GUID"),
+                                  (b"x", fmi2CoSimulation, b"", "wrong GUID"),
+                                  (b"x", fmi2ModelExchange, guid, "co-simulation only"),
+                                  (b"", fmi2CoSimulation, guid, "non-empty")]:
+        s.clear_log()
+        assert not s.fmu.fmi2Instantiate(name, kind, g, b"file:///", s.callbacks, 0, 0)
+        assert any(reason in m for m in s.logged(ERROR)), (reason, s.messages)
+    assert not s.fmu.fmi2Instantiate(None, fmi2CoSimulation, guid, None, s.callbacks, 0, 0)
+    assert not s.fmu.fmi2Instantiate(b"x", fmi2CoSimulation, None, None, s.callbacks, 0, 0)
+
+
+@pytest.mark.parametrize("location", [None, b"", b"file:///", b"file:///no/such/dir",
+                                      "resources", b"not a URI %s%n"])
+def test_any_resource_location_is_fine(any_fmu, any_fmu_dir, location):
+    """No FMU of the project needs resources: NULL, empty, file:/// or anything else works."""
+    if location == "resources":
+        location = (any_fmu_dir / "resources").as_uri().encode()
+    s = new_slave(any_fmu, any_fmu_dir, instantiate=False)
+    c = s.fmu.fmi2Instantiate(b"where", fmi2CoSimulation, s.md.guid.encode(), location,
+                              s.callbacks, 0, 0)
+    assert c
+    s.c = s.fmu.component = c
+    try:
+        start(s)
+        run(s, steps=2)
+    finally:
+        s.fmu.fmi2FreeInstance(c)
+
+
+# ---- bad values ----------------------------------------------------------------------------------
+
+def settable_reals(s: Slave, phase: str):
+    for v in s.md.modelVariables:
+        if v.type != "Real":
+            continue
+        if v.causality == "input" or (v.causality == "parameter" and
+                                      (phase == "init" or v.variability == "tunable")):
+            yield v
+
+
+def into(s: Slave, phase: str):
+    assert s.setup(0.0, None) == OK and s.enter_init() == OK
+    if phase == "step":
+        assert s.exit_init() <= WARNING
+        assert s.do_step(0.0, 0.05) <= WARNING
+
+
+@pytest.mark.parametrize("phase", ["init", "step"])
+def test_non_finite_values_are_refused_with_a_reason_and_the_instance_untouched(slave, phase):
+    into(slave, phase)
+    before = state_bytes(slave)
+    variables = list(settable_reals(slave, phase))
+    assert variables
+    for v in variables:
+        for bad in (math.nan, math.inf, -math.inf):
+            slave.clear_log()
+            assert slave.set_real_vr([v.valueReference], [bad]) == ERROR, (v.name, bad)
+            assert any(v.name in m for m in slave.logged(ERROR)), (v.name, slave.messages)
+            assert state_bytes(slave) == before, (v.name, bad)
+    # one bad value refuses the whole call: the good ones before it are not applied either
+    good = variables[0]
+    assert slave.set_real_vr([good.valueReference, variables[-1].valueReference],
+                             [float(good.start or 0.0) + 0.01, math.nan]) == ERROR
+    assert state_bytes(slave) == before
+
+
+@pytest.mark.parametrize("phase", ["init", "step"])
+def test_parameters_outside_their_declared_range_are_refused(slave, phase):
+    into(slave, phase)
+    before = state_bytes(slave)
+    checked = 0
+    for v in settable_reals(slave, phase):
+        if v.causality != "parameter":
+            continue
+        for bound, beyond in ((v.min, -1), (v.max, 1)):
+            if bound is None or not math.isfinite(float(bound)):
+                continue
+            x = float(bound) + beyond * (abs(float(bound)) + 1.0)
+            slave.clear_log()
+            assert slave.set_real_vr([v.valueReference], [x]) == ERROR, (v.name, x)
+            assert any("range" in m for m in slave.logged(ERROR)), slave.messages
+            assert state_bytes(slave) == before
+            checked += 1
+    print(f"{checked} out-of-range parameter values refused")
+
+
+def test_fixed_parameters_are_refused_after_initialization(slave):
+    fixed = [v for v in slave.md.modelVariables
+             if v.causality == "parameter" and v.variability == "fixed"]
+    if not fixed:
+        pytest.skip(f"{identifier(slave)} has no fixed parameter (all are tunable)")
+    into(slave, "step")
+    before = state_bytes(slave)
+    for v in fixed:
+        slave.clear_log()
+        value = float(v.start or 0.0)   # even its own, valid value
+        if v.type == "Real":
+            st = slave.set_real_vr([v.valueReference], [value])
+        else:
+            st = slave.set_integer_vr([v.valueReference], [int(value)])
+        assert st == ERROR, v.name
+        assert any("fixed parameter" in m for m in slave.logged(ERROR)), slave.messages
+        assert state_bytes(slave) == before
+
+
+def test_unknown_references_outputs_constants_and_wrong_types_are_refused(slave):
+    from fmpy.fmi2 import fmi2Boolean, fmi2ValueReference
+    into(slave, "step")
+    before = state_bytes(slave)
+    n_vars = 1 + max(v.valueReference for v in slave.md.modelVariables)
+    for vr in (n_vars, n_vars + 100, 2**32 - 1):
+        for call in (lambda: slave.set_real_vr([vr], [1.0]),
+                     lambda: slave.set_integer_vr([vr], [1]),
+                     lambda: status_of(slave.fmu.fmi2SetBoolean, slave.c,
+                                       (fmi2ValueReference * 1)(vr), 1, (fmi2Boolean * 1)(1)),
+                     lambda: slave.get_real_vr([vr])[0]):
+            slave.clear_log()
+            assert call() == ERROR
+            assert any("unknown value reference" in m for m in slave.logged(ERROR))
+    refused = [v for v in slave.md.modelVariables
+               if v.causality in ("output", "calculatedParameter", "local", "independent")
+               or v.variability == "constant"]
+    assert refused
+    for v in refused:
+        slave.clear_log()
+        st = (slave.set_real_vr([v.valueReference], [1.0]) if v.type == "Real"
+              else slave.set_integer_vr([v.valueReference], [1]))
+        assert st == ERROR, v.name
+        assert any(v.name in m for m in slave.logged(ERROR))
+    real = next(v for v in slave.md.modelVariables if v.type == "Real")
+    assert slave.set_integer_vr([real.valueReference], [1]) == ERROR   # wrong type
+    assert any("is of type Real" in m for m in slave.logged(ERROR))
+    assert state_bytes(slave) == before
+    assert run(slave, steps=2, t0=0.05), "the instance still steps"
+
+
+# ---- other masters and checkers --------------------------------------------------------------
+
+def libcosim_last_values(fmu: Path, start_values: dict, names: list, stop: float, step: float):
+    from libcosimpy.CosimEnums import CosimVariableType
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimObserver import CosimObserver
+    from libcosimpy.CosimSlave import CosimLocalSlave
+
+    ex = CosimExecution.from_step_size(step_size=int(round(step * 1e9)))
+    idx = ex.add_local_slave(CosimLocalSlave(fmu_path=str(fmu), instance_name="alone"))
+    variables = {v.name.decode(): v for v in ex.slave_variables(idx)}
+    for name, value in start_values.items():
+        var = variables[name]
+        assert var.type == CosimVariableType.REAL.value
+        assert ex.real_initial_value(idx, var.reference, float(value))
+    obs = CosimObserver.create_last_value()
+    ex.add_observer(obs)
+    assert ex.simulate_until(int(round(stop * 1e9)))
+    return dict(zip(names, obs.last_real_values(idx, [variables[n].reference for n in names])))
+
+
+def test_libcosim_alone_gives_the_outputs_of_fmpy(any_fmu):
+    from fmpy import simulate_fmu
+    md = read_model_description(str(any_fmu))
+    names = [v.name for v in md.modelVariables if v.causality == "output" and v.type == "Real"]
+    start_values = DRIVE[any_fmu.stem]
+    stop, step = 2.0, 0.01
+    r = simulate_fmu(str(any_fmu), stop_time=stop, output_interval=step,
+                     start_values=start_values, output=names)
+    c = libcosim_last_values(any_fmu, start_values, names, stop, step)
+    worst = max(abs(c[n] - float(r[n][-1])) / max(1.0, abs(float(r[n][-1]))) for n in names)
+    print(f"{any_fmu.stem}: {len(names)} outputs at t = {stop} s, worst relative difference "
+          f"{worst:.3g}")
+    for n in names:
+        assert c[n] == pytest.approx(float(r[n][-1]), rel=1e-9, abs=1e-12), n
+
+
+def fmutool(*args) -> subprocess.CompletedProcess:
+    exe = Path(sys.executable).parent / "fmutool"
+    return subprocess.run([str(exe), *map(str, args)], capture_output=True, text=True,
+                          timeout=300)
+
+
+def test_fmu_manipulation_toolbox_check_reports_no_error(any_fmu):
+    done = fmutool("-input", any_fmu, "-check")
+    out = done.stdout + done.stderr
+    print(out)
+    assert done.returncode == 0, out
+    assert "This FMU seems to be compliant with FMI-2.0." in out
+    assert "No semantic error against the FMI-2 standard." in out
+    assert "ERROR" not in out and "WARNING" not in out
+
+
+def test_fmu_manipulation_toolbox_check_does_catch_a_broken_fmu(rigid_wheel_fmu, tmp_path):
+    """The checker's verdict means something: two variables with one name fail (FMI 2.0
+    section 2.2.7; a shared value reference would be a legal alias in FMI 2.0)."""
+    broken = tmp_path / "Broken.fmu"
+    with zipfile.ZipFile(rigid_wheel_fmu) as src, zipfile.ZipFile(broken, "w") as dst:
+        for item in src.infolist():
+            data = src.read(item)
+            if item.filename == "modelDescription.xml":
+                data = data.replace(b'name="slip"', b'name="normalLoad"', 1)
+            dst.writestr(item, data)
+    out = (lambda d: d.stdout + d.stderr)(fmutool("-input", broken, "-check"))
+    print(out)
+    assert "ERROR" in out and "Name 'normalLoad' is used by several variables" in out
+    assert "No semantic error" not in out
