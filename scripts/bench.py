@@ -151,6 +151,13 @@ def machine() -> str:
     return f"{model}, nproc {os.cpu_count()}, {platform.system()} {platform.release()}"
 
 
+def _load() -> str:
+    try:
+        return " ".join(f"{x:.2f}" for x in os.getloadavg())
+    except OSError:
+        return "?"
+
+
 def git_rev() -> str:
     try:
         return subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
@@ -181,6 +188,8 @@ def main(argv=None) -> int:
     say(f"Tractor4WS benchmark, {datetime.datetime.now(datetime.timezone.utc):%Y-%m-%d %H:%M} UTC,"
         f" git {git_rev()}")
     say(f"machine: {machine()}")
+    say(f"load average at start: {_load()} (the figures are best-of-N wall times; other jobs on "
+        "the machine slow them)")
     say("reference turn: 4WS, steering wheel -250 deg, nominal speed 1.0 m/s, 10 s simulated")
     say()
 
@@ -200,10 +209,10 @@ def main(argv=None) -> int:
 
     say("1. The FMU per internal step (C driver: dlopen + fmi2DoStep + fmi2GetReal of 8 outputs)")
     say(f"   {'solver.stepSize':>15} {'comm step':>10} {'steps':>7} {'us/step':>9} "
-        f"{'real-time factor':>17}")
+        f"{'(cpu)':>7} {'real-time factor':>17}")
     for (step, comm), r in sorted(c_by.items(), reverse=True):
         say(f"   {step:>15g} {comm:>10g} {int(r['internal_steps']):>7d} {r['us_per_step']:>9.2f} "
-            f"{r['rtf']:>17.0f}")
+            f"{r.get('cpu_us_per_step', float('nan')):>7.2f} {r['rtf']:>17.0f}")
     say()
     say("2. The same through fmpy (master overhead = wall time / C driver's, same run)")
     say(f"   {'master':<26} {'stepSize':>8} {'comm':>6} {'wall ms':>9} {'us/step':>9} "
@@ -247,6 +256,7 @@ def main(argv=None) -> int:
         cases = sweep_cases(args.sweep_cases)
         say(f"5. Sweep of {len(cases)} steady turns ({DURATION:g} s each, output interval 0.01 s,"
             " t4ws.sweep.run_sweep, local processes)")
+        say(f"   (load average before the sweep: {_load()})")
         walls = {}
         for workers in (1, 2):
             wall, reached = time_sweep(cases, fmu, workers)
@@ -254,7 +264,9 @@ def main(argv=None) -> int:
             say(f"   {workers} worker{'s' if workers > 1 else ' '}: {wall:7.2f} s wall, "
                 f"{len(cases) / wall:6.1f} cases/s, {1e3 * wall / len(cases):6.1f} ms/case, "
                 f"{reached} reached steady state")
-        say(f"   speed-up 2 vs 1 worker: {walls[1] / walls[2]:.2f}x")
+        say(f"   speed-up 2 vs 1 worker: {walls[1] / walls[2]:.2f}x; the FMU's own stepping is "
+            f"~{DURATION / 0.01 * c_by[(0.01, 0.01)]['us_per_step'] * 1e-3:.1f} ms of each case "
+            "(the rest: fmpy, recording, steady-state analysis)")
         say()
 
     out = Path(args.out)

@@ -33,6 +33,14 @@ static double now_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* CPU time of this process: less disturbed than wall time by other jobs on a shared machine */
+static double cpu_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
 /* ---- the FMU's API, looked up by name ----------------------------------------------- */
 
 typedef struct Api {
@@ -165,6 +173,7 @@ typedef struct Model {
 typedef struct RunResult {
     double init_s;        /* instantiate .. exitInitializationMode */
     double step_s;        /* the doStep loop, with the output reads */
+    double cpu_s;         /* its CPU time */
     double out[NOUT];     /* outputs at the end */
 } RunResult;
 
@@ -184,7 +193,7 @@ static void run_once(const Model *m, double step, double comm, double duration, 
     fmi2Integer mode = 2;   /* fourWheel */
     fmi2ValueReference vr_in[2];
     long k, n = (long)floor(duration / comm + 0.5);
-    double t0, t1, t;
+    double t0, t1, t, c0;
 
     cb.logger = logger;
     cb.allocateMemory = alloc_zeroed;
@@ -211,6 +220,7 @@ static void run_once(const Model *m, double step, double comm, double duration, 
     t1 = now_s();
     r->init_s = t1 - t0;
 
+    c0 = cpu_s();
     t0 = now_s();
     for (k = 0; k < n; ++k) {
         t = (double)k * comm;
@@ -218,6 +228,7 @@ static void run_once(const Model *m, double step, double comm, double duration, 
         check(m->api.get_real(c, m->vr_out, NOUT, r->out), "getReal");
     }
     r->step_s = now_s() - t0;
+    r->cpu_s = cpu_s() - c0;
 
     check(m->api.terminate(c), "terminate");
     m->api.free_instance(c);
@@ -226,12 +237,14 @@ static void run_once(const Model *m, double step, double comm, double duration, 
 static void bench(const Model *m, double step, double comm, double duration, int reps)
 {
     RunResult r, best;
-    memset(&best, 0, sizeof best);
     long internal = (long)floor(duration / step + 0.5);
     int rep;
+    double best_cpu = 1e300;
+    memset(&best, 0, sizeof best);
     best.step_s = best.init_s = 1e300;
     for (rep = 0; rep < reps; ++rep) {
         run_once(m, step, comm, duration, &r);
+        if (r.cpu_s < best_cpu) best_cpu = r.cpu_s;
         if (r.step_s < best.step_s) {
             double init = fmin(best.init_s, r.init_s);
             best = r;
@@ -240,15 +253,17 @@ static void bench(const Model *m, double step, double comm, double duration, int
             best.init_s = r.init_s;
         }
     }
-    printf("  stepSize %-6g comm step %-6g %6ld steps  %8.3f ms  %7.3f us/step  RTF %9.0f  "
-           "(V %.6f m/s, beta %.4f deg, omega %.4f deg/s)\n",
+    printf("  stepSize %-6g comm step %-6g %6ld steps  %8.3f ms  %7.3f us/step (cpu %7.3f)  "
+           "RTF %9.0f  (V %.6f m/s, beta %.4f deg, omega %.4f deg/s)\n",
            step, comm, internal, 1e3 * best.step_s, 1e6 * best.step_s / (double)internal,
-           duration / best.step_s, best.out[OUT_SPEED], best.out[OUT_BETA] / DEG,
-           best.out[OUT_OMEGA] / DEG);
+           1e6 * best_cpu / (double)internal, duration / best.step_s, best.out[OUT_SPEED],
+           best.out[OUT_BETA] / DEG, best.out[OUT_OMEGA] / DEG);
     printf("RESULT fmu_c step=%g comm=%g duration=%g internal_steps=%ld wall_s=%.9g "
-           "us_per_step=%.6g rtf=%.6g init_ms=%.6g V=%.12g beta=%.12g omega=%.12g\n",
+           "us_per_step=%.6g cpu_us_per_step=%.6g rtf=%.6g init_ms=%.6g V=%.12g beta=%.12g "
+           "omega=%.12g\n",
            step, comm, duration, internal, best.step_s,
-           1e6 * best.step_s / (double)internal, duration / best.step_s, 1e3 * best.init_s,
+           1e6 * best.step_s / (double)internal, 1e6 * best_cpu / (double)internal,
+           duration / best.step_s, 1e3 * best.init_s,
            best.out[OUT_SPEED], best.out[OUT_BETA], best.out[OUT_OMEGA]);
 }
 
