@@ -100,6 +100,8 @@ typedef struct Snapshot {
     unsigned char *model_state; /* FMU_MODEL.state_size bytes (at least one allocated) */
 } Snapshot;
 
+struct StateNode;
+
 struct FmuInstance {
     uint32_t magic;
     fmi2CallbackFunctions cb;   /* copy of the master's callbacks (memory ones never NULL) */
@@ -108,10 +110,20 @@ struct FmuInstance {
     int logging_on;
     int category_on[N_CATEGORIES];
     Snapshot s;                 /* the instance's current data */
+    struct StateNode *states;   /* the FMU states it made that are not yet freed */
     double *candidate;          /* scratch copy of v: a change validated before it is accepted,
                                  * or the values before a model call, restored if it fails */
 };
 typedef struct FmuInstance Instance;
+
+/* An FMU state handed to the master: a snapshot, linked into the list of the instance that
+ * made it, so that fmi2FreeInstance frees the states the master did not free (the standard:
+ * it "frees all the allocated memory ... allocated by the functions of the FMU interface"). */
+typedef struct StateNode {
+    Snapshot snap;              /* first: an fmi2FMUstate points at it */
+    struct StateNode *prev, *next;
+    Instance *owner;
+} StateNode;
 
 /* ------------------------------------------------------------------------------------ */
 /* Memory and logging                                                                   */
@@ -341,9 +353,12 @@ static char *dup_string(const Instance *inst, const char *s)
     return d;
 }
 
+static void free_snapshot(Snapshot *s);
+
 static void free_instance(Instance *inst)
 {
     fmi2CallbackFreeMemory release = inst->cb.freeMemory;
+    while (inst->states) free_snapshot(&inst->states->snap);
     snapshot_release(inst, &inst->s);
     inst_free(inst, inst->candidate);
     inst_free(inst, inst->name);
@@ -785,15 +800,32 @@ FMI2_Export fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference v
 /* ------------------------------------------------------------------------------------ */
 /* FMU state: copies of the instance's mutable data                                     */
 
-static Snapshot *new_snapshot(const Instance *inst)
+static Snapshot *new_snapshot(Instance *inst)
 {
-    Snapshot *s = (Snapshot *)inst_alloc(inst, 1, sizeof(Snapshot));
-    if (!s) return NULL;
-    if (!snapshot_alloc(inst, s)) {
-        inst_free(inst, s);
+    StateNode *n = (StateNode *)inst_alloc(inst, 1, sizeof(StateNode));
+    if (!n) return NULL;
+    if (!snapshot_alloc(inst, &n->snap)) {
+        inst_free(inst, n);
         return NULL;
     }
-    return s;
+    n->owner = inst;
+    n->prev = NULL;
+    n->next = inst->states;
+    if (inst->states) inst->states->prev = n;
+    inst->states = n;
+    return &n->snap;
+}
+
+/* Unlinks an FMU state from its instance and frees it with that instance's allocator. */
+static void free_snapshot(Snapshot *s)
+{
+    StateNode *n = (StateNode *)s;
+    Instance *owner = n->owner;
+    if (n->prev) n->prev->next = n->next;
+    else owner->states = n->next;
+    if (n->next) n->next->prev = n->prev;
+    snapshot_release(owner, &n->snap);
+    inst_free(owner, n);
 }
 
 static int is_snapshot(const void *p) { return p && ((const Snapshot *)p)->magic == SNAPSHOT_MAGIC; }
@@ -831,20 +863,18 @@ FMI2_Export fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate)
     return fmi2OK;
 }
 
-/* Legal in every state but fatal; *FMUstate becomes NULL. */
+/* Legal in every state but fatal; *FMUstate becomes NULL. A state of another instance of
+ * this FMU is freed too (with the allocator of the instance that made it). */
 FMI2_Export fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
 {
     Instance *inst = (Instance *)c;
-    Snapshot *s;
     if (!check_call(inst, "fmi2FreeFMUstate", MASK_FreeFMUstate)) return fmi2Error;
     if (!FMUstate || !*FMUstate) return fmi2OK;
     if (!is_snapshot(*FMUstate)) {
         LOG_ERROR(inst, "fmi2FreeFMUstate: not an FMU state of this FMU");
         return fmi2Error;
     }
-    s = (Snapshot *)*FMUstate;
-    snapshot_release(inst, s);
-    inst_free(inst, s);
+    free_snapshot((Snapshot *)*FMUstate);
     *FMUstate = NULL;
     return fmi2OK;
 }
@@ -1055,8 +1085,7 @@ FMI2_Export fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte s
     if (!r.ok) why = "truncated";
     if (why) {
         LOG_ERROR(inst, "fmi2DeSerializeFMUstate: rejected: %s", why);
-        snapshot_release(inst, s);
-        inst_free(inst, s);
+        free_snapshot(s);
         return fmi2Error;
     }
     if (FMU_MODEL.state_size) memcpy(s->model_state, ms, FMU_MODEL.state_size);
