@@ -13,7 +13,8 @@
  *       0..4 or fmi2Fatal, an fmi2Error without a logged reason, a logger call whose format
  *       is not "%s", a non-finite Real read with fmi2OK/fmi2Warning, a rejected set that
  *       changed the instance (its serialized state), memory left allocated after
- *       fmi2FreeInstance, or a crash (the tools).
+ *       fmi2FreeInstance (half the cases leave their FMU states to it), or a crash (the
+ *       tools).
  *   fmu_stress_<Model> threads <Model.so> <threads> [steps] [step size]
  *       the same deterministic runs, first one after another, then on <threads> pthreads at
  *       once (each thread stepping two instances interleaved): the outputs must be bitwise
@@ -548,11 +549,14 @@ static void op_setup(Case *k)
         k->t = start;
 }
 
+/* Half the time the master frees its FMU states; else fmi2FreeInstance must free them. */
 static void free_held_states(Case *k)
 {
-    int s;
-    for (s = 0; s < MAX_STATES; s++)
-        if (k->states[s]) CALL(k, api.free_state(k->c, &k->states[s]));
+    int s, free_them = chance(&k->rng, 0.5);
+    for (s = 0; s < MAX_STATES; s++) {
+        if (k->states[s] && free_them) CALL(k, api.free_state(k->c, &k->states[s]));
+        k->states[s] = NULL;
+    }
 }
 
 static fmi2Component instantiate(Case *k)
