@@ -69,7 +69,7 @@ sanitize-test: sanitize
 	@for m in $(FMU_NAMES); do \
 	  $(BUILD)/sanitize/fmu_stress_$$m fuzz $(BUILD)/sanitize/lib/$$m.so $(SANITIZE_CASES) \
 	    $(FUZZ_SEED) && \
-	  $(BUILD)/sanitize/fmu_stress_$$m threads $(BUILD)/sanitize/lib/$$m.so 2 100 || exit 1; done
+	  $(BUILD)/sanitize/fmu_stress_$$m threads $(BUILD)/sanitize/lib/$$m.so 2 200 0.05 || exit 1; done
 
 # memcheck on the plain build: no invalid access, no leak (any kind but still-reachable).
 valgrind: all
