@@ -149,6 +149,10 @@ if(TARGET bench_fmu_driver)
   target_include_directories(bench_fmu_driver PRIVATE ${FMI2_INCLUDE_DIR})
   target_link_libraries(bench_fmu_driver PRIVATE ${CMAKE_DL_LIBS})
 endif()
+# The FMI layer's own test compiles fmu_framework.c against a mock model.
+if(TARGET test_fmi_framework)
+  target_include_directories(test_fmi_framework PRIVATE ${FMI2_INCLUDE_DIR} ${SRC}/fmi2)
+endif()
 
 # ---- robustness driver: fmu_stress_<FMU> dlopen()s that FMU's .so (plain, sanitized or under
 # valgrind) and fuzzes its FMI API, or runs it on many threads (fmu_test/c/fmu_stress.c). Built
