@@ -64,8 +64,14 @@ fuzz: all
 	@for m in $(FMU_NAMES); do \
 	  $(BUILD)/fmu_stress_$$m fuzz $(BUILD)/lib/$$m.so $(FUZZ_CASES) $(FUZZ_SEED) || exit 1; done
 
-# The ASan + UBSan build: its fuzz driver on its own FMU binaries, and the threads check.
+# The ASan + UBSan build: its C unit tests (with their reference table, as test_c_units.py
+# gives it), its fuzz driver on its own FMU binaries, and the threads check.
 sanitize-test: sanitize
+	@for t in $(BUILD)/sanitize/test_*; do n=$$(basename $$t); \
+	  r=../shared/reference/$${n#test_}_reference.csv; \
+	  [ -f $$r ] || r=../shared/reference/wheel_reference.csv; [ -f $$r ] || r=; \
+	  $$t $$r > $$t.log 2>&1 && echo "$$n (ASan+UBSan): passed" || \
+	    { tail -50 $$t.log; echo "$$n (ASan+UBSan): FAILED, log $$t.log"; exit 1; }; done
 	@for m in $(FMU_NAMES); do \
 	  $(BUILD)/sanitize/fmu_stress_$$m fuzz $(BUILD)/sanitize/lib/$$m.so $(SANITIZE_CASES) \
 	    $(FUZZ_SEED) && \
