@@ -6,6 +6,8 @@ collects the FMU's messages, formatted by fmpy's native logger proxy.
 """
 from __future__ import annotations
 
+import itertools
+import weakref
 from ctypes import byref, c_char, c_size_t, c_void_p, cast, POINTER
 
 from fmpy import extract, read_model_description
@@ -15,6 +17,24 @@ from fmpy.fmi2 import (FMU2Slave, defaultCallbacks, fmi2Boolean, fmi2CallbackFun
 from fmpy.logging import addLoggerProxy
 
 OK, WARNING, DISCARD, ERROR, FATAL = 0, 1, 2, 3, 4
+
+
+# fmpy's native logger proxy (addLoggerProxy) formats the variadic message, then calls one
+# process-wide Python logger: the one registered last. So there is exactly one logger here,
+# alive for the whole process, and it hands each message to the Slave whose
+# componentEnvironment the FMU passes back (a Slave registered last no longer collects the
+# messages of all instances, and no freed callback is ever called).
+_SLAVES: "weakref.WeakValueDictionary[int, Slave]" = weakref.WeakValueDictionary()
+_next_env = itertools.count(1)
+
+
+def _dispatch(env, name, status, category, message):
+    slave = _SLAVES.get(env or 0)
+    if slave is not None:
+        slave.messages.append((status, (category or b"").decode(), (message or b"").decode()))
+
+
+_LOGGER = fmi2CallbackLoggerTYPE(_dispatch)
 
 
 def status_of(call, *args):
@@ -33,11 +53,13 @@ class Slave:
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
         self.var = {v.name: v for v in self.md.modelVariables}
         self.messages = []   # (status, category, message)
-        self._logger = fmi2CallbackLoggerTYPE(self._log)
+        self._env = next(_next_env)
+        _SLAVES[self._env] = self
         self.callbacks = fmi2CallbackFunctions()
-        self.callbacks.logger = self._logger
+        self.callbacks.logger = _LOGGER
         self.callbacks.allocateMemory = defaultCallbacks.allocateMemory
         self.callbacks.freeMemory = defaultCallbacks.freeMemory
+        self.callbacks.componentEnvironment = self._env
         addLoggerProxy(byref(self.callbacks))
         self.fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=self.unzipdir,
                              modelIdentifier=self.md.coSimulation.modelIdentifier,
@@ -45,9 +67,6 @@ class Slave:
         if instantiate:
             self.fmu.instantiate(callbacks=self.callbacks, loggingOn=logging_on)
         self.c = self.fmu.component
-
-    def _log(self, env, name, status, category, message):
-        self.messages.append((status, (category or b"").decode(), (message or b"").decode()))
 
     def logged(self, status=None):
         return [m for s, _, m in self.messages if status is None or s == status]
