@@ -254,7 +254,8 @@ def test_a_serialized_state_continues_in_another_instance(any_fmu, any_fmu_dir, 
 def produce_state_file(fmu: str, out_dir: str) -> None:
     """(Run in a separate Python process.) Start, step, serialize the state to state.bin and
     the continuation's outputs to expected.bin."""
-    s = Slave(fmu, instance_name="producer")
+    from fmpy import extract
+    s = Slave(fmu, unzipdir=extract(fmu, str(Path(out_dir, "fmu"))), instance_name="producer")
     start(s, seed=3)
     run(s, seed=3, steps=4)
     _, state = s.get_state()
@@ -280,6 +281,24 @@ def test_a_serialized_state_crosses_a_process_boundary(any_fmu, any_fmu_dir, tmp
         s.free_state(state)
     finally:
         s.free()
+
+
+def test_a_state_of_another_fmu_is_refused(any_fmu, any_fmu_dir, slave):
+    """Every FMU has the same layer and serialization format: the header tells them apart."""
+    start(slave)
+    for other_name in ("RigidWheelSoil", "Tractor4WS", "Implement"):
+        if other_name == any_fmu.stem:
+            continue
+        other = Slave(paths.ensure_built(other_name), instance_name="other")
+        try:
+            start(other)
+            data = state_bytes(other)
+        finally:
+            other.free()
+        slave.clear_log()
+        st, state = slave.deserialize(data)
+        assert st == ERROR and not state.value
+        assert any("rejected" in m for m in slave.logged(ERROR)), slave.messages
 
 
 # ---- reset and many instances ----------------------------------------------------------------

@@ -281,6 +281,7 @@ typedef struct Case {
     fmi2FMUstate states[MAX_STATES];
     double t;               /* the driver's idea of the FMU's time */
     double weird;           /* share of odd values in the lifecycle part */
+    int verbose;            /* a replayed case: print every call and message */
     long calls, error_returns, failures, steps_ok;
     char last_op[160];
 } Case;
@@ -320,6 +321,7 @@ static void op(Case *k, const char *fmt, ...)
     va_start(ap, fmt);
     vsnprintf(k->last_op, sizeof k->last_op, fmt, ap);
     va_end(ap);
+    if (k->verbose) printf("  > %s\n", k->last_op);
 }
 
 /* The instance's whole mutable data as bytes (its serialized FMU state); 0 if unavailable. */
@@ -397,6 +399,11 @@ static void op_set(Case *k, int settable_only)
     }
     op(k, "set type %d n %u vr[0] %u (%s) = %g / %d", (int)type, n, vr[0],
        vr[0] < FMU_NVARS ? FMU_VARS[vr[0]].name : "unknown", rv[0], (int)iv[0]);
+    if (k->verbose)
+        for (j = 0; j < n; j++)
+            printf("      vr %u (%s) = %.17g / %d / %d\n", vr[j],
+                   vr[j] < FMU_NVARS ? FMU_VARS[vr[j]].name : "unknown", rv[j], (int)iv[j],
+                   (int)bv[j]);
     nb = snapshot_bytes(k, &before);
     if (type == FMU_REAL) st = CALL(k, api.set_real(k->c, vr, n, rv));
     else if (type == FMU_INTEGER) st = CALL(k, api.set_integer(k->c, vr, n, iv));
@@ -623,6 +630,7 @@ static void run_case(Case *k, int verbose)
     unsigned n_ops = 10 + below(&k->rng, 40), j;
     long blocks_before = blocks_alive();
     k->env.quiet = !verbose;
+    k->verbose = verbose;
     /* an invalid instantiation first, sometimes: it must give NULL (and log why), not crash */
     if (chance(&k->rng, 0.1)) {
         fmi2CallbackFunctions cb;
