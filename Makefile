@@ -65,17 +65,24 @@ fuzz: all
 	  $(BUILD)/fmu_stress_$$m fuzz $(BUILD)/lib/$$m.so $(FUZZ_CASES) $(FUZZ_SEED) || exit 1; done
 
 # The ASan + UBSan build: its C unit tests (with their reference table, as test_c_units.py
-# gives it), its fuzz driver on its own FMU binaries, and the threads check.
+# gives it), its fuzz driver on its own FMU binaries, the threads check, and the Python
+# conformance tests on its FMUs (leaks are the C driver's job: Python's own would drown them).
 sanitize-test: sanitize
-	@for t in $(BUILD)/sanitize/test_*; do n=$$(basename $$t); \
-	  r=../shared/reference/$${n#test_}_reference.csv; \
+	@mkdir -p $(BUILD)/sanitize/logs
+	@for t in $(BUILD)/sanitize/test_*; do [ -x $$t ] || continue; n=$$(basename $$t); \
+	  r=../shared/reference/$${n#test_}_reference.csv; l=$(BUILD)/sanitize/logs/$$n.log; \
 	  [ -f $$r ] || r=../shared/reference/wheel_reference.csv; [ -f $$r ] || r=; \
-	  $$t $$r > $$t.log 2>&1 && echo "$$n (ASan+UBSan): passed" || \
-	    { tail -50 $$t.log; echo "$$n (ASan+UBSan): FAILED, log $$t.log"; exit 1; }; done
+	  $$t $$r > $$l 2>&1 && echo "$$n (ASan+UBSan): passed" || \
+	    { tail -50 $$l; echo "$$n (ASan+UBSan): FAILED, log $$l"; exit 1; }; done
 	@for m in $(FMU_NAMES); do \
 	  $(BUILD)/sanitize/fmu_stress_$$m fuzz $(BUILD)/sanitize/lib/$$m.so $(SANITIZE_CASES) \
 	    $(FUZZ_SEED) && \
 	  $(BUILD)/sanitize/fmu_stress_$$m threads $(BUILD)/sanitize/lib/$$m.so 2 200 0.05 || exit 1; done
+	@echo "conformance tests on the ASan+UBSan FMUs (runtimes preloaded into Python):"
+	T4WS_FMU_DIR=$(BUILD)/sanitize ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 \
+	  LD_PRELOAD="$$(cc -print-file-name=libasan.so) $$(cc -print-file-name=libubsan.so)" \
+	  $(PY) -m pytest -q -p no:cacheprovider fmu_test/test_conformance.py \
+	    fmu_test/test_fmi_layer.py -k "not c_driver"
 
 # memcheck on the plain build: no invalid access, no leak (any kind but still-reachable).
 valgrind: all
@@ -83,6 +90,7 @@ valgrind: all
 	@for m in $(FMU_NAMES); do \
 	  $(VALGRIND) $(BUILD)/fmu_stress_$$m fuzz $(BUILD)/lib/$$m.so $(VALGRIND_CASES) $(FUZZ_SEED) && \
 	  $(VALGRIND) $(BUILD)/fmu_stress_$$m threads $(BUILD)/lib/$$m.so 2 20 || exit 1; done
+	$(VALGRIND) $(BUILD)/test_fmi_framework
 
 clean:
 	rm -rf $(BUILD) out

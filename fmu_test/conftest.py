@@ -59,9 +59,18 @@ def wheel_reference_csv(reference_dir) -> Path:
 ALL_FMUS = ("RigidWheelSoil", "Tractor4WS", "Implement")
 
 
+#: Where any_fmu takes the FMUs from instead of build/ (`make sanitize-test` points it at
+#: build/sanitize, the ASan+UBSan build, and preloads the sanitizer runtimes into Python).
+FMU_DIR_ENV = "T4WS_FMU_DIR"
+
+
 @pytest.fixture(scope="session", params=ALL_FMUS)
 def any_fmu(request) -> Path:
     """build/<FMU>.fmu for each FMU of the project in turn, built if missing."""
+    if os.environ.get(FMU_DIR_ENV):
+        path = Path(os.environ[FMU_DIR_ENV]).resolve() / f"{request.param}.fmu"
+        assert path.is_file(), f"{path} missing ({FMU_DIR_ENV} is set)"
+        return path
     return paths.ensure_built(request.param)
 
 
