@@ -129,12 +129,52 @@ def sweep_cases(count: int) -> list[dict]:
     return list(itertools.islice(itertools.cycle(grid), count))
 
 
-def time_sweep(cases, fmu: str, workers: int) -> tuple[float, int]:
-    from t4ws.sweep import run_sweep
-
+def parallel_capacity(driver: Path, fmu_dir: Path) -> float:
+    """Cores the machine gives right now: two copies of a CPU-bound C run side by side
+    against one alone (2.0: two full cores; 1.0: the two share one)."""
+    cmd = [str(driver), str(fmu_dir), "0.001", "0.001", "10", "8"]
     t0 = time.perf_counter()
-    rows = run_sweep(cases, fmu_path=fmu, workers=workers, progress=False)
-    return time.perf_counter() - t0, sum(bool(r.get("reached")) for r in rows)
+    subprocess.run(cmd, capture_output=True, check=True)
+    alone = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    procs = [subprocess.Popen(cmd, stdout=subprocess.DEVNULL) for _ in range(2)]
+    for proc in procs:
+        proc.wait()
+    pair = time.perf_counter() - t0
+    return 2.0 * alone / pair
+
+
+def _pinning(original):
+    """A pool initializer that first pins each worker process to a CPU of its own (round
+    robin), then runs the original one. Diagnostic only: some VM kernels (this machine boots
+    with sched_vcpu_pack) keep two busy processes on one vCPU unless told otherwise."""
+    import multiprocessing
+
+    counter = multiprocessing.Value("i", 0)
+    cpus = sorted(os.sched_getaffinity(0))
+
+    def init(*args):
+        with counter.get_lock():
+            k = counter.value
+            counter.value += 1
+        os.sched_setaffinity(0, {cpus[k % len(cpus)]})
+        original(*args)
+    return init
+
+
+def time_sweep(cases, fmu: str, workers: int, pin: bool = False) -> tuple[float, int]:
+    import t4ws.sweep as sweep
+
+    original = sweep._init_worker
+    if pin:   # the pool is forked (Linux default), so the patched initializer is inherited
+        sweep._init_worker = _pinning(original)
+    try:
+        t0 = time.perf_counter()
+        rows = sweep.run_sweep(cases, fmu_path=fmu, workers=workers, progress=False)
+        wall = time.perf_counter() - t0
+    finally:
+        sweep._init_worker = original
+    return wall, sum(bool(r.get("reached")) for r in rows)
 
 
 # --------------------------------------------------------------------------- report
@@ -256,15 +296,21 @@ def main(argv=None) -> int:
         cases = sweep_cases(args.sweep_cases)
         say(f"5. Sweep of {len(cases)} steady turns ({DURATION:g} s each, output interval 0.01 s,"
             " t4ws.sweep.run_sweep, local processes)")
-        say(f"   (load average before the sweep: {_load()})")
+        say(f"   (load average before the sweep: {_load()}; cores available now: "
+            f"{parallel_capacity(build / 'bench_fmu_driver', fmu_dir):.2f} of {os.cpu_count()}, from "
+            "two CPU-bound runs side by side vs one)")
         walls = {}
-        for workers in (1, 2):
-            wall, reached = time_sweep(cases, fmu, workers)
-            walls[workers] = wall
-            say(f"   {workers} worker{'s' if workers > 1 else ' '}: {wall:7.2f} s wall, "
-                f"{len(cases) / wall:6.1f} cases/s, {1e3 * wall / len(cases):6.1f} ms/case, "
-                f"{reached} reached steady state")
-        say(f"   speed-up 2 vs 1 worker: {walls[1] / walls[2]:.2f}x; the FMU's own stepping is "
+        runs = [(1, False, "1 worker"), (2, False, "2 workers")]
+        if hasattr(os, "sched_setaffinity") and len(os.sched_getaffinity(0)) >= 2:
+            runs.append((2, True, "2 workers, pinned (diagnostic)"))
+        for workers, pin, label in runs:
+            wall, reached = time_sweep(cases, fmu, workers, pin)
+            walls[label] = wall
+            say(f"   {label:<31}: {wall:7.2f} s wall, {len(cases) / wall:6.1f} cases/s, "
+                f"{1e3 * wall / len(cases):6.1f} ms/case, {reached} reached steady state")
+        say(f"   speed-up 2 vs 1 worker: {walls['1 worker'] / walls['2 workers']:.2f}x"
+            + (f" ({walls['1 worker'] / walls[runs[-1][2]]:.2f}x pinned)" if len(runs) > 2 else "")
+            + f"; the FMU's own stepping is "
             f"~{DURATION / 0.01 * c_by[(0.01, 0.01)]['us_per_step'] * 1e-3:.1f} ms of each case "
             "(the rest: fmpy, recording, steady-state analysis)")
         say()
