@@ -224,6 +224,12 @@ static FmuStatus update_outputs(FmuContext *ctx, double *v, void *state)
     return FMU_OK;   /* conditions are reported by the step that meets them */
 }
 
+/* More internal steps than this in one doStep (some 80 s of CPU; 28 h of simulated time at
+ * the default solver.stepSize) is refused rather than computed: a communication step of
+ * 1e300 s would otherwise never return. Discarded with the state untouched, so a master
+ * can restore its FMU state and retry with shorter steps. */
+#define MAX_INTERNAL_STEPS_PER_DOSTEP 1e7
+
 static FmuStatus do_step(FmuContext *ctx, double *v, void *state, double t, double h)
 {
     ModelState *m = (ModelState *)state;
@@ -233,6 +239,13 @@ static FmuStatus do_step(FmuContext *ctx, double *v, void *state, double t, doub
     unsigned status;
     params_from(v, &p);
     inputs_from(v, &in);
+    if (h / p.step_size > MAX_INTERNAL_STEPS_PER_DOSTEP) {
+        fmu_log(ctx, FMU_WARNING, "logStatusWarning",
+                "t = %.6g s: a communication step of %g s is %g internal steps of "
+                "solver.stepSize %g s, more than %g: not computed (use shorter steps)", t, h,
+                h / p.step_size, p.step_size, MAX_INTERNAL_STEPS_PER_DOSTEP);
+        return FMU_DISCARD;
+    }
     status = tractor_advance(&p, &in, &m->tractor, h, p.step_size, &out);
     if (!(status & (TR_BAD_PARAMS | TR_NUMERIC))) outputs_to(v, &out);
     return report(ctx, m, status, t + h);
