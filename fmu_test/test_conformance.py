@@ -484,6 +484,27 @@ def test_communication_points_are_compared_with_a_tolerance(slave):
     assert any("stop time" in m for m in slave.logged(ERROR))
 
 
+@pytest.mark.parametrize("h", [1e12, 1e300])
+def test_an_absurdly_long_step_returns_at_once(slave, h):
+    """A stateless FMU just computes it; Tractor4WS, which integrates, discards it (with its
+    state untouched) instead of running 1e14 or more internal steps."""
+    start(slave)
+    run(slave, steps=2)
+    _, saved = slave.get_state()
+    before = state_bytes(slave)
+    t0 = time.perf_counter()
+    st = slave.do_step(0.1, h)
+    assert time.perf_counter() - t0 < 5.0
+    if st == DISCARD:
+        assert any("internal steps" in m for m in slave.logged(WARNING)), slave.messages
+        assert slave.set_state(saved) == OK and state_bytes(slave) == before
+        assert run(slave, steps=2, t0=0.1), "steps again after restoring its state"
+    else:
+        assert st <= WARNING
+        assert all(math.isfinite(x) for x in slave.get_real_vr(real_vrs(slave))[1])
+    slave.free_state(saved)
+
+
 def test_variable_communication_step_sizes(slave):
     start(slave)
     t = 0.0

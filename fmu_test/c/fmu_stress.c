@@ -427,6 +427,8 @@ static double random_step(Case *k)
     case 3: return INFINITY;
     case 4: return 1e-12;
     case 5: return 1.0 + uniform(&k->rng);
+    case 6: return chance(&k->rng, 0.5) ? 1e300 : 1e12;   /* must be refused, not hang */
+    case 7: return chance(&k->rng, 0.5) ? 1e-300 : 4.9e-324;
     default: return 0.001 + 0.1 * uniform(&k->rng);
     }
 }
@@ -439,7 +441,8 @@ static void op_do_step(Case *k)
     if (pick == 0) t = k->t + 0.5;
     else if (pick == 1) t = NAN;
     else if (pick == 2) t = k->t + 1e-13;   /* within the FMU's tolerance */
-    {   /* keep a case cheap: at most ~400 internal steps (solver.stepSize) per doStep */
+    {   /* keep a case cheap: at most ~400 internal steps (solver.stepSize) per doStep, but for
+         * the absurd ones (>= 1e12 s), which the FMU must refuse at once */
         fmi2ValueReference vr;
         for (vr = 0; vr < FMU_NVARS; vr++)
             if (strcmp(FMU_VARS[vr].name, "solver.stepSize") == 0) break;
@@ -447,7 +450,7 @@ static void op_do_step(Case *k)
             fmi2Real dt = 0.0;
             long before = k->env.errors_logged;
             if (api.get_real(k->c, &vr, 1, &dt) <= fmi2Warning && dt > 0.0 &&
-                h > 400.0 * dt && isfinite(h))
+                h > 400.0 * dt && h < 1e12)
                 h = 400.0 * dt;
             k->env.errors_logged = before;
         }
