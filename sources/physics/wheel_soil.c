@@ -6,10 +6,13 @@
  * How the integrals are done. sigma = a P(theta) with P = (theta - theta1)(theta - theta2)
  * (eq. 5), and every shear stress is tau = (c + sigma tan phi) e(j) with the mobilisation
  * e(j) = sign(j) (1 - exp(-|j|/K)) (eq. 4). So every force is affine in the unknown `a`:
- * one pass over the quadrature nodes accumulates the a-free and the per-unit-a parts of
- * all integrals at once, `a` follows from W = a A + B (eqs. 15-16) without iteration, and
- * H, R, S, T are assembled from the same sums. Per node: one sin, one cos, one exp for the
- * tangential shear and (alpha != 0 only) one exp for the lateral shear.
+ * a pass over the quadrature nodes accumulates the a-free and the per-unit-a parts of the
+ * integrals, `a` follows from W = a A + B (eqs. 15-16) without iteration, and the forces are
+ * assembled from the sums. Two passes: the tangential one (W, H, R, T; wheel_tangential: per
+ * node one exp, and one sin/cos pair per mirror pair of nodes) and, for alpha != 0, the lateral
+ * one (S; wheel_forces_finish: one exp per node pair), so a slip solve pays only the first for
+ * each trial and the second once. The exp and sin/cos are the inlined kernels of numerics.h:
+ * the node loops make no calls.
  *
  * The integrands have kinks at theta = 0 (H and R split the normal stress there) and at
  * theta = theta0 (j1 / j2 switch), so the contact is split into up to three segments
