@@ -4,7 +4,8 @@
  * allocation failing at every single allocation.
  *
  * Mock model: out = k * in + g. A step with in > 5 is discarded (fmi2Discard); one with
- * in < -5 writes NaN into out and fails (fmi2Error): the layer must put the old values back.
+ * in < -5 writes NaN into out and fails (fmi2Error): the layer must put the old values back;
+ * one with in > 7.5 "succeeds" with out = inf: the layer must turn that into an error.
  */
 #include <math.h>
 #include <stdarg.h>
@@ -53,6 +54,10 @@ static FmuStatus mock_step(FmuContext *ctx, double *v, void *state, double t, do
 {
     (void)t;
     (void)h;
+    if (v[V_IN] > 7.5) {
+        v[V_OUT] = INFINITY;   /* a model bug: fmi2OK with a non-finite output */
+        return FMU_OK;
+    }
     if (v[V_IN] > 5.0) {
         fmu_log(ctx, FMU_WARNING, "logStatusWarning", "mock: in = %g > 5: step discarded",
                 v[V_IN]);
@@ -245,6 +250,20 @@ static void test_failed_step_leaves_the_old_values(void)
     fmi2FreeInstance(c);                                      /* s is freed with the instance */
 }
 
+static void test_non_finite_result_is_an_error(void)
+{
+    fmi2Component c = started();
+    double out;
+    CHECK(fmi2DoStep(c, 0.0, 0.1, fmi2False) == fmi2OK);
+    out = get_real(c, V_OUT);
+    CHECK(set_real(c, V_IN, 8.0) == fmi2OK);
+    CHECK(fmi2DoStep(c, 0.1, 0.1, fmi2False) == fmi2Error);
+    CHECK(strstr(last_message, "error state") != NULL);
+    CHECK(get_real(c, V_OUT) == out);                         /* not the model's inf */
+    CHECK(fmi2DoStep(c, 0.1, 0.1, fmi2False) == fmi2Error);   /* error state */
+    fmi2FreeInstance(c);
+}
+
 /* Every allocation of a whole session fails once in turn: never a crash, never a leak. */
 static void test_out_of_memory_everywhere(void)
 {
@@ -298,6 +317,7 @@ int main(void)
     test_variables_that_cannot_be_set();
     test_discarded_step();
     test_failed_step_leaves_the_old_values();
+    test_non_finite_result_is_an_error();
     test_out_of_memory_everywhere();
     CHECK(live_blocks == 0);
     CHECK(bad_format == 0);

@@ -240,17 +240,32 @@ static fmi2Status model_result(Instance *inst, FmuStatus st, const char *what)
     return to_fmi2(st);
 }
 
-/* A model call that fails (fmi2Error or worse) must not leave half-computed (possibly
- * non-finite) values behind: the values are saved before it and put back after a failure,
- * so what a master reads, or an FMU state copies, after an error is the last good data. */
+/* A model call that fails (fmi2Error or worse) must not leave half-computed values behind,
+ * and no call may hand a master a NaN or an infinity: the values are saved before each model
+ * call; after it, a non-finite value turns the call into a failure (logged, naming the
+ * variable), and after a failure the saved values are put back. So what a master reads, or an
+ * FMU state copies, is always the last good data. */
 static void values_save(Instance *inst)
 {
     memcpy(inst->candidate, inst->s.v, FMU_MODEL.nvars * sizeof(double));
 }
 
-static void values_restore_if_failed(Instance *inst, FmuStatus st)
+static FmuStatus values_check(Instance *inst, FmuStatus st, const char *what)
 {
+    unsigned k;
+    if (st < FMU_ERROR) {
+        for (k = 0; k < FMU_MODEL.nvars; k++) {
+            if (!isfinite(inst->s.v[k])) {
+                LOG_ERROR(inst, "%s: the model computed %s = %g, not a finite number (the "
+                                "parameters or inputs are beyond what it can compute)", what,
+                          FMU_MODEL.vars[k].name, inst->s.v[k]);
+                st = FMU_ERROR;
+                break;
+            }
+        }
+    }
     if (st >= FMU_ERROR) memcpy(inst->s.v, inst->candidate, FMU_MODEL.nvars * sizeof(double));
+    return st;
 }
 
 /* ------------------------------------------------------------------------------------ */
@@ -506,7 +521,7 @@ static fmi2Status initialize_model(Instance *inst)
     if (st >= fmi2Error) return st;
     values_save(inst);
     ms = FMU_MODEL.initialize(inst, inst->s.v, inst->s.model_state, inst->s.start_time);
-    values_restore_if_failed(inst, ms);
+    ms = values_check(inst, ms, "initialization");
     st = worst(st, to_fmi2(ms));
     if (st < fmi2Error) inst->s.dirty = 0;
     return st;
@@ -585,7 +600,7 @@ static fmi2Status refresh_outputs(Instance *inst, const char *fname)
             FmuStatus ms;
             values_save(inst);
             ms = FMU_MODEL.update_outputs(inst, inst->s.v, inst->s.model_state);
-            values_restore_if_failed(inst, ms);
+            ms = values_check(inst, ms, fname);
             st = to_fmi2(ms);
             if (st >= fmi2Error)
                 LOG_ERROR(inst, "%s: the outputs could not be updated from the inputs", fname);
@@ -1178,7 +1193,7 @@ FMI2_Export fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunication
     }
     values_save(inst);
     ms = FMU_MODEL.do_step(inst, inst->s.v, inst->s.model_state, t, h);
-    values_restore_if_failed(inst, ms);
+    ms = values_check(inst, ms, "fmi2DoStep");
     if (ms == FMU_DISCARD) {
         inst->s.state = ST_STEP_FAILED;
         LOG_WARNING(inst, "fmi2DoStep: the step from %g by %g was discarded by the model", t, h);
