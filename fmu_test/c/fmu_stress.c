@@ -278,6 +278,7 @@ typedef struct Case {
     fmi2CallbackFunctions cb;
     int counting;           /* our memory callbacks (else NULL ones: the FMU's fallback) */
     fmi2Component c;
+    fmi2Component peer;     /* sometimes a second instance: FMU states cross between them */
     fmi2FMUstate states[MAX_STATES];
     double t;               /* the driver's idea of the FMU's time */
     double weird;           /* share of odd values in the lifecycle part */
@@ -468,12 +469,14 @@ static void op_states(Case *k)
 {
     unsigned slot = below(&k->rng, MAX_STATES), what = below(&k->rng, 5);
     fmi2Status st;
+    /* a state made by one instance may be set into, serialized by or freed through another */
+    fmi2Component via = k->peer && chance(&k->rng, 0.25) ? k->peer : k->c;
     if (what == 0 || !k->states[slot]) {
-        op(k, "getFMUstate slot %u", slot);
-        CALL(k, api.get_state(k->c, &k->states[slot]));
+        op(k, "getFMUstate slot %u%s", slot, via == k->c ? "" : " (peer)");
+        CALL(k, api.get_state(via, &k->states[slot]));
     } else if (what == 1) {
-        op(k, "setFMUstate slot %u", slot);
-        CALL(k, api.set_state(k->c, k->states[slot]));
+        op(k, "setFMUstate slot %u%s", slot, via == k->c ? "" : " into the peer");
+        CALL(k, api.set_state(via, k->states[slot]));
         /* the time moved with the state: ask the FMU */
         {
             fmi2Real t;
@@ -482,14 +485,14 @@ static void op_states(Case *k)
             k->env.errors_logged = before;
         }
     } else if (what == 2) {
-        op(k, "freeFMUstate slot %u", slot);
-        CALL(k, api.free_state(k->c, &k->states[slot]));
+        op(k, "freeFMUstate slot %u%s", slot, via == k->c ? "" : " (peer)");
+        CALL(k, api.free_state(via, &k->states[slot]));
     } else {
         size_t n = 0;
         unsigned char *buf;
         fmi2FMUstate copy = NULL;
         op(k, "serialize slot %u%s", slot, what == 4 ? " (corrupted)" : "");
-        if (CALL(k, api.serialized_size(k->c, k->states[slot], &n)) != fmi2OK) return;
+        if (CALL(k, api.serialized_size(via, k->states[slot], &n)) != fmi2OK) return;
         buf = (unsigned char *)malloc(n);
         if (!buf) return;
         st = CALL(k, api.serialize(k->c, k->states[slot], (fmi2Byte *)buf, n));
@@ -660,6 +663,11 @@ static void run_case(Case *k, int verbose)
         fail(k, "valid instantiation returned NULL");
         return;
     }
+    if (chance(&k->rng, 0.3)) {
+        k->peer = api.instantiate("peer", fmi2CoSimulation, FMU_GUID, NULL, &k->cb, fmi2False,
+                                  fmi2False);
+        if (!k->peer) fail(k, "valid instantiation of a peer returned NULL");
+    }
     if (chance(&k->rng, 0.7)) {
         static const double weirdness[] = { 0.0, 0.02, 0.1, 0.3 };
         k->weird = weirdness[below(&k->rng, 4)];
@@ -716,8 +724,14 @@ static void run_case(Case *k, int verbose)
     }
     free_held_states(k);
     op(k, "final freeInstance");
+    if (k->peer && chance(&k->rng, 0.5)) {   /* either order */
+        api.free_instance(k->peer);
+        k->peer = NULL;
+    }
     api.free_instance(k->c);
     k->c = NULL;
+    if (k->peer) api.free_instance(k->peer);
+    k->peer = NULL;
     if (blocks_alive() != blocks_before)
         fail(k, "%ld blocks still allocated after fmi2FreeInstance",
              blocks_alive() - blocks_before);
