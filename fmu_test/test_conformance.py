@@ -20,7 +20,7 @@ import sys
 import threading
 import time
 import zipfile
-from ctypes import POINTER, byref, c_double, c_int, c_uint, c_void_p
+from ctypes import POINTER, byref, c_double, c_int, c_size_t, c_uint, c_void_p
 from pathlib import Path
 
 import pytest
@@ -284,7 +284,9 @@ def test_a_serialized_state_crosses_a_process_boundary(any_fmu, any_fmu_dir, tmp
 
 
 def test_a_state_of_another_fmu_is_refused(any_fmu, any_fmu_dir, slave):
-    """Every FMU has the same layer and serialization format: the header tells them apart."""
+    """Every FMU has the same layer and serialization format: the serialized header, and for
+    a live state the binary that made it, tell them apart (a state of another FMU given to
+    fmi2SetFMUstate would read past its arrays)."""
     start(slave)
     for other_name in ("RigidWheelSoil", "Tractor4WS", "Implement"):
         if other_name == any_fmu.stem:
@@ -293,6 +295,16 @@ def test_a_state_of_another_fmu_is_refused(any_fmu, any_fmu_dir, slave):
         try:
             start(other)
             data = state_bytes(other)
+            _, foreign = other.get_state()    # a live state of the other binary, as a pointer
+            size = c_size_t()
+            for call in (lambda: slave.set_state(foreign),
+                         lambda: status_of(slave.fmu.fmi2SerializedFMUstateSize, slave.c,
+                                           foreign, byref(size)),
+                         lambda: slave.free_state(foreign)):
+                slave.clear_log()
+                assert call() == ERROR
+                assert any("not an FMU state of this FMU" in m for m in slave.logged(ERROR))
+            assert other.free_state(foreign) == OK
         finally:
             other.free()
         slave.clear_log()

@@ -89,6 +89,8 @@ static const char *const CATEGORY_NAMES[N_CATEGORIES] = {
 /* The mutable data of an instance: what an FMU state copies and what Reset restores. */
 typedef struct Snapshot {
     uint32_t magic;
+    const FmuModelDef *model;   /* &FMU_MODEL of the binary that made it: every FMU of the
+                                 * project has this layer, a state of another is refused */
     int state;                  /* InstanceState */
     int dirty;                  /* inputs/parameters changed since outputs were computed */
     int stop_time_defined;
@@ -284,6 +286,7 @@ static int snapshot_alloc(const Instance *inst, Snapshot *s)
         return 0;
     }
     s->magic = SNAPSHOT_MAGIC;
+    s->model = &FMU_MODEL;
     return 1;
 }
 
@@ -843,7 +846,11 @@ static void free_snapshot(Snapshot *s)
     inst_free(owner, n);
 }
 
-static int is_snapshot(const void *p) { return p && ((const Snapshot *)p)->magic == SNAPSHOT_MAGIC; }
+static int is_snapshot(const void *p)
+{
+    return p && ((const Snapshot *)p)->magic == SNAPSHOT_MAGIC &&
+           ((const Snapshot *)p)->model == &FMU_MODEL;
+}
 
 /* Legal in every state but fatal. Reuses *FMUstate if it is one of ours. */
 FMI2_Export fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
@@ -1105,6 +1112,7 @@ FMI2_Export fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte s
     }
     if (FMU_MODEL.state_size) memcpy(s->model_state, ms, FMU_MODEL.state_size);
     tmp.magic = SNAPSHOT_MAGIC;
+    tmp.model = &FMU_MODEL;
     tmp.v = s->v;
     tmp.model_state = s->model_state;
     *s = tmp;
