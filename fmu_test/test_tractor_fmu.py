@@ -431,3 +431,17 @@ def test_polynomial_soil_must_rise_with_sinkage(tractor_fmu):
     _, v = s.get("tire.rr.sinkage", "tire.fl.sinkage")
     assert 0.0 < v["tire.rr.sinkage"] < 0.05 and 0.0 < v["tire.fl.sinkage"] < 0.05
     s.free()
+
+
+@pytest.mark.parametrize("name", ["vehicle.wheelbase", "vehicle.yawInertia", "vehicle.mass"])
+def test_denormal_size_is_refused_when_set(tractor_fmu, name):
+    """5e-324 passes "> 0" but overflows the equations of motion: refused at once, with a
+    reason, and the old value kept."""
+    s = Slave(tractor_fmu)
+    assert s.setup() == OK and s.enter_init() == OK
+    _, before = s.get(name)
+    assert s.set(**{name.replace(".", "__"): 5e-324}) == ERROR
+    assert any(name in m for m in s.logged(ERROR))
+    assert s.get(name)[1] == before
+    assert s.exit_init() == OK
+    s.free()

@@ -47,7 +47,10 @@ void tractor_default(TractorParams *p)
     p->slip_tolerance = 0.0;
 }
 
-static int positive(double x) { return isfinite(x) && x > 0.0; }
+/* A size, mass or ratio that must be positive. Denormal and tiny values pass "> 0" but
+ * overflow the equations of motion, so the floor is 1e-6 in SI units (1 mm is 1e-3). */
+#define TR_POSITIVE_MIN 1e-6
+static int positive(double x) { return isfinite(x) && x >= TR_POSITIVE_MIN; }
 
 const char *tractor_validate(const TractorParams *p)
 {
@@ -55,37 +58,37 @@ const char *tractor_validate(const TractorParams *p)
     const char *why;
     if (p->steering_mode != STEER_TWO_WHEEL && p->steering_mode != STEER_FOUR_WHEEL)
         return "steeringMode must be twoWheel (1) or fourWheel (2)";
-    if (!positive(p->mass)) return "vehicle.mass must be > 0";
-    if (!positive(p->yaw_inertia)) return "vehicle.yawInertia must be > 0";
-    if (!positive(p->wheelbase)) return "vehicle.wheelbase must be > 0";
+    if (!positive(p->mass)) return "vehicle.mass must be positive (>= 1e-6 in SI units)";
+    if (!positive(p->yaw_inertia)) return "vehicle.yawInertia must be positive (>= 1e-6 in SI units)";
+    if (!positive(p->wheelbase)) return "vehicle.wheelbase must be positive (>= 1e-6 in SI units)";
     if (!(isfinite(p->cg_ratio) && p->cg_ratio > 0.0 && p->cg_ratio < 1.0))
         return "vehicle.cgRatio must lie in (0, 1)";
     if (!(isfinite(p->cg_height) && p->cg_height >= 0.0)) return "vehicle.cgHeight must be >= 0";
-    if (!positive(p->tread_front)) return "vehicle.treadFront must be > 0";
-    if (!positive(p->tread_rear)) return "vehicle.treadRear must be > 0";
+    if (!positive(p->tread_front)) return "vehicle.treadFront must be positive (>= 1e-6 in SI units)";
+    if (!positive(p->tread_rear)) return "vehicle.treadRear must be positive (>= 1e-6 in SI units)";
     if (!(isfinite(p->roll_share_front) && p->roll_share_front >= 0.0
           && p->roll_share_front <= 1.0))
         return "vehicle.rollShareFront must lie in [0, 1]";
     if (!isfinite(p->pto_offset)) return "vehicle.ptoOffset must be finite";
     if (!isfinite(p->hitch_offset)) return "hitch.offset must be finite";
     if (!(isfinite(p->hitch_height) && p->hitch_height >= 0.0)) return "hitch.height must be >= 0";
-    if (!positive(p->front_radius)) return "tire.front.radius must be > 0";
-    if (!positive(p->front_width)) return "tire.front.width must be > 0";
-    if (!positive(p->rear_radius)) return "tire.rear.radius must be > 0";
-    if (!positive(p->rear_width)) return "tire.rear.width must be > 0";
-    if (!positive(p->lead_ratio)) return "driveline.leadRatio must be > 0";
+    if (!positive(p->front_radius)) return "tire.front.radius must be positive (>= 1e-6 in SI units)";
+    if (!positive(p->front_width)) return "tire.front.width must be positive (>= 1e-6 in SI units)";
+    if (!positive(p->rear_radius)) return "tire.rear.radius must be positive (>= 1e-6 in SI units)";
+    if (!positive(p->rear_width)) return "tire.rear.width must be positive (>= 1e-6 in SI units)";
+    if (!positive(p->lead_ratio)) return "driveline.leadRatio must be positive (>= 1e-6 in SI units)";
     if (p->differential != DIFF_EQUAL_THRUST && p->differential != DIFF_EQUAL_TORQUE)
         return "driveline.differential must be equalThrust (1) or equalTorque (2)";
-    if (!positive(p->steering_ratio)) return "steering.ratio must be > 0";
+    if (!positive(p->steering_ratio)) return "steering.ratio must be positive (>= 1e-6 in SI units)";
     if (!isfinite(p->rear_gain)) return "steering.rearGain must be finite";
-    if (!positive(p->phase_change_angle)) return "steering.phaseChangeAngle must be > 0";
-    if (!positive(p->steering_lock)) return "steering.lock must be > 0";
+    if (!positive(p->phase_change_angle)) return "steering.phaseChangeAngle must be positive (>= 1e-6 in SI units)";
+    if (!positive(p->steering_lock)) return "steering.lock must be positive (>= 1e-6 in SI units)";
     /* the soil must carry both tire sizes (one set of rules, shared with RigidWheelSoil) */
     why = soil_check(s, p->front_width, p->front_radius);
     if (why) return why;
     why = soil_check(s, p->rear_width, p->rear_radius);
     if (why) return why;
-    if (!positive(p->step_size)) return "solver.stepSize must be > 0";
+    if (!positive(p->step_size)) return "solver.stepSize must be positive (>= 1e-6 in SI units)";
     if (p->scheme != TRACTOR_SCHEME_PAPER && p->scheme != TRACTOR_SCHEME_CONSISTENT)
         return "solver.scheme must be paper (1) or consistent (2)";
     return NULL;
