@@ -23,15 +23,9 @@
 #include <unistd.h>
 
 #include "fmi2Functions.h"
+#include "c_test_util.h"
 
 #define DEG (3.14159265358979323846 / 180.0)
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 /* CPU time of this process: less disturbed than wall time by other jobs on a shared machine */
 static double cpu_s(void)

@@ -13,6 +13,7 @@
  */
 #define _POSIX_C_SOURCE 199309L
 #include "tractor.h"
+#include "c_test_util.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -24,21 +25,7 @@
 #define NCASE 4096
 #define REPS 5
 
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 static unsigned long long rng = 88172645463325252ULL;
-static double uniform(double lo, double hi)
-{
-    rng ^= rng << 13;
-    rng ^= rng >> 7;
-    rng ^= rng << 17;
-    return lo + (hi - lo) * (double)(rng >> 11) / 9007199254740992.0;
-}
 
 static volatile double sink;
 
@@ -66,9 +53,9 @@ static void bench_wheel(void)
     soil_default(&s);
     for (k = 0; k < NCASE; ++k) {
         WheelContact near;
-        W[k] = uniform(500.0, 15000.0);
-        slip[k] = uniform(-0.5, 0.9);
-        alpha[k] = uniform(-20.0, 20.0) * DEG;
+        W[k] = uniform(&rng, 500.0, 15000.0);
+        slip[k] = uniform(&rng, -0.5, 0.9);
+        alpha[k] = uniform(&rng, -20.0, 20.0) * DEG;
         wheel_contact(&g, &s, W[k], &cont[k]);
         wheel_contact(&g, &s, W[k] * 1.01, &near);
         th_near[k] = near.theta1;

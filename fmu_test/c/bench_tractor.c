@@ -8,16 +8,10 @@
  */
 #define _POSIX_C_SOURCE 199309L
 #include "tractor.h"
+#include "c_test_util.h"
 
 #include <stdio.h>
 #include <time.h>
-
-static double now_seconds(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 static void bench(int scheme, double h, int with_outputs)
 {
@@ -39,12 +33,12 @@ static void bench(int scheme, double h, int with_outputs)
     for (rep = 0; rep < 3; ++rep) {   /* best of three */
         tractor_init(&p, &in, &st, &out);
         evals = 0;
-        t0 = now_seconds();
+        t0 = now_s();
         for (k = 0; k < n; ++k) {
             tractor_step(&p, &in, &st, h, with_outputs ? &out : NULL);
             if (with_outputs) evals += out.wheel_evals;
         }
-        t1 = now_seconds();
+        t1 = now_s();
         if (t1 - t0 < best) best = t1 - t0;
     }
     tractor_outputs(&p, &in, &st, &out);

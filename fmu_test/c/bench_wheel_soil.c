@@ -8,6 +8,7 @@
  */
 #define _POSIX_C_SOURCE 199309L
 #include "wheel_soil.h"
+#include "c_test_util.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -18,31 +19,7 @@
 #define NCASE 4096
 #define NCALL 1000000
 
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 static unsigned long long rng = 88172645463325252ULL;
-static double uniform(double lo, double hi)
-{
-    rng ^= rng << 13;
-    rng ^= rng >> 7;
-    rng ^= rng << 17;
-    return lo + (hi - lo) * (double)(rng >> 11) / 9007199254740992.0;
-}
-
-static void soil_polynomial(SoilParams *s)
-{
-    static const double poly[7] = {2.75862229e+04, 5.51237368e+06, -1.12599035e+08,
-                                   1.78965459e+09, -1.63699381e+10, 7.75693338e+10,
-                                   -1.47354337e+11};
-    soil_default(s);
-    s->sinkage_model = SINKAGE_POLYNOMIAL;
-    memcpy(s->poly, poly, sizeof poly);
-}
 
 static volatile double sink;
 
@@ -81,9 +58,9 @@ int main(int argc, char **argv)
     soil_default(&s);
     soil_polynomial(&sp);
     for (k = 0; k < NCASE; ++k) {
-        W[k] = uniform(500.0, 15000.0);
-        slip[k] = uniform(-0.5, 0.9);
-        alpha[k] = uniform(-20.0, 20.0) * 3.14159265358979323846 / 180.0;
+        W[k] = uniform(&rng, 500.0, 15000.0);
+        slip[k] = uniform(&rng, -0.5, 0.9);
+        alpha[k] = uniform(&rng, -20.0, 20.0) * 3.14159265358979323846 / 180.0;
         wheel_contact(&g, &s, W[k], &cont[k]);
     }
     if (nodes > 0)

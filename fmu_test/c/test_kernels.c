@@ -4,7 +4,9 @@
  *
  *   build/test_kernels          exit status 0 when all checks pass
  */
+#define _POSIX_C_SOURCE 199309L   /* clock_gettime, in c_test_util.h */
 #include "numerics.h"
+#include "c_test_util.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -18,13 +20,6 @@ static void check(int ok, const char *what, double got, double want)
 }
 
 static unsigned long long rng = 0x9E3779B97F4A7C15ULL;
-static double uniform(double lo, double hi)
-{
-    rng ^= rng << 13;
-    rng ^= rng >> 7;
-    rng ^= rng << 17;
-    return lo + (hi - lo) * (double)(rng >> 11) / 9007199254740992.0;
-}
 
 int main(void)
 {
@@ -34,7 +29,7 @@ int main(void)
 
     for (k = 0; k < 2000000; ++k) {
         /* exponents spread over the whole range, dense near 0 where 1 - e matters */
-        double x = k % 2 ? uniform(-708.0, 0.0) : -exp(uniform(-40.0, 2.0));
+        double x = k % 2 ? uniform(&rng, -708.0, 0.0) : -exp(uniform(&rng, -40.0, 2.0));
         double got = exp_nonpositive(x), want = exp(x);
         double d = fabs(got - want) / want;
         if (d > worst_exp) { worst_exp = d; at_exp = x; }
@@ -50,7 +45,7 @@ int main(void)
           1.0 - exp_nonpositive(-40.0), 1.0);
 
     for (k = 0; k < 2000000; ++k) {
-        double y = k % 2 ? uniform(-0.8, 0.8) : uniform(-1e-3, 1e-3);
+        double y = k % 2 ? uniform(&rng, -0.8, 0.8) : uniform(&rng, -1e-3, 1e-3);
         double ds, dc;
         sincos_short(y, &s, &c);
         ds = fabs(s - sin(y)) / fmax(fabs(sin(y)), 1e-300);

@@ -6,8 +6,10 @@
  *   ./test_wheel_soil /work/shared/reference/wheel_reference.csv
  *
  * Prints every check; exits non-zero if any fails. */
+#define _POSIX_C_SOURCE 199309L   /* clock_gettime, in c_test_util.h */
 #include "wheel_soil.h"
 #include "numerics.h"
+#include "c_test_util.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -258,18 +260,6 @@ static double compare_rules(const WheelGeom *g, const SoilParams *s, int nodes, 
             }
     }
     return maxdev;
-}
-
-/* a plausible 6th-order p(Z) [Pa]: least-squares fit of the default Bekker law over
- * Z = 3..150 mm (numpy polyfit), rising over that range and turning down beyond it */
-static void soil_polynomial(SoilParams *s)
-{
-    static const double poly[7] = {2.75862229e+04, 5.51237368e+06, -1.12599035e+08,
-                                   1.78965459e+09, -1.63699381e+10, 7.75693338e+10,
-                                   -1.47354337e+11};
-    soil_default(s);
-    s->sinkage_model = SINKAGE_POLYNOMIAL;
-    memcpy(s->poly, poly, sizeof poly);
 }
 
 static void test_quadrature(void)

@@ -1,0 +1,43 @@
+/* Small helpers shared by the C tests and benchmarks of fmu_test/c: a monotonic clock, a
+ * reproducible pseudo-random generator and the test soil with a polynomial pressure law.
+ * Header-only (static inline, so a file that uses only some of them compiles cleanly);
+ * a file that calls now_s() defines _POSIX_C_SOURCE before its first #include. */
+#ifndef C_TEST_UTIL_H
+#define C_TEST_UTIL_H
+
+#include <string.h>
+#include <time.h>
+
+#include "soil.h"
+
+/* seconds on the monotonic clock */
+static inline double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* xorshift64: uniform in [lo, hi), reproducible from the seed in *state */
+static inline double uniform(unsigned long long *state, double lo, double hi)
+{
+    *state ^= *state << 13;
+    *state ^= *state >> 7;
+    *state ^= *state << 17;
+    return lo + (hi - lo) * (double)(*state >> 11) / 9007199254740992.0;
+}
+
+/* The default soil with a plausible 6th-order p(Z) [Pa]: a least-squares fit of the default
+ * Bekker law over Z = 3..150 mm (numpy polyfit), rising over that range and turning down
+ * beyond it (the sinkage solve must take the first crossing). */
+static inline void soil_polynomial(SoilParams *s)
+{
+    static const double poly[7] = {2.75862229e+04, 5.51237368e+06, -1.12599035e+08,
+                                   1.78965459e+09, -1.63699381e+10, 7.75693338e+10,
+                                   -1.47354337e+11};
+    soil_default(s);
+    s->sinkage_model = SINKAGE_POLYNOMIAL;
+    memcpy(s->poly, poly, sizeof poly);
+}
+
+#endif
