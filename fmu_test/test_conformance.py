@@ -126,6 +126,37 @@ def slave(any_fmu, any_fmu_dir):
 
 # ---- capability flags and exports ---------------------------------------------------------
 
+# A typical run of each FMU, for comparisons between builds.
+TYPICAL_START = {
+    "Tractor4WS": {"steeringWheelAngle": math.radians(-250.0), "nominalSpeed": 1.5},
+    "RigidWheelSoil": {"normalLoad": 6000.0, "slip": 0.25, "sideSlipAngle": math.radians(4.0)},
+    "Implement": {"hitch.velocityX": -0.8, "hitch.velocityY": 0.1},
+}
+
+
+def test_the_source_fmu_compiles_through_fmpy_and_gives_identical_outputs(any_fmu, tmp_path):
+    """Binaries removed, the FMU's own sources/ (listed in <SourceFiles>) rebuilt by fmpy's
+    build_platform_binary: a source FMU for any platform. Outputs equal the shipped binary's."""
+    import shutil
+
+    import numpy as np
+    from fmpy import extract, simulate_fmu
+    from fmpy.build import build_platform_binary
+
+    src_dir = tmp_path / "source_fmu"
+    extract(str(any_fmu), str(src_dir))
+    shutil.rmtree(src_dir / "binaries")
+    (tmp_path / "cmake").mkdir()
+    build_platform_binary(str(src_dir), build_dir=str(tmp_path / "cmake"))
+    assert (src_dir / "binaries" / "linux64" / f"{any_fmu.stem}.so").is_file()
+    start = TYPICAL_START[any_fmu.stem]
+    a = simulate_fmu(str(any_fmu), start_values=start, stop_time=1.0, output_interval=0.05)
+    b = simulate_fmu(str(src_dir), start_values=start, stop_time=1.0, output_interval=0.05)
+    assert a.dtype.names == b.dtype.names and len(a.dtype.names) > 1
+    for name in a.dtype.names:
+        np.testing.assert_allclose(b[name], a[name], rtol=1e-12, atol=1e-12, err_msg=name)
+
+
 def test_capability_flags_are_set_and_true(any_fmu):
     with zipfile.ZipFile(any_fmu) as z:
         xml = z.read("modelDescription.xml").decode()

@@ -94,22 +94,6 @@ def test_only_fmi2_functions_are_exported(rigid_wheel_fmu, unzipdir):
         assert required in symbols
 
 
-def test_source_fmu_compiles_and_gives_identical_outputs(rigid_wheel_fmu, tmp_path):
-    from fmpy.build import build_platform_binary
-    src_dir = tmp_path / "source_fmu"
-    extract(str(rigid_wheel_fmu), str(src_dir))
-    shutil.rmtree(src_dir / "binaries")
-    (tmp_path / "cmake").mkdir()
-    build_platform_binary(str(src_dir), build_dir=str(tmp_path / "cmake"))
-    assert (src_dir / "binaries" / "linux64" / "RigidWheelSoil.so").is_file()
-    inputs = dict(normalLoad=6000.0, slip=0.25, sideSlipAngle=math.radians(4.0))
-    a = simulate_fmu(str(rigid_wheel_fmu), start_values=inputs, stop_time=0.2,
-                     output_interval=0.1)
-    b = simulate_fmu(str(src_dir), start_values=inputs, stop_time=0.2, output_interval=0.1)
-    for name in OUTPUTS:
-        np.testing.assert_allclose(b[name], a[name], rtol=1e-12, atol=1e-12, err_msg=name)
-
-
 # ---- simulation with fmpy -------------------------------------------------------------
 
 def test_simulate_fmu_outputs_follow_a_slip_ramp(rigid_wheel_fmu):
