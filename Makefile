@@ -8,7 +8,7 @@ BUILD   := build
 JOBS    ?= 2
 MAKEFLAGS += --no-print-directory
 
-.PHONY: all fmus run test bench sanitize sanitize-test fuzz valgrind clean distclean
+.PHONY: all fmus run test paper bench sanitize sanitize-test fuzz valgrind clean distclean
 
 all: $(STAMP)
 	@test -f $(BUILD)/CMakeCache.txt || \
@@ -31,6 +31,10 @@ run: all
 
 test: all
 	$(PY) -m pytest fmu_test
+
+# The paper's section 5 (Figs. 11a-c, 12) as PNG + CSV into out/paper (docs/paper_reproduction.md).
+paper: all
+	$(PY) scripts/reproduce_paper.py all --out out/paper
 
 # Performance figures (not a test): the FMU through a C driver (on the FMU extracted to
 # build/bench/) and through fmpy, wheel and slip-solve costs, accuracy against fine numerics,
