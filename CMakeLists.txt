@@ -149,6 +149,12 @@ if(TARGET bench_fmu_driver)
   target_include_directories(bench_fmu_driver PRIVATE ${FMI2_INCLUDE_DIR})
   target_link_libraries(bench_fmu_driver PRIVATE ${CMAKE_DL_LIBS})
 endif()
+# The defaults check compiles the Tractor4WS XML's generated table and the model's mapping.
+if(TARGET test_defaults)
+  target_include_directories(test_defaults PRIVATE ${SRC}/fmi2 ${SRC}/models/common
+    ${SRC}/models/Tractor4WS ${CMAKE_CURRENT_BINARY_DIR}/generated/Tractor4WS)
+  add_dependencies(test_defaults Tractor4WS)
+endif()
 # The FMI layer's own test compiles fmu_framework.c against a mock model.
 if(TARGET test_fmi_framework)
   target_include_directories(test_fmi_framework PRIVATE ${FMI2_INCLUDE_DIR} ${SRC}/fmi2)

@@ -15,43 +15,13 @@
 #include "Tractor4WS_vars.h"
 #include "fmu_model.h"
 #include "tractor.h"
-#include "soil_values.h"
+#include "tractor_values.h"
 
 /* The model's working data: POD, copied and serialized verbatim by the FMI layer. */
 typedef struct ModelState {
     TractorState tractor;
     unsigned logged;        /* TR_* bits whose episode has been logged and not yet ended */
 } ModelState;
-
-static void params_from(const double *v, TractorParams *p)
-{
-    tractor_default(p);   /* what the XML does not set (the numerics' controls) keeps its default */
-    p->steering_mode = (int)v[VR_steeringMode];
-    p->mass = v[VR_vehicle_mass];
-    p->yaw_inertia = v[VR_vehicle_yawInertia];
-    p->wheelbase = v[VR_vehicle_wheelbase];
-    p->cg_ratio = v[VR_vehicle_cgRatio];
-    p->cg_height = v[VR_vehicle_cgHeight];
-    p->tread_front = v[VR_vehicle_treadFront];
-    p->tread_rear = v[VR_vehicle_treadRear];
-    p->roll_share_front = v[VR_vehicle_rollShareFront];
-    p->pto_offset = v[VR_vehicle_ptoOffset];
-    p->hitch_offset = v[VR_hitch_offset];
-    p->hitch_height = v[VR_hitch_height];
-    p->front_radius = v[VR_tire_front_radius];
-    p->front_width = v[VR_tire_front_width];
-    p->rear_radius = v[VR_tire_rear_radius];
-    p->rear_width = v[VR_tire_rear_width];
-    p->lead_ratio = v[VR_driveline_leadRatio];
-    p->differential = (int)v[VR_driveline_differential];
-    p->steering_ratio = v[VR_steering_ratio];
-    p->rear_gain = v[VR_steering_rearGain];
-    p->phase_change_angle = v[VR_steering_phaseChangeAngle];
-    p->steering_lock = v[VR_steering_lock];
-    soil_from_values(v, &p->soil);
-    p->step_size = v[VR_solver_stepSize];
-    p->scheme = (int)v[VR_solver_scheme];
-}
 
 static void inputs_from(const double *v, TractorInputs *in)
 {
