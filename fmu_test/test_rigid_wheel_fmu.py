@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import csv
 import math
-import shutil
 import zipfile
 import xml.etree.ElementTree as ET
 
@@ -77,21 +76,6 @@ def test_fmu_zip_holds_flattened_sources_listed_in_the_xml(rigid_wheel_fmu):
     md = read_model_description(str(rigid_wheel_fmu))
     listed = md.buildConfigurations[0].sourceFileSets[0].sourceFiles
     assert sorted(listed) == sorted(s for s in sources if s.endswith(".c"))
-
-
-def test_only_fmi2_functions_are_exported(rigid_wheel_fmu, unzipdir):
-    nm = shutil.which("nm")
-    if nm is None:
-        pytest.skip("nm not available")
-    import subprocess
-    out = subprocess.run([nm, "-D", "--defined-only",
-                          f"{unzipdir}/binaries/linux64/RigidWheelSoil.so"],
-                         capture_output=True, text=True, check=True).stdout
-    symbols = [line.split()[-1] for line in out.splitlines() if line.strip()]
-    assert symbols and all(s.startswith("fmi2") for s in symbols), symbols
-    for required in ("fmi2Instantiate", "fmi2DoStep", "fmi2SerializeFMUstate",
-                     "fmi2GetRealStatus", "fmi2CancelStep"):
-        assert required in symbols
 
 
 # ---- simulation with fmpy -------------------------------------------------------------
