@@ -23,7 +23,7 @@ import pytest
 
 from t4ws import system as system_sim
 from fmu_slave import OK, WARNING, Slave
-from t4ws import container, paths, soils, ssp
+from t4ws import container, master, paths, soils, ssp
 from t4ws.simulate import steady_turn
 
 AGREE = 1e-9
@@ -59,7 +59,8 @@ def _columns():
 
 
 def run_container(fmu, case: system_sim.SystemCase, start=None):
-    """The container driven like system_sim's master drives the two FMUs (its time points)."""
+    """The container driven like the Jacobi master (t4ws.master) drives the two FMUs (its time
+    points)."""
     cols = _columns()
     s = Slave(fmu, logging_on=False)
     try:
@@ -70,7 +71,7 @@ def run_container(fmu, case: system_sim.SystemCase, start=None):
         names = list(cols.values())
         rows = [s.get(*names)[1]]
         for k in range(case.steps):
-            t, t_next = system_sim._time_point(k, case.step), system_sim._time_point(k + 1, case.step)
+            t, t_next = master.time_point(k, case.step), master.time_point(k + 1, case.step)
             assert s.do_step(t, t_next - t) == OK, s.messages[-3:]
             rows.append(s.get(*names)[1])
         assert s.terminate() == OK

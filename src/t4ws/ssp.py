@@ -56,7 +56,7 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from . import paths, soils
+from . import master, paths, soils
 
 SSD_NS = "http://ssp-standard.org/SSP1/SystemStructureDescription"
 SSC_NS = soils.SSC_NS
@@ -279,43 +279,6 @@ def start_values(system: System, start: Mapping[str, Any] | None = None) -> dict
 
 # --------------------------------------------------------------------------- run: the Jacobi master
 
-class _Slave:
-    def __init__(self, name: str, fmu_path: str, reads: Sequence[str]):
-        from fmpy.fmi2 import FMU2Slave
-        from .simulate import keep_fmpy_logger_valid, load_fmu
-
-        keep_fmpy_logger_valid()          # fmpy's default callbacks log through its proxy
-        loaded = load_fmu(fmu_path)
-        md = loaded.model_description
-        self.vars = loaded.variables
-        self.reads = list(reads)
-        self.read_vrs = [self.vars[n].valueReference for n in self.reads]
-        self.fmu = FMU2Slave(guid=md.guid, unzipDirectory=loaded.unzipdir,
-                             modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
-        self.fmu.instantiate(loggingOn=False)
-        self.pending: dict[int, float] = {}
-        self.out: dict[str, float] = {}
-
-    def set(self, values: Mapping[str, Any]) -> None:
-        for name, value in values.items():
-            var = self.vars[name]
-            if var.type == "Boolean":
-                self.fmu.setBoolean([var.valueReference], [bool(value)])
-            elif var.type in ("Integer", "Enumeration"):
-                self.fmu.setInteger([var.valueReference], [int(value)])
-            else:
-                self.fmu.setReal([var.valueReference], [float(value)])
-
-    def flush(self) -> None:
-        if self.pending:
-            vrs = list(self.pending)
-            self.fmu.setReal(vrs, [self.pending[v] for v in vrs])
-            self.pending.clear()
-
-    def read(self) -> None:
-        self.out.update(zip(self.reads, self.fmu.getReal(self.read_vrs)))
-
-
 #: The data flows ``run`` knows.
 ORDERS = ("master", "fmpy-ssp", "fmucontainer")
 
@@ -345,100 +308,88 @@ def run(path: str | os.PathLike = SSP_PATH, stop_time: float | None = None,
     links = [(s, n, e, k) for s, n, e, k in system.connections if s is not None and e is not None]
     sys_links = [(s, n, e, k) for s, n, e, k in system.connections if s is None and e is not None]
     workdir = tempfile.mkdtemp(prefix="t4ws_ssp_")
-    slaves: dict[str, _Slave] = {}
+    slaves: dict[str, master.Slave] = {}
     try:
         with zipfile.ZipFile(path) as z:
             for c, comp in system.components.items():
                 fmu = z.extract(comp.source, workdir)
                 reads = sorted(set(comp.inputs + comp.outputs) | set((record or {}).get(c, ())))
                 reads = [r for r in reads if r not in _non_real(comp, z, workdir)]
-                slaves[c] = _Slave(c, fmu, reads)
+                slaves[c] = master.Slave(c, fmu, reads)
         for c, sl in slaves.items():
             sl.set(values[c])
-
-        def transfer() -> None:
-            for s, n, e, k in links:
-                slaves[e].pending[slaves[e].vars[k].valueReference] = slaves[s].out[n]
-
-        if order == "fmucontainer":
-            done: set[str] = set()
-            for c, sl in slaves.items():
-                for s, n, e, k in links:
-                    if e == c and s in done:
-                        sl.pending[sl.vars[k].valueReference] = slaves[s].out[n]
-                sl.flush()
-                sl.fmu.setupExperiment(startTime=system.start_time)
-                sl.fmu.enterInitializationMode()
-                sl.fmu.exitInitializationMode()
-                sl.read()
-                done.add(c)
+        if order == "master":
+            rows = master.run_jacobi(slaves, links, system.start_time,
+                                     _steps(stop_time, system.start_time, step), step, _row)
+        elif order == "fmucontainer":
+            rows = _run_as_container(slaves, links, system.start_time,
+                                     _steps(stop_time, system.start_time, step), step)
         else:
-            for sl in slaves.values():
-                sl.fmu.setupExperiment(startTime=system.start_time)
-                sl.fmu.enterInitializationMode()
-                sl.read()
-        if order == "fmucontainer":
-            rows_init = _row(system.start_time, slaves)
-            transfer()
-        elif order == "master":
-            for _ in range(len(slaves)):
-                for sl in slaves.values():
-                    sl.flush()
-                    sl.read()
-                transfer()
-            for sl in slaves.values():
-                sl.flush()
-                sl.fmu.exitInitializationMode()
-                sl.read()
-            transfer()
-        else:   # fmpy.ssp: every connected input, the system's too, is 0.0 in the first step
-            for sl in slaves.values():
-                sl.fmu.exitInitializationMode()
-            for s, n, e, k in links + sys_links:
-                slaves[e].pending[slaves[e].vars[k].valueReference] = 0.0
-        rows: list[dict[str, float]] = []
-        if order in ("master", "fmucontainer"):
-            rows.append(_row(system.start_time, slaves) if order == "master" else rows_init)
-            n_steps = round((stop_time - system.start_time) / step)
-            if not math.isclose(n_steps * step, stop_time - system.start_time, rel_tol=1e-9):
-                raise ValueError(f"{stop_time - system.start_time} s is not a whole number of steps of {step} s")
-            ns = round(step * 1e9)
-            t0 = round(system.start_time * 1e9)
-            for k in range(n_steps):
-                t, t_next = (t0 + k * ns) / 1e9, (t0 + (k + 1) * ns) / 1e9
-                h = t_next - t if order == "master" else step
-                for sl in slaves.values():
-                    sl.flush()
-                    sl.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
-                    sl.read()
-                transfer()
-                rows.append(_row(t_next, slaves))
-        else:
-            t = system.start_time
-            while t < stop_time:
-                for sl in slaves.values():
-                    sl.flush()
-                    sl.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=step)
-                    sl.read()
-                transfer()
-                row = _row(t, slaves)
-                for s, n, e, k in links:          # fmpy records an input connector after the
-                    row[f"{e}.{k}"] = slaves[s].out[n]       # exchange: the next step's value
-                for s, n, e, k in sys_links:     # the system inputs reach the FMU a step late
-                    slaves[e].pending[slaves[e].vars[k].valueReference] = values[e][k]
-                    row[f"{e}.{k}"] = values[e][k]
-                rows.append(row)
-                t += step
-        for sl in slaves.values():
-            sl.fmu.terminate()
+            rows = _run_as_fmpy_ssp(slaves, links, sys_links, values, system.start_time,
+                                    stop_time, step)
     finally:
-        for sl in slaves.values():
-            try:
-                sl.fmu.freeInstance()
-            except Exception:  # noqa: BLE001 - an instance that failed to instantiate
-                pass
+        master.free(slaves)
         shutil.rmtree(workdir, ignore_errors=True)
-    return {key: np.array([r[key] for r in rows], dtype=float) for key in rows[0]}
+    return master.columns(rows)
+
+
+def _steps(stop_time: float, start_time: float, step: float) -> int:
+    n = round((stop_time - start_time) / step)
+    if not math.isclose(n * step, stop_time - start_time, rel_tol=1e-9):
+        raise ValueError(f"{stop_time - start_time} s is not a whole number of steps of {step} s")
+    return n
+
+
+def _run_as_container(slaves: Mapping[str, master.Slave], links, start_time: float, steps: int,
+                      step: float) -> list[dict[str, float]]:
+    """order="fmucontainer" (``run``'s docstring): initialized one after the other, each with
+    the outputs of those before it; the row at the start read before the exchange; then the
+    Jacobi steps of exactly ``step``."""
+    done: set[str] = set()
+    for c, sl in slaves.items():
+        for s, n, e, k in links:
+            if e == c and s in done:
+                sl.pending[sl.vr(k)] = slaves[s].out[n]
+        sl.flush()
+        sl.fmu.setupExperiment(startTime=start_time)
+        sl.fmu.enterInitializationMode()
+        sl.fmu.exitInitializationMode()
+        sl.read()
+        done.add(c)
+    rows = [_row(start_time, slaves)]
+    master.transfer(slaves, links)
+    rows += master.fixed_steps(slaves, links, start_time, steps, step, _row, exact_step=True)
+    master.terminate(slaves)
+    return rows
+
+
+def _run_as_fmpy_ssp(slaves: Mapping[str, master.Slave], links, sys_links, values,
+                     start_time: float, stop_time: float, step: float) -> list[dict[str, float]]:
+    """order="fmpy-ssp" (the module docstring): no initial exchange, every connected input
+    (the system's too) 0.0 in the first step; accumulated time; the row labelled t holds the
+    outputs after the step from t."""
+    for sl in slaves.values():
+        sl.fmu.setupExperiment(startTime=start_time)
+        sl.fmu.enterInitializationMode()
+        sl.read()
+    for sl in slaves.values():
+        sl.fmu.exitInitializationMode()
+    for s, n, e, k in links + sys_links:
+        slaves[e].pending[slaves[e].vr(k)] = 0.0
+    rows = []
+    t = start_time
+    while t < stop_time:
+        master.step_all(slaves, links, t, step)
+        row = _row(t, slaves)
+        for s, n, e, k in links:          # fmpy records an input connector after the
+            row[f"{e}.{k}"] = slaves[s].out[n]       # exchange: the next step's value
+        for s, n, e, k in sys_links:     # the system inputs reach the FMU a step late
+            slaves[e].pending[slaves[e].vr(k)] = values[e][k]
+            row[f"{e}.{k}"] = values[e][k]
+        rows.append(row)
+        t += step
+    master.terminate(slaves)
+    return rows
 
 
 def _non_real(comp: Component, z: zipfile.ZipFile, workdir: str) -> set[str]:
@@ -448,7 +399,7 @@ def _non_real(comp: Component, z: zipfile.ZipFile, workdir: str) -> set[str]:
     return {v.name for v in md.modelVariables if v.type != "Real"}
 
 
-def _row(t: float, slaves: Mapping[str, _Slave]) -> dict[str, float]:
+def _row(t: float, slaves: Mapping[str, master.Slave]) -> dict[str, float]:
     row = {"time": t}
     for c, sl in slaves.items():
         for name in sl.reads:
@@ -468,45 +419,26 @@ def run_libcosim(path: str | os.PathLike = SSP_PATH, stop_time: float | None = N
     from libcosimpy.CosimEnums import CosimVariableType
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
-    from libcosimpy.CosimObserver import CosimObserver
 
     system = read_system(path)
     stop_time = float(stop_time if stop_time is not None else system.stop_time)
     step = float(step if step is not None else system.step_size)
     log_output_level(CosimLogLevel[log_level])
-    execution = CosimExecution.from_ssp_file(str(path), step_size=round(step * 1e9))
-    index = {info.name.decode(): info.index for info in execution.slave_infos()}
-    variables = {c: {v.name.decode(): v for v in execution.slave_variables(index[c])} for c in index}
+    values: dict[str, dict[str, Any]] = {}
     for name, value in (start or {}).items():
         comp, _, var_name = name.partition(".")
-        if comp not in index or var_name not in variables[comp]:
-            raise KeyError(f"{name!r}: no such '<component>.<variable>' in {path}")
-        var = variables[comp][var_name]
-        if var.type == CosimVariableType.BOOLEAN.value:
-            ok = execution.boolean_initial_value(index[comp], var.reference, bool(value))
-        elif var.type == CosimVariableType.INTEGER.value:
-            ok = execution.integer_initial_value(index[comp], var.reference, int(value))
-        else:
-            ok = execution.real_initial_value(index[comp], var.reference, float(value))
-        if not ok:
-            raise RuntimeError(f"libcosim: cannot set the initial value of {name}")
-    observer = CosimObserver.create_last_value()
-    execution.add_observer(observer)
-    names = {c: [n for n in comp.inputs + comp.outputs
-                 if variables[c][n].type == CosimVariableType.REAL.value]
-             for c, comp in system.components.items()}
-    refs = {c: [variables[c][n].reference for n in names[c]] for c in names}
-    rows = []
-    for _ in range(round((stop_time - system.start_time) / step)):
-        if not execution.step(1):
-            raise RuntimeError(f"libcosim: step failed: {execution.status()}")
-        row = {"time": execution.status().current_time * 1e-9}
-        for c in names:
-            for n, v in zip(names[c], observer.last_real_values(index[c], refs[c])):
-                row[f"{c}.{n}"] = v
-        rows.append(row)
+        values.setdefault(comp, {})[var_name] = value
+
+    def real_connectors(variables):
+        return {c: [n for n in comp.inputs + comp.outputs
+                    if variables[c][n].type == CosimVariableType.REAL.value]
+                for c, comp in system.components.items()}
+
+    execution = CosimExecution.from_ssp_file(str(path), step_size=round(step * 1e9))
+    result = master.run_libcosim(execution, values, real_connectors,
+                                 round((stop_time - system.start_time) / step))
     del execution
-    return {key: np.array([r[key] for r in rows], dtype=float) for key in rows[0]}
+    return result
 
 
 # --------------------------------------------------------------------------- run: fmpy's SSP simulation

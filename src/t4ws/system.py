@@ -15,16 +15,8 @@ Masters
 
 Coupling algorithm, both masters: fixed communication step h (0.01 s by default, the
 tractor's solver.stepSize), **Jacobi**. This is libcosim's fixed-step algorithm, and the fmpy
-master copies its data flow exactly so the two agree to rounding (in practice bit for bit):
-
-1. instantiate, set the case's start values, setupExperiment (no stop time),
-   enterInitializationMode; read all outputs;
-2. as many rounds as there are FMUs (2): set the pending inputs, read all outputs, transfer
-   outputs to pending inputs (this propagates the initial hitch velocity to the implement
-   and the implement's initial force to the tractor);
-3. set the pending inputs, exitInitializationMode, read outputs, transfer;
-4. each step, for every FMU: set its pending inputs, doStep(t, h), read its outputs; then
-   transfer all outputs to the pending inputs of the next step.
+master (t4ws.master.run_jacobi, which t4ws.ssp runs too; its docstring lists the steps) copies
+its data flow exactly so the two agree to rounding (in practice bit for bit).
 
 Outputs are read right after each doStep, before the new inputs arrive, so a direct
 feed-through FMU (the implement: force = f(velocity)) delays the signal by one more step:
@@ -51,8 +43,8 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from . import paths
-from .simulate import load_fmu
+from . import master, paths
+from .simulate import load_fmu  # noqa: F401 - t4ws.system.load_fmu, used by the tests
 
 REPO_ROOT = paths.REPO_ROOT
 OSP_CONFIG = REPO_ROOT / "systems" / "TractorImplement" / "OspSystemStructure.xml"
@@ -124,113 +116,29 @@ def fmu_paths() -> dict[str, Path]:
 
 # --------------------------------------------------------------------------- fmpy master
 
-class _FmpySlave:
-    """One FMU instance plus libcosim-like caches: outputs read after each call, inputs pending."""
-
-    def __init__(self, name: str, fmu_path: Path):
-        from fmpy.fmi2 import FMU2Slave
-
-        loaded = load_fmu(fmu_path)          # extracted once per process
-        md = loaded.model_description
-        self.name = name
-        self.vars = loaded.variables
-        self.fmu = FMU2Slave(guid=md.guid, unzipDirectory=loaded.unzipdir,
-                             modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
-        self.fmu.instantiate(loggingOn=False)
-        self.pending: dict[int, float] = {}    # input vr -> value to set before the next call
-        self.outputs: dict[str, float] = {}    # last values read
-
-    def vr(self, name: str) -> int:
-        return self.vars[name].valueReference
-
-    def set_start_values(self, values: Mapping[str, Any]) -> None:
-        for name, value in values.items():
-            var = self.vars[name]
-            if var.type == "Boolean":
-                self.fmu.setBoolean([var.valueReference], [bool(value)])
-            elif var.type in ("Integer", "Enumeration"):
-                self.fmu.setInteger([var.valueReference], [int(value)])
-            else:
-                self.fmu.setReal([var.valueReference], [float(value)])
-
-    def flush_inputs(self) -> None:
-        if self.pending:
-            vrs = list(self.pending)
-            self.fmu.setReal(vrs, [self.pending[v] for v in vrs])
-            self.pending.clear()
-
-    def read(self, names: Sequence[str]) -> None:
-        values = self.fmu.getReal([self.vr(n) for n in names])
-        self.outputs.update(zip(names, values))
-
-
-def _transfer(slaves: Mapping[str, _FmpySlave]) -> None:
-    for src, out, dst, inp in CONNECTIONS:
-        slaves[dst].pending[slaves[dst].vr(inp)] = slaves[src].outputs[out]
-
-
 def run_fmpy(case: SystemCase, fmus: Mapping[str, Path] | None = None) -> dict[str, np.ndarray]:
-    """Run ``case`` with the fmpy Jacobi master (module docstring); columns '<slave>.<var>'."""
+    """Run ``case`` with the fmpy Jacobi master (module docstring, t4ws.master); columns
+    '<slave>.<var>'."""
     fmus = fmus or fmu_paths()
-    slaves: dict[str, _FmpySlave] = {}
+    slaves: dict[str, master.Slave] = {}
     reads = {s: sorted(set(RECORD[s]) | {c[1] for c in CONNECTIONS if c[0] == s}) for s in SLAVES}
     try:
         for s in SLAVES:
-            slaves[s] = _FmpySlave(s, Path(fmus[s]))
+            slaves[s] = master.Slave(s, Path(fmus[s]), reads[s])
         for s, values in case.start_values().items():
-            slaves[s].set_start_values(values)
-        for sl in slaves.values():
-            sl.fmu.setupExperiment(startTime=0.0)
-            sl.fmu.enterInitializationMode()
-            sl.read(reads[sl.name])
-        for _ in range(len(slaves)):            # propagate initial values, as libcosim does
-            for sl in slaves.values():
-                sl.flush_inputs()
-                sl.read(reads[sl.name])
-            _transfer(slaves)
-        for sl in slaves.values():
-            sl.flush_inputs()
-            sl.fmu.exitInitializationMode()
-            sl.read(reads[sl.name])
-        _transfer(slaves)
-
-        rows = [_row(0.0, slaves)]
-        for k in range(case.steps):
-            t, t_next = _time_point(k, case.step), _time_point(k + 1, case.step)
-            for sl in slaves.values():
-                sl.flush_inputs()
-                sl.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=t_next - t)
-                sl.read(reads[sl.name])
-            _transfer(slaves)
-            rows.append(_row(t_next, slaves))
-        for sl in slaves.values():
-            sl.fmu.terminate()
+            slaves[s].set(values)
+        rows = master.run_jacobi(slaves, CONNECTIONS, 0.0, case.steps, case.step, _row)
     finally:
-        for sl in slaves.values():
-            try:
-                sl.fmu.freeInstance()
-            except Exception:  # an instance that failed to instantiate
-                pass
-    return _columns(rows)
+        master.free(slaves)
+    return master.columns(rows)
 
 
-def _time_point(k: int, step: float) -> float:
-    """Time of communication point k as libcosim computes it: an exact count of nanoseconds
-    converted to seconds (the step passed to doStep is the difference of two such points, so
-    it may differ from ``step`` in the last bit, as in libcosim)."""
-    return (k * round(step * 1e9)) / 1e9
-
-
-def _row(t: float, slaves: Mapping[str, _FmpySlave]) -> dict[str, float]:
+def _row(t: float, slaves: Mapping[str, master.Slave]) -> dict[str, float]:
     row = {"time": t}
     for s in SLAVES:
         for name in RECORD[s]:
-            row[f"{s}.{name}"] = slaves[s].outputs[name]
+            row[f"{s}.{name}"] = slaves[s].out[name]
     return row
-
-
-def _columns(rows: Sequence[Mapping[str, float]]) -> dict[str, np.ndarray]:
-    return {key: np.array([r[key] for r in rows], dtype=float) for key in rows[0]}
 
 
 # --------------------------------------------------------------------------- libcosim master
@@ -264,10 +172,8 @@ def osp_config_for(case: SystemCase, fmus: Mapping[str, Path] | None, workdir: s
 def run_libcosim(case: SystemCase, fmus: Mapping[str, Path] | None = None,
                  log_level: str = "ERROR") -> dict[str, np.ndarray]:
     """Run ``case`` with libcosim's fixed-step master from the OSP system structure file."""
-    from libcosimpy.CosimEnums import CosimVariableType
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
-    from libcosimpy.CosimObserver import CosimObserver
 
     log_output_level(CosimLogLevel[log_level])
     if fmus is None:
@@ -275,36 +181,12 @@ def run_libcosim(case: SystemCase, fmus: Mapping[str, Path] | None = None,
     workdir = tempfile.mkdtemp(prefix="system_sim_osp_")
     try:
         execution = CosimExecution.from_osp_config_file(str(osp_config_for(case, fmus, workdir)))
-        index = {info.name.decode(): info.index for info in execution.slave_infos()}
-        variables = {s: {v.name.decode(): v for v in execution.slave_variables(index[s])}
-                     for s in SLAVES}
-        for s, values in case.start_values().items():
-            for name, value in values.items():
-                var = variables[s][name]
-                if var.type == CosimVariableType.BOOLEAN.value:
-                    ok = execution.boolean_initial_value(index[s], var.reference, bool(value))
-                elif var.type == CosimVariableType.INTEGER.value:
-                    ok = execution.integer_initial_value(index[s], var.reference, int(value))
-                else:
-                    ok = execution.real_initial_value(index[s], var.reference, float(value))
-                if not ok:
-                    raise RuntimeError(f"libcosim: cannot set the initial value of {s}.{name}")
-        observer = CosimObserver.create_last_value()
-        execution.add_observer(observer)
-        refs = {s: [variables[s][n].reference for n in RECORD[s]] for s in SLAVES}
-        rows = []
-        for _ in range(case.steps):
-            if not execution.step(1):
-                raise RuntimeError(f"libcosim: step failed: {execution.status()}")
-            row = {"time": execution.status().current_time * 1e-9}
-            for s in SLAVES:
-                for name, value in zip(RECORD[s], observer.last_real_values(index[s], refs[s])):
-                    row[f"{s}.{name}"] = value
-            rows.append(row)
+        result = master.run_libcosim(execution, case.start_values(), lambda variables: RECORD,
+                                     case.steps)
         del execution
     finally:
         shutil.rmtree(workdir, ignore_errors=True)
-    return _columns(rows)
+    return result
 
 
 # --------------------------------------------------------------------------- comparison, output
