@@ -58,115 +58,21 @@ def _parse_start(kind, text, name):
 
 def load_model_description(path):
     """Parse and check the XML; returns a dict with identifier, guid, variables (sorted by
-    value reference), units, types, source_files, log_categories, default_experiment."""
-    root = ET.parse(path).getroot()
+    value reference), units, types, source_files, log_categories, default_experiment.
+    Every problem found is reported at once (ModelDescriptionError, one line each)."""
+    root = _fmi2_root(path)
     problems = []
-    if root.tag != "fmiModelDescription" or root.get("fmiVersion") != "2.0":
-        raise ModelDescriptionError(f"{path}: not an FMI 2.0 modelDescription")
-    guid = root.get("guid")
-    if not guid:
-        problems.append("no guid attribute")
-    cs = root.find("CoSimulation")
-    if cs is None or not cs.get("modelIdentifier"):
-        raise ModelDescriptionError(f"{path}: no CoSimulation element with a modelIdentifier")
-    identifier = cs.get("modelIdentifier")
-    if not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", identifier):
-        problems.append(f"modelIdentifier {identifier!r} is not a C identifier")
-    source_files = [f.get("name") for f in cs.findall("SourceFiles/File")]
-
-    simple_types = {}
-    for st in root.findall("TypeDefinitions/SimpleType"):
-        (elem,) = list(st)
-        info = {"kind": elem.tag, "attrs": dict(elem.attrib), "items": []}
-        if elem.tag == "Enumeration":
-            info["items"] = [(it.get("name"), int(it.get("value")), it.get("description", ""))
-                             for it in elem.findall("Item")]
-        elif elem.tag == "Integer":
-            # named choices declared as an Integer type (libcosim ignores Enumerations):
-            # the items are listed in the type's description as "name = value (...)"
-            info["items"] = [(n, int(v), "") for n, v in CHOICE_ITEM.findall(st.get("description", ""))]
-        simple_types[st.get("name")] = info
-
-    units = {}
-    for u in root.findall("UnitDefinitions/Unit"):
-        units[u.get("name")] = {
-            "display": {d.get("name"): _float(d.get("factor", "1"), "factor")
-                        for d in u.findall("DisplayUnit")}}
-
+    guid, identifier, source_files = _co_simulation(root, path, problems)
+    simple_types = _simple_types(root)
+    units = _units(root)
     variables = []
     for index, sv in enumerate(root.findall("ModelVariables/ScalarVariable"), start=1):
-        name = sv.get("name")
-        elems = [e for e in sv if e.tag in TYPES]
-        if len(elems) != 1:
-            problems.append(f"{name}: needs exactly one type element")
-            continue
-        elem = elems[0]
-        kind = elem.tag
-        declared = simple_types.get(elem.get("declaredType"), {"attrs": {}, "items": []})
-        attrs = dict(declared["attrs"])
-        attrs.update(elem.attrib)
-        causality = sv.get("causality", "local")
-        variability = sv.get("variability", "continuous")
-        if causality not in CAUSALITIES:
-            problems.append(f"{name}: causality {causality!r}")
-        if variability not in VARIABILITIES:
-            problems.append(f"{name}: variability {variability!r}")
-        try:
-            vr = int(sv.get("valueReference"))
-        except (TypeError, ValueError):
-            problems.append(f"{name}: valueReference {sv.get('valueReference')!r}")
-            continue
-        lo, hi = -math.inf, math.inf
-        if "min" in attrs:
-            lo = _float(attrs["min"], f"{name} min")
-        elif declared["items"]:
-            lo = min(v for _, v, _ in declared["items"])
-        if "max" in attrs:
-            hi = _float(attrs["max"], f"{name} max")
-        elif declared["items"]:
-            hi = max(v for _, v, _ in declared["items"])
-        if kind == "Boolean":
-            lo, hi = 0.0, 1.0
-        start = _parse_start(kind, elem.get("start"), name)
-        if start is not None and not lo <= start <= hi:
-            problems.append(f"{name}: start {start} outside [{lo}, {hi}]")
-        if start is not None and declared["items"] and \
-                int(start) not in [v for _, v, _ in declared["items"]]:
-            problems.append(f"{name}: start {start} is not an item of {elem.get('declaredType')}")
-        if causality in ("parameter", "input") and start is None:
-            problems.append(f"{name}: a {causality} needs a start value")
-        variables.append(Variable(
-            name=name, vr=vr, index=index, kind=kind, causality=causality,
-            variability=variability, start=start if start is not None else 0.0,
-            min=lo, max=hi, unit=attrs.get("unit", ""),
-            display_unit=attrs.get("displayUnit", ""),
-            declared_type=elem.get("declaredType", ""),
-            initial=sv.get("initial"), description=sv.get("description", "")))
-
-    vrs = sorted(v.vr for v in variables)
-    if vrs != list(range(len(variables))):
-        dup = sorted({x for x in vrs if vrs.count(x) > 1})
-        problems.append("value references must be unique and contiguous from 0: "
-                        f"got {vrs}" + (f" (duplicates {dup})" if dup else ""))
-    cnames = [c_name(v.name) for v in variables]
-    if len(set(cnames)) != len(cnames):
-        problems.append("two variable names map to the same C name VR_...")
-
-    outputs = [v.index for v in variables if v.causality == "output"]
-    listed = [int(u.get("index")) for u in root.findall("ModelStructure/Outputs/Unknown")]
-    if listed != outputs:
-        problems.append(f"ModelStructure/Outputs lists indices {listed}, "
-                        f"but the outputs are at indices {outputs} (1-based, ascending)")
-    initial_unknowns = [v.index for v in variables
-                        if (v.causality == "output" and v.initial in (None, "approx", "calculated"))
-                        or v.causality == "calculatedParameter"]
-    listed = [int(u.get("index")) for u in root.findall("ModelStructure/InitialUnknowns/Unknown")]
-    if listed != initial_unknowns:
-        problems.append(f"ModelStructure/InitialUnknowns lists indices {listed}, expected "
-                        f"{initial_unknowns} (the calculated outputs and calculated parameters)")
-
+        v = _variable(index, sv, simple_types, problems)
+        if v is not None:
+            variables.append(v)
+    problems += _value_reference_problems(variables)
+    problems += _structure_problems(root, variables)
     problems += _dependency_problems(root, variables)
-
     if problems:
         raise ModelDescriptionError(f"{path}:\n  " + "\n  ".join(problems))
 
@@ -185,6 +91,157 @@ def load_model_description(path):
     }
 
 
+def _fmi2_root(path):
+    """The parsed XML's root element; ModelDescriptionError unless it is FMI 2.0."""
+    root = ET.parse(path).getroot()
+    if root.tag != "fmiModelDescription" or root.get("fmiVersion") != "2.0":
+        raise ModelDescriptionError(f"{path}: not an FMI 2.0 modelDescription")
+    return root
+
+
+def _co_simulation(root, path, problems):
+    """(guid, modelIdentifier, source files): the GUID present, a CoSimulation element whose
+    modelIdentifier is a C identifier (the header's names are made from it)."""
+    guid = root.get("guid")
+    if not guid:
+        problems.append("no guid attribute")
+    cs = root.find("CoSimulation")
+    if cs is None or not cs.get("modelIdentifier"):
+        raise ModelDescriptionError(f"{path}: no CoSimulation element with a modelIdentifier")
+    identifier = cs.get("modelIdentifier")
+    if not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", identifier):
+        problems.append(f"modelIdentifier {identifier!r} is not a C identifier")
+    return guid, identifier, [f.get("name") for f in cs.findall("SourceFiles/File")]
+
+
+def _simple_types(root):
+    """TypeDefinitions: name -> {kind, attrs, items [(name, value, description)]}."""
+    simple_types = {}
+    for st in root.findall("TypeDefinitions/SimpleType"):
+        (elem,) = list(st)
+        info = {"kind": elem.tag, "attrs": dict(elem.attrib), "items": []}
+        if elem.tag == "Enumeration":
+            info["items"] = [(it.get("name"), int(it.get("value")), it.get("description", ""))
+                             for it in elem.findall("Item")]
+        elif elem.tag == "Integer":
+            # named choices declared as an Integer type (libcosim ignores Enumerations):
+            # the items are listed in the type's description as "name = value (...)"
+            info["items"] = [(n, int(v), "") for n, v in CHOICE_ITEM.findall(st.get("description", ""))]
+        simple_types[st.get("name")] = info
+    return simple_types
+
+
+def _units(root):
+    """UnitDefinitions: unit -> {"display": {display unit: factor}}."""
+    units = {}
+    for u in root.findall("UnitDefinitions/Unit"):
+        units[u.get("name")] = {
+            "display": {d.get("name"): _float(d.get("factor", "1"), "factor")
+                        for d in u.findall("DisplayUnit")}}
+    return units
+
+
+def _variable(index, sv, simple_types, problems):
+    """One ScalarVariable (index: its 1-based position) as a Variable, its problems appended;
+    None when it has no single type element or no integer value reference."""
+    name = sv.get("name")
+    elems = [e for e in sv if e.tag in TYPES]
+    if len(elems) != 1:
+        problems.append(f"{name}: needs exactly one type element")
+        return None
+    elem = elems[0]
+    kind = elem.tag
+    declared = simple_types.get(elem.get("declaredType"), {"attrs": {}, "items": []})
+    attrs = dict(declared["attrs"])
+    attrs.update(elem.attrib)
+    causality = sv.get("causality", "local")
+    variability = sv.get("variability", "continuous")
+    if causality not in CAUSALITIES:
+        problems.append(f"{name}: causality {causality!r}")
+    if variability not in VARIABILITIES:
+        problems.append(f"{name}: variability {variability!r}")
+    try:
+        vr = int(sv.get("valueReference"))
+    except (TypeError, ValueError):
+        problems.append(f"{name}: valueReference {sv.get('valueReference')!r}")
+        return None
+    lo, hi = _declared_range(name, kind, attrs, declared["items"])
+    start = _parse_start(kind, elem.get("start"), name)
+    problems += _start_problems(name, causality, start, lo, hi, declared["items"],
+                                elem.get("declaredType"))
+    return Variable(
+        name=name, vr=vr, index=index, kind=kind, causality=causality,
+        variability=variability, start=start if start is not None else 0.0,
+        min=lo, max=hi, unit=attrs.get("unit", ""),
+        display_unit=attrs.get("displayUnit", ""),
+        declared_type=elem.get("declaredType", ""),
+        initial=sv.get("initial"), description=sv.get("description", ""))
+
+
+def _declared_range(name, kind, attrs, items):
+    """[min, max] of a variable: its own or its type's min/max, else its type's items' range;
+    a Boolean is [0, 1]; unbounded sides are infinite."""
+    lo, hi = -math.inf, math.inf
+    if "min" in attrs:
+        lo = _float(attrs["min"], f"{name} min")
+    elif items:
+        lo = min(v for _, v, _ in items)
+    if "max" in attrs:
+        hi = _float(attrs["max"], f"{name} max")
+    elif items:
+        hi = max(v for _, v, _ in items)
+    if kind == "Boolean":
+        lo, hi = 0.0, 1.0
+    return lo, hi
+
+
+def _start_problems(name, causality, start, lo, hi, items, declared_type):
+    """A start value in the declared range, an item of a choice type, present for a parameter
+    or an input."""
+    problems = []
+    if start is not None and not lo <= start <= hi:
+        problems.append(f"{name}: start {start} outside [{lo}, {hi}]")
+    if start is not None and items and int(start) not in [v for _, v, _ in items]:
+        problems.append(f"{name}: start {start} is not an item of {declared_type}")
+    if causality in ("parameter", "input") and start is None:
+        problems.append(f"{name}: a {causality} needs a start value")
+    return problems
+
+
+def _value_reference_problems(variables):
+    """Value references unique and contiguous from 0 (the C table is indexed by them), and
+    one C name VR_... per variable."""
+    problems = []
+    vrs = sorted(v.vr for v in variables)
+    if vrs != list(range(len(variables))):
+        dup = sorted({x for x in vrs if vrs.count(x) > 1})
+        problems.append("value references must be unique and contiguous from 0: "
+                        f"got {vrs}" + (f" (duplicates {dup})" if dup else ""))
+    cnames = [c_name(v.name) for v in variables]
+    if len(set(cnames)) != len(cnames):
+        problems.append("two variable names map to the same C name VR_...")
+    return problems
+
+
+def _structure_problems(root, variables):
+    """ModelStructure/Outputs lists exactly the outputs, InitialUnknowns exactly the
+    calculated outputs and calculated parameters (1-based indices, ascending)."""
+    problems = []
+    outputs = [v.index for v in variables if v.causality == "output"]
+    listed = [int(u.get("index")) for u in root.findall("ModelStructure/Outputs/Unknown")]
+    if listed != outputs:
+        problems.append(f"ModelStructure/Outputs lists indices {listed}, "
+                        f"but the outputs are at indices {outputs} (1-based, ascending)")
+    initial_unknowns = [v.index for v in variables
+                        if (v.causality == "output" and v.initial in (None, "approx", "calculated"))
+                        or v.causality == "calculatedParameter"]
+    listed = [int(u.get("index")) for u in root.findall("ModelStructure/InitialUnknowns/Unknown")]
+    if listed != initial_unknowns:
+        problems.append(f"ModelStructure/InitialUnknowns lists indices {listed}, expected "
+                        f"{initial_unknowns} (the calculated outputs and calculated parameters)")
+    return problems
+
+
 def _dependency_problems(root, variables):
     """ModelStructure dependencies (FMI 2.0 section 2.2.8): 1-based indices, ascending, no
     duplicates; an output depends on inputs (or the independent variable) only; an initial
@@ -195,29 +252,34 @@ def _dependency_problems(root, variables):
     for section, allowed in (("Outputs", ("input", "independent")),
                              ("InitialUnknowns", ("input", "parameter", "independent"))):
         for u in root.findall(f"ModelStructure/{section}/Unknown"):
-            text = u.get("dependencies")
-            if text is None:
-                continue
-            who = by_index.get(int(u.get("index"))) if u.get("index", "").isdigit() else None
-            label = f"ModelStructure/{section} {who.name if who else u.get('index')}"
-            try:
-                deps = [int(x) for x in text.split()]
-            except ValueError:
-                problems.append(f"{label}: dependencies {text!r} are not indices")
-                continue
-            if deps != sorted(set(deps)):
-                problems.append(f"{label}: dependencies must be ascending without duplicates")
-            for d in deps:
-                known = by_index.get(d)
-                if known is None:
-                    problems.append(f"{label}: dependency index {d} is no variable")
-                elif known.causality not in allowed or (known.causality == "parameter" and
-                                                        known.initial not in (None, "exact")):
-                    problems.append(f"{label}: depends on {known.name} ({known.causality}), "
-                                    f"but only on {' or '.join(allowed)} variables")
-            kind = u.get("dependenciesKind")
-            if kind is not None and len(kind.split()) != len(deps):
-                problems.append(f"{label}: dependenciesKind and dependencies differ in length")
+            if u.get("dependencies") is not None:
+                problems += _unknown_dependency_problems(section, allowed, u, by_index)
+    return problems
+
+
+def _unknown_dependency_problems(section, allowed, u, by_index):
+    """The problems of one <Unknown> with a dependencies attribute (_dependency_problems)."""
+    text = u.get("dependencies")
+    who = by_index.get(int(u.get("index"))) if u.get("index", "").isdigit() else None
+    label = f"ModelStructure/{section} {who.name if who else u.get('index')}"
+    try:
+        deps = [int(x) for x in text.split()]
+    except ValueError:
+        return [f"{label}: dependencies {text!r} are not indices"]
+    problems = []
+    if deps != sorted(set(deps)):
+        problems.append(f"{label}: dependencies must be ascending without duplicates")
+    for d in deps:
+        known = by_index.get(d)
+        if known is None:
+            problems.append(f"{label}: dependency index {d} is no variable")
+        elif known.causality not in allowed or (known.causality == "parameter" and
+                                                known.initial not in (None, "exact")):
+            problems.append(f"{label}: depends on {known.name} ({known.causality}), "
+                            f"but only on {' or '.join(allowed)} variables")
+    kind = u.get("dependenciesKind")
+    if kind is not None and len(kind.split()) != len(deps):
+        problems.append(f"{label}: dependenciesKind and dependencies differ in length")
     return problems
 
 
