@@ -171,7 +171,6 @@ def run_libcosim(execution, start: Mapping[str, Mapping[str, Any]],
     record: slave variables (slave -> {name: libcosim variable}) -> slave -> the Real
         variables to record. Columns 'time' and '<slave>.<variable>', from the first step on
         (libcosim records after each step)."""
-    from libcosimpy.CosimEnums import CosimVariableType
     from libcosimpy.CosimObserver import CosimObserver
 
     index = {info.name.decode(): info.index for info in execution.slave_infos()}
@@ -181,14 +180,7 @@ def run_libcosim(execution, start: Mapping[str, Mapping[str, Any]],
         for name, value in values.items():
             if s not in index or name not in variables[s]:
                 raise KeyError(f"'{s}.{name}': no such '<slave>.<variable>' in the system")
-            var = variables[s][name]
-            if var.type == CosimVariableType.BOOLEAN.value:
-                ok = execution.boolean_initial_value(index[s], var.reference, bool(value))
-            elif var.type == CosimVariableType.INTEGER.value:
-                ok = execution.integer_initial_value(index[s], var.reference, int(value))
-            else:
-                ok = execution.real_initial_value(index[s], var.reference, float(value))
-            if not ok:
+            if not _initial_value(execution, index[s], variables[s][name], value):
                 raise RuntimeError(f"libcosim: cannot set the initial value of {s}.{name}")
     observer = CosimObserver.create_last_value()
     execution.add_observer(observer)
@@ -204,3 +196,14 @@ def run_libcosim(execution, start: Mapping[str, Mapping[str, Any]],
                 row[f"{s}.{name}"] = value
         rows.append(row)
     return columns(rows)
+
+
+def _initial_value(execution, slave: int, var, value: Any) -> bool:
+    """Set one libcosim initial value with the call of the variable's type."""
+    from libcosimpy.CosimEnums import CosimVariableType
+
+    if var.type == CosimVariableType.BOOLEAN.value:
+        return execution.boolean_initial_value(slave, var.reference, bool(value))
+    if var.type == CosimVariableType.INTEGER.value:
+        return execution.integer_initial_value(slave, var.reference, int(value))
+    return execution.real_initial_value(slave, var.reference, float(value))

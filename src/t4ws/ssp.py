@@ -310,12 +310,7 @@ def run(path: str | os.PathLike = SSP_PATH, stop_time: float | None = None,
     workdir = tempfile.mkdtemp(prefix="t4ws_ssp_")
     slaves: dict[str, master.Slave] = {}
     try:
-        with zipfile.ZipFile(path) as z:
-            for c, comp in system.components.items():
-                fmu = z.extract(comp.source, workdir)
-                reads = sorted(set(comp.inputs + comp.outputs) | set((record or {}).get(c, ())))
-                reads = [r for r in reads if r not in _non_real(comp, z, workdir)]
-                slaves[c] = master.Slave(c, fmu, reads)
+        _instantiate(path, system, record or {}, workdir, slaves)
         for c, sl in slaves.items():
             sl.set(values[c])
         if order == "master":
@@ -331,6 +326,19 @@ def run(path: str | os.PathLike = SSP_PATH, stop_time: float | None = None,
         master.free(slaves)
         shutil.rmtree(workdir, ignore_errors=True)
     return master.columns(rows)
+
+
+def _instantiate(path, system: System, record: Mapping[str, Sequence[str]], workdir: str,
+                 slaves: dict[str, "master.Slave"]) -> None:
+    """Each component's FMU extracted into workdir and instantiated into ``slaves`` (filled
+    as it goes, so that what was made is freed after an error), reading its Real connectors
+    and the ``record`` variables."""
+    with zipfile.ZipFile(path) as z:
+        for c, comp in system.components.items():
+            fmu = z.extract(comp.source, workdir)
+            reads = sorted(set(comp.inputs + comp.outputs) | set(record.get(c, ())))
+            reads = [r for r in reads if r not in _non_real(comp, z, workdir)]
+            slaves[c] = master.Slave(c, fmu, reads)
 
 
 def _steps(stop_time: float, start_time: float, step: float) -> int:
