@@ -298,18 +298,24 @@ def wheel_kinematics(V, beta, omega, x, y, delta):
     return alpha, math.hypot(vx, vy) * math.cos(alpha)
 
 
+def _axle_loads(p: dict, ax: float, ay: float, fhx: float, fhy: float):
+    """docs/model.md §7 before any lift-off rule: the static axle loads with the pitch
+    transfer (front, rear) and the roll moment m ay h - Fhy hh."""
+    g = geometry(p)
+    m, L, h, hh = p["vehicle.mass"], g["L"], p["vehicle.cgHeight"], p["hitch.height"]
+    pitch = m * ax * h - fhx * hh
+    roll = m * ay * h - fhy * hh
+    return m * G * g["lr"] / L - pitch / L, m * G * g["lf"] / L + pitch / L, roll
+
+
 def normal_loads(p: dict, ax: float, ay: float, fhx: float = 0.0, fhy: float = 0.0) -> dict:
     """docs/model.md §7: axle loads with the pitch transfer, the roll transfer split by
     lambda_f, taken from the left and added to the right; then lift-off
     (docs/vehicle_motion.md §3): an axle load below 0 becomes 0 and the other axle carries
     m g; a roll transfer beyond half its axle load is capped there (inner wheel 0, partner
     the whole axle load). So the loads are >= 0 and sum to m g."""
-    g = geometry(p)
-    m, L, h, hh = p["vehicle.mass"], g["L"], p["vehicle.cgHeight"], p["hitch.height"]
-    pitch = m * ax * h - fhx * hh
-    roll = m * ay * h - fhy * hh
-    Wf = m * G * g["lr"] / L - pitch / L
-    Wr = m * G * g["lf"] / L + pitch / L
+    m = p["vehicle.mass"]
+    Wf, Wr, roll = _axle_loads(p, ax, ay, fhx, fhy)
     if Wf < 0.0:
         Wf, Wr = 0.0, m * G
     elif Wr < 0.0:
@@ -324,12 +330,7 @@ def normal_loads(p: dict, ax: float, ay: float, fhx: float = 0.0, fhy: float = 0
 
 def lifted(p: dict, ax: float, ay: float, fhx: float = 0.0, fhy: float = 0.0) -> bool:
     """Whether a lift-off rule of normal_loads acts (its loads before the caps)."""
-    g = geometry(p)
-    m, L, h, hh = p["vehicle.mass"], g["L"], p["vehicle.cgHeight"], p["hitch.height"]
-    pitch = m * ax * h - fhx * hh
-    roll = m * ay * h - fhy * hh
-    Wf = m * G * g["lr"] / L - pitch / L
-    Wr = m * G * g["lf"] / L + pitch / L
+    Wf, Wr, roll = _axle_loads(p, ax, ay, fhx, fhy)
     if Wf < 0.0 or Wr < 0.0:
         return True
     lam = p["vehicle.rollShareFront"]
