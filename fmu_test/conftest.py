@@ -1,4 +1,5 @@
-"""Session fixtures: the built FMUs (built on demand with `make`), the reference data.
+"""Fixtures: the built FMUs (built on demand with `make`), a RigidWheelSoil instance, the
+reference data. The helpers the tests share are in fmu_helpers.py.
 
 The FMUs come from build/ (``make`` builds them; t4ws.paths.ensure_built runs it when one is
 missing). The reference data live in fmu_test/reference/ (each CSV with a .md beside it
@@ -51,6 +52,28 @@ def rigid_wheel_fmu() -> Path:
 def implement_fmu() -> Path:
     """build/Implement.fmu, built if missing."""
     return paths.ensure_built("Implement")
+
+
+@pytest.fixture(scope="session")
+def tractor_fmu() -> Path:
+    """build/Tractor4WS.fmu, built if missing."""
+    return paths.ensure_built("Tractor4WS")
+
+
+@pytest.fixture(scope="session")
+def rigid_wheel_dir(rigid_wheel_fmu, tmp_path_factory) -> Path:
+    """build/RigidWheelSoil.fmu extracted once per session."""
+    from fmpy import extract
+    return Path(extract(str(rigid_wheel_fmu), str(tmp_path_factory.mktemp("rigid_wheel"))))
+
+
+@pytest.fixture
+def wheel(rigid_wheel_fmu, rigid_wheel_dir):
+    """A fresh RigidWheelSoil instance (fmu_slave.Slave), freed after the test."""
+    from fmu_slave import Slave
+    s = Slave(rigid_wheel_fmu, unzipdir=str(rigid_wheel_dir), instance_name="wheel")
+    yield s
+    s.free()
 
 
 @pytest.fixture(scope="session")

@@ -19,6 +19,7 @@ import subprocess
 import sys
 import threading
 import time
+import xml.etree.ElementTree as ET
 import zipfile
 from ctypes import POINTER, byref, c_double, c_int, c_size_t, c_uint, c_void_p
 from pathlib import Path
@@ -27,8 +28,10 @@ import pytest
 from fmpy import read_model_description
 from fmpy.fmi2 import fmi2CoSimulation, fmi2ModelExchange
 
+from fmu_helpers import FMI2_CS_API, built_fmu, source_fmu, state_value_offset, with_doubles
 from fmu_slave import DISCARD, ERROR, OK, WARNING, Slave, status_of
 from t4ws import paths
+from t4ws.choices import variable_choices
 
 DEG = math.pi / 180.0
 FMU_TEST = Path(__file__).resolve().parent
@@ -39,20 +42,6 @@ DRIVE = {
     "Tractor4WS": {"steeringWheelAngle": -250 * DEG},
     "Implement": {"hitch.velocityX": 1.2, "hitch.velocityY": 0.1},
 }
-
-#: Every function of the FMI 2.0 co-simulation API (common + co-simulation sections).
-CS_API = [
-    "fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2SetDebugLogging", "fmi2Instantiate",
-    "fmi2FreeInstance", "fmi2SetupExperiment", "fmi2EnterInitializationMode",
-    "fmi2ExitInitializationMode", "fmi2Terminate", "fmi2Reset", "fmi2GetReal",
-    "fmi2GetInteger", "fmi2GetBoolean", "fmi2GetString", "fmi2SetReal", "fmi2SetInteger",
-    "fmi2SetBoolean", "fmi2SetString", "fmi2GetFMUstate", "fmi2SetFMUstate",
-    "fmi2FreeFMUstate", "fmi2SerializedFMUstateSize", "fmi2SerializeFMUstate",
-    "fmi2DeSerializeFMUstate", "fmi2GetDirectionalDerivative", "fmi2SetRealInputDerivatives",
-    "fmi2GetRealOutputDerivatives", "fmi2DoStep", "fmi2CancelStep", "fmi2GetStatus",
-    "fmi2GetRealStatus", "fmi2GetIntegerStatus", "fmi2GetBooleanStatus",
-    "fmi2GetStringStatus",
-]
 
 DO_STEP_STATUS, PENDING_STATUS, LAST_SUCCESSFUL_TIME, TERMINATED = 0, 1, 2, 3
 
@@ -137,17 +126,10 @@ TYPICAL_START = {
 def test_the_source_fmu_compiles_through_fmpy_and_gives_identical_outputs(any_fmu, tmp_path):
     """Binaries removed, the FMU's own sources/ (listed in <SourceFiles>) rebuilt by fmpy's
     build_platform_binary: a source FMU for any platform. Outputs equal the shipped binary's."""
-    import shutil
-
     import numpy as np
-    from fmpy import extract, simulate_fmu
-    from fmpy.build import build_platform_binary
+    from fmpy import simulate_fmu
 
-    src_dir = tmp_path / "source_fmu"
-    extract(str(any_fmu), str(src_dir))
-    shutil.rmtree(src_dir / "binaries")
-    (tmp_path / "cmake").mkdir()
-    build_platform_binary(str(src_dir), build_dir=str(tmp_path / "cmake"))
+    src_dir = source_fmu(any_fmu, tmp_path)
     assert (src_dir / "binaries" / "linux64" / f"{any_fmu.stem}.so").is_file()
     start = TYPICAL_START[any_fmu.stem]
     a = simulate_fmu(str(any_fmu), start_values=start, stop_time=1.0, output_interval=0.05)
@@ -155,6 +137,11 @@ def test_the_source_fmu_compiles_through_fmpy_and_gives_identical_outputs(any_fm
     assert a.dtype.names == b.dtype.names and len(a.dtype.names) > 1
     for name in a.dtype.names:
         np.testing.assert_allclose(b[name], a[name], rtol=1e-12, atol=1e-12, err_msg=name)
+
+
+def test_fmpy_validation_is_clean(any_fmu):
+    from fmpy.validation import validate_fmu
+    assert validate_fmu(str(any_fmu)) == []
 
 
 def test_capability_flags_are_set_and_true(any_fmu):
@@ -168,6 +155,9 @@ def test_capability_flags_are_set_and_true(any_fmu):
     assert cs.canHandleVariableCommunicationStepSize and cs.canGetAndSetFMUstate
     assert cs.canSerializeFMUstate and not cs.canBeInstantiatedOnlyOncePerProcess
     assert not cs.providesDirectionalDerivative and not cs.canInterpolateInputs
+    # the categories the shared layer logs in (fmi2SetDebugLogging knows exactly these)
+    assert [c.get("name") for c in ET.fromstring(xml).iter("Category")] == \
+        ["logEvents", "logStatusWarning", "logStatusError", "logAll"]
 
 
 def test_every_co_simulation_function_is_exported_and_nothing_else(any_fmu, any_fmu_dir):
@@ -175,7 +165,7 @@ def test_every_co_simulation_function_is_exported_and_nothing_else(any_fmu, any_
     out = subprocess.run(["nm", "-D", "--defined-only", str(so)], capture_output=True,
                          text=True, check=True).stdout
     symbols = {line.split()[-1] for line in out.splitlines() if line.strip()}
-    assert set(CS_API) <= symbols, sorted(set(CS_API) - symbols)
+    assert set(FMI2_CS_API) <= symbols, sorted(set(FMI2_CS_API) - symbols)
     assert all(s.startswith("fmi2") for s in symbols), sorted(symbols)
 
 
@@ -206,6 +196,7 @@ def test_status_inquiries_answer_as_the_standard_says(slave):
         assert status_of(f.fmi2GetRealStatus, c, kind, byref(real)) == DISCARD
     for kind in (DO_STEP_STATUS, PENDING_STATUS, LAST_SUCCESSFUL_TIME):
         assert status_of(f.fmi2GetBooleanStatus, c, kind, byref(flag)) == DISCARD
+    assert status_of(f.fmi2CancelStep, c) == ERROR, "no asynchronous step to cancel"
     assert slave.terminate() == OK
     assert status_of(f.fmi2GetRealStatus, c, LAST_SUCCESSFUL_TIME, byref(real)) == OK
 
@@ -235,6 +226,80 @@ def test_unsupported_functions_are_logged_errors(slave):
         assert fn(*args) == ERROR, name
         assert any(name in m for m in slave.logged(ERROR)), (name, slave.messages)
     assert run(slave, steps=2), "the instance is still usable"
+
+
+# ---- the state machine and the log -------------------------------------------------------------
+
+def test_calls_out_of_their_state_are_errors_with_a_reason(slave):
+    """Each call in a state where FMI 2.0 does not allow it: fmi2Error with a logged reason,
+    the instance still usable; after terminate the outputs stay readable; reset starts over."""
+    output = next(v.valueReference for v in slave.md.modelVariables
+                  if v.causality == "output" and v.type == "Real")
+    assert slave.do_step(0.0, 0.1) == ERROR
+    assert any("not allowed in state instantiated" in m for m in slave.logged(ERROR))
+    assert slave.get_real_vr([output])[0] == ERROR
+    assert slave.exit_init() == ERROR
+    start(slave, stop=1.0)
+    assert slave.setup() == ERROR
+    assert slave.enter_init() == ERROR
+    assert slave.do_step(0.0, 0.5) <= WARNING
+    assert slave.do_step(0.5 + 1e-12, 0.5) <= WARNING   # within the time tolerance, to the stop
+    assert slave.terminate() == OK
+    slave.clear_log()
+    assert slave.do_step(1.0, 0.1) == ERROR
+    assert any("not allowed" in m for m in slave.logged(ERROR)), slave.messages
+    assert slave.get_real_vr([output])[0] <= WARNING     # outputs still readable
+    assert slave.reset() == OK
+    start(slave)
+    assert slave.do_step(0.0, 0.1) <= WARNING
+
+
+@pytest.mark.isolated  # odd or random FMU calls: a crash fails this test only
+def test_percent_signs_in_the_instance_name_are_not_format_strings(any_fmu, any_fmu_dir):
+    s = new_slave(any_fmu, any_fmu_dir, "w%s%n%d")
+    try:
+        assert s.do_step(0.0, 0.1) == ERROR
+        assert any("not allowed" in m for m in s.logged(ERROR))
+    finally:
+        s.free()
+
+
+def test_logging_categories_can_be_switched(slave):
+    """fmi2SetDebugLogging: all categories off (nCategories = 0) silences the log while the
+    statuses still tell; a category switched on lets its messages through, and only them;
+    an unknown category is an error."""
+    from ctypes import c_char_p
+
+    def debug_logging(on, *categories):
+        names = (c_char_p * len(categories))(*categories) if categories else None
+        return status_of(slave.fmu.fmi2SetDebugLogging, slave.c, on, len(categories), names)
+
+    def categories():
+        return [c for _, c, _ in slave.messages]
+
+    start(slave)
+    ins = real_inputs(slave)
+    refused = ins[0].valueReference          # a non-finite input: fmi2Error
+    clamped = [v for v in ins if v.max is not None and math.isfinite(float(v.max))]
+    assert debug_logging(0) == OK                        # all off
+    slave.clear_log()
+    assert slave.set_real_vr([refused], [math.nan]) == ERROR
+    for v in clamped[:1]:                    # an input beyond its range: fmi2Warning
+        assert slave.set_real_vr([v.valueReference], [float(v.max) + 1.0]) == WARNING
+    assert slave.messages == []
+    assert debug_logging(1, b"logStatusWarning") == OK
+    assert slave.set_real_vr([refused], [math.nan]) == ERROR
+    assert slave.messages == [], "an error is not in the warning category"
+    for v in clamped[:1]:
+        assert slave.set_real_vr([v.valueReference], [float(v.max) + 1.0]) == WARNING
+        assert categories() == ["logStatusWarning"]
+    slave.clear_log()
+    assert debug_logging(1, b"logStatusError") == OK
+    assert slave.set_real_vr([refused], [math.nan]) == ERROR
+    assert categories() == ["logStatusError"]
+    slave.clear_log()
+    assert debug_logging(1, b"noSuchCategory") == ERROR
+    assert any("unknown log category" in m for m in slave.logged(ERROR)), slave.messages
 
 
 # ---- FMU state -------------------------------------------------------------------------------
@@ -282,6 +347,23 @@ def test_a_serialized_state_continues_in_another_instance(any_fmu, any_fmu_dir, 
     finally:
         other.free()
     slave.free_state(state)
+
+
+@pytest.mark.isolated  # odd or random FMU calls: a crash fails this test only
+def test_a_corrupt_serialized_state_is_refused(slave):
+    """Truncated, one byte too long, one bit flipped, garbage, another FMU's name: refused
+    with a reason, no state made."""
+    start(slave)
+    run(slave, steps=2)
+    data = state_bytes(slave)
+    assert data[:7] == b"T4WSFMU"
+    ident = identifier(slave).encode()
+    for bad in (data[:-1], data + b"\0", data[:20] + bytes([data[20] ^ 1]) + data[21:],
+                b"garbage" * 40, data.replace(ident, ident[:-1] + bytes([ident[-1] ^ 1]))):
+        slave.clear_log()
+        st, state = slave.deserialize(bad)
+        assert st == ERROR and not state.value
+        assert any("rejected" in m for m in slave.logged(ERROR)), slave.messages
 
 
 def produce_state_file(fmu: str, out_dir: str) -> None:
@@ -349,6 +431,18 @@ def test_a_state_of_another_fmu_is_refused(any_fmu, any_fmu_dir, slave):
 
 # ---- reset and many instances ----------------------------------------------------------------
 
+def runs_one_after_the_other(fmu, unzipdir, n: int, steps: int, h: float) -> list[bytes]:
+    """The runs of seeds 0 .. n-1, each in its own instance, one after the other: what
+    instances run side by side must give."""
+    runs = []
+    for i in range(n):
+        s = new_slave(fmu, unzipdir, f"alone{i}")
+        start(s, seed=i)
+        runs.append(run(s, seed=i, steps=steps, h=h))
+        s.free()
+    return runs
+
+
 def test_reset_gives_the_run_of_a_fresh_instance_bitwise(any_fmu, any_fmu_dir, slave):
     fresh = new_slave(any_fmu, any_fmu_dir, "fresh")
     try:
@@ -369,12 +463,7 @@ def test_reset_gives_the_run_of_a_fresh_instance_bitwise(any_fmu, any_fmu_dir, s
 @pytest.mark.isolated  # odd or random FMU calls: a crash fails this test only
 def test_many_interleaved_instances_are_independent_bitwise(any_fmu, any_fmu_dir):
     n, steps, h = 6, 8, 0.05
-    alone = []
-    for i in range(n):
-        s = new_slave(any_fmu, any_fmu_dir, f"alone{i}")
-        start(s, seed=i)
-        alone.append(run(s, seed=i, steps=steps, h=h))
-        s.free()
+    alone = runs_one_after_the_other(any_fmu, any_fmu_dir, n, steps, h)
     slaves = [new_slave(any_fmu, any_fmu_dir, f"mixed{i}") for i in range(n)]
     try:
         for i, s in enumerate(slaves):
@@ -405,12 +494,7 @@ def overlap(a: list, b: list) -> float:
 
 def test_python_threads_give_the_sequential_runs_bitwise(any_fmu, any_fmu_dir):
     n, steps, h = 3, 60, 0.1
-    sequential = []
-    for i in range(n):
-        s = new_slave(any_fmu, any_fmu_dir, f"seq{i}")
-        start(s, seed=i)
-        sequential.append(run(s, seed=i, steps=steps, h=h))
-        s.free()
+    sequential = runs_one_after_the_other(any_fmu, any_fmu_dir, n, steps, h)
     slaves = [new_slave(any_fmu, any_fmu_dir, f"thread{i}") for i in range(n)]
     results: list = [b""] * n
 
@@ -472,13 +556,14 @@ def python_runs_during_a_long_step(load_library, fmu, unzipdir, h=500.0) -> tupl
     return len(inside), call["exit"] - call["enter"]
 
 
-def test_python_threads_really_run_the_fmu_concurrently(tractor_fmu_dir):
+def test_python_threads_really_run_the_fmu_concurrently(tractor_fmu, tmp_path):
     """fmpy loads the FMU with ctypes.CDLL, which releases the GIL during each call: other
     Python threads run while one is inside fmi2DoStep (on another core, or preempted on a
     busy one: CPU/wall time ratios would depend on the machine's load, this does not). The
     control: the same call through ctypes.PyDLL, which keeps the GIL, lets nothing run."""
     import ctypes
-    fmu, unzipdir = tractor_fmu_dir
+    from fmpy import extract
+    fmu, unzipdir = tractor_fmu, Path(extract(str(tractor_fmu), str(tmp_path / "tractor")))
     released, duration = python_runs_during_a_long_step(ctypes.CDLL, fmu, unzipdir)
     held, held_duration = python_runs_during_a_long_step(ctypes.PyDLL, fmu, unzipdir)
     print(f"Python loop iterations inside one {duration * 1e3:.0f} ms fmi2DoStep: {released} "
@@ -486,13 +571,6 @@ def test_python_threads_really_run_the_fmu_concurrently(tractor_fmu_dir):
           f"with it held (PyDLL)")
     assert min(duration, held_duration) > 0.08, "the step is too short for the test"
     assert released > 100 and held == 0
-
-
-@pytest.fixture(scope="module")
-def tractor_fmu_dir(tmp_path_factory):
-    from fmpy import extract
-    fmu = paths.ensure_built("Tractor4WS")
-    return fmu, Path(extract(str(fmu), str(tmp_path_factory.mktemp("tractor_threads"))))
 
 
 def test_c_driver_pthreads_are_bitwise_the_sequential_runs(any_fmu):
@@ -637,7 +715,8 @@ def test_non_finite_values_are_refused_with_a_reason_and_the_instance_untouched(
         for bad in (math.nan, math.inf, -math.inf):
             slave.clear_log()
             assert slave.set_real_vr([v.valueReference], [bad]) == ERROR, (v.name, bad)
-            assert any(v.name in m for m in slave.logged(ERROR)), (v.name, slave.messages)
+            assert any(v.name in m and "not a finite number" in m
+                       for m in slave.logged(ERROR)), (v.name, slave.messages)
             assert state_bytes(slave) == before, (v.name, bad)
     # one bad value refuses the whole call: the good ones before it are not applied either
     good = variables[0]
@@ -716,9 +795,20 @@ def test_unknown_references_outputs_constants_and_wrong_types_are_refused(slave)
               else slave.set_integer_vr([v.valueReference], [1]))
         assert st == ERROR, v.name
         assert any(v.name in m for m in slave.logged(ERROR))
+        if v.causality == "output" and v.type == "Real":
+            assert any("it is an output" in m for m in slave.logged(ERROR)), slave.messages
     real = next(v for v in slave.md.modelVariables if v.type == "Real")
     assert slave.set_integer_vr([real.valueReference], [1]) == ERROR   # wrong type
     assert any("is of type Real" in m for m in slave.logged(ERROR))
+    # a tunable choice (an Integer of named items): not by fmi2SetReal, nor beyond its items
+    choices = variable_choices(Path(slave.unzipdir) / "modelDescription.xml")
+    for v in slave.md.modelVariables:
+        if v.name in choices and v.causality == "parameter" and v.variability == "tunable":
+            slave.clear_log()
+            assert slave.set_real_vr([v.valueReference], [1.0]) == ERROR, v.name
+            assert slave.set_integer_vr([v.valueReference],
+                                        [max(choices[v.name].values()) + 1]) == ERROR, v.name
+            assert any(v.name in m for m in slave.logged(ERROR)), slave.messages
     assert state_bytes(slave) == before
     assert run(slave, steps=2, t0=0.05), "the instance still steps"
 
@@ -799,32 +889,15 @@ def test_fmu_manipulation_toolbox_check_does_catch_a_broken_fmu(rigid_wheel_fmu,
 
 def _value_offset(s: Slave, data: bytes) -> int:
     """Byte offset of v[0] in a serialized state (layout in sources/fmi2/fmu_core.c)."""
-    ident = s.md.coSimulation.modelIdentifier.encode()
-    off = 8 + 4 + 8
-    (n,) = struct.unpack_from("<I", data, off)
-    assert data[off + 4:off + 4 + n] == ident
-    off += 4 + n
-    (n,) = struct.unpack_from("<I", data, off)
-    off += 4 + n
-    return off + 4 + 8 + 3 * 4 + 4 * 8
-
-
-def _fnv1a(b: bytes) -> int:
-    h = 2166136261
-    for x in b:
-        h = ((h ^ x) * 16777619) & 0xFFFFFFFF
-    return h
+    return state_value_offset(data, identifier(s))
 
 
 def forge(s: Slave, data: bytes, **values) -> bytes:
     """data with the given variables (use '__' for '.') replaced, checksum recomputed: what
     anyone can make of a serialized state without any forging skill."""
-    buf = bytearray(data)
     off = _value_offset(s, data)
-    for key, x in values.items():
-        struct.pack_into("<d", buf, off + 8 * s.vr[key.replace("__", ".")], float(x))
-    struct.pack_into("<I", buf, len(buf) - 4, _fnv1a(bytes(buf[:-4])))
-    return bytes(buf)
+    return with_doubles(data, {off + 8 * s.vr[key.replace("__", ".")]: x
+                               for key, x in values.items()})
 
 
 def refused_state(s: Slave, data: bytes, *words: str) -> None:
@@ -881,13 +954,6 @@ def test_a_state_with_values_outside_their_declared_ranges_is_refused(slave):
     assert run(slave, steps=2, t0=0.15)
 
 
-def built_fmu(name: str) -> Path:
-    """The FMU `name` from where any_fmu takes them (build/, or T4WS_FMU_DIR)."""
-    if os.environ.get("T4WS_FMU_DIR"):
-        return Path(os.environ["T4WS_FMU_DIR"]).resolve() / f"{name}.fmu"
-    return paths.ensure_built(name)
-
-
 def test_a_state_with_a_refused_parameter_is_refused():
     """fmi2SetReal(draft.A = -1e4) is refused; the same value inside a state was accepted and
     the implement pushed the tractor at 74.9 kN with fmi2OK."""
@@ -929,13 +995,11 @@ def test_a_state_with_a_corrupt_tractor_state_is_refused(speed):
     is the reverse gear, a legal state: test_step_stability.py)."""
     s = Slave(built_fmu("Tractor4WS"), instance_name="tractor")
     try:
-        data = bytearray(stepped_state(s))
-        off = _value_offset(s, bytes(data)) + 8 * len(s.md.modelVariables)
+        data = stepped_state(s)
+        off = _value_offset(s, data) + 8 * len(s.md.modelVariables)
         (v,) = struct.unpack_from("<d", data, off)
         assert 0.5 < v < 1.5, "the CG speed of the stepped state"
-        struct.pack_into("<d", data, off, speed)
-        struct.pack_into("<I", data, len(data) - 4, _fnv1a(bytes(data[:-4])))
-        refused_state(s, bytes(data), "Tractor4WS state", "speed")
+        refused_state(s, with_doubles(data, {off: speed}), "Tractor4WS state", "speed")
     finally:
         s.free()
 

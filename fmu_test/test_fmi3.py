@@ -34,6 +34,7 @@ from fmpy.fmi3 import FMU3Slave, fmi3Boolean, fmi3Float64
 from fmpy.validation import validate_fmu
 
 from conftest import ALL_FMUS, REPO_ROOT, script_module
+from fmu_helpers import source_fmu
 from t4ws import paths
 from t4ws.choices import variable_choices
 
@@ -172,14 +173,8 @@ def test_fmi3_binary_exports_exactly_the_fmi3_api(name):
 @pytest.mark.parametrize("name", ALL_FMUS)
 def test_fmi3_source_fmu_compiles_through_fmpy_and_gives_identical_outputs(name, tmp_path):
     """Binaries removed, sources/ and its buildDescription.xml rebuilt by fmpy."""
-    from fmpy.build import build_platform_binary
-
     fmu = fmi3_fmu(name)
-    src_dir = tmp_path / "source_fmu"
-    extract(str(fmu), str(src_dir))
-    shutil.rmtree(src_dir / "binaries")
-    (tmp_path / "cmake").mkdir()
-    build_platform_binary(str(src_dir), build_dir=str(tmp_path / "cmake"))
+    src_dir = source_fmu(fmu, tmp_path)
     assert (src_dir / "binaries" / "x86_64-linux" / f"{name}.so").is_file()
     a = simulate_fmu(str(fmu), stop_time=1.0, output_interval=0.05)
     b = simulate_fmu(str(src_dir), stop_time=1.0, output_interval=0.05)

@@ -26,6 +26,7 @@ import pytest
 from fmpy import simulate_fmu
 
 from conftest import ALL_FMUS
+from fmu_helpers import POLYNOMIAL, state_value_offset, with_doubles
 from test_fmi3 import FMI3_DIR, Fmu3, fmi3_fmu
 
 DEG = math.pi / 180.0
@@ -36,9 +37,6 @@ DRIVE = {
     "Tractor4WS": {"steeringWheelAngle": -250 * DEG},
     "Implement": {"hitch.velocityX": 1.2, "hitch.velocityY": 0.1},
 }
-
-#: A rising polynomial pressure-sinkage law p(Z) = 2e6 Z + 1e7 Z^2 [Pa].
-POLYNOMIAL = {"soil.sinkageModel": 2, "soil.poly1": 2e6, "soil.poly2": 1e7}
 
 
 def float_inputs(f: Fmu3):
@@ -84,32 +82,14 @@ def state_bytes(f: Fmu3) -> bytes:
 # ---- an FMU state is untrusted input ---------------------------------------------------------
 # The FMI 3 serialized layout is the FMI 2 one (fmu_core.c) with its own opening "T4WSFM3".
 
-def _fnv1a(b: bytes) -> int:
-    h = 2166136261
-    for x in b:
-        h = ((h ^ x) * 16777619) & 0xFFFFFFFF
-    return h
-
-
 def _value_offset(f: Fmu3, data: bytes) -> int:
-    assert data[:8] == b"T4WSFM3\0"
-    off = 8 + 4 + 8
-    (n,) = struct.unpack_from("<I", data, off)
-    assert data[off + 4:off + 4 + n] == f.md.coSimulation.modelIdentifier.encode()
-    off += 4 + n
-    (n,) = struct.unpack_from("<I", data, off)
-    off += 4 + n
-    return off + 4 + 8 + 3 * 4 + 4 * 8
+    return state_value_offset(data, f.md.coSimulation.modelIdentifier, magic=b"T4WSFM3\0")
 
 
 def forge(f: Fmu3, data: bytes, values: dict) -> bytes:
     """data with the given variables replaced and the checksum recomputed."""
-    buf = bytearray(data)
     off = _value_offset(f, data)
-    for name, x in values.items():
-        struct.pack_into("<d", buf, off + 8 * f.vr[name], float(x))
-    struct.pack_into("<I", buf, len(buf) - 4, _fnv1a(bytes(buf[:-4])))
-    return bytes(buf)
+    return with_doubles(data, {off + 8 * f.vr[name]: x for name, x in values.items()})
 
 
 def refused_state(f: Fmu3, data: bytes, *words: str) -> None:
@@ -207,14 +187,12 @@ def test_a_fmi3_state_with_corrupt_tractor_working_data_is_refused(speed):
     double of the model state after the values, non-finite or beyond 50 m/s either way."""
     f = stepped("Tractor4WS")
     try:
-        data = bytearray(state_bytes(f))
+        data = state_bytes(f)
         nvars = len([v for v in f.md.modelVariables if v.causality != "independent"])
-        off = _value_offset(f, bytes(data)) + 8 * nvars
+        off = _value_offset(f, data) + 8 * nvars
         (v,) = struct.unpack_from("<d", data, off)
         assert 0.5 < v < 1.5, "the CG speed of the stepped state"
-        struct.pack_into("<d", data, off, speed)
-        struct.pack_into("<I", data, len(data) - 4, _fnv1a(bytes(data[:-4])))
-        refused_state(f, bytes(data), "Tractor4WS state", "speed")
+        refused_state(f, with_doubles(data, {off: speed}), "Tractor4WS state", "speed")
     finally:
         f.close()
 

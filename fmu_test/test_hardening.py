@@ -14,11 +14,11 @@ ModelStructure's dependencies are the C's real structure.
 from __future__ import annotations
 
 import math
-import struct
 
 import pytest
 from fmpy import simulate_fmu
 
+from fmu_helpers import POLYNOMIAL, built_fmu
 from fmu_slave import ERROR, OK, WARNING, Slave
 
 DEG = math.pi / 180.0
@@ -29,9 +29,6 @@ DRIVE = {
     "Tractor4WS": {"steeringWheelAngle": -250 * DEG},
     "Implement": {"hitch.velocityX": 1.2, "hitch.velocityY": 0.1},
 }
-
-#: A rising polynomial pressure-sinkage law p(Z) = 2e6 Z + 1e7 Z^2 [Pa].
-POLYNOMIAL = {"soil.sinkageModel": 2, "soil.poly1": 2e6, "soil.poly2": 1e7}
 
 
 def bounds(s: Slave):
@@ -46,15 +43,6 @@ def bounds(s: Slave):
             if b is not None:
                 out.append((v, float(b)))
     return out
-
-
-def _fmu(name):
-    import os
-    from pathlib import Path
-    from t4ws import paths
-    if os.environ.get("T4WS_FMU_DIR"):
-        return Path(os.environ["T4WS_FMU_DIR"]).resolve() / f"{name}.fmu"
-    return paths.ensure_built(name)
 
 
 def test_every_declared_bound_is_accepted_and_computes(any_fmu, any_fmu_dir):
@@ -101,7 +89,7 @@ def test_every_declared_bound_is_accepted_and_computes(any_fmu, any_fmu_dir):
 def test_geometry_at_its_declared_floor_stays_physical():
     """vehicle.treadRear at the old validation floor (1e-6 m) reported positions of 1e22 m with
     fmi2OK/fmi2Warning; at the declared minimum now the tractor drives a normal circle."""
-    s = Slave(_fmu("Tractor4WS"), instance_name="floor")
+    s = Slave(built_fmu("Tractor4WS"), instance_name="floor")
     try:
         tread = float(s.var["vehicle.treadRear"].min)
         assert 0.1 <= tread <= 1.1
@@ -120,7 +108,7 @@ def test_a_step_never_blocks_beyond_its_work_bound():
     """One doStep of 1e4 internal steps of the smallest solver.stepSize is discarded with a
     logged reason at once, not computed for minutes; the instance is usable afterwards."""
     import time
-    s = Slave(_fmu("Tractor4WS"), instance_name="work")
+    s = Slave(built_fmu("Tractor4WS"), instance_name="work")
     try:
         s.start(**{"solver__stepSize": float(s.var["solver.stepSize"].min), "solver__scheme": 2})
         t0 = time.perf_counter()
@@ -138,7 +126,7 @@ def test_a_step_never_blocks_beyond_its_work_bound():
 def test_fmpy_simulate_fmu_selects_the_polynomial_soil_law(fmu_name):
     """simulate_fmu sets start values in the XML's order: soil.sinkageModel before its
     coefficients. That was refused; it is checked at exitInitializationMode now."""
-    fmu = _fmu(fmu_name)
+    fmu = built_fmu(fmu_name)
     res = simulate_fmu(str(fmu), stop_time=0.5, output_interval=0.1, start_values=POLYNOMIAL)
     bekker = simulate_fmu(str(fmu), stop_time=0.5, output_interval=0.1)
     sinkage = "sinkage" if fmu_name == "RigidWheelSoil" else "tire.rr.sinkage"
@@ -168,7 +156,7 @@ def test_start_values_in_xml_order_in_one_call_each(any_fmu, any_fmu_dir):
 def test_an_inconsistent_set_is_refused_at_the_next_step_naming_every_variable():
     """In step mode a tunable cross-variable error is refused at the next doStep, with the
     instance unchanged and still usable once the values are consistent again."""
-    s = Slave(_fmu("Tractor4WS"), instance_name="tunable")
+    s = Slave(built_fmu("Tractor4WS"), instance_name="tunable")
     try:
         s.start()
         assert s.do_step(0.0, 0.1) <= WARNING
@@ -208,14 +196,14 @@ def test_tractor_states_depend_on_no_input():
     with Implement, the hitch has no algebraic loop (hitch.velocity -> draft -> hitch.force
     -> next step)."""
     from model_structure import declared
-    d = declared(_fmu("Tractor4WS"))["outputs"]
+    d = declared(built_fmu("Tractor4WS"))["outputs"]
     for name in ("speed", "sideSlipAngle", "yawRate", "position.x", "position.y", "heading",
                  "pto.x", "pto.y", "hitch.velocityX", "hitch.velocityY"):
         assert d[name] == set(), (name, d[name])
     assert d["tire.fl.steerAngle"] == {"steeringWheelAngle"}
     assert d["acceleration.x"] == {"steeringWheelAngle", "nominalSpeed", "hitch.forceX",
                                    "hitch.forceY"}
-    d = declared(_fmu("Implement"))["outputs"]
+    d = declared(built_fmu("Implement"))["outputs"]
     assert d["draft"] == {"hitch.velocityX", "hitch.velocityY"}
 
 
@@ -227,7 +215,7 @@ def test_a_runaway_state_is_an_error_at_the_step_that_produces_it():
     as yaw rates of -1e5 rad/s with fmi2OK; now the first step beyond the physical bounds is
     fmi2Error naming the output, its value and the bound, and the outputs read afterwards are
     those before the step."""
-    s = Slave(_fmu("Tractor4WS"), instance_name="runaway")
+    s = Slave(built_fmu("Tractor4WS"), instance_name="runaway")
     try:
         s.start(vehicle__yawInertia=float(s.var["vehicle.yawInertia"].min),
                 hitch__offset=float(s.var["hitch.offset"].max),

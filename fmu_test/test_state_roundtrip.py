@@ -16,26 +16,14 @@ import struct
 import pytest
 from fmpy.fmi2 import fmi2Real
 
+from fmu_helpers import fnv1a
 from fmu_slave import ERROR, OK, WARNING, Slave, status_of
-from t4ws import paths
 
 DEG = math.pi / 180.0
 START, STOP, TOL, H, STEPS = 0.5, 1.5, 1e-5, 0.01, 20
 ST_STEP_COMPLETE = 1 << 2          # the layer's InstanceState of stepComplete
 PARAMS = {"vehicle.treadFront": 1.28, "vehicle.treadRear": 0.98, "vehicle.rollShareFront": 0.5,
           "tire.front.radius": 0.44, "soil.cohesion": 5000.0, "steeringMode": 1}
-
-
-@pytest.fixture(scope="module")
-def fmu():
-    return paths.ensure_built("Tractor4WS")
-
-
-def fnv1a(b: bytes) -> int:
-    h = 2166136261
-    for x in b:
-        h = ((h ^ x) * 16777619) & 0xFFFFFFFF
-    return h
 
 
 def parse(buf: bytes, nvars: int) -> dict:
@@ -88,8 +76,8 @@ def all_reals(s: Slave):
 
 
 @pytest.fixture
-def original(fmu):
-    s = started(fmu)
+def original(tractor_fmu):
+    s = started(tractor_fmu)
     for k in range(STEPS):
         assert s.do_step(START + k * H, H) == OK
     assert s.set(hitch__forceX=-350.0) == OK    # after the step: the outputs are dirty
@@ -143,12 +131,12 @@ def _restored(fmu, buf):
     return r
 
 
-def test_deserialized_state_restores_times_and_continues_bit_for_bit(fmu, original):
+def test_deserialized_state_restores_times_and_continues_bit_for_bit(tractor_fmu, original):
     s = original
     st, state = s.get_state()
     _, buf = s.serialize(state)
     s.free_state(state)
-    r = _restored(fmu, buf)
+    r = _restored(tractor_fmu, buf)
     # the restored instance serializes to the same bytes, field by field
     st, again = r.get_state()
     _, buf2 = r.serialize(again)

@@ -10,15 +10,9 @@ import math
 import numpy as np
 import pytest
 
-from t4ws import paths
 from t4ws.simulate import load_fmu, normalize_mode, simulate_turn, steady_state, steady_turn
 from t4ws.sweep import (case_inputs, grid_cases, load_cases, read_table, run_sweep, split_case,
                         write_table)
-
-
-@pytest.fixture(scope="module")
-def fmu():
-    return paths.ensure_built("Tractor4WS")
 
 
 SMALL_SWEEP = grid_cases({"steering_wheel_deg": [-150.0, -300.0, -450.0],
@@ -130,42 +124,42 @@ def test_table_round_trip_is_exact(tmp_path):
 
 # --------------------------------------------------------------------------- with the FMU
 
-def test_simulate_turn_records_every_output(fmu):
-    res = simulate_turn(-90.0, 1.0, "twoWheel", duration=0.5, output_interval=0.05, fmu_path=fmu)
+def test_simulate_turn_records_every_output(tractor_fmu):
+    res = simulate_turn(-90.0, 1.0, "twoWheel", duration=0.5, output_interval=0.05, fmu_path=tractor_fmu)
     names = set(res.dtype.names)
-    assert "time" in names and set(load_fmu(fmu).outputs) <= names
+    assert "time" in names and set(load_fmu(tractor_fmu).outputs) <= names
     assert res["time"][-1] == pytest.approx(0.5)
     assert len(res) == 11
 
 
-def test_steering_angle_is_given_in_degrees(fmu):
+def test_steering_angle_is_given_in_degrees(tractor_fmu):
     """-90 deg at the wheel, steering ratio 9: the front tires turn about 10 deg left (< 0)."""
-    res = simulate_turn(-90.0, 1.0, "twoWheel", duration=0.1, output_interval=0.05, fmu_path=fmu,
+    res = simulate_turn(-90.0, 1.0, "twoWheel", duration=0.1, output_interval=0.05, fmu_path=tractor_fmu,
                         outputs=["tire.fl.steerAngle", "tire.fr.steerAngle", "tire.rl.steerAngle"])
     front = np.degrees(0.5 * (res["tire.fl.steerAngle"][-1] + res["tire.fr.steerAngle"][-1]))
     assert -11.5 < front < -8.5
     assert res["tire.rl.steerAngle"][-1] == 0.0
 
 
-def test_bad_parameter_is_a_reported_error_not_an_exception(fmu):
-    ss = steady_turn(-250.0, 1.0, duration=0.5, parameters={"vehicle.noSuchThing": 1.0}, fmu_path=fmu)
+def test_bad_parameter_is_a_reported_error_not_an_exception(tractor_fmu):
+    ss = steady_turn(-250.0, 1.0, duration=0.5, parameters={"vehicle.noSuchThing": 1.0}, fmu_path=tractor_fmu)
     assert not ss["reached"] and ss["reason"].startswith("simulation error")
 
 
-def test_two_local_workers_give_the_numbers_of_one(fmu):
-    serial = run_sweep(SMALL_SWEEP, workers=1, fmu_path=fmu, progress=False)
-    parallel = run_sweep(SMALL_SWEEP, workers=2, fmu_path=fmu, progress=False)
+def test_two_local_workers_give_the_numbers_of_one(tractor_fmu):
+    serial = run_sweep(SMALL_SWEEP, workers=1, fmu_path=tractor_fmu, progress=False)
+    parallel = run_sweep(SMALL_SWEEP, workers=2, fmu_path=tractor_fmu, progress=False)
     _assert_same_rows(serial, parallel, tol=0.0)
     assert all(r["steering_wheel_deg"] == c["steering_wheel_deg"] for r, c in zip(serial, SMALL_SWEEP))
 
 
-def test_dask_local_cluster_gives_the_numbers_of_a_local_run(fmu):
+def test_dask_local_cluster_gives_the_numbers_of_a_local_run(tractor_fmu):
     distributed = pytest.importorskip("distributed")
-    local = run_sweep(SMALL_SWEEP, workers=1, fmu_path=fmu, progress=False)
+    local = run_sweep(SMALL_SWEEP, workers=1, fmu_path=tractor_fmu, progress=False)
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   memory_limit="1GiB", dashboard_address=None) as cluster, \
             distributed.Client(cluster) as client:
-        on_dask = run_sweep(SMALL_SWEEP, scheduler=client, fmu_path=fmu, progress=False)
+        on_dask = run_sweep(SMALL_SWEEP, scheduler=client, fmu_path=tractor_fmu, progress=False)
         workers_used = len(client.scheduler_info()["workers"])
     assert workers_used == 2
     _assert_same_rows(local, on_dask, tol=1e-12)
@@ -178,14 +172,14 @@ def _module(name):
     return ["-m", f"t4ws.{name}"]
 
 
-def test_sweep_cli_writes_one_row_per_case(fmu, tmp_path):
+def test_sweep_cli_writes_one_row_per_case(tractor_fmu, tmp_path):
     import subprocess
     import sys
 
     out = tmp_path / "t.csv"
     done = subprocess.run([sys.executable, *_module("sweep_cli"), "--set", "steering_wheel_deg=-150,-450",
                            "--set", "mode=2WS,4WS", "--set", "duration=3", "--workers", "1",
-                           "--fmu", str(fmu), "--out", str(out), "--no-parquet"],
+                           "--fmu", str(tractor_fmu), "--out", str(out), "--no-parquet"],
                           capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr
     rows = read_table(out)
@@ -194,12 +188,12 @@ def test_sweep_cli_writes_one_row_per_case(fmu, tmp_path):
     assert all("reason" in r and "omega_deg_s" in r for r in rows)
 
 
-def test_reproduce_paper_cli_fig12(fmu, tmp_path):
+def test_reproduce_paper_cli_fig12(tractor_fmu, tmp_path):
     import subprocess
     import sys
 
     done = subprocess.run([sys.executable, *_module("reproduce_paper"), "fig12", "--duration", "12",
-                           "--fmu", str(fmu), "--out", str(tmp_path)],
+                           "--fmu", str(tractor_fmu), "--out", str(tmp_path)],
                           capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr
     assert (tmp_path / "fig12.png").stat().st_size > 10_000
@@ -207,14 +201,14 @@ def test_reproduce_paper_cli_fig12(fmu, tmp_path):
     assert len(summary) == 4 and all(r["full_circle"] for r in summary)
 
 
-def test_reproduce_paper_cli_tire_figures(fmu, tmp_path):
+def test_reproduce_paper_cli_tire_figures(tractor_fmu, tmp_path):
     """Figs. 6-10 share one sweep: every case of the grid is in each CSV once, the per-tire
     columns are there, and the right tires mirror the left ones (left-right symmetric model)."""
     import subprocess
     import sys
 
     done = subprocess.run([sys.executable, *_module("reproduce_paper"), "fig7", "fig10",
-                           "--duration", "8", "--workers", "2", "--fmu", str(fmu), "--out", str(tmp_path)],
+                           "--duration", "8", "--workers", "2", "--fmu", str(tractor_fmu), "--out", str(tmp_path)],
                           capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr
     assert "108 steady turns" in done.stderr

@@ -19,7 +19,6 @@ from scipy.optimize import brentq
 
 from t4ws import system as system_sim
 from fmu_slave import OK, Slave
-from t4ws import paths
 from t4ws.simulate import load_fmu, simulate_turn
 
 WHEELS = ("fl", "fr", "rl", "rr")
@@ -28,11 +27,6 @@ PULLS = (766.5, 1500.0)          # the default implement at 1 m/s, and about twi
 SPEED = 1.0                      # nominal speed v_n [m/s]
 DURATION = 10.0                  # s: the speed settles in well under a second (m / dF/dV ~ 0.3 s)
 AGREE = 1e-9                     # fmpy master vs libcosim, largest |difference| of any output
-
-
-@pytest.fixture(scope="module")
-def tractor_fmu():
-    return paths.ensure_built("Tractor4WS")
 
 
 @pytest.fixture(scope="module")

@@ -25,7 +25,6 @@ import pytest
 import independent as ind
 import turn_check as tc
 from fmu_slave import OK, WARNING, Slave
-from t4ws import paths
 
 DEG = ind.DEG
 
@@ -40,14 +39,9 @@ ASYMMETRIC = {
 
 
 @pytest.fixture(scope="module")
-def fmu():
-    return paths.ensure_built("Tractor4WS")
-
-
-@pytest.fixture(scope="module")
-def turn_4ws(fmu):
+def turn_4ws(tractor_fmu):
     """The paper's 4WS -250 deg turn at 1 m/s, 3 s (300 steps of 0.01 s)."""
-    return tc.record(fmu, {}, -250 * DEG, 1.0, 300)
+    return tc.record(tractor_fmu, {}, -250 * DEG, 1.0, 300)
 
 
 def test_4ws_250_deg_turn_every_output_every_step(turn_4ws):
@@ -71,7 +65,7 @@ def test_4ws_250_deg_hitch_and_pto_are_not_the_straight_ahead_values(turn_4ws):
         r["position.y"][-1] - l_pto * math.sin(r["heading"][-1]), rel=1e-12)
 
 
-def test_4ws_250_deg_path_against_scipy_over_8_s(fmu):
+def test_4ws_250_deg_path_against_scipy_over_8_s(tractor_fmu):
     """The path (section 5.4) over the 8 s of Fig. 12 integrated from the FMU's V, beta and
     omega samples alone (scipy's cumulative trapezoid), a second route to X, Y, psi and the
     PTO that needs no force at all. Bands: under the paper's scheme omega is linear within a
@@ -79,7 +73,7 @@ def test_4ws_250_deg_path_against_scipy_over_8_s(fmu):
     for X and Y its error is ~ h^2/12 T max|f''| ~ 2e-5 m over 8 s (measured 3e-6): 3e-5 m.
     A sign error in the PTO's heading term moves pto.y by metres."""
     from scipy.integrate import cumulative_trapezoid
-    r = tc.record(fmu, {}, -250 * DEG, 1.0, 800)
+    r = tc.record(tractor_fmu, {}, -250 * DEG, 1.0, 800)
     t = r["time"]
     psi = cumulative_trapezoid(r["yawRate"], x=t, initial=0.0)
     assert np.max(np.abs(psi - r["heading"])) < 1e-11
@@ -94,27 +88,27 @@ def test_4ws_250_deg_path_against_scipy_over_8_s(fmu):
     assert psi[-1] > 2.0, "the tractor has turned by more than 2 rad: the PTO terms matter"
 
 
-def test_2ws_250_deg_turn_every_output_every_step(fmu):
-    r = tc.record(fmu, {"steeringMode": 1}, -250 * DEG, 1.0, 150)
+def test_2ws_250_deg_turn_every_output_every_step(tractor_fmu):
+    r = tc.record(tractor_fmu, {"steeringMode": 1}, -250 * DEG, 1.0, 150)
     tc.check_run(r, {"steeringMode": 1}, -250 * DEG, 1.0)
 
 
-def test_asymmetric_tractor_with_hitch_force_every_output_every_step(fmu):
+def test_asymmetric_tractor_with_hitch_force_every_output_every_step(tractor_fmu):
     """Unequal treads, a roll share of 0.6, different front and rear tires, a drawbar pull with
     a side force, 4WS -150 deg at 1.5 m/s: every output, every step, and the transient."""
-    r = tc.record(fmu, ASYMMETRIC, -150 * DEG, 1.5, 150, fhx=-1200.0, fhy=250.0)
+    r = tc.record(tractor_fmu, ASYMMETRIC, -150 * DEG, 1.5, 150, fhx=-1200.0, fhy=250.0)
     tc.check_run(r, ASYMMETRIC, -150 * DEG, 1.5, fhx=-1200.0, fhy=250.0)
     # the asymmetry is really there: left and right, front and rear loads all differ
     W = {w: r[f"tire.{w}.normalLoad"][-1] for w in ind.WHEELS}
     assert abs(W["fl"] - W["fr"]) > 50.0 and abs(W["rl"] - W["rr"]) > 50.0
 
 
-def test_right_turn_every_output_and_the_mirror_of_the_left_one(fmu):
+def test_right_turn_every_output_and_the_mirror_of_the_left_one(tractor_fmu):
     """A right turn of the default (symmetric) tractor mirrors the left one wheel by wheel; the
     checker holds for both directions (the signs of eq. (24) and of the roll transfer)."""
-    r = tc.record(fmu, {}, 250 * DEG, 1.0, 100)
+    r = tc.record(tractor_fmu, {}, 250 * DEG, 1.0, 100)
     tc.check_run(r, {}, 250 * DEG, 1.0)
-    left = tc.record(fmu, {}, -250 * DEG, 1.0, 100)
+    left = tc.record(tractor_fmu, {}, -250 * DEG, 1.0, 100)
     for a, b in (("fl", "fr"), ("rl", "rr")):
         np.testing.assert_allclose(r[f"tire.{a}.normalLoad"], left[f"tire.{b}.normalLoad"],
                                    rtol=1e-9)
@@ -132,11 +126,11 @@ def _outputs_now(s, names):
     {"hitch.forceY": 260.0}, {"soil.cohesion": 5200.0}, {"soil.frictionAngle": 16 * DEG},
     {"soil.shearModulus": 0.028}, {"soil.kc": 17000.0}, {"soil.kphi": 800000.0},
     {"soil.n": 0.6}, {"soil.rutRecovery": 0.78}], ids=lambda c: next(iter(c)))
-def test_input_or_tunable_set_between_steps_reaches_the_outputs_at_once(fmu, change):
+def test_input_or_tunable_set_between_steps_reaches_the_outputs_at_once(tractor_fmu, change):
     """An input or a tunable soil parameter set in step mode, outputs read without a step:
     they are the evaluation at the same state with the new value (the model's evaluation
     cache must not serve the old one), checked like every sample of a turn."""
-    s = Slave(fmu)
+    s = Slave(tractor_fmu)
     s.start(steeringWheelAngle=-250 * DEG, nominalSpeed=1.0, hitch__forceX=-400.0,
             hitch__forceY=90.0)
     names = tc.real_outputs(s)
@@ -162,7 +156,7 @@ def test_input_or_tunable_set_between_steps_reaches_the_outputs_at_once(fmu, cha
     assert rows[12] != rows[11], "the change shows in the outputs"
 
 
-def test_rear_axle_alone_in_the_equal_torque_fallback_is_flagged(fmu):
+def test_rear_axle_alone_in_the_equal_torque_fallback_is_flagged(tractor_fmu):
     """4WS -350 deg at 3 m/s with a rear gain of 0.6 and the CG forward (cgRatio 0.3), under the
     paper's slip law (wheel.slipLaw = paper: the thrust jumps at i = 0): the rear wheels'
     equal-thrust residual changes sign only across that jump, which is refused as a root
@@ -171,7 +165,7 @@ def test_rear_axle_alone_in_the_equal_torque_fallback_is_flagged(fmu):
     while the rear thrusts are not. (Under the default continuous law this turn has true
     roots on both axles: no fallback.)"""
     over = {"steering.rearGain": 0.6, "vehicle.cgRatio": 0.3, "wheel.slipLaw": 2}
-    r = tc.record(fmu, over, -350 * DEG, 3.0, 60)
+    r = tc.record(tractor_fmu, over, -350 * DEG, 3.0, 60)
 
     def apart(k, l, rgt, q, rel, floor=1e-9):
         a, b = r[f"tire.{l}.{q}"][k], r[f"tire.{rgt}.{q}"][k]
@@ -190,14 +184,14 @@ def test_rear_axle_alone_in_the_equal_torque_fallback_is_flagged(fmu):
         assert not apart(k, "rl", "rr", "torque", 1e-6, 1e-5), f"step {k}: rear torques differ"
 
 
-def test_lift_off_every_output_every_step(fmu):
+def test_lift_off_every_output_every_step(tractor_fmu):
     """A high CG (1.6 m) in a fast turn (4WS -250 deg, 3 m/s, 1.5 s): the inner wheels lift
     (docs/vehicle_motion.md §3). Every output is checked as in the other turns, with the loads
     of the lift-off rules (independent.normal_loads: the capped transfer leaves the inner
     wheel exactly 0 and its partner the whole axle load, the four summing to m g to 1e-12),
     status.wheelLiftOff equal to whether a rule acted, and a lifted wheel without forces."""
     over = {"vehicle.cgHeight": 1.6}
-    r = tc.record(fmu, over, -250 * DEG, 3.0, 150)
+    r = tc.record(tractor_fmu, over, -250 * DEG, 3.0, 150)
     tc.check_run(r, over, -250 * DEG, 3.0)
     lifted = np.flatnonzero(r["liftoff"])
     assert len(lifted) >= 20, "the case no longer lifts a wheel"
@@ -205,14 +199,14 @@ def test_lift_off_every_output_every_step(fmu):
     assert len(zero) >= 20, "lift-off flagged but no wheel carries exactly 0"
 
 
-def test_reverse_gear_every_output_every_step(fmu):
+def test_reverse_gear_every_output_every_step(tractor_fmu):
     """Reverse gear (nominalSpeed -1 m/s, 4WS -250 deg, 1.5 s): eq. (25)'s axle speeds are
     negative and every wheel travels backward, so each is evaluated as its mirror image
     (docs/vehicle_motion.md §2: side slip atan2(V_l, |V_f|), H, R, F, T with their sign
     changed, S kept). Every output checked as forward, with the signed V in eq. (35), the
     path, the hitch and PTO and RAD = |V| / |omega|; the initial omega is the forward one
     negated (eqs. (31)-(33) with V = v_n)."""
-    r = tc.record(fmu, {}, -250 * DEG, -1.0, 150)
+    r = tc.record(tractor_fmu, {}, -250 * DEG, -1.0, 150)
     assert np.all(r["speed"] < 0.0), "the tractor backs"
     tc.check_run(r, {}, -250 * DEG, -1.0)
     fwd = ind.initial_state(ind.params_with(), -250 * DEG, 1.0)
@@ -220,7 +214,7 @@ def test_reverse_gear_every_output_every_step(fmu):
     assert r["sideSlipAngle"][0] == pytest.approx(fwd[1], rel=1e-12)
 
 
-def test_axle_lift_off_under_a_high_pull_every_output(fmu):
+def test_axle_lift_off_under_a_high_pull_every_output(tractor_fmu):
     """A 20 kN rearward pull on a 1.2 m high hitch (4WS -100 deg, 1 m/s): the pitch moment
     takes more than the front axle's static load, so the front axle carries 0 and the rear
     the whole m g (docs/vehicle_motion.md §3, rule 1) at the start; every output checked over
@@ -229,14 +223,14 @@ def test_axle_lift_off_under_a_high_pull_every_output(fmu):
     0.01 s is off the exact held-force solution by 6e-9 (step 1) to 6e-6 m/s (step 9), as
     classical RK4 is (measured): the transient band of 1e-9 is for the turns' slow dynamics."""
     over = {"hitch.height": 1.2}
-    r = tc.record(fmu, over, -100 * DEG, 1.0, 9, fhx=-20000.0)
+    r = tc.record(tractor_fmu, over, -100 * DEG, 1.0, 9, fhx=-20000.0)
     tc.check_run(r, over, -100 * DEG, 1.0, fhx=-20000.0, transient=False)
     mg = ind.DEFAULTS["vehicle.mass"] * ind.G
     assert r["tire.fl.normalLoad"][0] == r["tire.fr.normalLoad"][0] == 0.0
     assert r["tire.rl.normalLoad"][0] + r["tire.rr.normalLoad"][0] == pytest.approx(mg, rel=1e-12)
 
 
-def test_paper_scheme_splits_the_steps_its_rate_rule_names(fmu):
+def test_paper_scheme_splits_the_steps_its_rate_rule_names(tractor_fmu):
     """docs/vehicle_motion.md §6: the paper scheme splits a step into ceil(h rho) sub-steps when
     h rho > 1, rho = |f_n - f_(n-1)| / |y_n - y_(n-1)| from two step starts. The violent start
     of 4WS -400 deg at 3 m/s reaches h rho ~ 1.26 (the rule evaluated here on the outputs,
@@ -246,7 +240,7 @@ def test_paper_scheme_splits_the_steps_its_rate_rule_names(fmu):
     rule names steps, each is followed within one step by a split step (the C measures the
     rate in the step and applies it from the next one: a lag of one step, reported), and no
     step is split that the rule does not name (within that lag)."""
-    r = tc.record(fmu, {}, -400 * DEG, 3.0, 160)
+    r = tc.record(tractor_fmu, {}, -400 * DEG, 3.0, 160)
     c = tc.Checker({}, -400 * DEG, 3.0)
     named = c.substepped(r)
     assert len(named) >= 3, "the case no longer reaches h rho > 1"

@@ -12,14 +12,8 @@ import pytest
 
 from conftest import REPO_ROOT
 from fmu_slave import OK, Slave
-from t4ws import paths
 from t4ws.simulate import simulate_turn, steady_turn
 from t4ws.sweep import CaseError, check_cases, run_sweep
-
-
-@pytest.fixture(scope="module")
-def fmu():
-    return paths.ensure_built()
 
 
 def _turn(tmp_path, *args):
@@ -28,15 +22,15 @@ def _turn(tmp_path, *args):
                           capture_output=True, text=True, timeout=300, cwd=tmp_path)
 
 
-def test_lock_message_names_value_limit_unit_and_the_degree_hint(fmu):
+def test_lock_message_names_value_limit_unit_and_the_degree_hint(tractor_fmu):
     log = []
-    simulate_turn(math.degrees(-250.0), 1.0, duration=0.1, fmu_path=fmu, log=log)
+    simulate_turn(math.degrees(-250.0), 1.0, duration=0.1, fmu_path=tractor_fmu, log=log)
     msg = next(m for s, _, m in log if "steering.lock" in m)
     assert "steeringWheelAngle = -250 rad (-14323.9 deg)" in msg
     assert "steering.lock 7.854 rad (450 deg)" in msg
     assert 'fmpy takes degrees as (-250, "deg")' in msg
     log = []
-    simulate_turn(-600.0, 1.0, duration=0.1, fmu_path=fmu, log=log)
+    simulate_turn(-600.0, 1.0, duration=0.1, fmu_path=tractor_fmu, log=log)
     msg = next(m for s, _, m in log if "steering.lock" in m)
     assert "-10.472 rad (-600 deg)" in msg and "fmpy takes" not in msg
 
@@ -106,35 +100,35 @@ def test_main_job_refuses_a_misspelt_parameter_before_running(tmp_path):
     assert not (tmp_path / "tractor_turn.csv").exists()
 
 
-def test_parameter_beyond_its_range_names_value_limit_and_unit(fmu):
+def test_parameter_beyond_its_range_names_value_limit_and_unit(tractor_fmu):
     with pytest.raises(ValueError, match=r"steering.lock = 500 rad is above its maximum 100 rad "
                                          r"\(28647.9 deg vs 5729.58 deg; values are in rad\)"):
-        simulate_turn(-250.0, 1.0, duration=0.1, fmu_path=fmu, parameters={"steering.lock": 500})
+        simulate_turn(-250.0, 1.0, duration=0.1, fmu_path=tractor_fmu, parameters={"steering.lock": 500})
 
 
-def test_sweep_checks_every_case_before_the_first_runs(fmu):
+def test_sweep_checks_every_case_before_the_first_runs(tractor_fmu):
     cases = [{"steering_wheel_dg": -150, "mode": "2WS"},
              {"steering_wheel_deg": -250, "driveline.differential": "equalTorq"},
              {"steering_wheel_deg": -250, "vehicle.mass": -5}]
     with pytest.raises(CaseError) as err:
-        run_sweep(cases, workers=1, fmu_path=fmu, progress=False)
+        run_sweep(cases, workers=1, fmu_path=tractor_fmu, progress=False)
     text = str(err.value)
     assert "nothing was run" in text
     assert "unknown key 'steering_wheel_dg'; did you mean steering_wheel_deg" in text
     assert "no choice 'equalTorq'" in text and "(case 2)" in text
     assert "vehicle.mass = -5 kg is below its minimum" in text and "(case 3)" in text
-    check_cases([{"steering_wheel_deg": -250, "vehicle.mass": 2000}], fmu)   # fine: no raise
+    check_cases([{"steering_wheel_deg": -250, "vehicle.mass": 2000}], tractor_fmu)   # fine: no raise
 
 
-def test_sweep_rows_keep_the_warning_text_and_say_what_happened(fmu):
+def test_sweep_rows_keep_the_warning_text_and_say_what_happened(tractor_fmu):
     rows = run_sweep([{"steering_wheel_deg": -600, "duration": 3.0},
                       {"steering_wheel_deg": -250, "speed": 0.0, "duration": 2.0}],
-                     workers=1, fmu_path=fmu, progress=False)
+                     workers=1, fmu_path=tractor_fmu, progress=False)
     assert not rows[0]["reached"] and "steering at the lock" in rows[0]["reason"]
     assert "beyond steering.lock" in rows[0]["messages"]
     assert not rows[1]["reached"] and "never moved" in rows[1]["reason"]
     assert "nominalSpeed ~ 0" in rows[1]["messages"]
-    ok = steady_turn(-250.0, 1.0, duration=8.0, fmu_path=fmu)
+    ok = steady_turn(-250.0, 1.0, duration=8.0, fmu_path=tractor_fmu)
     assert ok["reason"] == "ok" and ok["messages"] == ""
 
 

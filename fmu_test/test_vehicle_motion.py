@@ -12,7 +12,6 @@ import numpy as np
 import pytest
 
 from fmu_slave import Slave
-from t4ws import paths
 
 DEG = math.pi / 180.0
 G = 9.80665
@@ -25,11 +24,6 @@ MODE = {"twoWheel": 1, "fourWheel": 2}
 #: A nearly frictionless soil (soil.frictionAngle must be > 0): the issue's "frictionless soil".
 #: c = 0 and the smallest friction angle the FMU declares (0.01 rad): a nearly frictionless soil
 WEAK_SOIL = {"soil.cohesion": 0.0, "soil.frictionAngle": 0.01}
-
-
-@pytest.fixture(scope="module")
-def tractor_fmu():
-    return paths.ensure_built("Tractor4WS")
 
 
 def start(fmu, steering_deg, speed, mode="fourWheel", **params):

@@ -10,9 +10,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from fmpy import extract
 
-from fmu_slave import ERROR, OK, Slave
+from fmu_slave import ERROR, OK
 from t4ws import paths
 from t4ws.simulate import steady_turn
 
@@ -32,18 +31,6 @@ SOILS = {
                    "soil__shearModulus": 0.01},
 }
 QUANTITIES = ["thrust", "tractiveForce", "torque", "lateralForce"]
-
-
-@pytest.fixture(scope="module")
-def unzipdir(rigid_wheel_fmu, tmp_path_factory):
-    return extract(str(rigid_wheel_fmu), str(tmp_path_factory.mktemp("wheel_laws")))
-
-
-@pytest.fixture
-def wheel(rigid_wheel_fmu, unzipdir):
-    s = Slave(rigid_wheel_fmu, unzipdir=unzipdir, instance_name="wheel_laws")
-    yield s
-    s.free()
 
 
 class Rig:

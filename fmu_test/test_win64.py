@@ -23,21 +23,12 @@ import pytest
 from fmpy import read_model_description
 
 from conftest import ALL_FMUS
+from fmu_helpers import FMI2_CS_API
 from t4ws import paths, platforms
 
 #: what a DLL in the FMU may import: DLLs that every 64-bit Windows ships
 WINDOWS_SYSTEM_DLLS = {"kernel32.dll", "msvcrt.dll"}
-FMI2_CS_FUNCTIONS = {
-    "fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2SetDebugLogging", "fmi2Instantiate",
-    "fmi2FreeInstance", "fmi2SetupExperiment", "fmi2EnterInitializationMode",
-    "fmi2ExitInitializationMode", "fmi2Terminate", "fmi2Reset", "fmi2GetReal",
-    "fmi2GetInteger", "fmi2GetBoolean", "fmi2GetString", "fmi2SetReal", "fmi2SetInteger",
-    "fmi2SetBoolean", "fmi2SetString", "fmi2GetFMUstate", "fmi2SetFMUstate",
-    "fmi2FreeFMUstate", "fmi2SerializedFMUstateSize", "fmi2SerializeFMUstate",
-    "fmi2DeSerializeFMUstate", "fmi2GetDirectionalDerivative",
-    "fmi2SetRealInputDerivatives", "fmi2GetRealOutputDerivatives", "fmi2DoStep",
-    "fmi2CancelStep", "fmi2GetStatus", "fmi2GetRealStatus", "fmi2GetIntegerStatus",
-    "fmi2GetBooleanStatus", "fmi2GetStringStatus"}
+FMI2_CS_FUNCTIONS = set(FMI2_CS_API)
 #: win64 and linux64 differ only through their maths libraries (docs/platforms.md): relative
 #: to an output's peak the reference turn agrees to about 2e-15, except where the slip solve's
 #: stopping test (tolerance 1e-8) falls on the other side on the other platform and one more
