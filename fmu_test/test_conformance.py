@@ -1,10 +1,12 @@
 """FMI 2.0 co-simulation conformance and robustness of every FMU of the project (issue #5).
 
-Each test runs on each FMU (the ``any_fmu`` fixture of conftest.py) through fmpy's low-level
-FMU2Slave (fmu_slave.Slave returns every status and collects the log): capability flags and
-exports, status inquiries, unsupported functions, FMU state (also across instances and
-processes), reset, many instances (also on threads), communication points, instantiation
-edge cases, bad values; then the same FMUs under libcosim (Open Simulation Platform) and
+This is the one home of the shared FMI 2.0 layer's behaviour (the per-model files check a
+model's interface and physics). Each test runs on each FMU (the ``any_fmu`` fixture of
+conftest.py) through fmpy's low-level FMU2Slave (fmu_slave.Slave returns every status and
+collects the log): fmpy's validation, capability flags and exports, status inquiries,
+unsupported functions, calls out of their state, the log and its categories, FMU state (also
+across instances and processes, corrupt or foreign ones refused), reset, many instances
+(also on threads), communication points, instantiation edge cases, bad values; then the same FMUs under libcosim (Open Simulation Platform) and
 fmu-manipulation-toolbox's checker, and the C driver fmu_test/c/fmu_stress.c (threads, a
 short fuzz; `make fuzz`, `make sanitize-test` and `make valgrind` run the long ones).
 

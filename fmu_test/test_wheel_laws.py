@@ -12,7 +12,6 @@ import numpy as np
 import pytest
 
 from fmu_slave import ERROR, OK
-from t4ws import paths
 from t4ws.simulate import steady_turn
 
 PEER_CSV = Path(__file__).parent / "reference" / "wong_reece_peer.csv"
@@ -215,12 +214,12 @@ def test_bad_law_parameters_are_rejected_by_name(wheel, name, value, words):
 # ---- the tractor: what the continuous law does to the differential ----------------------
 
 @pytest.mark.parametrize("law,settles", [(1, True), (2, False)])
-def test_tractor_turn_that_limit_cycles_under_the_papers_law_settles(law, settles):
+def test_tractor_turn_that_limit_cycles_under_the_papers_law_settles(tractor_fmu, law, settles):
     """Issue 10: 4WS -350 deg at 1.92 m/s with the paper's measured K = 3 mm. Under the
     paper's law the front slip crosses zero every few steps and dV/dt swings (max |dV/dt| ~0.5
     m/s^2 in the last second of 30 s); under the continuous law (the default) the turn reaches
     a steady state with |dV/dt|, |dbeta/dt|, |domega/dt| < 1e-6 over the last second."""
-    ss = steady_turn(-350.0, 1.92, "fourWheel", duration=30.0, fmu_path=paths.ensure_built("Tractor4WS"),
+    ss = steady_turn(-350.0, 1.92, "fourWheel", duration=30.0, fmu_path=tractor_fmu,
                      parameters={"soil.shearModulus": 0.003, "wheel.slipLaw": law}, tol=1e-6)
     assert ss["settled"] == settles, ss["reason"]
     if settles:
