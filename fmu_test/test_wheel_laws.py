@@ -10,10 +10,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from fmpy import extract
 
-from fmu_slave import ERROR, OK, Slave
-from t4ws import paths
+from fmu_slave import ERROR, OK
 from t4ws.simulate import steady_turn
 
 PEER_CSV = Path(__file__).parent / "reference" / "wong_reece_peer.csv"
@@ -32,18 +30,6 @@ SOILS = {
                    "soil__shearModulus": 0.01},
 }
 QUANTITIES = ["thrust", "tractiveForce", "torque", "lateralForce"]
-
-
-@pytest.fixture(scope="module")
-def unzipdir(rigid_wheel_fmu, tmp_path_factory):
-    return extract(str(rigid_wheel_fmu), str(tmp_path_factory.mktemp("wheel_laws")))
-
-
-@pytest.fixture
-def wheel(rigid_wheel_fmu, unzipdir):
-    s = Slave(rigid_wheel_fmu, unzipdir=unzipdir, instance_name="wheel_laws")
-    yield s
-    s.free()
 
 
 class Rig:
@@ -228,12 +214,12 @@ def test_bad_law_parameters_are_rejected_by_name(wheel, name, value, words):
 # ---- the tractor: what the continuous law does to the differential ----------------------
 
 @pytest.mark.parametrize("law,settles", [(1, True), (2, False)])
-def test_tractor_turn_that_limit_cycles_under_the_papers_law_settles(law, settles):
+def test_tractor_turn_that_limit_cycles_under_the_papers_law_settles(tractor_fmu, law, settles):
     """Issue 10: 4WS -350 deg at 1.92 m/s with the paper's measured K = 3 mm. Under the
     paper's law the front slip crosses zero every few steps and dV/dt swings (max |dV/dt| ~0.5
     m/s^2 in the last second of 30 s); under the continuous law (the default) the turn reaches
     a steady state with |dV/dt|, |dbeta/dt|, |domega/dt| < 1e-6 over the last second."""
-    ss = steady_turn(-350.0, 1.92, "fourWheel", duration=30.0, fmu_path=paths.ensure_built("Tractor4WS"),
+    ss = steady_turn(-350.0, 1.92, "fourWheel", duration=30.0, fmu_path=tractor_fmu,
                      parameters={"soil.shearModulus": 0.003, "wheel.slipLaw": law}, tol=1e-6)
     assert ss["settled"] == settles, ss["reason"]
     if settles:
