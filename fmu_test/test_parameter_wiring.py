@@ -7,6 +7,11 @@ e.g. treadFront <-> treadRear, both 1.10 m by default) or ignores fails: the mod
 computes with another value than the one set. Each case also proves it can fail: the same
 outputs checked against the expectation with the parameter left at its default must
 disagree (the parameter changes the outputs by more than the bands, in its own way).
+
+Then every parameter of every FMU's XML (Tractor4WS, RigidWheelSoil, Implement), one at a
+time, changed on a running instance (tunable: between steps, fixed: at instantiation), must
+change the next step's results, or be declared to act only in another case, which is then
+checked (the second half of this file).
 """
 from __future__ import annotations
 
@@ -14,7 +19,7 @@ import pytest
 
 import independent as ind
 import turn_check as tc
-from fmu_slave import Slave
+from fmu_slave import OK, WARNING, Slave
 from t4ws import paths
 
 DEG = ind.DEG
@@ -136,3 +141,236 @@ def test_tread_swap_is_told_apart(fmu):
     failed = {b.split("[")[0] for b in c.bad}
     for w in ("fl", "fr", "rl", "rr"):
         assert f"tire.{w}.steerAngle" in failed and f"tire.{w}.normalLoad" in failed, failed
+
+
+# ---------------------------------------------------------------------------------------------
+# Every parameter of every FMU changes the next step (docs/development.md, "Parameters and
+# derived state").
+#
+# The tests above check the values of Tractor4WS's parameters set at the start. These check
+# the path by which a change reaches the model on a RUNNING instance, for every parameter in
+# every FMU's XML, one at a time: a tunable parameter is set between two steps, a fixed one
+# at instantiation (the only time it may be set), and the next doStep must give other
+# results than the same run without the change. For Tractor4WS's tunable parameters that is
+# the integrated state (speed, side slip, yaw rate, position, heading) after that step, not
+# only the outputs: a model that kept results of the old value (a stale evaluation cache, a
+# parameter missing from a hand-written fingerprint) integrates the step with the old forces,
+# its state equals the unchanged run and only the output evaluation after it would differ.
+#
+# A parameter that cannot act in the running case is declared in `elsewhere`, with the
+# reason, the case where it does act (checked there the same way), and, when its change is
+# legal in the running case, the check that it really changes nothing there.
+
+#: relative change of an output below which two runs are taken as equal: a tunable change
+#: makes the model drop its evaluation cache, and evaluating again from the warm start of the
+#: converged solve moves the results by rounding (1e-13 measured)
+NOISE = 1e-11
+#: the least relative change of an output that counts as an effect (the smallest effect of the
+#: cases below is 3e-5)
+EFFECT = 1e-8
+
+_P1, _P2 = _POLY[1], _POLY[2]
+_POLY_LAW = {"soil.sinkageModel": 2, "soil.poly1": _P1 / 2}
+
+
+def _poly_path(k):
+    """The polynomial sinkage law, with a rising p(Z) that stays so when poly<k> changes."""
+    return dict(_POLY_LAW, **({"soil.poly2": _P2 / 2} if k == 1 else {}))
+
+
+#: per FMU: the running case (inputs), the outputs compared after a tunable change (None: all),
+#: the new value of each parameter acting in the running case, and `elsewhere`: parameter ->
+#: (why it does not act in the running case, the overrides where it does, its new value there,
+#: whether its change alone is legal in the running case)
+RIGS = {
+    "Tractor4WS": dict(
+        inputs={"steeringWheelAngle": THETA, "nominalSpeed": SPEED, "hitch.forceX": FHX,
+                "hitch.forceY": FHY},
+        state=("speed", "sideSlipAngle", "yawRate", "position.x", "position.y", "heading"),
+        change={
+            "steeringMode": 1, "vehicle.mass": 2350.0, "vehicle.yawInertia": 1900.0,
+            "vehicle.wheelbase": 1.95, "vehicle.cgRatio": 0.55, "vehicle.cgHeight": 1.05,
+            "vehicle.treadFront": 1.32, "vehicle.treadRear": 0.92, "vehicle.rollShareFront": 0.7,
+            "vehicle.ptoOffset": 1.62, "hitch.offset": 0.85, "hitch.height": 0.65,
+            "tire.front.radius": 0.46, "tire.front.width": 0.25, "tire.rear.radius": 0.61,
+            "tire.rear.width": 0.34, "driveline.leadRatio": 1.07, "driveline.differential": 2,
+            "steering.ratio": 11.0, "steering.rearGain": 0.4,
+            "steering.phaseChangeAngle": 300 * DEG, "steering.lock": 220 * DEG,
+            "soil.cohesion": 6500.0, "soil.frictionAngle": 21 * DEG, "soil.shearModulus": 0.02,
+            "soil.kc": 26000.0, "soil.kphi": 950000.0, "soil.n": 0.65, "soil.rutRecovery": 0.82,
+            "wheel.slipLaw": 2, "wheel.stressModel": 2, "wheel.slipSinkage": 2,
+            "solver.stepSize": 0.005, "solver.scheme": 2,
+        },
+        elsewhere={
+            "soil.sinkageModel": (
+                "the polynomial law needs its coefficients, all 0 by default (no legal soil)",
+                {"soil.poly1": _P1 / 2}, 2, False),
+            **{f"soil.poly{k}": (
+                "a coefficient of the polynomial law: read only under soil.sinkageModel = 2",
+                _poly_path(k), 8000.0 if k == 0 else _POLY[k] * (1.0 if k == 1 else 0.5), True)
+               for k in range(7)},
+            "wheel.maxStressC1": ("the angle of maximum stress of the Wong-Reece stresses: read "
+                                  "only under wheel.stressModel = 2", {"wheel.stressModel": 2},
+                                  0.30, True),
+            "wheel.maxStressC2": ("the angle of maximum stress of the Wong-Reece stresses: read "
+                                  "only under wheel.stressModel = 2", {"wheel.stressModel": 2},
+                                  0.45, True),
+        }),
+    "RigidWheelSoil": dict(
+        inputs={"normalLoad": 5000.0, "slip": 0.2, "sideSlipAngle": 0.1},
+        state=None,
+        change={
+            "tire.radius": 0.61, "tire.width": 0.34, "soil.cohesion": 6500.0,
+            "soil.frictionAngle": 21 * DEG, "soil.shearModulus": 0.02, "soil.kc": 26000.0,
+            "soil.kphi": 950000.0, "soil.n": 0.65, "soil.rutRecovery": 0.82,
+            "wheel.stressModel": 2, "wheel.slipSinkage": 2,
+        },
+        elsewhere={
+            "soil.sinkageModel": (
+                "the polynomial law needs its coefficients, all 0 by default (no legal soil)",
+                {"soil.poly1": _P1 / 2}, 2, False),
+            **{f"soil.poly{k}": (
+                "a coefficient of the polynomial law: read only under soil.sinkageModel = 2",
+                _poly_path(k), 8000.0 if k == 0 else _POLY[k] * (1.0 if k == 1 else 0.5), True)
+               for k in range(7)},
+            "wheel.slipLaw": ("the paper's law (2) differs from the continuous one only for a "
+                              "slip < 0", {"slip": -0.3}, 2, True),
+            "wheel.maxStressC1": ("the angle of maximum stress of the Wong-Reece stresses: read "
+                                  "only under wheel.stressModel = 2", {"wheel.stressModel": 2},
+                                  0.30, True),
+            "wheel.maxStressC2": ("the angle of maximum stress of the Wong-Reece stresses: read "
+                                  "only under wheel.stressModel = 2", {"wheel.stressModel": 2},
+                                  0.45, True),
+        }),
+    "Implement": dict(
+        inputs={"hitch.velocityX": 1.3, "hitch.velocityY": 0.2},
+        state=None,
+        change={
+            "draft.A": 100.0, "draft.B": 6.0, "draft.C": 0.2, "draft.soilFactor": 0.7,
+            "draft.width": 2.0, "draft.depth": 0.08, "draft.smoothingSpeed": 2.0,
+            "draft.engaged": False,
+        },
+        elsewhere={}),
+}
+
+#: steps of the running case before a tunable parameter changes (the Tractor's front wheels
+#: brake slightly, slip < 0, in the first steps of the turn: wheel.slipLaw acts there)
+STEPS_BEFORE = 1
+H_STEP = 0.01
+
+
+@pytest.fixture(scope="module")
+def unzipped():
+    from fmpy import extract
+    cache = {}
+
+    def get(model):
+        if model not in cache:
+            path = paths.ensure_built(model)
+            cache[model] = (path, extract(str(path)))
+        return cache[model]
+    return get
+
+
+def _key(name):
+    return name.replace(".", "__")
+
+
+def _outputs(s):
+    names = [v.name for v in s.md.modelVariables if v.causality == "output" and v.type == "Real"]
+    st, v = s.get(*names)
+    assert st == OK, s.logged()
+    return v
+
+
+def _next_step(unzipped, model, base, name=None, value=None):
+    """Outputs after the step that follows the change of `name` to `value` (none: the same
+    run unchanged), the running case with the overrides `base`; a fixed parameter is set at
+    instantiation, a tunable one between step STEPS_BEFORE and the next. None when the FMU
+    refuses the change (status of the step)."""
+    path, unzipdir = unzipped(model)
+    s = Slave(path, unzipdir=unzipdir)
+    fixed = name is not None and s.var[name].variability == "fixed"
+    values = {_key(k): v for k, v in dict(RIGS[model]["inputs"], **base).items()}
+    if fixed:
+        values[_key(name)] = value
+    s.start(**values)
+    t = 0.0
+    for _ in range(0 if fixed else STEPS_BEFORE):
+        assert s.do_step(t, H_STEP) <= WARNING, s.logged()
+        t += H_STEP
+    if name is not None and not fixed:
+        assert s.set(**{_key(name): value}) <= WARNING, s.logged()
+    st = s.do_step(t, H_STEP)
+    out = _outputs(s) if st <= WARNING else None
+    s.free()
+    return out, fixed
+
+
+def _change(a, b, names):
+    """Largest relative change of the outputs `names` between two runs."""
+    return max(abs(a[n] - b[n]) / max(abs(a[n]), abs(b[n]), 1e-300) for n in names)
+
+
+def _cases():
+    for model, rig in RIGS.items():
+        for name in sorted(rig["change"]):
+            yield pytest.param(model, name, id=f"{model}-{name}")
+        for name in sorted(rig["elsewhere"]):
+            yield pytest.param(model, name, id=f"{model}-{name}-elsewhere")
+
+
+@pytest.mark.parametrize("model", sorted(RIGS))
+def test_every_parameter_of_every_xml_has_an_effect_case(unzipped, model):
+    """Each parameter of the XML in `change` or `elsewhere` (not both), each new value another
+    value inside its declared range."""
+    path, unzipdir = unzipped(model)
+    s = Slave(path, unzipdir=unzipdir, instantiate=False)
+    rig = RIGS[model]
+    params = {v.name for v in s.md.modelVariables if v.causality == "parameter"}
+    assert set(rig["change"]) & set(rig["elsewhere"]) == set()
+    assert params == set(rig["change"]) | set(rig["elsewhere"]), "a parameter without a case"
+    news = dict(rig["change"], **{k: e[2] for k, e in rig["elsewhere"].items()})
+    for name, x in news.items():
+        var = s.var[name]
+        start = {"true": 1.0, "false": 0.0}.get(str(var.start), var.start)
+        assert float(x) != float(start), name
+        if var.min is not None:
+            assert float(x) >= float(var.min), name
+        if var.max is not None:
+            assert float(x) <= float(var.max), name
+
+
+@pytest.mark.parametrize("model,name", list(_cases()))
+def test_parameter_changes_the_next_step(unzipped, model, name):
+    rig = RIGS[model]
+    if name in rig["change"]:
+        base, value = {}, rig["change"][name]
+    else:
+        _, base, value, _ = rig["elsewhere"][name]
+    before, _ = _next_step(unzipped, model, base)
+    after, fixed = _next_step(unzipped, model, base, name, value)
+    assert after is not None, f"{name} = {value} refused in its case {base}"
+    names = rig["state"] if rig["state"] and not fixed else list(before)
+    change = _change(before, after, names)
+    assert change > EFFECT, (
+        f"{name} changed to {value} ({'at instantiation' if fixed else 'between steps'}, case "
+        f"{base}) left the next step's {'state' if names is rig['state'] else 'outputs'} as "
+        f"they were (largest relative change {change:.3g})")
+
+
+@pytest.mark.parametrize("model,name", [
+    pytest.param(m, n, id=f"{m}-{n}") for m, rig in RIGS.items() for n in sorted(rig["elsewhere"])])
+def test_declared_no_effect_holds_in_the_running_case(unzipped, model, name):
+    """What `elsewhere` declares is true: in the running case the change leaves every output
+    of the next step as it was (or, where it is not legal alone, the FMU refuses it)."""
+    why, _, value, legal_alone = RIGS[model]["elsewhere"][name]
+    before, _ = _next_step(unzipped, model, {})
+    after, _ = _next_step(unzipped, model, {}, name, value)
+    if not legal_alone:
+        assert after is None, f"{name} = {value} alone was accepted: {why}?"
+        return
+    assert after is not None
+    change = _change(before, after, list(before))
+    assert change <= NOISE, f"{name} = {value} declared without effect ({why}) changed the " \
+                            f"outputs by {change:.3g}"

@@ -112,7 +112,8 @@ static void bench_solve(void)
     in.steering_wheel_angle = -250.0 * DEG;
     in.nominal_speed = 1.0;
     in.hitch_force_x = in.hitch_force_y = 0.0;
-    tractor_init(&p, &in, &st, &out);
+    tractor_configure(&st, &p);
+    tractor_init(&st, &in, &out);
     for (k = 0; k < NSTEP; ++k) {
         for (a = 0; a < 2; ++a) {
             AxleCase *c = &ax[a][k];
@@ -123,7 +124,7 @@ static void bench_solve(void)
             c->vc = a == 0 ? p.lead_ratio * in.nominal_speed : in.nominal_speed;
             c->slip_l = out.tire[2 * a].slip;
         }
-        tractor_step(&p, &in, &st, 0.01, &out);
+        tractor_step(&st, &in, 0.01, &out);
     }
 
     printf("one differential slip solve (equal thrust), over the %d axle states of the "
@@ -211,9 +212,10 @@ static double steady_turn(int mode, double swa_deg, int nodes, double tol, Stead
     in.steering_wheel_angle = swa_deg * DEG;
     in.nominal_speed = 1.0;
     in.hitch_force_x = in.hitch_force_y = 0.0;
-    tractor_init(&p, &in, &st, &out);
+    tractor_configure(&st, &p);
+    tractor_init(&st, &in, &out);
     t0 = now_s();
-    tractor_advance(&p, &in, &st, 10.0, 0.01, &out);
+    tractor_advance(&st, &in, 10.0, 0.01, &out);
     dt = now_s() - t0;
     r->V = out.speed;
     r->beta = out.side_slip_angle;

@@ -48,9 +48,10 @@ int main(int argc, char **argv)
     in.nominal_speed = 1.0;
     in.hitch_force_x = 0.0;
     in.hitch_force_y = 0.0;
-    tractor_init(&p, &in, &st, &out);
-    for (k = 0; k < steps; ++k) tractor_step(&p, &in, &st, 0.01, NULL);
-    tractor_outputs(&p, &in, &st, &out);
+    tractor_configure(&st, &p);
+    tractor_init(&st, &in, &out);
+    for (k = 0; k < steps; ++k) tractor_step(&st, &in, 0.01, NULL);
+    tractor_outputs(&st, &in, &out);
     printf("RESULT step_cost %s steps=%ld V=%.9f omega=%.9f\n", variant, steps, out.speed,
            out.yaw_rate);
     return 0;

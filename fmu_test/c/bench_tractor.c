@@ -31,17 +31,18 @@ static void bench(int scheme, double h, int with_outputs)
     in.hitch_force_x = 0.0;
     in.hitch_force_y = 0.0;
     for (rep = 0; rep < 3; ++rep) {   /* best of three */
-        tractor_init(&p, &in, &st, &out);
+        tractor_configure(&st, &p);
+        tractor_init(&st, &in, &out);
         evals = 0;
         t0 = now_s();
         for (k = 0; k < n; ++k) {
-            tractor_step(&p, &in, &st, h, with_outputs ? &out : NULL);
+            tractor_step(&st, &in, h, with_outputs ? &out : NULL);
             if (with_outputs) evals += out.wheel_evals;
         }
         t1 = now_s();
         if (t1 - t0 < best) best = t1 - t0;
     }
-    tractor_outputs(&p, &in, &st, &out);
+    tractor_outputs(&st, &in, &out);
     printf("%-10s h = %-6g %-13s %8.2f us/step  real-time factor %8.0f  "
            "(V %.6f m/s, omega %.4f deg/s)%s",
            scheme == TRACTOR_SCHEME_PAPER ? "paper" : "consistent", h,

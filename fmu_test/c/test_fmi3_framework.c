@@ -82,7 +82,7 @@ static FmuStatus mock_step(FmuContext *ctx, double *v, void *state, double t, do
 
 const FmuModelDef FMU_MODEL = {
     "Mock", "{mock-token}", VARS, NV, sizeof(MockState), NULL, mock_initialize, mock_update,
-    mock_step, NULL
+    mock_step, NULL, NULL
 };
 
 #include "fmi3_framework.c"

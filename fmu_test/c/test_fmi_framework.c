@@ -99,7 +99,7 @@ static FmuStatus mock_step(FmuContext *ctx, double *v, void *state, double t, do
 
 const FmuModelDef FMU_MODEL = {
     "Mock", "{mock-guid}", VARS, NV, sizeof(MockState), mock_validate, mock_initialize,
-    mock_update, mock_step, mock_check_state
+    mock_update, mock_step, mock_check_state, NULL
 };
 
 /* The layer itself, compiled into this test against the mock model. */

@@ -42,7 +42,7 @@ static void residual(Case *c, const double x[5], double r[5])
     TractorOutputs o;
     st.V = x[0]; st.beta = x[1]; st.omega = x[2]; st.ax = x[3]; st.ay = x[4];
     st.cache_valid = 0;
-    tractor_outputs(&c->p, &c->in, &st, &o);
+    tractor_outputs(&st, &c->in, &o);
     r[0] = o.speed_dot;
     r[1] = o.side_slip_angle_dot;
     r[2] = o.yaw_rate_dot;
@@ -93,10 +93,11 @@ static double steady_state(Case *c, double x[5])
     TractorOutputs o;
     double acc[5] = {0.0, 0.0, 0.0, 0.0, 0.0}, nr = INFINITY;
     int k, it;
-    tractor_init(&c->p, &c->in, &c->base, &o);
-    tractor_advance(&c->p, &c->in, &c->base, 20.0, c->p.step_size, &o);
+    tractor_configure(&c->base, &c->p);
+    tractor_init(&c->base, &c->in, &o);
+    tractor_advance(&c->base, &c->in, 20.0, c->p.step_size, &o);
     for (k = 0; k < 1000; ++k) {
-        tractor_advance(&c->p, &c->in, &c->base, 0.01, c->p.step_size, &o);
+        tractor_advance(&c->base, &c->in, 0.01, c->p.step_size, &o);
         acc[0] += c->base.V; acc[1] += c->base.beta; acc[2] += c->base.omega;
         acc[3] += c->base.ax; acc[4] += c->base.ay;
     }

@@ -50,9 +50,11 @@ static TractorInputs inputs(double steer_deg, double speed)
 static unsigned simulate(const TractorParams *p, const TractorInputs *in, int n, double h,
                          TractorState *st, TractorOutputs *out)
 {
-    unsigned s = tractor_init(p, in, st, out);
+    unsigned s;
     int k;
-    for (k = 0; k < n; ++k) s |= tractor_step(p, in, st, h, out);
+    tractor_configure(st, p);
+    s = tractor_init(st, in, out);
+    for (k = 0; k < n; ++k) s |= tractor_step(st, in, h, out);
     return s;
 }
 
@@ -298,7 +300,8 @@ static void initial_values(void)
     for (mode = STEER_TWO_WHEEL; mode <= STEER_FOUR_WHEEL; ++mode) {
         tractor_default(&p);
         p.steering_mode = mode;
-        tractor_init(&p, &in, &st, &o);
+        tractor_configure(&st, &p);
+        tractor_init(&st, &in, &o);
         lf = p.cg_ratio * p.wheelbase;
         lr = p.wheelbase - lf;
         gf = -(o.tire[TIRE_FL].steer_angle + o.tire[TIRE_FR].steer_angle) / 2.0;   /* eq. (32) */
@@ -392,23 +395,27 @@ static void advance_checks(void)
     int k;
     double dev;
     tractor_default(&p);
-    tractor_init(&p, &in, &a, &oa);
-    tractor_advance(&p, &in, &a, 0.1, 0.01, &oa);
+    tractor_configure(&a, &p);
+    tractor_init(&a, &in, &oa);
+    tractor_advance(&a, &in, 0.1, 0.01, &oa);
     check(a.steps == 10, "advance: 0.1 s at hmax 0.01 s takes exactly 10 steps", (double)a.steps, 10);
-    tractor_advance(&p, &in, &a, 0.3, 0.1, &oa);
+    tractor_advance(&a, &in, 0.3, 0.1, &oa);
     check(a.steps == 13, "advance: 0.3 s at hmax 0.1 s takes 3 steps (no tiny extra step)", (double)a.steps, 13);
-    tractor_advance(&p, &in, &a, 0.025, 0.01, &oa);
+    tractor_advance(&a, &in, 0.025, 0.01, &oa);
     check(a.steps == 16, "advance: 0.025 s at hmax 0.01 s: 2 full steps and a short one", (double)a.steps, 16);
 
-    tractor_init(&p, &in, &a, &oa);
-    tractor_init(&p, &in, &b, &ob);
-    tractor_advance(&p, &in, &a, 0.5, 0.01, &oa);
-    for (k = 0; k < 50; ++k) tractor_step(&p, &in, &b, 0.01, &ob);
+    tractor_configure(&a, &p);
+    tractor_init(&a, &in, &oa);
+    tractor_configure(&b, &p);
+    tractor_init(&b, &in, &ob);
+    tractor_advance(&a, &in, 0.5, 0.01, &oa);
+    for (k = 0; k < 50; ++k) tractor_step(&b, &in, 0.01, &ob);
     dev = fabs(oa.speed - ob.speed) + fabs(oa.side_slip_angle - ob.side_slip_angle) + fabs(oa.yaw_rate - ob.yaw_rate);
     check(dev < 1e-12, "advance(0.5 s) = 50 single steps", dev, 0.0);
 
-    tractor_init(&p, &in, &a, &oa);
-    tractor_advance(&p, &in, &a, 0.0, 0.01, &oa);
+    tractor_configure(&a, &p);
+    tractor_init(&a, &in, &oa);
+    tractor_advance(&a, &in, 0.0, 0.01, &oa);
     check_true(a.steps == 0 && oa.speed == 1.0, "advance: H = 0 only evaluates the outputs");
 }
 
@@ -562,9 +569,10 @@ static void episode_logging(void)
     int k, rising = 0, news = 0;
     unsigned prev;
     tractor_default(&p);
-    prev = tractor_init(&p, &in, &st, &o);
+    tractor_configure(&st, &p);
+    prev = tractor_init(&st, &in, &o);
     for (k = 0; k < 300; ++k) {
-        unsigned s = tractor_step(&p, &in, &st, 0.01, &o);
+        unsigned s = tractor_step(&st, &in, 0.01, &o);
         /* per axle bit: front and rear episodes may overlap */
         rising += ((s & TR_FALLBACK_FRONT) && !(prev & TR_FALLBACK_FRONT))
                   + ((s & TR_FALLBACK_REAR) && !(prev & TR_FALLBACK_REAR));
@@ -594,12 +602,12 @@ static void robustness(void)
     in = inputs(-250.0, 1.0);
     simulate(&p, &in, 200, 0.01, &st, &o);
     in.nominal_speed = 0.0;   /* engine stopped while turning: locked wheels brake it */
-    for (k = 0; k < 300; ++k) s = tractor_step(&p, &in, &st, 0.01, &o);
+    for (k = 0; k < 300; ++k) s = tractor_step(&st, &in, 0.01, &o);
     check_true(outputs_finite(&o) && o.speed == 0.0 && o.yaw_rate == 0.0,
                "v_n 1 -> 0 while turning (V -> 0): comes to rest, finite");
     printf("     at rest %.3g m from the start, heading %.4g deg, status 0x%x\n", hypot(o.position_x, o.position_y), o.heading / DEG, s);
     in.nominal_speed = 0.5;   /* and drives off again from rest */
-    for (k = 0; k < 300; ++k) s = tractor_step(&p, &in, &st, 0.01, &o);
+    for (k = 0; k < 300; ++k) s = tractor_step(&st, &in, 0.01, &o);
     check_true(outputs_finite(&o) && o.speed > 0.3, "drives off again from rest (v_n 0 -> 0.5 m/s)");
     printf("     after 3 s: V %.4g m/s, beta %.4g deg, omega %.4g deg/s, status 0x%x\n", o.speed, o.side_slip_angle / DEG, o.yaw_rate / DEG, s);
 
@@ -627,7 +635,7 @@ static void robustness(void)
         TractorState s2 = st;
         TractorOutputs o2;
         for (k = 0; k < 300 && !lifted; ++k) {
-            tractor_step(&p, &in, &s2, 0.01, &o2);
+            tractor_step(&s2, &in, 0.01, &o2);
             for (w = 0; w < TIRE_COUNT; ++w) {
                 const TireOutputs *t = &o2.tire[w];
                 if (!(t->status & WS_LIFTED_OFF)) continue;
@@ -648,7 +656,8 @@ static void robustness(void)
     simulate(&p, &in, 10, 0.01, &st, &o);
     keep = st;
     p.cg_ratio = 1.0;
-    s = tractor_step(&p, &in, &st, 0.01, &o);
+    check_true(tractor_configure(&st, &p) != NULL, "invalid parameters: tractor_configure refuses them");
+    s = tractor_step(&st, &in, 0.01, &o);
     check_true(s == TR_BAD_PARAMS && st.V == keep.V && st.X == keep.X && outputs_finite(&o),
                "invalid parameters: TR_BAD_PARAMS, state kept, outputs finite");
 }
@@ -718,7 +727,8 @@ static void hitch_checks(void)
     printf("     straight with 1.5 kN draft: V %.6g m/s, rear slip %.6g\n", o.speed, o.tire[2].slip);
     in = inputs(0.0, 1.0);
     in.hitch_force_y = 200.0;
-    tractor_init(&p, &in, &st, &o);
+    tractor_configure(&st, &p);
+    tractor_init(&st, &in, &o);
     {
         double fx, fy, mz;
         tire_force_sums(&p, &o, &fx, &fy, &mz);
@@ -735,9 +745,10 @@ static void hitch_checks(void)
 }
 
 
-/* The evaluation cache and the validation memo follow every parameter: wheel.slipLaw,
- * wheel.stressModel, wheel.slipSinkage, wheel.maxStressC1/C2 are tunable, so a change between
- * two calls at the same state must give the new law's forces (before: the cached ones). */
+/* The evaluation cache follows every parameter: wheel.slipLaw, wheel.stressModel,
+ * wheel.slipSinkage, wheel.maxStressC1/C2 are tunable, so a change between two calls at the
+ * same state (tractor_configure in between) must give the new law's forces (before: the
+ * cached ones). */
 static void cache_follows_wheel_options(void)
 {
     TractorParams p;
@@ -746,21 +757,24 @@ static void cache_follows_wheel_options(void)
     TractorOutputs o1, o2, o3;
     tractor_default(&p);
     p.soil.K = 0.003;
-    tractor_init(&p, &in, &st, &o1);
-    tractor_advance(&p, &in, &st, 1.0, p.step_size, &o1);
+    tractor_configure(&st, &p);
+    tractor_init(&st, &in, &o1);
+    tractor_advance(&st, &in, 1.0, p.step_size, &o1);
     p.soil.slip_law = SLIP_LAW_PAPER;
-    tractor_outputs(&p, &in, &st, &o2);
+    tractor_configure(&st, &p);
+    tractor_outputs(&st, &in, &o2);
     {
         TractorState fresh = st;
         fresh.cache_valid = 0;
-        tractor_outputs(&p, &in, &fresh, &o3);
+        tractor_outputs(&fresh, &in, &o3);
     }
     check(close_to(o2.force_x, o3.force_x, 1e-9, 1e-9),
           "slipLaw changed at the same state: force x from the new law",
           o2.force_x, o3.force_x);
     check_true(o2.force_x != o1.force_x, "slipLaw changed: the force x differs from the old law's");
-    p.soil.slip_law = 3;   /* not a law: refused, not computed with a memo of the last set */
-    check_true((tractor_outputs(&p, &in, &st, &o2) & TR_BAD_PARAMS) != 0,
+    p.soil.slip_law = 3;   /* not a law: refused, not computed with the last good set */
+    check_true(tractor_configure(&st, &p) != NULL
+               && (tractor_outputs(&st, &in, &o2) & TR_BAD_PARAMS) != 0,
                "slipLaw = 3 set between two calls is refused (TR_BAD_PARAMS)");
 }
 

@@ -492,6 +492,9 @@ FmuStatus fmu_core_set_values(Instance *inst, const char *fname, const unsigned 
     if (params_changed) inst->params_pending = 1;
     memcpy(inst->s.v, cand, FMU_MODEL.nvars * sizeof(double));
     inst->s.dirty = 1;
+    /* the model takes new parameters once, here (fmu_model.h) */
+    if (params_changed && FMU_MODEL.parameters_changed)
+        FMU_MODEL.parameters_changed(inst, inst->s.v, inst->s.model_state);
     return st;
 }
 
@@ -657,7 +660,7 @@ FmuStatus fmu_core_free_state(Instance *inst, const char *fname, void **state)
  *   4  FNV-1a checksum of all bytes before it
  * A state of one FMI version is refused by the other (their magics differ).
  */
-#define SER_VERSION 1u
+#define SER_VERSION 2u   /* 2: Tractor4WS's model state holds its configuration (issue 14) */
 
 static size_t serialized_size(void)
 {

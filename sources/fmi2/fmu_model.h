@@ -83,9 +83,23 @@ typedef struct FmuModelDef {
      * accepts it: the values v were checked against their declared types and ranges and
      * passed validate. Log why and return FMU_ERROR when the working data cannot be a state
      * of this model (non-finite, out of its range), and drop every result of a check that
-     * the state carries (the model must redo it). May be NULL (stateless models). Works on
-     * a copy: a refused state leaves the instance untouched. */
+     * the state carries (the model must redo it), and derive again from v whatever the
+     * model derives from its parameters (parameters_changed below): derived data in a state
+     * from outside is never trusted. May be NULL (stateless models). Works on a copy: a
+     * refused state leaves the instance untouched. */
     FmuStatus (*check_state)(FmuContext *ctx, const double *v, void *state);
+
+    /* The parameters in v changed: called right after a set that changed the value of a
+     * parameter (fixed or tunable; a set of inputs only, or of a parameter to its current
+     * value, does not call it), before anything uses the new values. A model that derives
+     * data from its parameters (validated copies, geometry, caches) takes them here, once,
+     * and drops every result of the old ones, instead of re-deriving in every call or
+     * guessing from a fingerprint whether they changed. The values may be inconsistent for
+     * a while (validate runs at exitInitializationMode and before the next doStep or output
+     * read): the model then keeps itself unusable until a consistent set arrives. A state
+     * from outside comes through check_state instead; initialize gets the values anyway.
+     * May be NULL (a model that reads its parameters from v in each call). */
+    void (*parameters_changed)(FmuContext *ctx, const double *v, void *state);
 } FmuModelDef;
 
 /* An Integer/Enumeration value of v[] as an int: no conversion of a double outside the int

@@ -5,7 +5,7 @@
 #include "numerics.h"
 
 #include <math.h>
-#include <stdint.h>
+#include <stddef.h>
 #include <string.h>
 
 #define TR_PI 3.14159265358979323846
@@ -18,6 +18,7 @@
 
 void tractor_default(TractorParams *p)
 {
+    memset(p, 0, sizeof *p);   /* padding too: a configured state's bytes are reproducible */
     p->steering_mode = STEER_FOUR_WHEEL;
     p->mass = 1900.0;
     p->yaw_inertia = 1500.0;
@@ -94,48 +95,14 @@ const char *tractor_validate(const TractorParams *p)
     return NULL;
 }
 
-/* A fingerprint of every parameter (FNV-1a over the 64-bit patterns of the values): the
- * evaluation cache holds only while the parameters (the tunable soil ones included) have
- * not changed. */
-static uint64_t fnv_double(uint64_t h, double x)
-{
-    uint64_t bits;
-    memcpy(&bits, &x, sizeof bits);
-    return (h ^ bits) * 1099511628211ULL;
-}
-
-static uint64_t params_key(const TractorParams *p)
-{
-    const SoilParams *s = &p->soil;
-    double v[] = {
-        (double)p->steering_mode, p->mass, p->yaw_inertia, p->wheelbase, p->cg_ratio,
-        p->cg_height, p->tread_front, p->tread_rear, p->roll_share_front, p->pto_offset,
-        p->hitch_offset, p->hitch_height, p->front_radius, p->front_width, p->rear_radius,
-        p->rear_width, p->lead_ratio, (double)p->differential, p->steering_ratio, p->rear_gain,
-        p->phase_change_angle, p->steering_lock, s->c, s->phi, s->K, (double)s->sinkage_model,
-        s->kc, s->kphi, s->n, s->poly[0], s->poly[1], s->poly[2], s->poly[3], s->poly[4],
-        s->poly[5], s->poly[6], s->aw, p->step_size, (double)p->scheme,
-        (double)p->quadrature_nodes, p->slip_tolerance,
-        /* the wheel.* options (tunable): a new law must not reuse the old law's evaluation */
-        (double)s->slip_law, (double)s->stress_model, (double)s->slip_sinkage, s->c1, s->c2
-    };
-    uint64_t h = 14695981039346656037ULL;
-    size_t k;
-    for (k = 0; k < sizeof v / sizeof v[0]; ++k) h = fnv_double(h, v[k]);
-    return h;
-}
-
 /* ------------------------------------------------------------------------------------------
  * Geometry and inputs
  */
 
-typedef struct Geometry {
-    double lf, lr;               /* CG to front / rear axle, l_f = rho_cg L, l_r = L - l_f */
-    double x[TIRE_COUNT], y[TIRE_COUNT]; /* wheel-centre positions (section 1) */
-    WheelGeom wheel[2];          /* front, rear tire */
-    SteeringParams steer;
-} Geometry;
+typedef TractorGeometry Geometry;
 
+/* The configuration's derived data (tractor_configure): section 1's wheel positions, the
+ * tire sizes, section 4's steering set-up. */
 static void geometry(const TractorParams *p, Geometry *g)
 {
     g->lf = p->cg_ratio * p->wheelbase;
@@ -453,11 +420,11 @@ static void cache_key(const TractorState *st, const TractorInputs *in, double ki
 /* The evaluation at the current state (from the cache when it still holds). */
 static const TractorEval *current_eval(const TractorParams *p, const Geometry *g,
                                        const TractorInputs *in, const SteerAngles *sa,
-                                       uint64_t pkey, TractorState *st, int *evals)
+                                       TractorState *st, int *evals)
 {
     double ki[4], ks[5];
     SlipGuess guess;
-    int k, hit = st->cache_valid && st->cache_key_params == pkey;
+    int k, hit = st->cache_valid;
 
     cache_key(st, in, ki, ks);
     for (k = 0; hit && k < 4; ++k) hit = ki[k] == st->cache_key_inputs[k];
@@ -470,7 +437,6 @@ static const TractorEval *current_eval(const TractorParams *p, const Geometry *g
     *evals += st->cache.evals;
     memcpy(st->cache_key_inputs, ki, sizeof ki);
     memcpy(st->cache_key_state, ks, sizeof ks);
-    st->cache_key_params = pkey;
     st->cache_valid = 1;
     return &st->cache;
 }
@@ -529,56 +495,80 @@ static unsigned finish(TractorState *st, unsigned status, int evals, TractorOutp
     return status;
 }
 
-/* Outputs when the parameters are unusable: the state as it is, no forces. */
-static unsigned refuse(const TractorParams *p, TractorState *st, TractorOutputs *out)
+/* Outputs when the tractor is not configured: the state as it is, no forces. */
+static unsigned refuse(TractorState *st, TractorOutputs *out)
 {
     if (out) {
         TractorEval zero;
         TractorParams safe;
         memset(&zero, 0, sizeof zero);
         tractor_default(&safe);   /* finite mass/offsets so the outputs stay finite */
-        (void)p;
         fill_outputs(&safe, st, &zero, 0, out);
     }
     return finish(st, TR_BAD_PARAMS, 0, out);
 }
 
 /* ------------------------------------------------------------------------------------------
+ * Configuration: the parameters and what is derived from them (tractor.h)
+ */
+
+/* validate, store, derive; the dynamic state untouched */
+static const char *adopt(TractorState *st, const TractorParams *p)
+{
+    const char *why = tractor_validate(p);
+    st->configured = 0;
+    if (why) return why;
+    if (&st->params != p) memcpy(&st->params, p, sizeof *p);
+    geometry(&st->params, &st->geometry);
+    st->configured = 1;
+    return NULL;
+}
+
+const char *tractor_configure(TractorState *st, const TractorParams *p)
+{
+    st->cache_valid = 0;   /* every result of other parameters goes */
+    return adopt(st, p);
+}
+
+const char *tractor_restore(TractorState *st, const TractorParams *p)
+{
+    return adopt(st, p);
+}
+
+/* ------------------------------------------------------------------------------------------
  * Initial values and time stepping
  */
 
-unsigned tractor_init(const TractorParams *p, const TractorInputs *in, TractorState *st,
-                      TractorOutputs *out)
+unsigned tractor_init(TractorState *st, const TractorInputs *in, TractorOutputs *out)
 {
     TractorInputs u;
-    Geometry g;
+    const TractorParams *p = &st->params;
+    const Geometry *g = &st->geometry;
     SteerAngles sa;
     double gamma_f, gamma_r;
     unsigned status;
     int evals = 0;
     const TractorEval *e;
 
-    memset(st, 0, sizeof *st);
+    /* everything but the configuration (the last members) back to zero */
+    memset(st, 0, offsetof(TractorState, configured));
     st->slip_guess[0] = st->slip_guess[1] = NAN;   /* no warm start yet */
-    if (tractor_validate(p)) return refuse(p, st, out);
-    st->params_ok = 1;
-    st->params_ok_key = params_key(p);
+    if (!st->configured) return refuse(st, out);
 
     status = sanitize_inputs(in, &u);
-    geometry(p, &g);
-    status |= steering_status(steering_angles(&g.steer, u.steering_wheel_angle, &sa));
+    status |= steering_status(steering_angles(&g->steer, u.steering_wheel_angle, &sa));
 
     /* eq. (32): mean directions of the front and rear tire pairs, counter-clockwise positive */
     gamma_f = -(sa.delta[TIRE_FL] + sa.delta[TIRE_FR]) / 2.0;
     gamma_r = -(sa.delta[TIRE_RL] + sa.delta[TIRE_RR]) / 2.0;
     /* eq. (33): the virtual front and rear wheels have no side slip; V_ini = v_n */
     st->V = u.nominal_speed;
-    st->beta = atan((g.lf * tan(gamma_r) + g.lr * tan(gamma_f)) / (g.lf + g.lr));
-    st->omega = st->V * (tan(gamma_f) * cos(st->beta) - sin(st->beta)) / g.lf;
+    st->beta = atan((g->lf * tan(gamma_r) + g->lr * tan(gamma_f)) / (g->lf + g->lr));
+    st->omega = st->V * (tan(gamma_f) * cos(st->beta) - sin(st->beta)) / g->lf;
     st->X = st->Y = st->psi = 0.0;   /* section 5.4: start at the origin, heading 0 */
     st->ax = st->ay = 0.0;           /* no previous step: static loads */
 
-    e = current_eval(p, &g, &u, &sa, params_key(p), st, &evals);
+    e = current_eval(p, g, &u, &sa, st, &evals);
     status |= e->status;
     if (fabs(st->V) < TRACTOR_V_MIN) status |= TR_LOW_SPEED;
     if (out) fill_outputs(p, st, e, u.nominal_speed == 0.0, out);
@@ -673,13 +663,12 @@ static long substeps(const TractorParams *p, const TractorState *st, double h)
 }
 
 static unsigned step_core(const TractorParams *p, const Geometry *g, const TractorInputs *in,
-                          const SteerAngles *sa, uint64_t pkey, TractorState *st, double h,
-                          int *evals)
+                          const SteerAngles *sa, TractorState *st, double h, int *evals)
 {
     StepCtx c;
     double y[6];
     int k;
-    const TractorEval *e0 = current_eval(p, g, in, sa, pkey, st, evals);
+    const TractorEval *e0 = current_eval(p, g, in, sa, st, evals);
 
     if (p->scheme == TRACTOR_SCHEME_PAPER) rate_update(p, in, st, e0);
 
@@ -720,46 +709,38 @@ static unsigned step_core(const TractorParams *p, const Geometry *g, const Tract
 /* One step h, split into substeps() equal sub-steps when the paper scheme's local rate asks
  * for it (docs/vehicle_motion.md, "Step stability"). */
 static unsigned stable_step(const TractorParams *p, const Geometry *g, const TractorInputs *in,
-                            const SteerAngles *sa, uint64_t pkey, TractorState *st, double h,
-                            int *evals)
+                            const SteerAngles *sa, TractorState *st, double h, int *evals)
 {
     long n = substeps(p, st, h), k;
     unsigned status = 0;
-    if (n == 1) return step_core(p, g, in, sa, pkey, st, h, evals);
+    if (n == 1) return step_core(p, g, in, sa, st, h, evals);
     for (k = 0; k < n; ++k) {
-        unsigned s = step_core(p, g, in, sa, pkey, st, h / (double)n, evals);
+        unsigned s = step_core(p, g, in, sa, st, h / (double)n, evals);
         status |= s;
         if (s & TR_NUMERIC) break;
     }
     return status;
 }
 
-/* Everything tractor_step and tractor_advance share: the steps, then the outputs. */
-static unsigned run(const TractorParams *p, const TractorInputs *in, TractorState *st,
-                    double H, double hmax, int split, TractorOutputs *out)
+/* Everything tractor_step and tractor_advance share: the steps, then the outputs, with the
+ * configuration (validated and derived once, by tractor_configure). */
+static unsigned run(TractorState *st, const TractorInputs *in, double H, double hmax, int split,
+                    TractorOutputs *out)
 {
     TractorInputs u;
-    Geometry g;
+    const TractorParams *p = &st->params;
+    const Geometry *g = &st->geometry;
     SteerAngles sa;
     unsigned status;
-    uint64_t pkey;
     int evals = 0;
 
-    /* tractor_validate (the soil check samples p(Z) on a grid) only when the parameters'
-     * fingerprint differs from the last set that passed */
-    pkey = params_key(p);
-    if (!(st->params_ok && st->params_ok_key == pkey)) {
-        if (tractor_validate(p)) return refuse(p, st, out);
-        st->params_ok = 1;
-        st->params_ok_key = pkey;
-    }
+    if (!st->configured) return refuse(st, out);
     status = sanitize_inputs(in, &u);
-    geometry(p, &g);
-    status |= steering_status(steering_angles(&g.steer, u.steering_wheel_angle, &sa));
+    status |= steering_status(steering_angles(&g->steer, u.steering_wheel_angle, &sa));
 
     if (H > 0.0 && isfinite(H)) {
         if (!split) {
-            status |= stable_step(p, &g, &u, &sa, pkey, st, H, &evals);
+            status |= stable_step(p, g, &u, &sa, st, H, &evals);
         } else {
             long k;
             if (!(hmax > 0.0) || !isfinite(hmax)) hmax = p->step_size;
@@ -768,14 +749,14 @@ static unsigned run(const TractorParams *p, const TractorInputs *in, TractorStat
                  * tiny extra step when H is a multiple of hmax up to rounding */
                 double rem = H - (double)k * hmax;
                 int last = rem <= hmax * (1.0 + TR_STEP_REL_TOL);
-                unsigned s = stable_step(p, &g, &u, &sa, pkey, st, last ? rem : hmax, &evals);
+                unsigned s = stable_step(p, g, &u, &sa, st, last ? rem : hmax, &evals);
                 status |= s;
                 if (last || (s & TR_NUMERIC)) break;
             }
         }
     }
     if (out) {
-        const TractorEval *e = current_eval(p, &g, &u, &sa, pkey, st, &evals);
+        const TractorEval *e = current_eval(p, g, &u, &sa, st, &evals);
         status |= e->status;
         if (fabs(st->V) < TRACTOR_V_MIN) status |= TR_LOW_SPEED;
         fill_outputs(p, st, e, u.nominal_speed == 0.0, out);
@@ -783,20 +764,18 @@ static unsigned run(const TractorParams *p, const TractorInputs *in, TractorStat
     return finish(st, status, evals, out);
 }
 
-unsigned tractor_step(const TractorParams *p, const TractorInputs *in, TractorState *st,
-                      double h, TractorOutputs *out)
+unsigned tractor_step(TractorState *st, const TractorInputs *in, double h, TractorOutputs *out)
 {
-    return run(p, in, st, h, 0.0, 0, out);
+    return run(st, in, h, 0.0, 0, out);
 }
 
-unsigned tractor_advance(const TractorParams *p, const TractorInputs *in, TractorState *st,
-                         double H, double hmax, TractorOutputs *out)
-{
-    return run(p, in, st, H, hmax, 1, out);
-}
-
-unsigned tractor_outputs(const TractorParams *p, const TractorInputs *in, TractorState *st,
+unsigned tractor_advance(TractorState *st, const TractorInputs *in, double H, double hmax,
                          TractorOutputs *out)
 {
-    return run(p, in, st, 0.0, 0.0, 0, out);
+    return run(st, in, H, hmax, 1, out);
+}
+
+unsigned tractor_outputs(TractorState *st, const TractorInputs *in, TractorOutputs *out)
+{
+    return run(st, in, 0.0, 0.0, 0, out);
 }

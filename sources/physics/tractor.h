@@ -58,7 +58,8 @@ enum {
     TR_LOW_SPEED        = 1u << 9,  /* |V| < TRACTOR_V_MIN: beta frozen (with the axles not
                                        turning the tractor is held at rest) */
     TR_BAD_INPUT        = 1u << 10, /* NaN/Inf input (taken as 0) */
-    TR_BAD_PARAMS       = 1u << 11, /* tractor_validate failed: nothing computed, state kept */
+    TR_BAD_PARAMS       = 1u << 11, /* not configured (tractor_configure failed): nothing
+                                       computed, state kept */
     TR_NUMERIC          = 1u << 12, /* the step gave a non-finite state: step rejected */
     TR_NOT_DRIVEN       = 1u << 13, /* nominal speed ~ 0: axles do not turn, wheels locked */
     TR_DIFF_JUMP        = 1u << 14, /* a differential's sign change across a jump of the wheel
@@ -137,7 +138,18 @@ typedef struct TractorEval {
     int evals;                           /* wheel_thrust/wheel_torque calls of the solves */
 } TractorEval;
 
-/* Everything that evolves. POD: copy it to save/restore the tractor (FMU state). */
+/* What tractor_configure derives from the parameters, once per parameter set: the wheel
+ * positions (section 1), the tire sizes and the steering set-up (section 4). */
+typedef struct TractorGeometry {
+    double lf, lr;               /* CG to front / rear axle, l_f = rho_cg L, l_r = L - l_f */
+    double x[TIRE_COUNT], y[TIRE_COUNT]; /* wheel-centre positions (section 1) */
+    WheelGeom wheel[2];          /* front, rear tire */
+    SteeringParams steer;
+} TractorGeometry;
+
+/* The tractor: everything that evolves, and its configuration (the parameters and what is
+ * derived from them, set by tractor_configure). POD, no pointers: copy it to save/restore the
+ * tractor (the FMU state). */
 typedef struct TractorState {
     double V;                   /* CG speed [m/s], signed: the CG velocity is V (cos beta,
                                    sin beta) in vehicle axes, so V < 0 (reverse, or dragged
@@ -157,15 +169,12 @@ typedef struct TractorState {
     unsigned status_seen;       /* TR_* bits of every call since tractor_init */
     long long steps;            /* steps taken since tractor_init (long long, not long: the
                                    same state layout, so serialized FMU states, on win64) */
-    /* cache: the evaluation at the current state, valid while the key below still holds
-     * (saves the start-of-step evaluation after an output evaluation) */
+    /* cache: the evaluation at the current state, valid while the inputs and the state below
+     * still hold (saves the start-of-step evaluation after an output evaluation); dropped by
+     * tractor_configure, so it never outlives the parameters it was computed with */
     int cache_valid;
     double cache_key_inputs[4];
     double cache_key_state[5];
-    uint64_t cache_key_params;
-    /* the parameters with this fingerprint passed tractor_validate (checked once per set) */
-    int params_ok;
-    uint64_t params_ok_key;
     TractorEval cache;
     /* step stability of the paper scheme (docs/vehicle_motion.md, "Step stability"): the
      * state (V, beta, omega) and its derivatives at the last step start, and the local rate
@@ -173,6 +182,12 @@ typedef struct TractorState {
     int rate_valid;
     double rate_y[3], rate_f[3], rate_inputs[4];
     double stiffness;
+    /* the configuration (last, so the dynamics above start the state): written only by
+     * tractor_configure / tractor_restore, kept by tractor_init */
+    int configured;             /* 1 while `params` passed tractor_validate and `geometry` is
+                                   derived from them; 0: every call returns TR_BAD_PARAMS */
+    TractorParams params;       /* the parameters every call uses */
+    TractorGeometry geometry;   /* derived from params */
 } TractorState;
 
 typedef struct TractorOutputs {
@@ -199,18 +214,39 @@ typedef struct TractorOutputs {
     int wheel_evals;            /* wheel_thrust/wheel_torque calls in this call */
 } TractorOutputs;
 
-/* docs/variables.md defaults. */
+/* docs/variables.md defaults (every byte of *p written: padding zeroed, so a configured
+ * state serializes to the same bytes however often it is configured). */
 void tractor_default(TractorParams *p);
 
 /* NULL when p is consistent, else a reason (static string) naming the parameter. */
 const char *tractor_validate(const TractorParams *p);
 
-/* Initial state (eqs. (31)-(33)): V = v_n, beta, omega from the virtual wheels without side
- * slip; X = Y = psi = 0; static loads for the first evaluation. Fills *out (may be NULL). */
-unsigned tractor_init(const TractorParams *p, const TractorInputs *in, TractorState *st,
-                      TractorOutputs *out);
+/* Parameters and derived state (docs/development.md, "Parameters and derived state").
+ *
+ * The state owns its parameters. tractor_configure is the one call that takes new ones: it
+ * validates them (tractor_validate), stores a copy in st->params, derives st->geometry (the
+ * wheel positions and the steering set-up) once, and drops every result computed with other
+ * parameters (the evaluation cache). tractor_init/step/advance/outputs then use only what
+ * was configured; nothing is re-derived or re-checked per call. Call it whenever any
+ * parameter changes, before or after tractor_init (a tunable parameter between steps keeps
+ * the dynamic state). On failure it returns the reason, the state is left unconfigured
+ * (every call returns TR_BAD_PARAMS with the state kept) until a configure succeeds.
+ * Only the configuration is written: a never-initialized st is fine (then tractor_init). */
+const char *tractor_configure(TractorState *st, const TractorParams *p);
 
-/* One Runge-Kutta-Gill step of length h of eqs. (35) and the path (scheme p->scheme).
+/* A state from outside (a saved copy, a deserialized FMU state), with the parameters it was
+ * computed with, given again by the caller: its configuration is not trusted, so p is
+ * validated, stored and derived again exactly as tractor_configure does, but the dynamic
+ * state and its evaluation cache are kept (they belong to these parameters; a state whose
+ * parameters changed goes through tractor_configure). NULL, or the reason (unconfigured). */
+const char *tractor_restore(TractorState *st, const TractorParams *p);
+
+/* Initial state (eqs. (31)-(33)) of the configured tractor: V = v_n, beta, omega from the
+ * virtual wheels without side slip; X = Y = psi = 0; static loads for the first evaluation.
+ * The configuration is kept, everything else reset. Fills *out (may be NULL). */
+unsigned tractor_init(TractorState *st, const TractorInputs *in, TractorOutputs *out);
+
+/* One Runge-Kutta-Gill step of length h of eqs. (35) and the path (scheme st->params.scheme).
  * *out (may be NULL) is filled at the state after the step.
  *
  * The step, as in the paper (section 8):
@@ -224,18 +260,16 @@ unsigned tractor_init(const TractorParams *p, const TractorInputs *in, TractorSt
  *   3. (ax, ay) := (F_x, F_y) / m of E0, which is a_x = dV/dt cos(beta) - V (dbeta/dt +
  *      omega) sin(beta), a_y likewise, by eqs. (1)-(2): the loads of the next step.
  * The output evaluation at the new state uses those (ax, ay), so it is exactly the next
- * step's E0; it is kept in the state and reused while inputs and parameters are unchanged,
- * so outputs every step cost no extra evaluation. */
-unsigned tractor_step(const TractorParams *p, const TractorInputs *in, TractorState *st,
-                      double h, TractorOutputs *out);
+ * step's E0; it is kept in the state and reused while the inputs are unchanged (and until
+ * tractor_configure), so outputs every step cost no extra evaluation. */
+unsigned tractor_step(TractorState *st, const TractorInputs *in, double h, TractorOutputs *out);
 
-/* Advances by H in steps of at most hmax (hmax <= 0: p->step_size), the last one shorter;
- * outputs (may be NULL) at the end. H <= 0 only evaluates the outputs. */
-unsigned tractor_advance(const TractorParams *p, const TractorInputs *in, TractorState *st,
-                         double H, double hmax, TractorOutputs *out);
+/* Advances by H in steps of at most hmax (hmax <= 0: st->params.step_size), the last one
+ * shorter; outputs (may be NULL) at the end. H <= 0 only evaluates the outputs. */
+unsigned tractor_advance(TractorState *st, const TractorInputs *in, double H, double hmax,
+                         TractorOutputs *out);
 
 /* Outputs at the current state and inputs, without advancing. */
-unsigned tractor_outputs(const TractorParams *p, const TractorInputs *in, TractorState *st,
-                         TractorOutputs *out);
+unsigned tractor_outputs(TractorState *st, const TractorInputs *in, TractorOutputs *out);
 
 #endif

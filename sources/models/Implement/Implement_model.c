@@ -125,4 +125,5 @@ const FmuModelDef FMU_MODEL = {
     implement_update_outputs,
     implement_do_step,
     implement_check_state,
+    NULL,   /* parameters_changed: read from v in each call, nothing derived from them */
 };

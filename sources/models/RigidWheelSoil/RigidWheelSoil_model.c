@@ -135,5 +135,6 @@ const FmuModelDef FMU_MODEL = {
     initialize,
     update_outputs,
     do_step,
-    NULL   /* stateless: no model state to check */
+    NULL,  /* stateless: no model state to check */
+    NULL   /* parameters_changed: read from v in each call, nothing derived from them */
 };

@@ -8,6 +8,10 @@
  * Data path: fmi2SetReal(steeringWheelAngle) -> v[] -> inputs_from() -> tractor_advance()
  * (steering -> wheel kinematics and loads -> driveline slip solve with wheel_soil -> forces ->
  * Runge-Kutta-Gill) -> outputs_to() -> v[] -> fmi2GetReal(yawRate).
+ * Parameters: fmi2SetReal(soil.cohesion) -> v[] -> parameters_changed() -> params_from() ->
+ * tractor_configure() (validated, geometry and steering derived, cache dropped) -> the
+ * TractorState, which every later call uses (docs/development.md, "Parameters and derived
+ * state").
  */
 #include <math.h>
 #include <string.h>
@@ -214,7 +218,8 @@ static FmuStatus initialize(FmuContext *ctx, double *v, void *state, double t0)
     inputs_from(v, &in);
     memset(m, 0, sizeof *m);
     m->logged = logged;
-    status = tractor_init(&p, &in, &m->tractor, &out);
+    (void)tractor_configure(&m->tractor, &p);   /* refused: tractor_init says TR_BAD_PARAMS */
+    status = tractor_init(&m->tractor, &in, &out);
     if (status & TR_BAD_PARAMS) return report(ctx, m, status, t0, v);
     outputs_to(v, &out);
     return report(ctx, m, status, t0, v);
@@ -223,13 +228,11 @@ static FmuStatus initialize(FmuContext *ctx, double *v, void *state, double t0)
 static FmuStatus update_outputs(FmuContext *ctx, double *v, void *state)
 {
     ModelState *m = (ModelState *)state;
-    TractorParams p;
     TractorInputs in;
     TractorOutputs out;
     unsigned status;
-    params_from(v, &p);
     inputs_from(v, &in);
-    status = tractor_outputs(&p, &in, &m->tractor, &out);
+    status = tractor_outputs(&m->tractor, &in, &out);
     if (status & (TR_BAD_PARAMS | TR_NUMERIC)) return report(ctx, m, status, NAN, v);
     outputs_to(v, &out);
     return FMU_OK;   /* conditions are reported by the step that meets them */
@@ -282,33 +285,29 @@ static int check_physical(FmuContext *ctx, const double *v, double t)
 static FmuStatus do_step(FmuContext *ctx, double *v, void *state, double t, double h)
 {
     ModelState *m = (ModelState *)state;
-    TractorParams p;
+    const TractorParams *p = &m->tractor.params;   /* as configured (parameters_changed) */
     TractorInputs in;
     TractorOutputs out;
     unsigned status;
     double work;
-    params_from(v, &p);
     inputs_from(v, &in);
-    if (!(p.step_size > 0.0) || !isfinite(p.step_size)) {   /* validated; never a hang */
-        fmu_log(ctx, FMU_ERROR, "logStatusError",
-                "solver.stepSize = %g s: must be positive and finite", p.step_size);
-        return FMU_ERROR;
-    }
-    work = ceil(h / p.step_size) *
-           (p.scheme == TRACTOR_SCHEME_CONSISTENT ? CONSISTENT_SCHEME_COST : 1.0);
+    if (!m->tractor.configured)   /* the layer validated the parameters: never here */
+        return report(ctx, m, TR_BAD_PARAMS, t + h, v);
+    work = ceil(h / p->step_size) *
+           (p->scheme == TRACTOR_SCHEME_CONSISTENT ? CONSISTENT_SCHEME_COST : 1.0);
     if (!(work <= MAX_WORK_PER_DOSTEP)) {
         fmu_log(ctx, FMU_WARNING, "logStatusWarning",
                 "t = %.6g s: a communication step of %g s is %g internal steps of "
                 "solver.stepSize %g s, more work than one doStep may take (%g steps of the "
                 "paper scheme, about a second; the consistent scheme counts %g): not computed, "
-                "use communication steps of at most %g s", t, h, ceil(h / p.step_size),
-                p.step_size, MAX_WORK_PER_DOSTEP, CONSISTENT_SCHEME_COST,
-                p.step_size * floor(MAX_WORK_PER_DOSTEP /
-                                    (p.scheme == TRACTOR_SCHEME_CONSISTENT
-                                     ? CONSISTENT_SCHEME_COST : 1.0)));
+                "use communication steps of at most %g s", t, h, ceil(h / p->step_size),
+                p->step_size, MAX_WORK_PER_DOSTEP, CONSISTENT_SCHEME_COST,
+                p->step_size * floor(MAX_WORK_PER_DOSTEP /
+                                     (p->scheme == TRACTOR_SCHEME_CONSISTENT
+                                      ? CONSISTENT_SCHEME_COST : 1.0)));
         return FMU_DISCARD;
     }
-    status = tractor_advance(&p, &in, &m->tractor, h, p.step_size, &out);
+    status = tractor_advance(&m->tractor, &in, h, p->step_size, &out);
     if (status & (TR_BAD_PARAMS | TR_NUMERIC)) return report(ctx, m, status, t + h, v);
     outputs_to(v, &out);
     if (!check_physical(ctx, v, t + h)) return FMU_ERROR;   /* the layer restores the state */
@@ -316,15 +315,16 @@ static FmuStatus do_step(FmuContext *ctx, double *v, void *state, double t, doub
 }
 
 /* A model state from outside (fmi2SetFMUstate / fmi2DeSerializeFMUstate): the dynamic
- * state must be finite and physical, the flags what the physics writes. */
+ * state must be finite and physical, the flags what the physics writes; the configuration
+ * is derived again from the state's values v (tractor_restore). */
 static FmuStatus check_state(FmuContext *ctx, const double *v, void *state)
 {
     ModelState *m = (ModelState *)state;
     TractorState *st = &m->tractor;
+    TractorParams p;
     const char *why = NULL;
     double dyn[8];
     int k;
-    (void)v;
     dyn[0] = st->V; dyn[1] = st->beta; dyn[2] = st->omega; dyn[3] = st->X; dyn[4] = st->Y;
     dyn[5] = st->psi; dyn[6] = st->ax; dyn[7] = st->ay;
     for (k = 0; k < 8 && !why; k++)
@@ -348,7 +348,8 @@ static FmuStatus check_state(FmuContext *ctx, const double *v, void *state)
     }
     for (k = 0; k < TIRE_COUNT && !why; k++)
         if (!isfinite(st->theta1_guess[k])) why = "a corrupt sinkage warm start";
-    if (!why && ((st->cache_valid != 0 && st->cache_valid != 1) || st->steps < 0))
+    if (!why && ((st->cache_valid != 0 && st->cache_valid != 1) || st->steps < 0 ||
+                 (st->configured != 0 && st->configured != 1)))
         why = "corrupt flags";
     if (!why && st->cache_valid &&
         !(isfinite(st->cache.force_x) && isfinite(st->cache.force_y) &&
@@ -358,11 +359,28 @@ static FmuStatus check_state(FmuContext *ctx, const double *v, void *state)
         fmu_log(ctx, FMU_ERROR, "logStatusError", "Tractor4WS state: %s", why);
         return FMU_ERROR;
     }
-    /* st->params_ok (tractor.c's memo of a passed tractor_validate) is not trusted either:
-     * the layer has just run the model's validation on the parameters of this state, and
-     * the memo only holds for the fingerprint of exactly those parameters. Left as it is,
-     * so a restored state is bitwise the state that was saved. */
+    /* The configuration it carries (parameters, geometry, steering set-up) is not trusted:
+     * taken again from v, validated and derived. The evaluation cache and the rest of the
+     * dynamic state stay: a state this FMU made has them from exactly these values (every
+     * set of a parameter reconfigured it), so a restored state continues bit for bit and is
+     * bitwise the state that was saved. Values that fail validation (possible only before
+     * initialization is over) leave it unconfigured: initialize configures it. */
+    params_from(v, &p);
+    (void)tractor_restore(st, &p);
     return FMU_OK;
+}
+
+/* A set changed a parameter (fmu_model.h): configure the tractor with the new values, once;
+ * the evaluation cache goes. Inconsistent values leave it unconfigured: the layer refuses
+ * to step or compute outputs until they are consistent (its validate), and the set that
+ * makes them so configures it. */
+static void parameters_changed(FmuContext *ctx, const double *v, void *state)
+{
+    ModelState *m = (ModelState *)state;
+    TractorParams p;
+    (void)ctx;
+    params_from(v, &p);
+    (void)tractor_configure(&m->tractor, &p);
 }
 
 const FmuModelDef FMU_MODEL = {
@@ -375,5 +393,6 @@ const FmuModelDef FMU_MODEL = {
     initialize,
     update_outputs,
     do_step,
-    check_state
+    check_state,
+    parameters_changed
 };
