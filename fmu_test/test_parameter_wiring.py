@@ -178,6 +178,27 @@ def _poly_path(k):
     return dict(_POLY_LAW, **({"soil.poly2": _P2 / 2} if k == 1 else {}))
 
 
+#: the soil.* and wheel.* variables every FMU with soil declares: new values acting in the
+#: running cases, and those acting only in another case (see RIGS)
+_SOIL_CHANGE = {
+    "soil.cohesion": 6500.0, "soil.frictionAngle": 21 * DEG, "soil.shearModulus": 0.02,
+    "soil.kc": 26000.0, "soil.kphi": 950000.0, "soil.n": 0.65, "soil.rutRecovery": 0.82,
+    "wheel.stressModel": 2, "wheel.slipSinkage": 2,
+}
+_WONG_REECE_ONLY = ("the angle of maximum stress of the Wong-Reece stresses: read only under "
+                    "wheel.stressModel = 2")
+_SOIL_ELSEWHERE = {
+    "soil.sinkageModel": (
+        "the polynomial law needs its coefficients, all 0 by default (no legal soil)",
+        {"soil.poly1": _P1 / 2}, 2, False),
+    **{f"soil.poly{k}": (
+        "a coefficient of the polynomial law: read only under soil.sinkageModel = 2",
+        _poly_path(k), 8000.0 if k == 0 else _POLY[k] * (1.0 if k == 1 else 0.5), True)
+       for k in range(7)},
+    "wheel.maxStressC1": (_WONG_REECE_ONLY, {"wheel.stressModel": 2}, 0.30, True),
+    "wheel.maxStressC2": (_WONG_REECE_ONLY, {"wheel.stressModel": 2}, 0.45, True),
+}
+
 #: per FMU: the running case (inputs), the outputs compared after a tunable change (None: all),
 #: the new value of each parameter acting in the running case, and `elsewhere`: parameter ->
 #: (why it does not act in the running case, the overrides where it does, its new value there,
@@ -187,61 +208,20 @@ RIGS = {
         inputs={"steeringWheelAngle": THETA, "nominalSpeed": SPEED, "hitch.forceX": FHX,
                 "hitch.forceY": FHY},
         state=("speed", "sideSlipAngle", "yawRate", "position.x", "position.y", "heading"),
-        change={
-            "steeringMode": 1, "vehicle.mass": 2350.0, "vehicle.yawInertia": 1900.0,
-            "vehicle.wheelbase": 1.95, "vehicle.cgRatio": 0.55, "vehicle.cgHeight": 1.05,
-            "vehicle.treadFront": 1.32, "vehicle.treadRear": 0.92, "vehicle.rollShareFront": 0.7,
-            "vehicle.ptoOffset": 1.62, "hitch.offset": 0.85, "hitch.height": 0.65,
-            "tire.front.radius": 0.46, "tire.front.width": 0.25, "tire.rear.radius": 0.61,
-            "tire.rear.width": 0.34, "driveline.leadRatio": 1.07, "driveline.differential": 2,
-            "steering.ratio": 11.0, "steering.rearGain": 0.4,
-            "steering.phaseChangeAngle": 300 * DEG, "steering.lock": 220 * DEG,
-            "soil.cohesion": 6500.0, "soil.frictionAngle": 21 * DEG, "soil.shearModulus": 0.02,
-            "soil.kc": 26000.0, "soil.kphi": 950000.0, "soil.n": 0.65, "soil.rutRecovery": 0.82,
-            "wheel.slipLaw": 2, "wheel.stressModel": 2, "wheel.slipSinkage": 2,
-            "solver.stepSize": 0.005, "solver.scheme": 2,
-        },
-        elsewhere={
-            "soil.sinkageModel": (
-                "the polynomial law needs its coefficients, all 0 by default (no legal soil)",
-                {"soil.poly1": _P1 / 2}, 2, False),
-            **{f"soil.poly{k}": (
-                "a coefficient of the polynomial law: read only under soil.sinkageModel = 2",
-                _poly_path(k), 8000.0 if k == 0 else _POLY[k] * (1.0 if k == 1 else 0.5), True)
-               for k in range(7)},
-            "wheel.maxStressC1": ("the angle of maximum stress of the Wong-Reece stresses: read "
-                                  "only under wheel.stressModel = 2", {"wheel.stressModel": 2},
-                                  0.30, True),
-            "wheel.maxStressC2": ("the angle of maximum stress of the Wong-Reece stresses: read "
-                                  "only under wheel.stressModel = 2", {"wheel.stressModel": 2},
-                                  0.45, True),
-        }),
+        # the values of CASES above, where one acts alone; solver.stepSize below the
+        # doStep of 0.01 s (0.02 s would still take one internal step of 0.01 s)
+        change=dict({n: c[n] for n, c in CASES.items() if len(c) == 1},
+                    **{"solver.stepSize": 0.005}),
+        elsewhere=_SOIL_ELSEWHERE),
     "RigidWheelSoil": dict(
         inputs={"normalLoad": 5000.0, "slip": 0.2, "sideSlipAngle": 0.1},
         state=None,
         change={
-            "tire.radius": 0.61, "tire.width": 0.34, "soil.cohesion": 6500.0,
-            "soil.frictionAngle": 21 * DEG, "soil.shearModulus": 0.02, "soil.kc": 26000.0,
-            "soil.kphi": 950000.0, "soil.n": 0.65, "soil.rutRecovery": 0.82,
-            "wheel.stressModel": 2, "wheel.slipSinkage": 2,
+            "tire.radius": 0.61, "tire.width": 0.34, **_SOIL_CHANGE,
         },
-        elsewhere={
-            "soil.sinkageModel": (
-                "the polynomial law needs its coefficients, all 0 by default (no legal soil)",
-                {"soil.poly1": _P1 / 2}, 2, False),
-            **{f"soil.poly{k}": (
-                "a coefficient of the polynomial law: read only under soil.sinkageModel = 2",
-                _poly_path(k), 8000.0 if k == 0 else _POLY[k] * (1.0 if k == 1 else 0.5), True)
-               for k in range(7)},
+        elsewhere=dict(_SOIL_ELSEWHERE, **{
             "wheel.slipLaw": ("the paper's law (2) differs from the continuous one only for a "
-                              "slip < 0", {"slip": -0.3}, 2, True),
-            "wheel.maxStressC1": ("the angle of maximum stress of the Wong-Reece stresses: read "
-                                  "only under wheel.stressModel = 2", {"wheel.stressModel": 2},
-                                  0.30, True),
-            "wheel.maxStressC2": ("the angle of maximum stress of the Wong-Reece stresses: read "
-                                  "only under wheel.stressModel = 2", {"wheel.stressModel": 2},
-                                  0.45, True),
-        }),
+                              "slip < 0", {"slip": -0.3}, 2, True)})),
     "Implement": dict(
         inputs={"hitch.velocityX": 1.3, "hitch.velocityY": 0.2},
         state=None,
@@ -261,6 +241,8 @@ H_STEP = 0.01
 
 @pytest.fixture(scope="module")
 def unzipped():
+    """model -> (its FMU, the FMU extracted once for all instances of the module)."""
+    import shutil
     from fmpy import extract
     cache = {}
 
@@ -269,7 +251,9 @@ def unzipped():
             path = paths.ensure_built(model)
             cache[model] = (path, extract(str(path)))
         return cache[model]
-    return get
+    yield get
+    for _, unzipdir in cache.values():
+        shutil.rmtree(unzipdir, ignore_errors=True)
 
 
 def _key(name):
