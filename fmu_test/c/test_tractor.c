@@ -778,6 +778,42 @@ static void cache_follows_wheel_options(void)
                "slipLaw = 3 set between two calls is refused (TR_BAD_PARAMS)");
 }
 
+/* tractor_restore (a state from outside): the configuration it carries is not trusted, so
+ * written-over parameters and geometry are derived again from the caller's parameters, and
+ * the dynamic state, warm starts and cache are kept: the restored state is bitwise the saved
+ * one and continues bit for bit. tractor_configure with the same values drops the cache. */
+static void restore_rederives(void)
+{
+    TractorParams p;
+    TractorInputs in = inputs(-250.0, 1.0);
+    TractorState saved, forged;
+    TractorOutputs o1, o2;
+    memset(&saved, 0, sizeof saved);   /* as the FMU's model state: padding defined */
+    tractor_default(&p);
+    tractor_configure(&saved, &p);
+    tractor_init(&saved, &in, &o1);
+    tractor_advance(&saved, &in, 0.5, p.step_size, &o1);
+    forged = saved;
+    forged.params.mass = 1.0e9;
+    forged.params.soil.K = 7.0;
+    forged.geometry.lf = 1.0e9;
+    forged.geometry.x[TIRE_RL] = 5.0;
+    forged.geometry.wheel[1].r = 0.0;
+    forged.geometry.steer.lock = -1.0;
+    forged.geometry.steer.mode = 7;
+    check_true(tractor_restore(&forged, &p) == NULL && memcmp(&forged, &saved, sizeof saved) == 0,
+               "restore: a written-over configuration is derived again, the rest kept bitwise");
+    tractor_step(&saved, &in, 0.01, &o1);
+    tractor_step(&forged, &in, 0.01, &o2);
+    check_true(memcmp(&o1, &o2, sizeof o1) == 0, "restore: the restored state continues bit for bit");
+    forged.params.soil.K = -1.0;
+    check_true(tractor_restore(&forged, &forged.params) != NULL && !forged.configured
+               && (tractor_step(&forged, &in, 0.01, &o2) & TR_BAD_PARAMS) != 0,
+               "restore: parameters that fail validation leave it unconfigured (TR_BAD_PARAMS)");
+    check_true(tractor_configure(&saved, &p) == NULL && saved.cache_valid == 0,
+               "configure: drops the evaluation cache");
+}
+
 int main(int argc, char **argv)
 {
     const char *ref = argc > 1 ? argv[1] : "fmu_test/reference/tractor_reference.csv";
@@ -795,6 +831,7 @@ int main(int argc, char **argv)
     robustness();
     validation();
     cache_follows_wheel_options();
+    restore_rederives();
     printf("%s: %d failure(s)\n", failures ? "FAILED" : "ALL PASSED", failures);
     return failures ? 1 : 0;
 }
