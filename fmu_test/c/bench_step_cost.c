@@ -8,8 +8,8 @@
  * start-up and the initial transient's first second drop out. Variants: default (continuous
  * slip law, paper stresses), paperLaw (wheel.slipLaw = paper), wongReece
  * (wheel.stressModel = wongReece), lyasko (wheel.slipSinkage = lyasko), wongReeceLyasko.
- * Built without BENCH_OLD_API it needs the wheel.* options of soil.h; with it, only "default"
- * (for measuring a tree before them). */
+ * Built without BENCH_OLD_API it needs the wheel.* options of soil.h and tractor_configure;
+ * with it, only "default" and the API before issue 14 (for measuring a tree before them). */
 #include "tractor.h"
 
 #include <stdio.h>
@@ -48,10 +48,16 @@ int main(int argc, char **argv)
     in.nominal_speed = 1.0;
     in.hitch_force_x = 0.0;
     in.hitch_force_y = 0.0;
+#ifndef BENCH_OLD_API
     tractor_configure(&st, &p);
     tractor_init(&st, &in, &out);
     for (k = 0; k < steps; ++k) tractor_step(&st, &in, 0.01, NULL);
     tractor_outputs(&st, &in, &out);
+#else   /* the API before issue 14: the parameters passed to every call */
+    tractor_init(&p, &in, &st, &out);
+    for (k = 0; k < steps; ++k) tractor_step(&p, &in, &st, 0.01, NULL);
+    tractor_outputs(&p, &in, &st, &out);
+#endif
     printf("RESULT step_cost %s steps=%ld V=%.9f omega=%.9f\n", variant, steps, out.speed,
            out.yaw_rate);
     return 0;

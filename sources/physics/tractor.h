@@ -231,7 +231,8 @@ const char *tractor_validate(const TractorParams *p);
  * parameter changes, before or after tractor_init (a tunable parameter between steps keeps
  * the dynamic state). On failure it returns the reason, the state is left unconfigured
  * (every call returns TR_BAD_PARAMS with the state kept) until a configure succeeds.
- * Only the configuration is written: a never-initialized st is fine (then tractor_init). */
+ * Only the configuration and the cache flag are written: a never-initialized st is fine
+ * (then tractor_init). */
 const char *tractor_configure(TractorState *st, const TractorParams *p);
 
 /* A state from outside (a saved copy, a deserialized FMU state), with the parameters it was
