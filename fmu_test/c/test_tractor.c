@@ -803,9 +803,12 @@ static void restore_rederives(void)
     forged.geometry.steer.mode = 7;
     check_true(tractor_restore(&forged, &p) == NULL && memcmp(&forged, &saved, sizeof saved) == 0,
                "restore: a written-over configuration is derived again, the rest kept bitwise");
+    memset(&o1, 0, sizeof o1);   /* padding defined: the outputs are compared bytewise */
+    memset(&o2, 0, sizeof o2);
     tractor_step(&saved, &in, 0.01, &o1);
     tractor_step(&forged, &in, 0.01, &o2);
-    check_true(memcmp(&o1, &o2, sizeof o1) == 0, "restore: the restored state continues bit for bit");
+    check_true(memcmp(&o1, &o2, sizeof o1) == 0 && memcmp(&forged, &saved, sizeof saved) == 0,
+               "restore: the restored state continues bit for bit");
     forged.params.soil.K = -1.0;
     check_true(tractor_restore(&forged, &forged.params) != NULL && !forged.configured
                && (tractor_step(&forged, &in, 0.01, &o2) & TR_BAD_PARAMS) != 0,
