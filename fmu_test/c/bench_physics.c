@@ -1,6 +1,7 @@
 /* Benchmark of the physics under the Tractor4WS FMU, for `make bench` (scripts/bench.py):
  *   1. the cost of one wheel-soil evaluation: wheel_contact (cold, and warm-started from the
- *      entry angle of a load 1 % off), wheel_forces, wheel_thrust, on 4096 varied inputs;
+ *      entry angle of a load 1 % off), wheel_forces, wheel_tangential (key wheel_thrust), on
+ *      4096 varied inputs;
  *   2. the cost of one differential slip solve on the axle states of the reference turn (4WS,
  *      steering wheel -250 deg, 1.0 m/s, 10 s at h = 0.01 s): cold, warm-started from the slip
  *      of the step before, warm-started with slip and residual slope carried from solve to solve
@@ -56,8 +57,8 @@ static void bench_wheel(void)
         W[k] = uniform(&rng, 500.0, 15000.0);
         slip[k] = uniform(&rng, -0.5, 0.9);
         alpha[k] = uniform(&rng, -20.0, 20.0) * DEG;
-        wheel_contact(&g, &s, W[k], &cont[k]);
-        wheel_contact(&g, &s, W[k] * 1.01, &near);
+        wheel_contact(&g, &s, W[k], NULL, &cont[k]);
+        wheel_contact(&g, &s, W[k] * 1.01, NULL, &near);
         th_near[k] = near.theta1;
     }
 
@@ -77,14 +78,15 @@ static void bench_wheel(void)
 
     printf("one wheel (r 0.55 m, b 0.28 m, reference soil; W 0.5-15 kN, i -0.5..0.9, "
            "alpha +-20 deg):\n");
-    TIME({ WheelContact c; wheel_contact(&g, &s, W[k], &c); acc += c.Z; })
+    TIME({ WheelContact c; wheel_contact(&g, &s, W[k], NULL, &c); acc += c.Z; })
     report("wheel_contact", "wheel_contact (sinkage solve, cold)", best, 0.0);
-    TIME({ WheelContact c; wheel_contact_n(&g, &s, W[k], 0, th_near[k], &c); acc += c.Z; })
+    TIME({ WheelContact c; WheelNumerics warm; warm.nodes = 0; warm.theta1_guess = th_near[k];
+           wheel_contact(&g, &s, W[k], &warm, &c); acc += c.Z; })
     report("wheel_contact_warm", "wheel_contact (warm, load 1 % off)", best, 0.0);
-    TIME({ wheel_forces(&g, &s, &cont[k], slip[k], alpha[k], &f); acc += f.F; })
+    TIME({ wheel_forces(&g, &s, &cont[k], slip[k], alpha[k], NULL, &f); acc += f.F; })
     report("wheel_forces", "wheel_forces (H, R, F, S, T)", best, 0.0);
-    TIME({ acc += wheel_thrust(&g, &s, &cont[k], slip[k]); })
-    report("wheel_thrust", "wheel_thrust (H only)", best, 0.0);
+    TIME({ WheelTangential t; wheel_tangential(&g, &s, &cont[k], slip[k], NULL, &t); acc += t.H; })
+    report("wheel_thrust", "wheel_tangential (H, R, T: the fast path)", best, 0.0);
 #undef TIME
 }
 
@@ -147,14 +149,15 @@ static void bench_solve(void)
                     WheelContact cl, cr;
                     AxleSlips sl;
                     double guess = mode == 0 ? NAN : (mode == 1 ? ax[a][k - 1].slip_l : c->slip_l);
-                    wheel_contact(&g, &p.soil, c->W[0], &cl);
-                    wheel_contact(&g, &p.soil, c->W[1], &cr);
+                    wheel_contact(&g, &p.soil, c->W[0], NULL, &cl);
+                    wheel_contact(&g, &p.soil, c->W[1], NULL, &cr);
                     if (mode == 2)
-                        driveline_axle_slips_warm(&g, &p.soil, &cl, &cr, c->vf[0], c->vf[1],
-                                                  c->vc, DIFF_EQUAL_THRUST, 0.0, &warm, &sl);
+                        driveline_axle_slips(&g, &p.soil, &cl, &cr, c->vf[0], c->vf[1],
+                                             c->vc, DIFF_EQUAL_THRUST, NULL, &warm, &sl);
                     else
-                        driveline_axle_slips(&g, &p.soil, &cl, &cr, c->vf[0], c->vf[1], c->vc,
-                                             DIFF_EQUAL_THRUST, guess, 0, &sl);
+                        driveline_axle_slips(&g, &p.soil, &cl, &cr, c->vf[0], c->vf[1],
+                                             c->vc, DIFF_EQUAL_THRUST, NULL,
+                                             &(DiffWarmStart){guess, 0.0, 0}, &sl);
                     acc += sl.i_l;
                     calls += sl.evals;
                 }
@@ -174,8 +177,8 @@ static void bench_solve(void)
                     g.b = a == 0 ? p.front_width : p.rear_width;
                     for (k = 1; k < NSTEP; ++k) {
                         WheelContact cl, cr;
-                        wheel_contact(&g, &p.soil, ax[a][k].W[0], &cl);
-                        wheel_contact(&g, &p.soil, ax[a][k].W[1], &cr);
+                        wheel_contact(&g, &p.soil, ax[a][k].W[0], NULL, &cl);
+                        wheel_contact(&g, &p.soil, ax[a][k].W[1], NULL, &cr);
                         acc += cl.Z + cr.Z;
                     }
                 }

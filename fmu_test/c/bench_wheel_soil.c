@@ -1,5 +1,5 @@
-/* Benchmark of the wheel-soil physics: ns per call of wheel_forces, wheel_thrust,
- * wheel_torque and wheel_contact (Bekker and polynomial p(Z)) over ~1e6 varied inputs,
+/* Benchmark of the wheel-soil physics: ns per call of wheel_forces, wheel_tangential (the
+ * fast path) and wheel_contact (Bekker and polynomial p(Z)) over ~1e6 varied inputs,
  * plus the accuracy of the default rule against 64 nodes per segment on the same inputs.
  *
  *   gcc -std=c99 -O2 -Isources/physics fmu_test/c/bench_wheel_soil.c \
@@ -61,7 +61,7 @@ int main(int argc, char **argv)
         W[k] = uniform(&rng, 500.0, 15000.0);
         slip[k] = uniform(&rng, -0.5, 0.9);
         alpha[k] = uniform(&rng, -20.0, 20.0) * 3.14159265358979323846 / 180.0;
-        wheel_contact(&g, &s, W[k], &cont[k]);
+        wheel_contact(&g, &s, W[k], NULL, &cont[k]);
     }
     if (nodes > 0)
         printf("wheel-soil benchmark, %d calls each, %d nodes per segment\n", NCALL, nodes);
@@ -69,29 +69,32 @@ int main(int argc, char **argv)
         printf("wheel-soil benchmark, %d calls each, default nodes per segment\n", NCALL);
 
     TIME_LOOP("wheel_forces", NCALL, {
-        wheel_forces_n(&g, &s, &cont[m], slip[m], alpha[m], nodes, &f);
+        wheel_forces(&g, &s, &cont[m], slip[m], alpha[m], &(WheelNumerics){nodes, NAN}, &f);
         acc_ += f.F;
     });
     TIME_LOOP("wheel_forces (alpha = 0)", NCALL, {
-        wheel_forces_n(&g, &s, &cont[m], slip[m], 0.0, nodes, &f);
+        wheel_forces(&g, &s, &cont[m], slip[m], 0.0, &(WheelNumerics){nodes, NAN}, &f);
         acc_ += f.F;
     });
-    TIME_LOOP("wheel_thrust", NCALL, { acc_ += wheel_thrust(&g, &s, &cont[m], slip[m]); });
-    TIME_LOOP("wheel_torque", NCALL, { acc_ += wheel_torque(&g, &s, &cont[m], slip[m]); });
+    TIME_LOOP("wheel_tangential (H, R, T)", NCALL, {
+        WheelTangential t;
+        wheel_tangential(&g, &s, &cont[m], slip[m], NULL, &t);
+        acc_ += t.H;
+    });
     TIME_LOOP("wheel_contact (Bekker)", NCALL, {
         WheelContact c;
-        wheel_contact(&g, &s, W[m], &c);
+        wheel_contact(&g, &s, W[m], NULL, &c);
         acc_ += c.Z;
     });
     TIME_LOOP("wheel_contact (polynomial)", NCALL, {
         WheelContact c;
-        wheel_contact(&g, &sp, W[m], &c);
+        wheel_contact(&g, &sp, W[m], NULL, &c);
         acc_ += c.Z;
     });
     TIME_LOOP("contact+forces (polynomial)", NCALL, {
         WheelContact c;
-        wheel_contact(&g, &sp, W[m], &c);
-        wheel_forces_n(&g, &sp, &c, slip[m], alpha[m], nodes, &f);
+        wheel_contact(&g, &sp, W[m], NULL, &c);
+        wheel_forces(&g, &sp, &c, slip[m], alpha[m], &(WheelNumerics){nodes, NAN}, &f);
         acc_ += f.F;
     });
 
@@ -105,11 +108,11 @@ int main(int argc, char **argv)
             const SoilParams *ss = pass ? &sp : &s;
             const WheelContact *cc = &cont[k];
             if (pass) {
-                wheel_contact(&g, &sp, W[k], &cp);
+                wheel_contact(&g, &sp, W[k], NULL, &cp);
                 cc = &cp;
             }
-            wheel_forces_n(&g, ss, cc, slip[k], alpha[k], nodes, &f);
-            wheel_forces_n(&g, ss, cc, slip[k], alpha[k], 64, &f64);
+            wheel_forces(&g, ss, cc, slip[k], alpha[k], &(WheelNumerics){nodes, NAN}, &f);
+            wheel_forces(&g, ss, cc, slip[k], alpha[k], &(WheelNumerics){64, NAN}, &f64);
             a[0] = &f.H; a[1] = &f.R; a[2] = &f.F; a[3] = &f.S; a[4] = &f.T;
             b[0] = &f64.H; b[1] = &f64.R; b[2] = &f64.F; b[3] = &f64.S; b[4] = &f64.T;
             for (q = 0; q < 5; ++q) {

@@ -17,6 +17,15 @@
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)
 
+/* The tangential part of the wheel law at slip i (wheel_soil.h's fast path: H, R, T). */
+static WheelTangential tangential_at(const WheelGeom *g, const SoilParams *s,
+                                     const WheelContact *c, double i)
+{
+    WheelTangential t;
+    wheel_tangential(g, s, c, i, NULL, &t);
+    return t;
+}
+
 static int failures = 0;
 
 static void check(int ok, const char *what, double got, double want)
@@ -280,10 +289,10 @@ static void steering_checks(void)
     check_true(ok, "steering: at |theta_sw| = theta_c the 4WS angles equal the 2WS ones exactly");
     check_true(b.delta[2] == 0.0 && b.delta[3] == 0.0, "steering: 2WS rear angles 0");
     steering_angles(&sp, -1000.0 * DEG, &a);
-    check_true((a.status & STEER_LOCK_CLAMPED) && a.theta_sw == -p.steering_lock,
-               "steering: beyond the lock: lock used, STEER_LOCK_CLAMPED");
+    check_true((a.status & PHYS_STEER_LOCK) && a.theta_sw == -p.steering_lock,
+               "steering: beyond the lock: lock used, PHYS_STEER_LOCK");
     steering_angles(&sp, NAN, &a);
-    check_true((a.status & STEER_BAD_INPUT) && a.delta[0] == 0.0, "steering: NaN angle -> straight, STEER_BAD_INPUT");
+    check_true((a.status & PHYS_BAD_INPUT) && a.delta[0] == 0.0, "steering: NaN angle -> straight, PHYS_BAD_INPUT");
 }
 
 static void initial_values(void)
@@ -482,40 +491,44 @@ static void fallback_checks(void)
     double vf_l = 2.0, vf_r = 1.95, vc = 1.0, tl, tr;
     int st;
     soil_default(&s);
-    wheel_contact(&g, &s, 5000.0, &cl);
-    wheel_contact(&g, &s, 2000.0, &cr);
+    wheel_contact(&g, &s, 5000.0, NULL, &cl);
+    wheel_contact(&g, &s, 2000.0, NULL, &cr);
     /* the continuous slip law (default): H keeps falling with i < 0, so even this pushed axle
      * has a true equal-thrust root */
-    st = driveline_axle_slips(&g, &s, &cl, &cr, vf_l, vf_r, vc, DIFF_EQUAL_THRUST, NAN, 0, &a);
-    tl = wheel_thrust(&g, &s, &cl, a.i_l);
-    tr = wheel_thrust(&g, &s, &cr, a.i_r);
+    st = driveline_axle_slips(&g, &s, &cl, &cr, vf_l, vf_r, vc, DIFF_EQUAL_THRUST, NULL, NULL,
+                              &a);
+    tl = tangential_at(&g, &s, &cl, a.i_l).H;
+    tr = tangential_at(&g, &s, &cr, a.i_r).H;
     printf("     pushed axle, continuous slip law: status 0x%x i_l %.6g i_r %.6g H_l - H_r %.3g N\n",
            (unsigned)st, a.i_l, a.i_r, tl - tr);
-    check(!(st & DL_TORQUE_FALLBACK) && fabs(tl - tr) < 1e-6 * 2000.0,
+    check(!(st & PHYS_FALLBACK) && fabs(tl - tr) < 1e-6 * 2000.0,
           "differential, continuous slip law: pushed wheel has an equal-thrust root [N]", tl - tr, 0.0);
     /* the paper's law: H stops depending on slip once theta0 reaches theta1, no root */
     s.slip_law = SLIP_LAW_PAPER;
-    st = driveline_axle_slips(&g, &s, &cl, &cr, vf_l, vf_r, vc, DIFF_EQUAL_THRUST, NAN, 0, &a);
+    st = driveline_axle_slips(&g, &s, &cl, &cr, vf_l, vf_r, vc, DIFF_EQUAL_THRUST, NULL, NULL,
+                              &a);
     printf("     pushed axle: status 0x%x rule %d i_l %.6g i_r %.6g evals %d\n", (unsigned)st, a.rule, a.i_l, a.i_r, a.evals);
-    check_true((st & DL_TORQUE_FALLBACK) && a.rule == DIFF_EQUAL_TORQUE,
+    check_true((st & PHYS_FALLBACK) && a.rule == DIFF_EQUAL_TORQUE,
                "differential: pushed wheel, no equal-thrust root -> equal-torque fallback");
-    tl = wheel_torque(&g, &s, &cl, a.i_l);
-    tr = wheel_torque(&g, &s, &cr, a.i_r);
+    tl = tangential_at(&g, &s, &cl, a.i_l).T;
+    tr = tangential_at(&g, &s, &cr, a.i_r).T;
     check(fabs(tl - tr) < 1e-4, "differential fallback: T_l = T_r [N m]", tl - tr, 0.0);
     check(close_to(a.vc_l + a.vc_r, 2.0 * vc, 1e-14, 0.0), "differential fallback: V_c,l + V_c,r = 2 V_c", a.vc_l + a.vc_r, 2.0 * vc);
-    st = driveline_axle_slips(&g, &s, &cl, &cr, vf_l, vf_r, vc, DIFF_EQUAL_THRUST, a.i_l, 1, &a);
-    check_true((st & DL_TORQUE_FALLBACK) != 0, "differential fallback again with the hint (ends checked first)");
+    st = driveline_axle_slips(&g, &s, &cl, &cr, vf_l, vf_r, vc, DIFF_EQUAL_THRUST, NULL,
+                              &(DiffWarmStart){a.i_l, 0.0, 1}, &a);
+    check_true((st & PHYS_FALLBACK) != 0, "differential fallback again with the hint (ends checked first)");
     printf("     with hint: evals %d\n", a.evals);
 
-    st = driveline_axle_slips(&g, &s, &cl, &cr, 1.0, 0.9, vc, DIFF_EQUAL_THRUST, NAN, 0, &a);
-    tl = wheel_thrust(&g, &s, &cl, a.i_l);
-    tr = wheel_thrust(&g, &s, &cr, a.i_r);
-    check(st == DL_OK && fabs(tl - tr) < 1e-4, "differential: ordinary case solves H_l = H_r [N]", tl - tr, 0.0);
+    st = driveline_axle_slips(&g, &s, &cl, &cr, 1.0, 0.9, vc, DIFF_EQUAL_THRUST, NULL, NULL, &a);
+    tl = tangential_at(&g, &s, &cl, a.i_l).H;
+    tr = tangential_at(&g, &s, &cr, a.i_r).H;
+    check(st == PHYS_OK && fabs(tl - tr) < 1e-4, "differential: ordinary case solves H_l = H_r [N]", tl - tr, 0.0);
     printf("     ordinary axle, cold start: evals %d\n", a.evals);
-    st = driveline_axle_slips(&g, &s, &cl, &cr, 1.0, 0.9, vc, DIFF_EQUAL_THRUST, a.i_l + 1e-4, 0, &a);
+    st = driveline_axle_slips(&g, &s, &cl, &cr, 1.0, 0.9, vc, DIFF_EQUAL_THRUST, NULL,
+                              &(DiffWarmStart){a.i_l + 1e-4, 0.0, 0}, &a);
     printf("     ordinary axle, warm start 1e-4 off: evals %d\n", a.evals);
-    st = driveline_axle_slips(&g, &s, &cl, &cr, 1.0, 0.9, 0.0, DIFF_EQUAL_THRUST, NAN, 0, &a);
-    check_true((st & DL_NOT_DRIVEN) && a.i_l == WS_SLIP_MIN, "differential: axle not turning -> locked wheels");
+    st = driveline_axle_slips(&g, &s, &cl, &cr, 1.0, 0.9, 0.0, DIFF_EQUAL_THRUST, NULL, NULL, &a);
+    check_true((st & PHYS_NOT_DRIVEN) && a.i_l == WS_SLIP_MIN, "differential: axle not turning -> locked wheels");
 }
 
 /* Issue 10 item 2: the paper's wheel law jumps at i = 0 (eq. (6) for i >= 0, eqs. (7)-(10)
@@ -534,15 +547,15 @@ static void jump_roots(void)
     soil_default(&s);
     s.K = 0.003;
     s.slip_law = SLIP_LAW_PAPER;   /* the law with the jump; the default one is continuous */
-    wheel_contact(&g, &s, 5300.0, &cl);
-    wheel_contact(&g, &s, 4300.0, &cr);
+    wheel_contact(&g, &s, 5300.0, NULL, &cl);
+    wheel_contact(&g, &s, 4300.0, NULL, &cr);
     for (k = 0; k <= 400; ++k) {
         double vc = 0.99 + 0.06 * k / 400.0, hl, hr;
-        int st = driveline_axle_slips(&g, &s, &cl, &cr, 1.0, 1.04, vc, DIFF_EQUAL_THRUST, NAN, 0,
-                                      &a);
-        if (st & DL_TORQUE_FALLBACK) { ++fallbacks; continue; }
-        hl = wheel_thrust(&g, &s, &cl, a.i_l);
-        hr = wheel_thrust(&g, &s, &cr, a.i_r);
+        int st = driveline_axle_slips(&g, &s, &cl, &cr, 1.0, 1.04, vc, DIFF_EQUAL_THRUST, NULL,
+                                      NULL, &a);
+        if (st & PHYS_FALLBACK) { ++fallbacks; continue; }
+        hl = tangential_at(&g, &s, &cl, a.i_l).H;
+        hr = tangential_at(&g, &s, &cr, a.i_r).H;
         if (fabs(hl - hr) > 1e-6 * 0.5 * (cl.W + cr.W)) ++taken_at_jump;
         if (fabs(hl - hr) > worst) worst = fabs(hl - hr);
     }
@@ -566,9 +579,9 @@ static void episode_logging(void)
     for (k = 0; k < 300; ++k) {
         unsigned s = tractor_step(&p, &in, &st, 0.01, &o);
         /* per axle bit: front and rear episodes may overlap */
-        rising += ((s & TR_FALLBACK_FRONT) && !(prev & TR_FALLBACK_FRONT))
-                  + ((s & TR_FALLBACK_REAR) && !(prev & TR_FALLBACK_REAR));
-        news += ((o.status_new & TR_FALLBACK_FRONT) != 0) + ((o.status_new & TR_FALLBACK_REAR) != 0);
+        rising += ((s & PHYS_FALLBACK) && !(prev & PHYS_FALLBACK))
+                  + ((s & PHYS_FALLBACK_REAR) && !(prev & PHYS_FALLBACK_REAR));
+        news += ((o.status_new & PHYS_FALLBACK) != 0) + ((o.status_new & PHYS_FALLBACK_REAR) != 0);
         prev = s;
     }
     printf("     4WS -450 deg 3 m/s: status seen 0x%x, fallback episodes %d\n", st.status_seen, rising);
@@ -588,9 +601,9 @@ static void robustness(void)
     tractor_default(&p);
     in = inputs(-250.0, 0.0);
     s = simulate(&p, &in, 200, 0.01, &st, &o);
-    check_true(outputs_finite(&o) && (s & TR_LOW_SPEED) && (s & TR_NOT_DRIVEN) && o.speed == 0.0
+    check_true(outputs_finite(&o) && (s & PHYS_LOW_SPEED) && (s & PHYS_NOT_DRIVEN) && o.speed == 0.0
                && o.yaw_rate == 0.0 && o.position_x == 0.0 && o.position_y == 0.0,
-               "v_n = 0 from the start: held at rest (V = omega = 0, no creep), TR_LOW_SPEED, TR_NOT_DRIVEN");
+               "v_n = 0 from the start: held at rest (V = omega = 0, no creep), PHYS_LOW_SPEED, PHYS_NOT_DRIVEN");
     in = inputs(-250.0, 1.0);
     simulate(&p, &in, 200, 0.01, &st, &o);
     in.nominal_speed = 0.0;   /* engine stopped while turning: locked wheels brake it */
@@ -611,17 +624,17 @@ static void robustness(void)
 
     in = inputs(-1.0e5, 1.0);
     s = simulate(&p, &in, 100, 0.01, &st, &o);
-    check_true(outputs_finite(&o) && (s & TR_STEER_LOCK), "huge steering wheel angle: lock, finite");
+    check_true(outputs_finite(&o) && (s & PHYS_STEER_LOCK), "huge steering wheel angle: lock, finite");
 
     in = inputs(-250.0, 1.0);
     in.steering_wheel_angle = NAN; in.nominal_speed = INFINITY; in.hitch_force_y = NAN;
     s = simulate(&p, &in, 10, 0.01, &st, &o);
-    check_true(outputs_finite(&o) && (s & TR_BAD_INPUT), "NaN/Inf inputs: TR_BAD_INPUT, finite");
+    check_true(outputs_finite(&o) && (s & PHYS_BAD_INPUT), "NaN/Inf inputs: PHYS_BAD_INPUT, finite");
 
     in = inputs(-450.0, 3.0);
     p.cg_height = 6.0;
     s = simulate(&p, &in, 300, 0.01, &st, &o);
-    check_true(outputs_finite(&o) && (s & TR_WHEEL_LIFTED), "huge cgHeight: wheel lift-off flagged, finite");
+    check_true(outputs_finite(&o) && (s & PHYS_WHEEL_LIFTED), "huge cgHeight: wheel lift-off flagged, finite");
     {
         int w, lifted = 0, zero = 1;
         TractorState s2 = st;
@@ -630,7 +643,7 @@ static void robustness(void)
             tractor_step(&p, &in, &s2, 0.01, &o2);
             for (w = 0; w < TIRE_COUNT; ++w) {
                 const TireOutputs *t = &o2.tire[w];
-                if (!(t->status & WS_LIFTED_OFF)) continue;
+                if (!(t->status & PHYS_WHEEL_LIFTED)) continue;
                 ++lifted;
                 zero &= t->normal_load == 0.0 && t->tractive_force == 0.0 && t->lateral_force == 0.0
                      && t->thrust == 0.0 && t->torque == 0.0;
@@ -649,8 +662,8 @@ static void robustness(void)
     keep = st;
     p.cg_ratio = 1.0;
     s = tractor_step(&p, &in, &st, 0.01, &o);
-    check_true(s == TR_BAD_PARAMS && st.V == keep.V && st.X == keep.X && outputs_finite(&o),
-               "invalid parameters: TR_BAD_PARAMS, state kept, outputs finite");
+    check_true(s == PHYS_BAD_PARAMS && st.V == keep.V && st.X == keep.X && outputs_finite(&o),
+               "invalid parameters: PHYS_BAD_PARAMS, state kept, outputs finite");
 }
 
 static void validation(void)
@@ -760,8 +773,8 @@ static void cache_follows_wheel_options(void)
           o2.force_x, o3.force_x);
     check_true(o2.force_x != o1.force_x, "slipLaw changed: the force x differs from the old law's");
     p.soil.slip_law = 3;   /* not a law: refused, not computed with a memo of the last set */
-    check_true((tractor_outputs(&p, &in, &st, &o2) & TR_BAD_PARAMS) != 0,
-               "slipLaw = 3 set between two calls is refused (TR_BAD_PARAMS)");
+    check_true((tractor_outputs(&p, &in, &st, &o2) & PHYS_BAD_PARAMS) != 0,
+               "slipLaw = 3 set between two calls is refused (PHYS_BAD_PARAMS)");
 }
 
 int main(int argc, char **argv)

@@ -29,6 +29,23 @@ static void check(int ok, const char *fmt_what, double got, double want)
     printf("%s  %-66s got %.10g  want %.10g\n", ok ? "PASS" : "FAIL", fmt_what, got, want);
 }
 
+/* The tangential part of the wheel law at slip i (wheel_soil.h's fast path: H, R, T). */
+static WheelTangential tangential_at(const WheelGeom *g, const SoilParams *s,
+                                     const WheelContact *c, double i)
+{
+    WheelTangential t;
+    wheel_tangential(g, s, c, i, NULL, &t);
+    return t;
+}
+
+/* The contact for load W, then the forces at (i, alpha): the two operations in a row. */
+static int contact_and_forces(const WheelGeom *g, const SoilParams *s, double W, double i,
+                              double alpha, WheelContact *c, WheelForces *f)
+{
+    wheel_contact(g, s, W, NULL, c);
+    return wheel_forces(g, s, c, i, alpha, NULL, f);
+}
+
 static int all_finite(const WheelContact *c, const WheelForces *f)
 {
     return isfinite(c->W) && isfinite(c->Z) && isfinite(c->theta1) && isfinite(c->theta2)
@@ -82,7 +99,7 @@ static void test_reference(const char *path)
         g.r = v[0]; g.b = v[1];
         soil_default(&s);
         s.slip_law = SLIP_LAW_PAPER;   /* the reference used the paper's eqs. (7)-(10) */
-        wheel_soil(&g, &s, v[2], v[3], v[4] * DEG, &c, &f);
+        contact_and_forces(&g, &s, v[2], v[3], v[4] * DEG, &c, &f);
         got[0] = c.Z; got[1] = c.theta1; got[2] = c.theta2; got[3] = f.H; got[4] = f.R;
         got[5] = f.F; got[6] = f.S; got[7] = f.T;
         for (k = 0; k < 8; ++k) {
@@ -235,11 +252,11 @@ static void test_load_balance(void)
         for (il = 0; il < NLOADS; ++il) {
             WheelContact c;
             s.slip_law = law;
-            wheel_contact(&geoms[ig], &s, loads[il], &c);
+            wheel_contact(&geoms[ig], &s, loads[il], NULL, &c);
             for (is = 0; is < ns; ++is)
                 for (ia = -20; ia <= 20; ia += 5) {
                     WheelForces f;
-                    wheel_forces(&geoms[ig], &s, &c, sl[is], ia * DEG, &f);
+                    wheel_forces(&geoms[ig], &s, &c, sl[is], ia * DEG, NULL, &f);
                     ++count;
                     if ((is + ia / 5 + il) % 3 == 0) {   /* a third of the grid, independently */
                         double a_ind;
@@ -278,12 +295,12 @@ static double compare_rules(const WheelGeom *g, const SoilParams *s, int nodes, 
     slip_grid(sl, &ns);
     for (il = 0; il < NLOADS; ++il) {
         WheelContact c;
-        wheel_contact(g, s, loads[il], &c);
+        wheel_contact(g, s, loads[il], NULL, &c);
         for (is = 0; is < ns; ++is)
             for (ia = -20; ia <= 20; ia += 5) {
                 WheelForces f, f64;
-                wheel_forces_n(g, s, &c, sl[is], ia * DEG, nodes, &f);
-                wheel_forces_n(g, s, &c, sl[is], ia * DEG, 64, &f64);
+                wheel_forces(g, s, &c, sl[is], ia * DEG, &(WheelNumerics){nodes, NAN}, &f);
+                wheel_forces(g, s, &c, sl[is], ia * DEG, &(WheelNumerics){64, NAN}, &f64);
                 maxdev = fmax(maxdev, rel_dev(f.H, f64.H, 1e-3));
                 maxdev = fmax(maxdev, rel_dev(f.R, f64.R, 1e-3));
                 maxdev = fmax(maxdev, rel_dev(f.F, f64.F, 1e-3));
@@ -347,12 +364,12 @@ static void test_physics(void)
     printf("\n== 4. physics (the paper's slip law: its own construction at i < 0 is checked)\n");
     soil_default(&s);
     s.slip_law = SLIP_LAW_PAPER;
-    wheel_contact(&g, &s, 5000.0, &c);
+    wheel_contact(&g, &s, 5000.0, NULL, &c);
 
     /* thrust rises with slip on each side of i = 0 (the paper's formulas jump at i = 0) */
     worst = 1e300; prev = -1e300;
     for (i = 0.0; i <= 1.0 + 1e-12; i += 0.005) {
-        double H = wheel_thrust(&g, &s, &c, i);
+        double H = tangential_at(&g, &s, &c, i).H;
         worst = fmin(worst, H - prev);
         prev = H;
     }
@@ -371,7 +388,7 @@ static void test_physics(void)
         prev = -1e300;
         for (k = -1000; k < 0; ++k) {
             double si = k * 0.001;
-            wheel_forces(&g, &s, &c, si, 0.0, &f);
+            wheel_forces(&g, &s, &c, si, 0.0, NULL, &f);
             if (f.theta0 >= c.theta1) k_sat = k;
             if (k >= -200) {
                 if (!(f.H > prev)) rising = 0;
@@ -390,7 +407,7 @@ static void test_physics(void)
         check(t_rising, "T(i) strictly rising on [-1, 0)", Tprev, 0.0);
     }
     {
-        double Hm = wheel_thrust(&g, &s, &c, -1e-9), H0 = wheel_thrust(&g, &s, &c, 0.0);
+        double Hm = tangential_at(&g, &s, &c, -1e-9).H, H0 = tangential_at(&g, &s, &c, 0.0).H;
         printf("  info: H(0-) = %.6g N, H(0) = %.6g N (the paper's formulas jump at i = 0)\n",
                Hm, H0);
         check(H0 > Hm, "H jumps up at i = 0 (i >= 0 formula above the i < 0 one)", H0, Hm);
@@ -402,8 +419,8 @@ static void test_physics(void)
     for (k = -50; k <= 90; k += 7) {
         double a_ind;
         Independent x = independent_own_a(&g, &s, &c, k / 100.0, 0.0, &a_ind);
-        worst = fmax(worst, rel_dev(wheel_thrust(&g, &s, &c, k / 100.0), x.H, 1e-3));
-        worst = fmax(worst, rel_dev(wheel_torque(&g, &s, &c, k / 100.0), x.T, 1e-3));
+        worst = fmax(worst, rel_dev(tangential_at(&g, &s, &c, k / 100.0).H, x.H, 1e-3));
+        worst = fmax(worst, rel_dev(tangential_at(&g, &s, &c, k / 100.0).T, x.T, 1e-3));
     }
     check(worst < 1e-5, "wheel_thrust / wheel_torque vs the independent H / T (Simpson)", worst,
           0.0);
@@ -413,12 +430,12 @@ static void test_physics(void)
     {
         int s_ok = 1, s0_ok = 1, th_ok = 1, th_rng = 1;
         for (il = 0; il < NLOADS; ++il) {
-            wheel_contact(&g, &s, loads[il], &c);
+            wheel_contact(&g, &s, loads[il], NULL, &c);
             for (k = -100; k <= 100; k += 2) {
                 int ia;
                 for (ia = -30; ia <= 30; ia += 3) {
                     double al = ia * DEG, si = k / 100.0;
-                    wheel_forces(&g, &s, &c, si, al, &f);
+                    wheel_forces(&g, &s, &c, si, al, NULL, &f);
                     Rmax = fmax(Rmax, f.R);
                     if (ia == 0 && f.S != 0.0) s0_ok = 0;
                     if (ia != 0 && si < 1.0 && !(f.S * al < 0.0)) s_ok = 0;
@@ -436,8 +453,8 @@ static void test_physics(void)
     {
         WheelContact c1;
         double t0;
-        wheel_contact(&g, &s, 5000.0, &c1);
-        wheel_forces(&g, &s, &c1, -0.1, 0.0, &f);
+        wheel_contact(&g, &s, 5000.0, NULL, &c1);
+        wheel_forces(&g, &s, &c1, -0.1, 0.0, NULL, &f);
         /* eq. (7) itself: tan(45 deg - phi/2) = (cos theta0 - 1/(1-i)) / sin theta0 */
         t0 = f.theta0;
         check(fabs(tan(PI / 4 - s.phi / 2) - (cos(t0) - 1.0 / 1.1) / sin(t0)) < 1e-12,
@@ -448,7 +465,7 @@ static void test_physics(void)
     ok = 1;
     prev = 0.0;
     for (k = 1; k <= 200; ++k) {
-        wheel_contact(&g, &s, 100.0 * k, &c);
+        wheel_contact(&g, &s, 100.0 * k, NULL, &c);
         if (!(c.Z > prev)) ok = 0;
         prev = c.Z;
     }
@@ -458,13 +475,13 @@ static void test_physics(void)
     for (k = 1; k <= 40; ++k) {
         SoilParams s2 = s;
         s2.kphi = 1e5 * k;
-        wheel_contact(&g, &s2, 5000.0, &c);
+        wheel_contact(&g, &s2, 5000.0, NULL, &c);
         if (!(c.Z < prev)) ok = 0;
         prev = c.Z;
     }
     check(ok, "Z falls with kphi (1e5 .. 4e6)", prev, 0.0);
     /* eq. (23) holds at the solution */
-    wheel_contact(&g, &s, 5000.0, &c);
+    wheel_contact(&g, &s, 5000.0, NULL, &c);
     {
         double p = soil_pressure(&s, g.b, c.Z);
         double q = 5000.0 / (2.0 * s.aw * g.b * g.r * acos((g.r - c.Z) / g.r));
@@ -481,13 +498,13 @@ static void test_physics(void)
         sq.sinkage_model = SINKAGE_POLYNOMIAL;
         for (m = 0; m < 7; ++m) sq.poly[m] = 0.0;
         sq.poly[1] = s.kc / g.b + s.kphi;
-        wheel_contact(&g, &sb, 5000.0, &cb);
-        wheel_contact(&g, &sq, 5000.0, &cq);
+        wheel_contact(&g, &sb, 5000.0, NULL, &cb);
+        wheel_contact(&g, &sq, 5000.0, NULL, &cq);
         check(fabs(cb.Z - cq.Z) < 1e-12 * cb.Z, "polynomial p = k Z gives Bekker n = 1 sinkage",
               cq.Z, cb.Z);
         soil_polynomial(&sq);
-        wheel_contact(&g, &sq, 5000.0, &cq);
-        check(cq.status == WS_OK && fabs(cq.Z - c.Z) < 0.05 * c.Z,
+        wheel_contact(&g, &sq, 5000.0, NULL, &cq);
+        check(cq.status == PHYS_OK && fabs(cq.Z - c.Z) < 0.05 * c.Z,
               "6th-order fit of Bekker: sinkage close to Bekker's, status OK", cq.Z, c.Z);
     }
 }
@@ -544,7 +561,7 @@ static int run_case(int which, double v, WheelContact *c, WheelForces *f)
     case P_POLY6: s.poly[6] = v; break;
     default: break;
     }
-    return wheel_soil(&g, &s, W, i, alpha, c, f);
+    return contact_and_forces(&g, &s, W, i, alpha, c, f);
 }
 
 static double g_r_rear(void) { return 0.55; }
@@ -577,59 +594,59 @@ static void test_robustness(void)
                 printf("  non-finite or bad status: %s = %g (status %d)\n", pnames[which],
                        specials[k], st);
             }
-            if (isnan(specials[k]) && !((st & WS_BAD_INPUT) && forces_are_zero(&f))) {
+            if (isnan(specials[k]) && !((st & PHYS_INVALID) && forces_are_zero(&f))) {
                 nan_ok = 0;
-                printf("  NaN %s not flagged WS_BAD_INPUT with zero forces (status %d)\n",
+                printf("  NaN %s not flagged PHYS_INVALID with zero forces (status %d)\n",
                        pnames[which], st);
             }
         }
     snprintf(what, sizeof what, "finite outputs for %d single-special-value cases", n_cases);
     check(finite_ok, what, finite_ok, 1);
-    check(nan_ok, "NaN in any input -> WS_BAD_INPUT, zero forces", nan_ok, 1);
+    check(nan_ok, "NaN in any input -> PHYS_INVALID, zero forces", nan_ok, 1);
 
     /* specific status bits */
     {
         int st;
         st = run_case(P_W, 0.0, &c, &f);
-        check(st == WS_LIFTED_OFF && forces_are_zero(&f), "W = 0: WS_LIFTED_OFF, zero forces", st,
-              WS_LIFTED_OFF);
+        check(st == PHYS_WHEEL_LIFTED && forces_are_zero(&f), "W = 0: PHYS_WHEEL_LIFTED, zero forces", st,
+              PHYS_WHEEL_LIFTED);
         st = run_case(P_W, -100.0, &c, &f);
-        check(st == WS_LIFTED_OFF && forces_are_zero(&f), "W < 0: WS_LIFTED_OFF, zero forces", st,
-              WS_LIFTED_OFF);
+        check(st == PHYS_WHEEL_LIFTED && forces_are_zero(&f), "W < 0: PHYS_WHEEL_LIFTED, zero forces", st,
+              PHYS_WHEEL_LIFTED);
         st = run_case(P_W, 5e6, &c, &f);
-        check((st & WS_SINKAGE_LIMIT) && c.Z < g_r_rear() && c.Z > 0.9 * g_r_rear()
+        check((st & PHYS_SINKAGE_LIMIT) && c.Z < g_r_rear() && c.Z > 0.9 * g_r_rear()
                   && fabs(f.W - 5e6) < 1e-6 * 5e6,
-              "W = 5 MN: WS_SINKAGE_LIMIT, Z held below r, load still carried", c.Z, g_r_rear());
+              "W = 5 MN: PHYS_SINKAGE_LIMIT, Z held below r, load still carried", c.Z, g_r_rear());
         st = run_case(P_I, 1.5, &c, &f);
-        check(st == WS_SLIP_CLAMPED, "i = 1.5: WS_SLIP_CLAMPED", st, WS_SLIP_CLAMPED);
+        check(st == PHYS_SLIP_SATURATED, "i = 1.5: PHYS_SLIP_SATURATED", st, PHYS_SLIP_SATURATED);
         st = run_case(P_I, -1e9, &c, &f);
-        check(st == WS_SLIP_CLAMPED, "i = -1e9: WS_SLIP_CLAMPED", st, WS_SLIP_CLAMPED);
+        check(st == PHYS_SLIP_SATURATED, "i = -1e9: PHYS_SLIP_SATURATED", st, PHYS_SLIP_SATURATED);
         st = run_case(P_ALPHA, 1.6, &c, &f);
-        check(st == WS_ALPHA_CLAMPED && f.S < 0.0, "alpha = 1.6 rad: WS_ALPHA_CLAMPED, S < 0", st,
-              WS_ALPHA_CLAMPED);
+        check(st == PHYS_ALPHA_CLAMPED && f.S < 0.0, "alpha = 1.6 rad: PHYS_ALPHA_CLAMPED, S < 0", st,
+              PHYS_ALPHA_CLAMPED);
         st = run_case(P_ALPHA, -1e300, &c, &f);
-        check(st == WS_ALPHA_CLAMPED && f.S > 0.0, "alpha = -1e300: WS_ALPHA_CLAMPED, S > 0", st,
-              WS_ALPHA_CLAMPED);
+        check(st == PHYS_ALPHA_CLAMPED && f.S > 0.0, "alpha = -1e300: PHYS_ALPHA_CLAMPED, S > 0", st,
+              PHYS_ALPHA_CLAMPED);
         st = run_case(P_PHI, 90.0 * DEG, &c, &f);
-        check(st == WS_BAD_INPUT && forces_are_zero(&f), "phi = 90 deg: WS_BAD_INPUT", st,
-              WS_BAD_INPUT);
+        check(st == PHYS_INVALID && forces_are_zero(&f), "phi = 90 deg: PHYS_INVALID", st,
+              PHYS_INVALID);
         st = run_case(P_AW, 0.5, &c, &f);
-        check(st == WS_OK && c.theta2 == 0.0 && all_finite(&c, &f) && f.H > 0.0,
-              "aw = 0.5 (theta2 = 0): accepted, finite forces", st, WS_OK);
+        check(st == PHYS_OK && c.theta2 == 0.0 && all_finite(&c, &f) && f.H > 0.0,
+              "aw = 0.5 (theta2 = 0): accepted, finite forces", st, PHYS_OK);
         st = run_case(P_AW, 0.49, &c, &f);
-        check(st == WS_BAD_INPUT && forces_are_zero(&f), "aw = 0.49: WS_BAD_INPUT", st,
-              WS_BAD_INPUT);
+        check(st == PHYS_INVALID && forces_are_zero(&f), "aw = 0.49: PHYS_INVALID", st,
+              PHYS_INVALID);
         st = run_case(P_AW, 1.0, &c, &f);
-        check(st == WS_OK, "aw = 1: accepted", st, WS_OK);
+        check(st == PHYS_OK, "aw = 1: accepted", st, PHYS_OK);
         st = run_case(P_K, 0.0, &c, &f);
-        check(st == WS_BAD_INPUT && forces_are_zero(&f), "K = 0: WS_BAD_INPUT", st, WS_BAD_INPUT);
+        check(st == PHYS_INVALID && forces_are_zero(&f), "K = 0: PHYS_INVALID", st, PHYS_INVALID);
         st = run_case(P_R, -0.55, &c, &f);
-        check(st == WS_BAD_INPUT && forces_are_zero(&f), "r < 0: WS_BAD_INPUT", st, WS_BAD_INPUT);
+        check(st == PHYS_INVALID && forces_are_zero(&f), "r < 0: PHYS_INVALID", st, PHYS_INVALID);
         st = run_case(P_B, 0.0, &c, &f);
-        check(st == WS_BAD_INPUT && forces_are_zero(&f), "b = 0: WS_BAD_INPUT", st, WS_BAD_INPUT);
-        st = wheel_soil(NULL, NULL, 5000.0, 0.1, 0.0, &c, &f);
-        check(st == WS_BAD_INPUT && all_finite(&c, &f), "NULL geometry/soil: WS_BAD_INPUT", st,
-              WS_BAD_INPUT);
+        check(st == PHYS_INVALID && forces_are_zero(&f), "b = 0: PHYS_INVALID", st, PHYS_INVALID);
+        st = contact_and_forces(NULL, NULL, 5000.0, 0.1, 0.0, &c, &f);
+        check(st == PHYS_INVALID && all_finite(&c, &f), "NULL geometry/soil: PHYS_INVALID", st,
+              PHYS_INVALID);
     }
 
     /* random bit patterns in every input at once, and random plausible-but-wide values */
@@ -662,8 +679,8 @@ static void test_robustness(void)
                 for (m = 0; m < 7; ++m)
                     s.poly[m] = (n % 2) ? rng_bits_double() : rng_uniform(-1e6, 1e8);
             }
-            st = wheel_soil(&g, &s, W, i, alpha, &c, &f);
-            if (!all_finite(&c, &f) || st != f.status || !(f.R <= 0.0 || (st & ~WS_SLIP_CLAMPED & ~WS_ALPHA_CLAMPED))) {
+            st = contact_and_forces(&g, &s, W, i, alpha, &c, &f);
+            if (!all_finite(&c, &f) || st != f.status || !(f.R <= 0.0 || (st & ~PHYS_SLIP_SATURATED & ~PHYS_ALPHA_CLAMPED))) {
                 if (!all_finite(&c, &f) || st != f.status) {
                     ++bad;
                     if (bad < 10)
@@ -672,7 +689,7 @@ static void test_robustness(void)
                 }
             }
             {
-                double H = wheel_thrust(&g, &s, &c, i), T = wheel_torque(&g, &s, &c, i);
+                double H = tangential_at(&g, &s, &c, i).H, T = tangential_at(&g, &s, &c, i).T;
                 if (!isfinite(H) || !isfinite(T)) ++bad;
             }
         }
@@ -743,11 +760,11 @@ static double continuity_scan(int law, int stress, int verbose)
                     double W = 1000.0 * loads_kN[il];
                     s.slip_law = law;
                     s.stress_model = stress;
-                    wheel_contact(&g, &s, W, &c);
+                    wheel_contact(&g, &s, W, NULL, &c);
                     for (k = 0; k < n; ++k) {
                         WheelForces f;
                         double i = pass ? -1e-5 + 1e-7 * k : -0.5 + 1e-3 * k;
-                        wheel_forces(&g, &s, &c, i, alphas[ia], &f);
+                        wheel_forces(&g, &s, &c, i, alphas[ia], NULL, &f);
                         scan[0][k] = f.H; scan[1][k] = f.F; scan[2][k] = f.T / g.r;
                         scan[3][k] = f.S;
                     }
@@ -801,13 +818,13 @@ static void test_wong_reece(void)
                 WheelForces f, f64, fl;
                 double W = 2000.0 * il, i = 0.05 * k;
                 s.stress_model = STRESS_WONG_REECE;
-                wheel_contact(&g, &s, W, &c);
-                wheel_forces(&g, &s, &c, i, 0.1, &f);
-                if (f.status & WS_SINKAGE_LIMIT) { ++lim; continue; }
+                wheel_contact(&g, &s, W, NULL, &c);
+                wheel_forces(&g, &s, &c, i, 0.1, NULL, &f);
+                if (f.status & PHYS_SINKAGE_LIMIT) { ++lim; continue; }
                 /* the entry angle solves r b [int sigma cos + int tau sin] = W: factor a = 1 */
                 worst_a = fmax(worst_a, fabs(f.a - 1.0));
-                wheel_contact_n(&g, &s, W, 64, NAN, &c64);
-                wheel_forces_n(&g, &s, &c64, i, 0.1, 64, &f64);
+                wheel_contact(&g, &s, W, &(WheelNumerics){64, NAN}, &c64);
+                wheel_forces(&g, &s, &c64, i, 0.1, &(WheelNumerics){64, NAN}, &f64);
                 worst_rule = fmax(worst_rule, rel_dev(f.Z, f64.Z, 0.0));
                 worst_rule = fmax(worst_rule, rel_dev(f.H, f64.H, 1e-3 * W));
                 worst_rule = fmax(worst_rule, rel_dev(f.F, f64.F, 1e-3 * W));
@@ -815,8 +832,8 @@ static void test_wong_reece(void)
                 worst_rule = fmax(worst_rule, rel_dev(f.T, f64.T, 1e-3 * W * g.r));
                 /* Lyasko 2010: Z = Z0 (1 + i)/(1 - 0.5 i) for i > 0, load still carried */
                 s.slip_sinkage = SLIP_SINKAGE_LYASKO;
-                wheel_forces(&g, &s, &c, i, 0.1, &fl);
-                if (!(fl.status & WS_SINKAGE_LIMIT)) {
+                wheel_forces(&g, &s, &c, i, 0.1, NULL, &fl);
+                if (!(fl.status & PHYS_SINKAGE_LIMIT)) {
                     double want = c.Z * (i > 0.0 ? (1.0 + i) / (1.0 - 0.5 * i) : 1.0);
                     worst_ly = fmax(worst_ly, fabs(fl.Z - want) / want);
                     worst_ly = fmax(worst_ly, fabs(fl.W - W) / W);
@@ -830,6 +847,64 @@ static void test_wong_reece(void)
     check(worst_ly < 1e-12, "Lyasko: Z = Z0 (1 + i)/(1 - 0.5 i), W carried", worst_ly, 0.0);
 }
 
+/* Issue 14: one soil-validity rule (soil.h). The wheel functions' per-call guard is the O(1)
+ * part of soil_check (soil_check_params); only the sampled pressure check is the FMUs' alone.
+ * Before, the guard had its own list, which let through what soil_check refuses: a Bekker
+ * exponent n <= 0, kc / b + kphi <= 0, and maxStressC1/C2 out of range under the paper's
+ * stress model. Each soil: the wheel (contact and tangential pass) refuses it with PHYS_INVALID
+ * exactly when the O(1) part does, and a soil that soil_check accepts is never refused. */
+static void test_one_soil_rule(void)
+{
+    enum { DEFAULT, N_ZERO, N_NEG, K_NEG, C_SUM, C1_NEG, PHI_90, POLY_FALLS, NCASE };
+    static const char *const names[NCASE] = {
+        "default soil", "Bekker n = 0", "Bekker n = -0.5", "kc / b + kphi < 0",
+        "paper stress, c1 + c2 = 1.2", "paper stress, c1 = -0.1", "phi = 90 deg",
+        "polynomial p(Z) falling before r"};
+    WheelGeom g = {0.55, 0.28};
+    int k, agree = 1, accepted_refused = 0;
+    printf("\n== 8. one soil-validity rule: the wheel's guard = soil_check's O(1) part\n");
+    for (k = 0; k < NCASE; ++k) {
+        SoilParams s, good;
+        WheelContact c, cg;
+        WheelForces f;
+        WheelTangential t;
+        const char *full, *fast;
+        int refused, refused_t;
+        soil_default(&s);
+        soil_default(&good);
+        switch (k) {
+        case N_ZERO: s.n = 0.0; break;
+        case N_NEG: s.n = -0.5; break;
+        case K_NEG: s.kc = -2.0 * s.kphi * g.b; break;
+        case C_SUM: s.c1 = 0.6; s.c2 = 0.6; break;
+        case C1_NEG: s.c1 = -0.1; break;
+        case PHI_90: s.phi = 90.0 * DEG; break;
+        case POLY_FALLS:
+            s.sinkage_model = SINKAGE_POLYNOMIAL;
+            s.poly[1] = 4e6;    /* p = 4e6 Z - 8e6 Z^2: peak at Z = 0.25 m < r */
+            s.poly[2] = -8e6;
+            break;
+        default: break;
+        }
+        full = soil_check(&s, g.b, g.r);
+        fast = soil_check_params(&s, g.b);
+        refused = (contact_and_forces(&g, &s, 5000.0, 0.1, 0.05, &c, &f) & PHYS_INVALID) != 0;
+        /* the tangential pass guards its soil too (a contact of a good soil, then this one) */
+        wheel_contact(&g, &good, 5000.0, NULL, &cg);
+        refused_t = (wheel_tangential(&g, &s, &cg, 0.1, NULL, &t) & PHYS_INVALID) != 0;
+        printf("     %-34s soil_check: %.44s; wheel: %s\n", names[k], full ? full : "ok",
+               refused ? "refused" : "accepted");
+        if (refused != (fast != NULL) || refused_t != refused) agree = 0;
+        if (!full && refused) ++accepted_refused;
+        if (fast && !full) agree = 0;   /* the O(1) part is part of the rule */
+        if (!refused && !(all_finite(&c, &f) && isfinite(t.H))) agree = 0;
+    }
+    check(agree, "wheel guard refuses (PHYS_INVALID) exactly what soil_check_params refuses", agree,
+          1);
+    check(accepted_refused == 0, "no soil that soil_check accepts is refused by the wheel",
+          accepted_refused, 0);
+}
+
 int main(int argc, char **argv)
 {
     const char *ref = argc > 1 ? argv[1] : "fmu_test/reference/wheel_reference.csv";
@@ -840,6 +915,7 @@ int main(int argc, char **argv)
     test_robustness();
     test_continuity();
     test_wong_reece();
+    test_one_soil_rule();
     printf("\n%s: %d of %d checks failed\n", failures ? "FAILED" : "OK", failures, checks);
     return failures ? 1 : 0;
 }

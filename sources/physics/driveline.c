@@ -4,6 +4,7 @@
 #include "numerics.h"
 
 #include <math.h>
+#include <stddef.h>
 
 #define DL_TWO_PI 6.283185307179586477
 #define DL_U_EDGE 1e-9       /* u stays this far inside (0, 1): both wheels turn forward */
@@ -41,8 +42,10 @@ typedef struct DiffCtx {
     double scale;        /* |X_l| + |X_r| of the last evaluation */
     double res_rel;      /* residual tolerance, relative to scale */
     double u_tol;        /* bracket tolerance on u */
+    double bound;        /* root acceptance bound of the thrust rule [N] (DL_ROOT_TOL_W) */
+    double lo, hi;       /* the legal domain of u */
     WheelTangential last[2];   /* left and right wheel at the last trial */
-    double sign_last[2];       /* their mirror signs (driveline_wheel_tangential) */
+    double sign_last[2];       /* their mirror signs (wheel_law_any_direction) */
     double u_last, f_last;     /* u and residual of the last trial (u_last NaN: none) */
 } DiffCtx;
 
@@ -65,32 +68,36 @@ static double slip_right(const DiffCtx *c, double u)
     return 1.0 - c->vf_r / (c->two_vc * (1.0 - u));
 }
 
-/* The wheel law (eqs. (15)-(20), wheel_tangential) for any kinematic slip, by the mirror
- * mapping of docs/vehicle_motion.md section 2 (table row 2); see driveline.h. */
-int driveline_wheel_tangential(const WheelGeom *g, const SoilParams *s, const WheelContact *c,
-                               double i, int nodes, WheelTangential *t, double *sign)
+/* The wheel law for any kinematic slip i = 1 - V_f / V_c of a wheel turning forward (V_c > 0)
+ * or locked (V_c = 0), by the mirror mapping of docs/vehicle_motion.md section 2 (table row 2).
+ * i <= WS_SLIP_MAX: wheel_tangential at i (clamped below at WS_SLIP_MIN), *sign = 1.
+ * i > WS_SLIP_MAX (V_f < 0: the wheel is dragged backward against its rotation): by the
+ * symmetry x -> -x of the wheel and its rut, the mirror image is a wheel travelling forward
+ * whose rim turns backward, i.e. slip below -infinity; the law's nearest case is the locked
+ * wheel, so t is the law at WS_SLIP_MIN and *sign = -1: the caller's thrust, rolling resistance
+ * and torque are -t->H, -t->R, -t->T (the lateral force keeps its sign; tractor.c).
+ * Returns the PHYS_* bits (PHYS_SLIP_SATURATED when mirrored). */
+static int wheel_law_any_direction(const WheelGeom *g, const SoilParams *s,
+                                   const WheelContact *c, double i, WheelTangential *t,
+                                   double *sign)
 {
     if (i > WS_SLIP_MAX) {
-        /* dragged against its rotation: the mirror image's nearest case is the locked wheel
-         * (docs/vehicle_motion.md, "Any direction") */
         *sign = -1.0;
-        return wheel_tangential(g, s, c, WS_SLIP_MIN, nodes, t) | WS_SLIP_CLAMPED;
+        return wheel_tangential(g, s, c, WS_SLIP_MIN, NULL, t) | PHYS_SLIP_SATURATED;
     }
     *sign = 1.0;
-    return wheel_tangential(g, s, c, clamp_slip(i), nodes, t);
+    return wheel_tangential(g, s, c, clamp_slip(i), NULL, t);
 }
 
 /* The differential's residual, left minus right: thrust (the paper's rule, eq. (26) with
- * H_l = H_r) or torque, each wheel by driveline_wheel_tangential (mirrored past i = 1). */
+ * H_l = H_r) or torque, each wheel by wheel_law_any_direction (mirrored past i = 1). */
 static double diff_residual(double u, void *vctx)
 {
     DiffCtx *c = (DiffCtx *)vctx;
     double xl, xr;
     c->evals += 2;
-    driveline_wheel_tangential(c->g, c->s, c->cl, slip_left(c, u), 0, &c->last[0],
-                               &c->sign_last[0]);
-    driveline_wheel_tangential(c->g, c->s, c->cr, slip_right(c, u), 0, &c->last[1],
-                               &c->sign_last[1]);
+    wheel_law_any_direction(c->g, c->s, c->cl, slip_left(c, u), &c->last[0], &c->sign_last[0]);
+    wheel_law_any_direction(c->g, c->s, c->cr, slip_right(c, u), &c->last[1], &c->sign_last[1]);
     if (c->torque) {
         xl = c->sign_last[0] * c->last[0].T;
         xr = c->sign_last[1] * c->last[1].T;
@@ -207,166 +214,203 @@ static double slip_of_locked_wheel(double vf, int *against)
     return vf != 0.0 ? WS_SLIP_MIN : 0.0;
 }
 
+/* The solve's data for one call: the wheels, the velocities (NaN/Inf taken as 0), the numerics
+ * and, for the root acceptance of driveline.h (DL_ROOT_TOL_W), the bound on |H_l - H_r| [N]
+ * (the torque rule's is this times the radius, [N m]). */
+static void diff_setup(DiffCtx *c, const WheelGeom *g, const SoilParams *s,
+                       const WheelContact *cl, const WheelContact *cr, double vf_l, double vf_r,
+                       double vc_axle, double tol)
+{
+    c->g = g; c->s = s; c->cl = cl; c->cr = cr;
+    c->vf_l = isfinite(vf_l) ? vf_l : 0.0;
+    c->vf_r = isfinite(vf_r) ? vf_r : 0.0;
+    c->two_vc = 2.0 * vc_axle;
+    c->torque = 0;
+    c->evals = 0;
+    c->scale = 0.0;
+    c->res_rel = tol;
+    c->u_tol = tol * DL_U_TOL_PER_TOL;
+    c->bound = fmax(DL_ROOT_TOL_W, 100.0 * tol) * 0.5 * (cl->W + cr->W);
+    c->u_last = NAN;
+    c->f_last = NAN;
+}
+
+/* Not driven: the axle does not turn (v_n = 0), both wheels are locked and dragged along.
+ * out->against marks a wheel dragged backward; the status of a locked axle has never carried
+ * PHYS_AGAINST_ROTATION for it (kept so: results and logs unchanged). */
+static int axle_not_driven(const DiffCtx *c, AxleSlips *out)
+{
+    int status = PHYS_NOT_DRIVEN;
+    out->i_l = slip_of_locked_wheel(c->vf_l, &out->against[0]);
+    out->i_r = slip_of_locked_wheel(c->vf_r, &out->against[1]);
+    out->vc_l = out->vc_r = 0.0;
+    out->u = 0.5;
+    out->evals = 0;
+    if (out->i_l != 0.0 || out->i_r != 0.0) status |= PHYS_SLIP_SATURATED;
+    return status;
+}
+
+/* Symmetric: both sides alike (straight ahead); the bound on vf keeps the slip >= WS_SLIP_MIN. */
+static int axle_is_symmetric(const DiffCtx *c)
+{
+    return c->vf_l == c->vf_r && c->cl->W == c->cr->W && c->cl->Z == c->cr->Z
+        && c->vf_l < c->two_vc * (1.0 - WS_SLIP_MIN) * 0.5;
+}
+
+/* By symmetry u = 1/2 under either rule, exactly, and left and right keep identical slips (no
+ * solver rounding to break symmetry): eqs. (27)-(30) at V_c,l = V_c,r = V_c,axle. */
+static int axle_symmetric(const DiffCtx *c, double vc_axle, AxleSlips *out)
+{
+    double i_kin = 1.0 - c->vf_l / vc_axle;
+    int status;
+    out->i_l = out->i_r = clamp_slip(i_kin);
+    out->u = 0.5;
+    out->vc_l = out->vc_r = vc_axle;
+    out->evals = 0;
+    status = out->i_l == i_kin ? PHYS_OK : PHYS_SLIP_SATURATED;
+    if (i_kin > WS_SLIP_MAX) {   /* dragged backward against the rotation: mirrored */
+        out->i_l = out->i_r = WS_SLIP_MIN;
+        out->against[0] = out->against[1] = 1;
+        status |= PHYS_AGAINST_ROTATION;
+    }
+    return status;
+}
+
+/* The legal domain: 0 < u < 1 and both slips >= WS_SLIP_MIN (eqs. (27)-(30) solved for u).
+ * Returns 0 when it is empty (both wheels dragged faster than the axle can follow). */
+static int legal_domain(DiffCtx *c)
+{
+    c->lo = DL_U_EDGE;
+    c->hi = 1.0 - DL_U_EDGE;
+    if (c->vf_l > 0.0) c->lo = fmax(c->lo, c->vf_l / (c->two_vc * (1.0 - WS_SLIP_MIN)));
+    if (c->vf_r > 0.0) c->hi = fmin(c->hi, 1.0 - c->vf_r / (c->two_vc * (1.0 - WS_SLIP_MIN)));
+    return c->lo < c->hi;
+}
+
+/* The start point: the last solve's left slip (eq. (28) solved for u), else equal slips on both
+ * sides; *d the first bracket half-width. */
+static double start_point(const DiffCtx *c, double i_l_guess, double *d)
+{
+    if (isfinite(i_l_guess) && i_l_guess < 1.0 && c->vf_l > 0.0) {
+        *d = DL_STEP_WARM;
+        return c->vf_l / (c->two_vc * (1.0 - i_l_guess));
+    }
+    *d = DL_STEP_COLD;
+    return (c->vf_l > 0.0 && c->vf_r > 0.0) ? c->vf_l / (c->vf_l + c->vf_r) : 0.5;
+}
+
+/* Solve by equal thrust, the paper's rule H_l = H_r (eq. (26)): from the warm start, or, when
+ * the last solve needed the fallback, at the domain ends first. Root acceptance (true_root):
+ * a sign change across a jump of H is refused. Returns PHYS_FALLBACK (with PHYS_DIFF_JUMP when
+ * a jump was refused) when there is no root: the caller solves by equal torque. */
+static int solve_equal_thrust(DiffCtx *c, double u0, double d, int prefer_torque, double *slope,
+                              double *u)
+{
+    int none;
+    if (prefer_torque) {
+        double flo, fhi;
+        none = !has_root(c, c->lo, c->hi, &flo, &fhi);
+        if (!none) root_brent(diff_residual, c, c->lo, c->hi, flo, fhi, c->u_tol, DL_MAXIT, u);
+    } else {
+        none = solve_secant(c, c->lo, c->hi, u0, d, slope, u);
+    }
+    if (none) return PHYS_FALLBACK;
+    if (!true_root(c, *u, c->bound)) return PHYS_FALLBACK | PHYS_DIFF_JUMP;   /* a jump of H */
+    return PHYS_OK;
+}
+
+/* Solve by equal torque T_l = T_r (asked for, or the fallback). No root: the domain end with
+ * the smaller torque difference; a jump of T that fails the root acceptance is kept. */
+static int solve_equal_torque(DiffCtx *c, double u0, double d, double *slope, double *u)
+{
+    c->torque = 1;
+    if (solve_secant(c, c->lo, c->hi, u0, d, slope, u))
+        return PHYS_NO_DIFF_ROOT | PHYS_SLIP_SATURATED;
+    if (!true_root(c, *u, c->bound * c->g->r)) return PHYS_NO_DIFF_ROOT | PHYS_DIFF_JUMP;
+    return PHYS_OK;
+}
+
+/* Solve on the legal domain by the asked rule (out->rule), with the thrust rule's fallback;
+ * fills out->rule (the rule used) and out->residual. */
+static int solve_on_domain(DiffCtx *c, int rule, const DiffWarmStart *w, double u0, double d,
+                           double *slope, double *u, AxleSlips *out)
+{
+    int status = PHYS_OK;
+    u0 = fmin(fmax(u0, c->lo), c->hi);
+    if (out->rule == DIFF_EQUAL_THRUST) {
+        status |= solve_equal_thrust(c, u0, d, w->prefer_torque, slope, u);
+        if (status & PHYS_FALLBACK) out->rule = DIFF_EQUAL_TORQUE;
+    }
+    if (out->rule == DIFF_EQUAL_TORQUE) {
+        /* the slope carried over is the torque residual's only if the last solve used it */
+        if (!(w->prefer_torque || rule == DIFF_EQUAL_TORQUE)) *slope = 0.0;
+        status |= solve_equal_torque(c, u0, d, slope, u);
+    }
+    out->residual = c->u_last == *u ? c->f_last : diff_residual(*u, c);
+    return status;
+}
+
+/* The slips of the solution u (eqs. (27)-(30)), clamped to the wheel's range or mirrored when a
+ * wheel travels against its rotation, and the last trial's tangential parts (the fast path). */
+static int axle_result(const DiffCtx *c, double u, int status, AxleSlips *out)
+{
+    double il = slip_left(c, u), ir = slip_right(c, u);
+    if (il != clamp_slip(il) || ir != clamp_slip(ir)) status |= PHYS_SLIP_SATURATED;
+    out->against[0] = il > WS_SLIP_MAX;
+    out->against[1] = ir > WS_SLIP_MAX;
+    if (out->against[0] || out->against[1]) status |= PHYS_AGAINST_ROTATION;
+    out->i_l = out->against[0] ? WS_SLIP_MIN : clamp_slip(il);
+    out->i_r = out->against[1] ? WS_SLIP_MIN : clamp_slip(ir);
+    out->u = u;
+    out->vc_l = c->two_vc * u;
+    out->vc_r = c->two_vc * (1.0 - u);
+    out->evals = c->evals;
+    if (c->evals > 0) {
+        out->have_tangential = 1;
+        out->tangential[0] = c->last[0];
+        out->tangential[1] = c->last[1];
+    }
+    return status;
+}
+
+/* Domain, start point, solve and result of a driven, asymmetric axle. */
+static int axle_solve(DiffCtx *c, int rule, DiffWarmStart *w, AxleSlips *out)
+{
+    double d, u, slope = w->slope;
+    double u0 = start_point(c, w->i_l, &d);
+    int status;
+    if (legal_domain(c)) {
+        status = solve_on_domain(c, rule, w, u0, d, &slope, &u, out);
+    } else {
+        u = fmin(fmax(u0, DL_U_EDGE), 1.0 - DL_U_EDGE);
+        status = PHYS_SLIP_SATURATED;
+    }
+    w->slope = slope;
+    return axle_result(c, u, status, out);
+}
+
 int driveline_axle_slips(const WheelGeom *g, const SoilParams *s,
                          const WheelContact *cl, const WheelContact *cr,
                          double vf_l, double vf_r, double vc_axle, int rule,
-                         double i_l_guess, int prefer_torque, AxleSlips *out)
-{
-    return driveline_axle_slips_tol(g, s, cl, cr, vf_l, vf_r, vc_axle, rule, i_l_guess,
-                                    prefer_torque, 0.0, out);
-}
-
-int driveline_axle_slips_tol(const WheelGeom *g, const SoilParams *s,
-                             const WheelContact *cl, const WheelContact *cr,
-                             double vf_l, double vf_r, double vc_axle, int rule,
-                             double i_l_guess, int prefer_torque, double tol, AxleSlips *out)
-{
-    DiffWarmStart warm;
-    warm.i_l = i_l_guess;
-    warm.slope = 0.0;
-    warm.prefer_torque = prefer_torque;
-    return driveline_axle_slips_warm(g, s, cl, cr, vf_l, vf_r, vc_axle, rule, tol, &warm, out);
-}
-
-int driveline_axle_slips_warm(const WheelGeom *g, const SoilParams *s,
-                              const WheelContact *cl, const WheelContact *cr,
-                              double vf_l, double vf_r, double vc_axle, int rule, double tol,
-                              DiffWarmStart *warm, AxleSlips *out)
+                         const DiffNumerics *num, DiffWarmStart *warm, AxleSlips *out)
 {
     DiffCtx c;
-    double lo, hi, u0, d, u, il, ir, bound_thrust;
-    double i_l_guess = warm->i_l, slope = warm->slope;
-    int prefer_torque = warm->prefer_torque;
-    int status = DL_OK, none;
+    DiffWarmStart cold = {NAN, 0.0, 0};
+    DiffWarmStart *w = warm ? warm : &cold;
+    int status;
 
-    if (!(tol > 0.0)) tol = DL_DEFAULT_TOL;
-    /* root acceptance bound on |H_l - H_r| [N] (driveline.h, DL_ROOT_TOL_W) */
-    bound_thrust = fmax(DL_ROOT_TOL_W, 100.0 * tol) * 0.5 * (cl->W + cr->W);
-    c.res_rel = tol;
-    c.u_tol = tol * DL_U_TOL_PER_TOL;
-    c.g = g; c.s = s; c.cl = cl; c.cr = cr;
-    c.vf_l = isfinite(vf_l) ? vf_l : 0.0;
-    c.vf_r = isfinite(vf_r) ? vf_r : 0.0;
-    c.two_vc = 2.0 * vc_axle;
-    c.torque = 0;
-    c.evals = 0;
-    c.scale = 0.0;
-    c.u_last = NAN;
-    c.f_last = NAN;
+    diff_setup(&c, g, s, cl, cr, vf_l, vf_r, vc_axle,
+               num && num->tol > 0.0 ? num->tol : DL_DEFAULT_TOL);
     out->have_tangential = 0;
     out->against[0] = out->against[1] = 0;
     out->residual = 0.0;
     out->rule = rule == DIFF_EQUAL_TORQUE ? DIFF_EQUAL_TORQUE : DIFF_EQUAL_THRUST;
 
-    if (!(vc_axle > DL_VC_MIN)) {
-        /* the axle does not turn (v_n = 0): both wheels locked, dragged along */
-        out->i_l = slip_of_locked_wheel(c.vf_l, &out->against[0]);
-        out->i_r = slip_of_locked_wheel(c.vf_r, &out->against[1]);
-        if (out->against[0] || out->against[1]) status |= DL_AGAINST;
-        out->vc_l = out->vc_r = 0.0;
-        out->u = 0.5;
-        out->evals = 0;
-        status = DL_NOT_DRIVEN;
-        if (out->i_l != 0.0 || out->i_r != 0.0) status |= DL_SLIP_SATURATED;
-        out->status = status;
-        warm->i_l = out->i_l;
-        warm->prefer_torque = 0;
-        return status;
-    }
-
-    if (c.vf_l == c.vf_r && cl->W == cr->W && cl->Z == cr->Z
-        && c.vf_l < c.two_vc * (1.0 - WS_SLIP_MIN) * 0.5) {
-        /* both sides alike (straight ahead): by symmetry u = 1/2 under either rule, exactly,
-         * and left and right keep identical slips (no solver rounding to break symmetry);
-         * the bound on vf keeps the slip >= WS_SLIP_MIN */
-        double i_kin = 1.0 - c.vf_l / vc_axle;
-        out->i_l = out->i_r = clamp_slip(i_kin);
-        out->u = 0.5;
-        out->vc_l = out->vc_r = vc_axle;
-        out->evals = 0;
-        out->status = out->i_l == i_kin ? DL_OK : DL_SLIP_SATURATED;
-        if (i_kin > WS_SLIP_MAX) {   /* dragged backward against the rotation: mirrored */
-            out->i_l = out->i_r = WS_SLIP_MIN;
-            out->against[0] = out->against[1] = 1;
-            out->status |= DL_AGAINST;
-        }
-        warm->i_l = out->i_l;
-        warm->prefer_torque = 0;
-        return out->status;
-    }
-
-    /* legal domain: 0 < u < 1, both slips >= WS_SLIP_MIN (eqs. (27)-(30) solved for u) */
-    lo = DL_U_EDGE;
-    hi = 1.0 - DL_U_EDGE;
-    if (c.vf_l > 0.0) lo = fmax(lo, c.vf_l / (c.two_vc * (1.0 - WS_SLIP_MIN)));
-    if (c.vf_r > 0.0) hi = fmin(hi, 1.0 - c.vf_r / (c.two_vc * (1.0 - WS_SLIP_MIN)));
-
-    /* starting point: last step's left slip, else equal slips on both sides */
-    if (isfinite(i_l_guess) && i_l_guess < 1.0 && c.vf_l > 0.0) {
-        u0 = c.vf_l / (c.two_vc * (1.0 - i_l_guess));
-        d = DL_STEP_WARM;
-    } else {
-        u0 = (c.vf_l > 0.0 && c.vf_r > 0.0) ? c.vf_l / (c.vf_l + c.vf_r) : 0.5;
-        d = DL_STEP_COLD;
-    }
-
-    if (!(lo < hi)) {
-        /* both wheels dragged faster than the axle can follow: no legal u */
-        u = fmin(fmax(u0, DL_U_EDGE), 1.0 - DL_U_EDGE);
-        status |= DL_SLIP_SATURATED;
-    } else {
-        u0 = fmin(fmax(u0, lo), hi);
-        if (out->rule == DIFF_EQUAL_THRUST) {
-            if (prefer_torque) {
-                /* the last step needed the fallback: look at the domain ends first */
-                double flo, fhi;
-                none = !has_root(&c, lo, hi, &flo, &fhi);
-                if (!none)
-                    root_brent(diff_residual, &c, lo, hi, flo, fhi, c.u_tol, DL_MAXIT, &u);
-            } else {
-                none = solve_secant(&c, lo, hi, u0, d, &slope, &u);
-            }
-            if (!none && !true_root(&c, u, bound_thrust)) {
-                none = 1;                    /* a jump of H, not a root: refused */
-                status |= DL_JUMP_REFUSED;
-            }
-            if (none) {
-                status |= DL_TORQUE_FALLBACK;
-                out->rule = DIFF_EQUAL_TORQUE;
-            }
-        }
-        if (out->rule == DIFF_EQUAL_TORQUE) {
-            /* the slope carried over is the torque residual's only if the last solve used it */
-            if (!(prefer_torque || rule == DIFF_EQUAL_TORQUE)) slope = 0.0;
-            c.torque = 1;
-            if (solve_secant(&c, lo, hi, u0, d, &slope, &u))
-                status |= DL_NO_ROOT | DL_SLIP_SATURATED;
-            else if (!true_root(&c, u, bound_thrust * g->r))
-                status |= DL_NO_ROOT | DL_JUMP_REFUSED;   /* T jumps too: the jump is kept */
-        }
-        out->residual = c.u_last == u ? c.f_last : diff_residual(u, &c);
-    }
-
-    il = slip_left(&c, u);
-    ir = slip_right(&c, u);
-    if (il != clamp_slip(il) || ir != clamp_slip(ir)) status |= DL_SLIP_SATURATED;
-    out->against[0] = il > WS_SLIP_MAX;
-    out->against[1] = ir > WS_SLIP_MAX;
-    if (out->against[0] || out->against[1]) status |= DL_AGAINST;
-    out->i_l = out->against[0] ? WS_SLIP_MIN : clamp_slip(il);
-    out->i_r = out->against[1] ? WS_SLIP_MIN : clamp_slip(ir);
-    out->u = u;
-    out->vc_l = c.two_vc * u;
-    out->vc_r = c.two_vc * (1.0 - u);
-    out->evals = c.evals;
+    if (!(vc_axle > DL_VC_MIN)) status = axle_not_driven(&c, out);
+    else if (axle_is_symmetric(&c)) status = axle_symmetric(&c, vc_axle, out);
+    else status = axle_solve(&c, rule, w, out);
     out->status = status;
-    if (c.evals > 0) {
-        out->have_tangential = 1;
-        out->tangential[0] = c.last[0];
-        out->tangential[1] = c.last[1];
-    }
-    warm->i_l = out->i_l;
-    warm->slope = slope;
-    warm->prefer_torque = (status & DL_TORQUE_FALLBACK) != 0;
+    w->i_l = out->i_l;
+    w->prefer_torque = (status & PHYS_FALLBACK) != 0;
     return status;
 }

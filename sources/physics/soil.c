@@ -56,35 +56,8 @@ static int pressure_rises(const SoilParams *s, double b, double r)
 
 const char *soil_check(const SoilParams *s, double b, double r)
 {
-    int k;
-    if (!s) return "no soil parameters";
-    if (!(isfinite(s->c) && s->c >= 0.0)) return "soil.cohesion must be >= 0";
-    if (!(isfinite(s->phi) && s->phi > 0.0 && s->phi < 0.5 * 3.14159265358979323846))
-        return "soil.frictionAngle must lie in (0, 90 deg)";
-    if (!(isfinite(s->K) && s->K > 0.0)) return "soil.shearModulus must be > 0";
-    if (!(isfinite(s->aw) && s->aw >= 0.5 && s->aw <= 1.0))
-        return "soil.rutRecovery must lie in [0.5, 1] (the exit angle must not be positive)";
-    if (s->slip_law != SLIP_LAW_CONTINUOUS && s->slip_law != SLIP_LAW_PAPER)
-        return "wheel.slipLaw must be continuous (1) or paper (2)";
-    if (s->stress_model != STRESS_PAPER && s->stress_model != STRESS_WONG_REECE)
-        return "wheel.stressModel must be paper (1) or wongReece (2)";
-    if (s->slip_sinkage != SLIP_SINKAGE_NONE && s->slip_sinkage != SLIP_SINKAGE_LYASKO)
-        return "wheel.slipSinkage must be none (1) or lyasko (2)";
-    if (!(isfinite(s->c1) && s->c1 >= 0.0 && isfinite(s->c2) && s->c2 >= 0.0
-          && s->c1 + s->c2 < 1.0))
-        return "wheel.maxStressC1 and wheel.maxStressC2 [1] must be >= 0 with "
-               "wheel.maxStressC1 + wheel.maxStressC2 < 1 (theta_m below theta1 up to slip 1)";
-    if (s->sinkage_model == SINKAGE_BEKKER) {
-        if (!(isfinite(s->n) && s->n > 0.0)) return "soil.n must be > 0";
-        if (!isfinite(s->kc) || !isfinite(s->kphi)) return "soil.kc and soil.kphi must be finite";
-        if (!(b > 0.0) || !(s->kc / b + s->kphi > 0.0))
-            return "soil.kc / width + soil.kphi must be > 0";
-    } else if (s->sinkage_model == SINKAGE_POLYNOMIAL) {
-        for (k = 0; k < 7; ++k)
-            if (!isfinite(s->poly[k])) return "soil.poly0 ... soil.poly6 must be finite";
-    } else {
-        return "soil.sinkageModel must be bekker (1) or polynomial (2)";
-    }
+    const char *why = soil_check_params(s, b);
+    if (why) return why;
     if (!(r > 0.0 && b > 0.0)) return "the wheel needs a positive radius and width";
     if (!pressure_rises(s, b, r))
         return s->sinkage_model == SINKAGE_POLYNOMIAL

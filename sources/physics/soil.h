@@ -3,6 +3,9 @@
 #ifndef SOIL_H
 #define SOIL_H
 
+#include <math.h>
+#include <stddef.h>
+
 enum { SINKAGE_BEKKER = 1, SINKAGE_POLYNOMIAL = 2 };
 
 /* The wheel-soil law options (the wheel.* variables; docs/wheel_soil_laws.md). */
@@ -36,12 +39,56 @@ void soil_default(SoilParams *s);
  * (Bekker: p = (kc/b + kphi) Z^n; polynomial: the paper's eq. after (21)). */
 double soil_pressure(const SoilParams *s, double b, double Z);
 
-/* NULL when the soil is usable under a wheel of width b and radius r, else a reason naming the
- * offending soil.* parameter (a static string): c >= 0, phi in (0, 90 deg), K > 0, a known
- * sinkage law with finite coefficients (Bekker: n > 0, kc/b + kphi > 0), a pressure that is
- * positive and rises with Z on (0, r] (else eqs. (22)-(23) have no unique root), and
- * a_w in [0.5, 1] (the exit angle must not be positive), known wheel.* choices, and
- * 0 <= c1, 0 <= c2, c1 + c2 < 1 (theta_m below theta1 at every slip <= 1). */
+/* The soil-validity rule, one rule in one place (soil.c), in two parts.
+ *
+ * soil_check: NULL when the soil is usable under a wheel of width b and radius r, else a reason
+ * naming the offending soil.* parameter (a static string): soil_check_params, and then a
+ * pressure p(Z) that is positive and rises with Z on (0, r] (else eqs. (22)-(23) have no unique
+ * root), sampled on a grid of 400 points. What the FMUs validate a parameter set with, once per
+ * set (Tractor4WS for both tire sizes, RigidWheelSoil).
+ *
+ * soil_check_params: the O(1) part, every check but the sampled one: c >= 0, phi in (0, 90 deg),
+ * K > 0, a_w in [0.5, 1] (the exit angle must not be positive), known wheel.* choices,
+ * 0 <= c1, 0 <= c2, c1 + c2 < 1 (theta_m below theta1 at every slip <= 1), a known sinkage law
+ * with finite coefficients (Bekker: n > 0, kc/b + kphi > 0). The guard of every wheel_soil.h
+ * call (a soil it refuses gives PHYS_INVALID and zero forces): the per-call price is a few
+ * compares, not the 400 samples. A soil that passes it but not the sampled check (a fitted
+ * polynomial that turns down before r) still gives finite forces: the sinkage solve takes the
+ * first crossing of eq. (23) going up in theta1. */
 const char *soil_check(const SoilParams *s, double b, double r);
+
+static inline const char *soil_check_params(const SoilParams *s, double b)
+{
+    int k;
+    if (!s) return "no soil parameters";
+    if (!(isfinite(s->c) && s->c >= 0.0)) return "soil.cohesion must be >= 0";
+    if (!(isfinite(s->phi) && s->phi > 0.0 && s->phi < 0.5 * 3.14159265358979323846))
+        return "soil.frictionAngle must lie in (0, 90 deg)";
+    if (!(isfinite(s->K) && s->K > 0.0)) return "soil.shearModulus must be > 0";
+    if (!(isfinite(s->aw) && s->aw >= 0.5 && s->aw <= 1.0))
+        return "soil.rutRecovery must lie in [0.5, 1] (the exit angle must not be positive)";
+    if (s->slip_law != SLIP_LAW_CONTINUOUS && s->slip_law != SLIP_LAW_PAPER)
+        return "wheel.slipLaw must be continuous (1) or paper (2)";
+    if (s->stress_model != STRESS_PAPER && s->stress_model != STRESS_WONG_REECE)
+        return "wheel.stressModel must be paper (1) or wongReece (2)";
+    if (s->slip_sinkage != SLIP_SINKAGE_NONE && s->slip_sinkage != SLIP_SINKAGE_LYASKO)
+        return "wheel.slipSinkage must be none (1) or lyasko (2)";
+    if (!(isfinite(s->c1) && s->c1 >= 0.0 && isfinite(s->c2) && s->c2 >= 0.0
+          && s->c1 + s->c2 < 1.0))
+        return "wheel.maxStressC1 and wheel.maxStressC2 [1] must be >= 0 with "
+               "wheel.maxStressC1 + wheel.maxStressC2 < 1 (theta_m below theta1 up to slip 1)";
+    if (s->sinkage_model == SINKAGE_BEKKER) {
+        if (!(isfinite(s->n) && s->n > 0.0)) return "soil.n must be > 0";
+        if (!isfinite(s->kc) || !isfinite(s->kphi)) return "soil.kc and soil.kphi must be finite";
+        if (!(b > 0.0) || !(s->kc / b + s->kphi > 0.0))
+            return "soil.kc / width + soil.kphi must be > 0";
+    } else if (s->sinkage_model == SINKAGE_POLYNOMIAL) {
+        for (k = 0; k < 7; ++k)
+            if (!isfinite(s->poly[k])) return "soil.poly0 ... soil.poly6 must be finite";
+    } else {
+        return "soil.sinkageModel must be bekker (1) or polynomial (2)";
+    }
+    return NULL;
+}
 
 #endif

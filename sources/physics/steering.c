@@ -28,7 +28,7 @@ double steering_rear_mean(const SteeringParams *p, double theta_sw, double delta
 
 int steering_angles(const SteeringParams *p, double theta_sw, SteerAngles *out)
 {
-    int status = STEER_OK, clamped = 0;
+    int status = PHYS_OK, clamped = 0;
     double lf = p->lf, lr = p->lr, L = lf + lr;
     double tan_f, tan_r, D, den;
     double y[4];
@@ -36,7 +36,7 @@ int steering_angles(const SteeringParams *p, double theta_sw, SteerAngles *out)
 
     if (!isfinite(theta_sw)) {
         theta_sw = 0.0;
-        status |= STEER_BAD_INPUT;
+        status |= PHYS_BAD_INPUT;
     }
     if (!(p->ratio > 0.0) || !(p->theta_c > 0.0) || !(p->lock > 0.0) || !(L > 0.0)
         || !isfinite(L) || !isfinite(p->tf) || !isfinite(p->tr) || !isfinite(p->rear_gain)
@@ -45,14 +45,14 @@ int steering_angles(const SteeringParams *p, double theta_sw, SteerAngles *out)
         out->theta_sw = theta_sw;
         out->delta_f = out->delta_r = 0.0;
         for (w = 0; w < 4; ++w) out->delta[w] = 0.0;
-        out->status = status | STEER_BAD_INPUT;
+        out->status = status | PHYS_BAD_INPUT;
         return out->status;
     }
 
     /* steering lock */
     if (fabs(theta_sw) > p->lock) {
         theta_sw = theta_sw > 0.0 ? p->lock : -p->lock;
-        status |= STEER_LOCK_CLAMPED;
+        status |= PHYS_STEER_LOCK;
     }
     out->theta_sw = theta_sw;
 
@@ -60,7 +60,7 @@ int steering_angles(const SteeringParams *p, double theta_sw, SteerAngles *out)
     out->delta_f = clamp_abs(theta_sw / p->ratio, STEER_DELTA_MAX, &clamped);
     out->delta_r = clamp_abs(steering_rear_mean(p, theta_sw, out->delta_f), STEER_DELTA_MAX,
                              &clamped);
-    if (clamped) status |= STEER_ANGLE_CLAMPED;
+    if (clamped) status |= PHYS_STEER_CLAMPED;
 
     /* Ackermann about the common centre (assumption 7). With D = tan(delta_f) - tan(delta_r)
      * the centre is y_c = -L / D, x_c = l_f + y_c tan(delta_f) (the paper's eq. (37) with

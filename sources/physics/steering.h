@@ -8,17 +8,16 @@
 #ifndef STEERING_H
 #define STEERING_H
 
+#include "status.h"
+
 enum { STEER_TWO_WHEEL = 1, STEER_FOUR_WHEEL = 2 };   /* docs/variables.md steeringMode */
 
 enum { STEER_FL = 0, STEER_FR = 1, STEER_RL = 2, STEER_RR = 3 };
 
-/* Status bits of steering_angles (0 = all well). */
-enum {
-    STEER_OK           = 0,
-    STEER_LOCK_CLAMPED = 1 << 0, /* |theta_sw| beyond the lock: the lock was used */
-    STEER_ANGLE_CLAMPED = 1 << 1, /* a mean tire angle beyond STEER_DELTA_MAX was clamped */
-    STEER_BAD_INPUT    = 1 << 2  /* NaN/Inf theta_sw (taken as 0) or unusable geometry */
-};
+/* steering_angles returns the PHYS_* bits of status.h (0 = all well): PHYS_STEER_LOCK
+ * (|theta_sw| beyond the lock: the lock was used), PHYS_STEER_CLAMPED (a mean tire angle beyond
+ * STEER_DELTA_MAX was clamped), PHYS_BAD_INPUT (NaN/Inf theta_sw, taken as 0, or an unusable
+ * geometry). */
 
 /* Largest mean tire angle the geometry accepts (85 deg): tan() stays finite. */
 #define STEER_DELTA_MAX 1.4835298641951802
@@ -38,7 +37,7 @@ typedef struct SteerAngles {
     double delta_f;       /* mean front angle theta_sw / N_s [rad] */
     double delta_r;       /* mean rear angle [rad] (0 in 2WS) */
     double delta[4];      /* tire angles fl, fr, rl, rr [rad], Ackermann about one centre */
-    int status;           /* STEER_* bits */
+    int status;           /* PHYS_* bits */
 } SteerAngles;
 
 /* Mean rear angle of section 4: delta_f k_r (1 - |theta_sw|/theta_c) in 4WS, 0 in 2WS. */
@@ -48,7 +47,7 @@ double steering_rear_mean(const SteeringParams *p, double theta_sw, double delta
  * each wheel's axle line passes through the point where the axle lines of the virtual
  * front wheel (l_f, 0, delta_f) and rear wheel (-l_r, 0, delta_r) meet; parallel lines
  * (delta_f = delta_r, crab steering, including straight ahead) give every wheel that angle.
- * Always fills *out with finite values; returns the STEER_* bits (also in out->status). */
+ * Always fills *out with finite values; returns the PHYS_* bits (also in out->status). */
 int steering_angles(const SteeringParams *p, double theta_sw, SteerAngles *out);
 
 #endif

@@ -160,7 +160,7 @@ static void geometry(const TractorParams *p, Geometry *g)
 static double finite_or_zero(double x, unsigned *status)
 {
     if (isfinite(x)) return x;
-    *status |= TR_BAD_INPUT;
+    *status |= PHYS_BAD_INPUT;
     return 0.0;
 }
 
@@ -174,15 +174,6 @@ static unsigned sanitize_inputs(const TractorInputs *in, TractorInputs *out)
     /* v_n < 0 is the reverse gear (docs/vehicle_motion.md) */
     if (fabs(out->nominal_speed) < TRACTOR_VN_STOP) out->nominal_speed = 0.0;
     return status;
-}
-
-static unsigned steering_status(int s)
-{
-    unsigned st = 0;
-    if (s & STEER_LOCK_CLAMPED) st |= TR_STEER_LOCK;
-    if (s & STEER_ANGLE_CLAMPED) st |= TR_STEER_CLAMPED;
-    if (s & STEER_BAD_INPUT) st |= TR_BAD_INPUT;
-    return st;
 }
 
 /* ------------------------------------------------------------------------------------------
@@ -265,29 +256,6 @@ static void wheel_kinematics(double V, double beta, double omega, double x, doub
     }
 }
 
-static unsigned wheel_status(int ws)
-{
-    unsigned st = 0;
-    if (ws & WS_LIFTED_OFF) st |= TR_WHEEL_LIFTED;
-    if (ws & WS_SINKAGE_LIMIT) st |= TR_SINKAGE_LIMIT;
-    if (ws & WS_SLIP_CLAMPED) st |= TR_SLIP_SATURATED;
-    if (ws & WS_ALPHA_CLAMPED) st |= TR_ALPHA_CLAMPED;
-    if (ws & WS_BAD_INPUT) st |= TR_NUMERIC;
-    return st;
-}
-
-static unsigned driveline_status(int ds, int axle)
-{
-    unsigned st = 0;
-    if (ds & DL_TORQUE_FALLBACK) st |= axle == 0 ? TR_FALLBACK_FRONT : TR_FALLBACK_REAR;
-    if (ds & DL_NO_ROOT) st |= TR_NO_DIFF_ROOT;
-    if (ds & DL_SLIP_SATURATED) st |= TR_SLIP_SATURATED;
-    if (ds & DL_NOT_DRIVEN) st |= TR_NOT_DRIVEN;
-    if (ds & DL_JUMP_REFUSED) st |= TR_DIFF_JUMP;
-    if (ds & DL_AGAINST) st |= TR_AGAINST_ROTATION;
-    return st;
-}
-
 /* Warm start carried from one solve to the next. */
 typedef struct SlipGuess {
     DiffWarmStart axle[2];       /* front, rear */
@@ -316,101 +284,152 @@ static void guess_to_state(const SlipGuess *g, TractorState *st)
     for (k = 0; k < TIRE_COUNT; ++k) st->theta1_guess[k] = g->theta1[k];
 }
 
+/* What one evaluation knows of each wheel before its forces. */
+typedef struct WheelWork {
+    double W;                    /* normal load (section 7) [N] */
+    double cd, sd;               /* cos and sin of the steer angle delta */
+    double alpha, alpha_law, vf; /* eq. (24): side slip angle, the wheel law's, V_f */
+    WheelContact contact;        /* eqs. (22)-(23) */
+} WheelWork;
+
+/* Step 1, kinematics: each wheel's velocity along and across its plane, eq. (24). */
+static void eval_kinematics(const Geometry *g, const SteerAngles *sa, double V, double beta,
+                            double omega, WheelWork wk[TIRE_COUNT])
+{
+    int w;
+    for (w = 0; w < TIRE_COUNT; ++w) {
+        wk[w].cd = cos(sa->delta[w]);
+        wk[w].sd = sin(sa->delta[w]);
+        wheel_kinematics(V, beta, omega, g->x[w], g->y[w], wk[w].cd, wk[w].sd, &wk[w].alpha,
+                         &wk[w].alpha_law, &wk[w].vf);
+    }
+}
+
+/* Step 2, loads: the normal loads (section 7) and each wheel's contact patch for its load,
+ * eqs. (22)-(23), warm-started from the entry angle of the last evaluation. */
+static unsigned eval_loads(const TractorParams *p, const Geometry *g, const TractorInputs *in,
+                           double ax, double ay, SlipGuess *guess, WheelWork wk[TIRE_COUNT])
+{
+    double W[TIRE_COUNT];
+    unsigned status = normal_loads(p, g, in, ax, ay, W) ? PHYS_WHEEL_LIFTED : 0u;
+    int w;
+    for (w = 0; w < TIRE_COUNT; ++w) {
+        WheelNumerics num;
+        num.nodes = p->quadrature_nodes;
+        num.theta1_guess = guess->theta1[w];
+        wk[w].W = W[w];
+        wheel_contact(&g->wheel[w / 2], &p->soil, W[w], &num, &wk[w].contact);
+        guess->theta1[w] = wk[w].contact.theta1;
+    }
+    return status;
+}
+
+/* Step 3, the axle solves: the open differential of axle a (0 front, 1 rear), eqs. (26)-(30),
+ * at circumferential speed vc_axle (eq. (25)). Reverse gear (docs/vehicle_motion.md, "Any
+ * direction"): the axle is solved as its mirror image x -> -x, which turns forward; slips are
+ * the same, thrust, rolling resistance and torque change sign, the lateral force keeps it.
+ * The rear axle's PHYS_FALLBACK is reported as PHYS_FALLBACK_REAR (status.h). */
+static unsigned eval_axle(const TractorParams *p, const Geometry *g, int a, double vc_axle,
+                          const WheelWork wk[TIRE_COUNT], DiffWarmStart *warm, AxleSlips *slips)
+{
+    double sign = vc_axle < 0.0 ? -1.0 : 1.0;
+    const WheelWork *l = &wk[2 * a], *r = &wk[2 * a + 1];
+    DiffNumerics num;
+    int ds;
+    num.tol = p->slip_tolerance;
+    ds = driveline_axle_slips(&g->wheel[a], &p->soil, &l->contact, &r->contact, sign * l->vf,
+                              sign * r->vf, sign * vc_axle, p->differential, &num, warm, slips);
+    if (a == 1 && (ds & PHYS_FALLBACK)) ds = (ds & ~PHYS_FALLBACK) | PHYS_FALLBACK_REAR;
+    return (unsigned)ds;
+}
+
+/* Step 4, the wheel forces of wheel side k (0 left, 1 right) of a solved axle: from the solve's
+ * last trial when its slip is the solution (the fast path of wheel_soil.h: only the lateral
+ * pass is new), else a full wheel_forces. axle_sign: the axle's mirror (step 3). */
+static unsigned eval_tire(const TractorParams *p, const WheelGeom *wg, double delta,
+                          const WheelWork *wk, const AxleSlips *slips, int k, double axle_sign,
+                          TireOutputs *t)
+{
+    WheelForces f;
+    double slip = k == 0 ? slips->i_l : slips->i_r;
+    const WheelTangential *tg = &slips->tangential[k];
+    /* the wheel law's frame: the axle's mirror, and the wheel's own when it travels against
+     * its rotation (driveline.c); m = +-1 maps H, R, F, T back */
+    double m = slips->against[k] ? -axle_sign : axle_sign;
+    int ws;
+    if (slips->have_tangential && tg->i == slip)   /* the solve's last trial */
+        ws = wheel_forces_finish(wg, &p->soil, &wk->contact, tg, wk->alpha_law, &f);
+    else
+        ws = wheel_forces(wg, &p->soil, &wk->contact, slip, wk->alpha_law, NULL, &f);
+    if ((ws & PHYS_WHEEL_LIFTED) || !(wk->W > 0.0)) {
+        ws |= PHYS_WHEEL_LIFTED;
+        f.H = f.R = f.F = f.S = f.T = 0.0;
+    }
+    t->steer_angle = delta;
+    t->side_slip_angle = wk->alpha;
+    t->slip = slip;
+    t->normal_load = wk->W > 0.0 ? wk->W : 0.0;
+    t->thrust = m * f.H;
+    t->rolling_resistance = m * f.R;
+    t->tractive_force = m * f.F;
+    t->lateral_force = f.S;
+    t->sinkage = f.Z;            /* the contact at this slip (wheel_soil.h) */
+    t->entry_angle = f.theta1;
+    t->exit_angle = f.theta2;
+    t->transition_angle = f.theta0;
+    t->torque = m * f.T;
+    t->long_velocity = wk->vf;
+    t->circ_speed = axle_sign * (k == 0 ? slips->vc_l : slips->vc_r);
+    t->status = ws;
+    return (unsigned)ws;
+}
+
+/* Step 5, the sums of eqs. (1)-(3): the implement's force at the hitch (section 7) and each
+ * wheel's force in vehicle axes with its yaw moment, in wheel order. */
+static void eval_sums(const TractorParams *p, const Geometry *g, const TractorInputs *in,
+                      const WheelWork wk[TIRE_COUNT], TractorEval *e)
+{
+    int w;
+    e->force_x = in->hitch_force_x;
+    e->force_y = in->hitch_force_y;
+    e->moment_z = -p->hitch_offset * in->hitch_force_y;
+    for (w = 0; w < TIRE_COUNT; ++w) {
+        const TireOutputs *t = &e->tire[w];
+        double fx = t->tractive_force * wk[w].cd + t->lateral_force * wk[w].sd;
+        double fy = -t->tractive_force * wk[w].sd + t->lateral_force * wk[w].cd;
+        e->force_x += fx;
+        e->force_y += fy;
+        e->moment_z += g->x[w] * fy - g->y[w] * fx;
+    }
+}
+
+/* One force evaluation at (V, beta, omega) with the loads of the accelerations (ax, ay): the
+ * steps of tractor.h's tractor_step, item 1. */
 static unsigned evaluate(const TractorParams *p, const Geometry *g, const TractorInputs *in,
                          const SteerAngles *sa, double V, double beta, double omega,
                          double ax, double ay, SlipGuess *guess, TractorEval *e)
 {
-    double W[TIRE_COUNT], alpha[TIRE_COUNT], alpha_law[TIRE_COUNT], vf[TIRE_COUNT];
-    double cd[TIRE_COUNT], sd[TIRE_COUNT];
-    WheelContact contact[TIRE_COUNT];
+    WheelWork wk[TIRE_COUNT];
     AxleSpeeds axle;
-    unsigned status = 0;
-    int a, w;
+    unsigned status;
+    int a, k;
 
-    if (normal_loads(p, g, in, ax, ay, W)) status |= TR_WHEEL_LIFTED;
+    eval_kinematics(g, sa, V, beta, omega, wk);
+    status = eval_loads(p, g, in, ax, ay, guess, wk);
     driveline_axle_speeds(in->nominal_speed, p->lead_ratio, p->front_radius, p->rear_radius,
                           &axle);   /* eq. (25) */
-    e->force_x = in->hitch_force_x;                    /* the implement joins the sums (sec. 7) */
-    e->force_y = in->hitch_force_y;
-    e->moment_z = -p->hitch_offset * in->hitch_force_y;
     e->evals = 0;
-
     for (a = 0; a < 2; ++a) {
-        const WheelGeom *wg = &g->wheel[a];
-        int wl = 2 * a, wr = 2 * a + 1;
         double vc_axle = a == 0 ? axle.vc_front : axle.vc_rear;
-        /* reverse gear (docs/vehicle_motion.md, "Any direction"): the axle is solved as its
-         * mirror image x -> -x, which turns forward; slips are the same, thrust, rolling
-         * resistance and torque change sign, the lateral force keeps it */
         double axle_sign = vc_axle < 0.0 ? -1.0 : 1.0;
         AxleSlips slips;
-        double slip[2];
-
-        for (w = wl; w <= wr; ++w) {
-            cd[w] = cos(sa->delta[w]);
-            sd[w] = sin(sa->delta[w]);
-            wheel_kinematics(V, beta, omega, g->x[w], g->y[w], cd[w], sd[w], &alpha[w],
-                             &alpha_law[w], &vf[w]);
-            wheel_contact_n(wg, &p->soil, W[w], p->quadrature_nodes, guess->theta1[w],
-                            &contact[w]);   /* eqs. (22)-(23) */
-            guess->theta1[w] = contact[w].theta1;
-        }
-        /* eqs. (26)-(30): the open differential of this axle */
-        status |= driveline_status(
-            driveline_axle_slips_warm(wg, &p->soil, &contact[wl], &contact[wr],
-                                      axle_sign * vf[wl], axle_sign * vf[wr],
-                                      axle_sign * vc_axle, p->differential, p->slip_tolerance,
-                                      &guess->axle[a], &slips), a);
+        status |= eval_axle(p, g, a, vc_axle, wk, &guess->axle[a], &slips);
         e->evals += slips.evals;
-        slip[0] = slips.i_l;
-        slip[1] = slips.i_r;
-
-        for (w = wl; w <= wr; ++w) {
-            TireOutputs *t = &e->tire[w];
-            WheelForces f;
-            double d = sa->delta[w], fx, fy;
-            const WheelTangential *tg = &slips.tangential[w - wl];
-            /* the wheel law's frame: the axle's mirror, and the wheel's own when it travels
-             * against its rotation (driveline_wheel_tangential); m = +-1 maps H, R, F, T back */
-            double m = slips.against[w - wl] ? -axle_sign : axle_sign;
-            int ws;
-            if (slips.have_tangential && tg->i == slip[w - wl])   /* the solve's last trial */
-                ws = wheel_forces_finish(wg, &p->soil, &contact[w], tg, alpha_law[w], &f);
-            else
-                ws = wheel_forces(wg, &p->soil, &contact[w], slip[w - wl], alpha_law[w], &f);
-            if ((ws & WS_LIFTED_OFF) || !(W[w] > 0.0)) {
-                ws |= WS_LIFTED_OFF;
-                f.H = f.R = f.F = f.S = f.T = 0.0;
-            }
-            f.H *= m;
-            f.R *= m;
-            f.F *= m;
-            f.T *= m;
-            status |= wheel_status(ws);
-            t->steer_angle = d;
-            t->side_slip_angle = alpha[w];
-            t->slip = slip[w - wl];
-            t->normal_load = W[w] > 0.0 ? W[w] : 0.0;
-            t->thrust = f.H;
-            t->rolling_resistance = f.R;
-            t->tractive_force = f.F;
-            t->lateral_force = f.S;
-            t->sinkage = f.Z;            /* the contact at this slip (wheel_soil.h) */
-            t->entry_angle = f.theta1;
-            t->exit_angle = f.theta2;
-            t->transition_angle = f.theta0;
-            t->torque = f.T;
-            t->long_velocity = vf[w];
-            t->circ_speed = axle_sign * (w == wl ? slips.vc_l : slips.vc_r);
-            t->status = ws;
-            /* the wheel's force in vehicle axes and its yaw moment, summed for eqs. (1)-(3) */
-            fx = f.F * cd[w] + f.S * sd[w];
-            fy = -f.F * sd[w] + f.S * cd[w];
-            e->force_x += fx;
-            e->force_y += fy;
-            e->moment_z += g->x[w] * fy - g->y[w] * fx;
-        }
+        for (k = 0; k < 2; ++k)
+            status |= eval_tire(p, &g->wheel[a], sa->delta[2 * a + k], &wk[2 * a + k], &slips, k,
+                                axle_sign, &e->tire[2 * a + k]);
     }
+    eval_sums(p, g, in, wk, e);
     e->status = status;
     return status;
 }
@@ -432,7 +451,7 @@ static unsigned derivatives(const TractorParams *p, double V, double beta, doubl
         d[1] = (-Fx * sb + Fy * cb) / (m * V) - omega;
     } else {
         d[1] = 0.0;
-        status |= TR_LOW_SPEED;
+        status |= PHYS_LOW_SPEED;
         if (not_driven) d[0] = d[2] = 0.0;
     }
     return status;
@@ -540,7 +559,7 @@ static unsigned refuse(const TractorParams *p, TractorState *st, TractorOutputs 
         (void)p;
         fill_outputs(&safe, st, &zero, 0, out);
     }
-    return finish(st, TR_BAD_PARAMS, 0, out);
+    return finish(st, PHYS_BAD_PARAMS, 0, out);
 }
 
 /* ------------------------------------------------------------------------------------------
@@ -566,7 +585,7 @@ unsigned tractor_init(const TractorParams *p, const TractorInputs *in, TractorSt
 
     status = sanitize_inputs(in, &u);
     geometry(p, &g);
-    status |= steering_status(steering_angles(&g.steer, u.steering_wheel_angle, &sa));
+    status |= (unsigned)steering_angles(&g.steer, u.steering_wheel_angle, &sa);
 
     /* eq. (32): mean directions of the front and rear tire pairs, counter-clockwise positive */
     gamma_f = -(sa.delta[TIRE_FL] + sa.delta[TIRE_FR]) / 2.0;
@@ -580,7 +599,7 @@ unsigned tractor_init(const TractorParams *p, const TractorInputs *in, TractorSt
 
     e = current_eval(p, &g, &u, &sa, params_key(p), st, &evals);
     status |= e->status;
-    if (fabs(st->V) < TRACTOR_V_MIN) status |= TR_LOW_SPEED;
+    if (fabs(st->V) < TRACTOR_V_MIN) status |= PHYS_LOW_SPEED;
     if (out) fill_outputs(p, st, e, u.nominal_speed == 0.0, out);
     return finish(st, status, evals, out);
 }
@@ -696,7 +715,7 @@ static unsigned step_core(const TractorParams *p, const Geometry *g, const Tract
     rk_gill_step(step_rhs, &c, 0.0, h, 6, y);
     *evals += c.evals;
     for (k = 0; k < 6; ++k)
-        if (!isfinite(y[k])) return c.status | TR_NUMERIC;   /* rejected: state kept */
+        if (!isfinite(y[k])) return c.status | PHYS_INVALID;   /* rejected: state kept */
 
     /* section 7: the loads of the next evaluation follow this step's accelerations,
      * a = F / m of the forces at the step start (eqs. (1)-(2)) */
@@ -705,7 +724,7 @@ static unsigned step_core(const TractorParams *p, const Geometry *g, const Tract
     if (in->nominal_speed == 0.0 && fabs(y[0]) < TRACTOR_V_MIN) {
         y[0] = 0.0;     /* axles not turning: the locked wheels hold the tractor at rest */
         y[2] = 0.0;
-        c.status |= TR_LOW_SPEED;
+        c.status |= PHYS_LOW_SPEED;
     }
     st->V = y[0];
     st->beta = remainder(y[1], 2.0 * TR_PI);
@@ -729,7 +748,7 @@ static unsigned stable_step(const TractorParams *p, const Geometry *g, const Tra
     for (k = 0; k < n; ++k) {
         unsigned s = step_core(p, g, in, sa, pkey, st, h / (double)n, evals);
         status |= s;
-        if (s & TR_NUMERIC) break;
+        if (s & PHYS_INVALID) break;
     }
     return status;
 }
@@ -755,7 +774,7 @@ static unsigned run(const TractorParams *p, const TractorInputs *in, TractorStat
     }
     status = sanitize_inputs(in, &u);
     geometry(p, &g);
-    status |= steering_status(steering_angles(&g.steer, u.steering_wheel_angle, &sa));
+    status |= (unsigned)steering_angles(&g.steer, u.steering_wheel_angle, &sa);
 
     if (H > 0.0 && isfinite(H)) {
         if (!split) {
@@ -770,14 +789,14 @@ static unsigned run(const TractorParams *p, const TractorInputs *in, TractorStat
                 int last = rem <= hmax * (1.0 + TR_STEP_REL_TOL);
                 unsigned s = stable_step(p, &g, &u, &sa, pkey, st, last ? rem : hmax, &evals);
                 status |= s;
-                if (last || (s & TR_NUMERIC)) break;
+                if (last || (s & PHYS_INVALID)) break;
             }
         }
     }
     if (out) {
         const TractorEval *e = current_eval(p, &g, &u, &sa, pkey, st, &evals);
         status |= e->status;
-        if (fabs(st->V) < TRACTOR_V_MIN) status |= TR_LOW_SPEED;
+        if (fabs(st->V) < TRACTOR_V_MIN) status |= PHYS_LOW_SPEED;
         fill_outputs(p, st, e, u.nominal_speed == 0.0, out);
     }
     return finish(st, status, evals, out);

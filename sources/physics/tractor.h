@@ -38,36 +38,12 @@ enum {
                                        its local rate rho says h rho > 1 (docs/vehicle_motion.md,
                                        "Step stability") */
 
-/* Status bits (0 = all well). Returned by tractor_init/step/advance/outputs and reported in
- * TractorOutputs.status; status_new has the bits that were not set in the previous call, so a
- * caller that logs status_new logs each episode once. */
-enum {
-    TR_OK               = 0,
-    TR_STEER_LOCK       = 1u << 0,  /* |steering wheel angle| beyond steering.lock: lock used */
-    TR_STEER_CLAMPED    = 1u << 1,  /* a mean tire angle beyond 85 deg was clamped */
-    TR_FALLBACK_FRONT   = 1u << 2,  /* front axle: no equal-thrust root, equal torque used */
-    TR_FALLBACK_REAR    = 1u << 3,  /* rear axle: same */
-    TR_NO_DIFF_ROOT     = 1u << 4,  /* an axle had no root even for equal torque (domain end) */
-    TR_WHEEL_LIFTED     = 1u << 5,  /* a wheel's load would be <= 0: lifted off, its forces
-                                       zero, its partner (or the other axle) carries the rest so
-                                       that the four loads sum to m g (docs/vehicle_motion.md) */
-    TR_SINKAGE_LIMIT    = 1u << 6,  /* a wheel's sinkage was held just below its radius */
-    TR_SLIP_SATURATED   = 1u << 7,  /* a slip at the edge of its legal range (wheel clamp,
-                                       differential domain end, or an axle not turning) */
-    TR_ALPHA_CLAMPED    = 1u << 8,  /* a tire side slip angle beyond 85 deg was clamped */
-    TR_LOW_SPEED        = 1u << 9,  /* |V| < TRACTOR_V_MIN: beta frozen (with the axles not
-                                       turning the tractor is held at rest) */
-    TR_BAD_INPUT        = 1u << 10, /* NaN/Inf input (taken as 0) */
-    TR_BAD_PARAMS       = 1u << 11, /* tractor_validate failed: nothing computed, state kept */
-    TR_NUMERIC          = 1u << 12, /* the step gave a non-finite state: step rejected */
-    TR_NOT_DRIVEN       = 1u << 13, /* nominal speed ~ 0: axles do not turn, wheels locked */
-    TR_DIFF_JUMP        = 1u << 14, /* a differential's sign change across a jump of the wheel
-                                       law was refused as a root (with a fallback bit) */
-    TR_AGAINST_ROTATION = 1u << 15  /* a wheel travels against its rotation (dragged backward
-                                       while driven forward, reverse gear while rolling forward,
-                                       or a locked wheel sliding backward): mirrored law */
-};
-#define TR_TORQUE_FALLBACK (TR_FALLBACK_FRONT | TR_FALLBACK_REAR)
+/* Status: the PHYS_* bits of status.h (0 = all well). Returned by tractor_init/step/advance/
+ * outputs and reported in TractorOutputs.status: the tractor's own (PHYS_LOW_SPEED,
+ * PHYS_BAD_INPUT, PHYS_BAD_PARAMS, PHYS_INVALID for a rejected step, PHYS_WHEEL_LIFTED for a
+ * load rule) ORed with those of the steering, wheel and differential calls, the rear axle's
+ * PHYS_FALLBACK moved to PHYS_FALLBACK_REAR. status_new has the bits that were not set in the
+ * previous call, so a caller that logs status_new logs each episode once. */
 
 /* All parameters of docs/variables.md, SI units (angles in rad). */
 typedef struct TractorParams {
@@ -126,15 +102,15 @@ typedef struct TireOutputs {
     double torque;              /* wheel torque [N m] */
     double long_velocity;       /* V_f: wheel-centre velocity along the wheel plane [m/s] */
     double circ_speed;          /* V_c = r omega_t [m/s] */
-    int status;                 /* WS_* bits of wheel_soil.h */
+    int status;                 /* PHYS_* bits of this wheel (wheel_soil.h, status.h) */
 } TireOutputs;
 
 /* A complete force evaluation at one state (kept in the state as a cache, see below). */
 typedef struct TractorEval {
     TireOutputs tire[TIRE_COUNT];
     double force_x, force_y, moment_z;   /* sums of eqs. (1)-(3), hitch included [N, N m] */
-    unsigned status;                     /* TR_* bits */
-    int evals;                           /* wheel_thrust/wheel_torque calls of the solves */
+    unsigned status;                     /* PHYS_* bits */
+    int evals;                           /* wheel_tangential calls of the solves */
 } TractorEval;
 
 /* Everything that evolves. POD: copy it to save/restore the tractor (FMU state). */
@@ -153,8 +129,8 @@ typedef struct TractorState {
     double theta1_guess[TIRE_COUNT]; /* entry angles of the last evaluation (warm start of the
                                    sinkage solves; 0: none) */
     int fallback_last[2];       /* the last solve of front/rear used the equal-torque fallback */
-    unsigned status;            /* TR_* bits of the last call */
-    unsigned status_seen;       /* TR_* bits of every call since tractor_init */
+    unsigned status;            /* PHYS_* bits of the last call */
+    unsigned status_seen;       /* PHYS_* bits of every call since tractor_init */
     long long steps;            /* steps taken since tractor_init (long long, not long: the
                                    same state layout, so serialized FMU states, on win64) */
     /* cache: the evaluation at the current state, valid while the key below still holds
@@ -194,9 +170,9 @@ typedef struct TractorOutputs {
     double yaw_rate_dot;        /* domega/dt [rad/s^2] */
     double force_x, force_y, moment_z; /* force sums of eqs. (1)-(3), hitch included */
     TireOutputs tire[TIRE_COUNT];
-    unsigned status;            /* TR_* bits of this call */
+    unsigned status;            /* PHYS_* bits of this call */
     unsigned status_new;        /* bits of this call not set in the previous call */
-    int wheel_evals;            /* wheel_thrust/wheel_torque calls in this call */
+    int wheel_evals;            /* wheel_tangential calls of the solves in this call */
 } TractorOutputs;
 
 /* docs/variables.md defaults. */

@@ -25,6 +25,7 @@
 #include "numerics.h"
 
 #include <math.h>
+#include <stddef.h>
 
 /* Default Gauss-Legendre nodes per segment: chosen from fmu_test/c/test_wheel_soil.c
  * (agreement with 64 nodes to 1e-4) and fmu_test/c/bench_wheel_soil.c (cost). */
@@ -33,7 +34,7 @@
 #define WS_PI 3.14159265358979323846
 
 /* Largest entry angle the sinkage solve allows: theta1 = 88 deg, Z = r (1 - cos 88 deg)
- * = 0.965 r. A heavier load than the soil can carry there sets WS_SINKAGE_LIMIT. */
+ * = 0.965 r. A heavier load than the soil can carry there sets PHYS_SINKAGE_LIMIT. */
 static const double theta1_max = 88.0 * WS_PI / 180.0;
 /* Where the bracketing of the sinkage root starts (about 0.9 deg). */
 static const double theta1_start = 1.0 / 64.0;
@@ -51,30 +52,11 @@ static int geom_ok(const WheelGeom *g)
     return g && finite_positive(g->r) && finite_positive(g->b);
 }
 
-/* c >= 0, phi in (0, 90 deg), K > 0, a_w in [0.5, 1], the chosen p(Z) law with finite
- * coefficients, known wheel.* choices. */
-static int soil_ok(const SoilParams *s)
+/* The per-call soil guard: the O(1) part of the one soil-validity rule (soil.h,
+ * soil_check_params); the sampled part is the FMUs' validation, once per parameter set. */
+static int soil_ok(const SoilParams *s, double b)
 {
-    int k;
-    if (!s) return 0;
-    if (!(isfinite(s->c) && s->c >= 0.0)) return 0;
-    if (!(s->phi > 0.0 && s->phi < 0.5 * WS_PI)) return 0;
-    if (!finite_positive(s->K)) return 0;
-    if (!(s->aw >= 0.5 && s->aw <= 1.0)) return 0;
-    if (s->slip_law != SLIP_LAW_CONTINUOUS && s->slip_law != SLIP_LAW_PAPER) return 0;
-    if (s->stress_model != STRESS_PAPER && s->stress_model != STRESS_WONG_REECE) return 0;
-    if (s->slip_sinkage != SLIP_SINKAGE_NONE && s->slip_sinkage != SLIP_SINKAGE_LYASKO) return 0;
-    if (s->stress_model == STRESS_WONG_REECE
-        && !(s->c1 >= 0.0 && s->c2 >= 0.0 && s->c1 + s->c2 < 1.0)) return 0;
-    if (s->sinkage_model == SINKAGE_BEKKER) {
-        return isfinite(s->kc) && isfinite(s->kphi) && isfinite(s->n);
-    }
-    if (s->sinkage_model == SINKAGE_POLYNOMIAL) {
-        for (k = 0; k < 7; ++k)
-            if (!isfinite(s->poly[k])) return 0;
-        return 1;
-    }
-    return 0;
+    return soil_check_params(s, b) == NULL;
 }
 
 /* ------------------------------------------------------------------------------------ */
@@ -181,27 +163,22 @@ static void contact_set(const WheelGeom *g, const SoilParams *s, double W, doubl
     c->status = status;
 }
 
-int wheel_contact(const WheelGeom *g, const SoilParams *s, double W, WheelContact *c)
-{
-    return wheel_contact_n(g, s, W, 0, NAN, c);
-}
-
 /* The static contact of eqs. (22)-(23) (the paper's stress model). */
 static int contact_static(const WheelGeom *g, const SoilParams *s, double W, int nodes,
                           double theta1_guess, WheelContact *c)
 {
     SinkageCtx ctx;
     double lo, hi, flo, fhi, th1;
-    int status = WS_OK;
+    int status = PHYS_OK;
 
-    if (!c) return WS_BAD_INPUT;
+    if (!c) return PHYS_INVALID;
     c->nodes = nodes > 0 ? nodes : 0;
-    if (!geom_ok(g) || !soil_ok(s) || !isfinite(W)) {
-        contact_zero(0.0, WS_BAD_INPUT, c);
+    if (!geom_ok(g) || !soil_ok(s, g->b) || !isfinite(W)) {
+        contact_zero(0.0, PHYS_INVALID, c);
         return c->status;
     }
     if (W <= 0.0) {
-        contact_zero(W, WS_LIFTED_OFF, c);
+        contact_zero(W, PHYS_WHEEL_LIFTED, c);
         return c->status;
     }
 
@@ -221,7 +198,7 @@ static int contact_static(const WheelGeom *g, const SoilParams *s, double W, int
     lo = sinkage_start(g, s, W);
     flo = sinkage_residual(lo, &ctx);
     if (isnan(flo)) {
-        contact_zero(0.0, WS_BAD_INPUT, c);
+        contact_zero(0.0, PHYS_INVALID, c);
         return c->status;
     }
     if (flo >= 0.0) {
@@ -240,13 +217,13 @@ static int contact_static(const WheelGeom *g, const SoilParams *s, double W, int
         }
     }
     if (isnan(flo) || isnan(fhi)) {
-        contact_zero(0.0, WS_BAD_INPUT, c);
+        contact_zero(0.0, PHYS_INVALID, c);
         return c->status;
     }
     if (fhi < 0.0) {
         /* the soil cannot carry W before Z reaches r: hold theta1 at its limit */
         th1 = theta1_max;
-        status |= WS_SINKAGE_LIMIT;
+        status |= PHYS_SINKAGE_LIMIT;
     } else if (flo >= 0.0) {
         th1 = lo;   /* a load below what theta1_min resolves */
     } else {
@@ -254,7 +231,7 @@ static int contact_static(const WheelGeom *g, const SoilParams *s, double W, int
     }
     contact_set(g, s, W, th1, status, c);
     if (!(isfinite(c->Z) && isfinite(c->theta1) && c->theta1 > 0.0)) {
-        contact_zero(0.0, WS_BAD_INPUT, c);   /* absurd geometry (overflow): finite zeros */
+        contact_zero(0.0, PHYS_INVALID, c);   /* absurd geometry (overflow): finite zeros */
     }
     return c->status;
 }
@@ -262,18 +239,19 @@ static int contact_static(const WheelGeom *g, const SoilParams *s, double W, int
 static double wong_reece_theta1(const WheelGeom *g, const SoilParams *s, const WheelContact *c,
                                 double i, int nodes, double th, int *status);
 
-int wheel_contact_n(const WheelGeom *g, const SoilParams *s, double W, int nodes,
-                    double theta1_guess, WheelContact *c)
+int wheel_contact(const WheelGeom *g, const SoilParams *s, double W, const WheelNumerics *num,
+                  WheelContact *c)
 {
-    int status = contact_static(g, s, W, nodes, theta1_guess, c);
-    if (status & (WS_LIFTED_OFF | WS_BAD_INPUT) || s->stress_model != STRESS_WONG_REECE)
+    int nodes = num ? num->nodes : 0;
+    int status = contact_static(g, s, W, nodes, num ? num->theta1_guess : NAN, c);
+    if (status & (PHYS_WHEEL_LIFTED | PHYS_INVALID) || s->stress_model != STRESS_WONG_REECE)
         return status;
     /* Wong & Reece 1967: the sinkage from vertical equilibrium at zero slip, from the static
      * entry angle of eq. (23) (a lower bound: the average pressure there is the law's at Z) */
-    status &= ~WS_SINKAGE_LIMIT;
+    status &= ~PHYS_SINKAGE_LIMIT;
     {
         double th1 = wong_reece_theta1(g, s, c, 0.0, nodes, c->theta1, &status);
-        if (status & WS_BAD_INPUT) {
+        if (status & PHYS_INVALID) {
             contact_zero(0.0, status, c);
             return status;
         }
@@ -750,7 +728,7 @@ static double equilibrium_residual(double th1, void *vctx)
 
 /* The entry angle of Wong & Reece's vertical equilibrium at slip i, from the guess th (a
  * previous solution): bracket by factors of 1.25, then Brent to 1e-12 theta1. Sets
- * WS_SINKAGE_LIMIT (and returns theta1_max) when the soil cannot carry W before theta1_max. */
+ * PHYS_SINKAGE_LIMIT (and returns theta1_max) when the soil cannot carry W before theta1_max. */
 static double wong_reece_theta1(const WheelGeom *g, const SoilParams *s, const WheelContact *c,
                                 double i, int nodes, double th, int *status)
 {
@@ -761,9 +739,9 @@ static double wong_reece_theta1(const WheelGeom *g, const SoilParams *s, const W
     if (!(th > theta1_min) || !(th < theta1_max)) th = theta1_start;
     lo = hi = th;
     flo = fhi = equilibrium_residual(th, &x);
-    if (isnan(flo)) { *status |= WS_BAD_INPUT; return th; }
+    if (isnan(flo)) { *status |= PHYS_INVALID; return th; }
     for (it = 0; fhi < 0.0 && it < 200; ++it) {   /* too shallow: go deeper */
-        if (hi >= theta1_max) { *status |= WS_SINKAGE_LIMIT; return theta1_max; }
+        if (hi >= theta1_max) { *status |= PHYS_SINKAGE_LIMIT; return theta1_max; }
         lo = hi; flo = fhi;
         hi = 1.25 * hi < theta1_max ? 1.25 * hi : theta1_max;
         fhi = equilibrium_residual(hi, &x);
@@ -774,7 +752,7 @@ static double wong_reece_theta1(const WheelGeom *g, const SoilParams *s, const W
         lo *= 0.8;
         flo = equilibrium_residual(lo, &x);
     }
-    if (isnan(flo) || isnan(fhi)) { *status |= WS_BAD_INPUT; return th; }
+    if (isnan(flo) || isnan(fhi)) { *status |= PHYS_INVALID; return th; }
     root_brent(equilibrium_residual, &x, lo, hi, flo, fhi, 1e-12 * lo, 100, &root);
     return root;
 }
@@ -799,7 +777,7 @@ static int contact_at_slip(const WheelGeom *g, const SoilParams *s, const WheelC
         double zmax = sinkage_of_theta1(g->r, theta1_max);
         if (Z >= zmax) {
             th1 = theta1_max;
-            status |= WS_SINKAGE_LIMIT;
+            status |= PHYS_SINKAGE_LIMIT;
         } else {
             th1 = 2.0 * asin(sqrt(0.5 * Z / g->r));   /* section 6.2: Z = r (1 - cos theta1) */
         }
@@ -814,31 +792,32 @@ static int contact_at_slip(const WheelGeom *g, const SoilParams *s, const WheelC
 }
 
 int wheel_tangential(const WheelGeom *g, const SoilParams *s, const WheelContact *c, double i,
-                     int nodes, WheelTangential *t)
+                     const WheelNumerics *num, WheelTangential *t)
 {
+    int nodes = num ? num->nodes : 0;
     Kinematics k;
     Sums S;
     WheelContact cs;
     double A, B, a, rb;
     int status;
 
-    if (!t) return WS_BAD_INPUT;
-    if (!c) { tangential_zero(i, WS_BAD_INPUT, t); return t->status; }
+    if (!t) return PHYS_INVALID;
+    if (!c) { tangential_zero(i, PHYS_INVALID, t); return t->status; }
     status = c->status;
-    if (status & (WS_LIFTED_OFF | WS_BAD_INPUT)) {
+    if (status & (PHYS_WHEEL_LIFTED | PHYS_INVALID)) {
         tangential_zero(i, status, t);
         t->Z = c->Z; t->theta1 = c->theta1; t->theta2 = c->theta2;
         return status;
     }
-    if (!geom_ok(g) || !soil_ok(s) || !contact_ok(c) || !isfinite(i)) {
-        tangential_zero(i, status | WS_BAD_INPUT, t);
+    if (!geom_ok(g) || !soil_ok(s, g->b) || !contact_ok(c) || !isfinite(i)) {
+        tangential_zero(i, status | PHYS_INVALID, t);
         return t->status;
     }
-    if (i > WS_SLIP_MAX) { i = WS_SLIP_MAX; status |= WS_SLIP_CLAMPED; }
-    if (i < WS_SLIP_MIN) { i = WS_SLIP_MIN; status |= WS_SLIP_CLAMPED; }
+    if (i > WS_SLIP_MAX) { i = WS_SLIP_MAX; status |= PHYS_SLIP_SATURATED; }
+    if (i < WS_SLIP_MIN) { i = WS_SLIP_MIN; status |= PHYS_SLIP_SATURATED; }
 
     status |= contact_at_slip(g, s, c, i, nodes, &cs);
-    if (status & WS_BAD_INPUT) { tangential_zero(i, status, t); return t->status; }
+    if (status & PHYS_INVALID) { tangential_zero(i, status, t); return t->status; }
     tangential_sums(g, s, &cs, i, nodes, &k, &S);
 
     /* eqs. (15)-(16): W = r b [int sigma cos + int tau sin] = a A + B */
@@ -865,7 +844,7 @@ int wheel_tangential(const WheelGeom *g, const SoilParams *s, const WheelContact
     t->status = status;
     if (!(isfinite(t->a) && isfinite(t->W) && isfinite(t->H) && isfinite(t->R)
           && isfinite(t->T))) {
-        tangential_zero(i, status | WS_BAD_INPUT, t);   /* overflow (absurd loads) */
+        tangential_zero(i, status | PHYS_INVALID, t);   /* overflow (absurd loads) */
     }
     return t->status;
 }
@@ -877,17 +856,17 @@ int wheel_forces_finish(const WheelGeom *g, const SoilParams *s, const WheelCont
     double tl_c = 0.0, tl_a = 0.0, rb;
     int n, status;
 
-    if (!f) return WS_BAD_INPUT;
-    if (!t || !c) { forces_zero(WS_BAD_INPUT, f); return f->status; }
+    if (!f) return PHYS_INVALID;
+    if (!t || !c) { forces_zero(PHYS_INVALID, f); return f->status; }
     status = t->status;
-    if (status & (WS_LIFTED_OFF | WS_BAD_INPUT)) {
+    if (status & (PHYS_WHEEL_LIFTED | PHYS_INVALID)) {
         forces_zero(status, f);
         f->Z = t->Z; f->theta1 = t->theta1; f->theta2 = t->theta2;
         return status;
     }
-    if (!isfinite(alpha)) { forces_zero(status | WS_BAD_INPUT, f); return f->status; }
-    if (alpha > WS_ALPHA_MAX) { alpha = WS_ALPHA_MAX; status |= WS_ALPHA_CLAMPED; }
-    if (alpha < -WS_ALPHA_MAX) { alpha = -WS_ALPHA_MAX; status |= WS_ALPHA_CLAMPED; }
+    if (!isfinite(alpha)) { forces_zero(status | PHYS_INVALID, f); return f->status; }
+    if (alpha > WS_ALPHA_MAX) { alpha = WS_ALPHA_MAX; status |= PHYS_ALPHA_CLAMPED; }
+    if (alpha < -WS_ALPHA_MAX) { alpha = -WS_ALPHA_MAX; status |= PHYS_ALPHA_CLAMPED; }
 
     f->Z = t->Z;
     f->theta1 = t->theta1;
@@ -910,46 +889,16 @@ int wheel_forces_finish(const WheelGeom *g, const SoilParams *s, const WheelCont
         for (n = 0; n < k.nseg; ++n) integrate_lateral(&k, &k.seg[n], tan(alpha), &tl_c, &tl_a);
         rb = g->r * g->b;
         f->S = rb * (s->c * tl_c + t->a * tl_a);
-        if (!isfinite(f->S)) forces_zero(status | WS_BAD_INPUT, f);
+        if (!isfinite(f->S)) forces_zero(status | PHYS_INVALID, f);
     }
     return f->status;
 }
 
-int wheel_forces_n(const WheelGeom *g, const SoilParams *s, const WheelContact *c,
-                   double i, double alpha, int nodes, WheelForces *f)
-{
-    WheelTangential t;
-    if (!f) return WS_BAD_INPUT;
-    wheel_tangential(g, s, c, i, nodes, &t);
-    return wheel_forces_finish(g, s, c, &t, alpha, f);
-}
-
 int wheel_forces(const WheelGeom *g, const SoilParams *s, const WheelContact *c,
-                 double i, double alpha, WheelForces *f)
-{
-    return wheel_forces_n(g, s, c, i, alpha, 0, f);
-}
-
-double wheel_thrust(const WheelGeom *g, const SoilParams *s, const WheelContact *c, double i)
+                 double i, double alpha, const WheelNumerics *num, WheelForces *f)
 {
     WheelTangential t;
-    wheel_tangential(g, s, c, i, 0, &t);
-    return t.H;
-}
-
-double wheel_torque(const WheelGeom *g, const SoilParams *s, const WheelContact *c, double i)
-{
-    WheelTangential t;
-    wheel_tangential(g, s, c, i, 0, &t);
-    return t.T;
-}
-
-int wheel_soil(const WheelGeom *g, const SoilParams *s, double W, double i, double alpha,
-               WheelContact *c, WheelForces *f)
-{
-    WheelContact local;
-    WheelContact *cc = c ? c : &local;
-    wheel_contact(g, s, W, cc);
-    if (!f) return cc->status | WS_BAD_INPUT;
-    return wheel_forces(g, s, cc, i, alpha, f);
+    if (!f) return PHYS_INVALID;
+    wheel_tangential(g, s, c, i, num, &t);
+    return wheel_forces_finish(g, s, c, &t, alpha, f);
 }

@@ -11,16 +11,13 @@
 #define WHEEL_SOIL_H
 
 #include "soil.h"
+#include "status.h"
 
-/* Status bits returned by the functions below (0 = all well). The caller decides what to log. */
-enum {
-    WS_OK             = 0,
-    WS_LIFTED_OFF     = 1 << 0, /* W <= 0: wheel off the ground, all forces zero */
-    WS_SINKAGE_LIMIT  = 1 << 1, /* W too large: sinkage would reach the radius; Z held just below r */
-    WS_SLIP_CLAMPED   = 1 << 2, /* slip outside [WS_SLIP_MIN, WS_SLIP_MAX] was clamped */
-    WS_ALPHA_CLAMPED  = 1 << 3, /* |alpha| beyond WS_ALPHA_MAX was clamped */
-    WS_BAD_INPUT      = 1 << 4  /* NaN/Inf or non-physical geometry/soil: zero forces returned */
-};
+/* The functions below return the PHYS_* bits of status.h (0 = all well): PHYS_WHEEL_LIFTED
+ * (W <= 0: all forces zero), PHYS_SINKAGE_LIMIT (Z held just below r), PHYS_SLIP_SATURATED
+ * (slip clamped to [WS_SLIP_MIN, WS_SLIP_MAX]), PHYS_ALPHA_CLAMPED (|alpha| beyond
+ * WS_ALPHA_MAX), PHYS_INVALID (NaN/Inf or non-physical geometry, soil or contact: zero
+ * forces). The caller decides what to log. */
 
 #define WS_SLIP_MAX   1.0      /* i = 1: wheel spins without advancing */
 #define WS_SLIP_MIN (-50.0)    /* wheel nearly locked while pushed along */
@@ -42,10 +39,10 @@ typedef struct WheelContact {
     double theta1;   /* entry angle [rad] */
     double theta2;   /* exit angle [rad], theta1 (1 - 2 a_w) */
     int nodes;       /* Gauss-Legendre nodes per segment the force functions use on this
-                        contact (0: the default rule); see wheel_contact_n */
+                        contact (0: the default rule); WheelNumerics.nodes */
     double sin_theta1;  /* sin(theta1), and tan(phi) of the soil it was computed for: */
     double tan_phi;     /* what every force pass on this contact needs */
-    int status;      /* WS_* bits */
+    int status;      /* PHYS_* bits */
 } WheelContact;
 
 typedef struct WheelForces {
@@ -62,59 +59,58 @@ typedef struct WheelForces {
     double F;        /* tractive force H + R [N] */
     double S;        /* lateral force, eq. (21) [N] */
     double T;        /* wheel torque r^2 b int(tau) [N m] */
-    int status;      /* WS_* bits */
+    int status;      /* PHYS_* bits */
 } WheelForces;
 
-/* Sinkage and angles for load W (eqs. (22)-(23)). Always fills *c with finite values. */
-int wheel_contact(const WheelGeom *g, const SoilParams *s, double W, WheelContact *c);
+/* Numerics of one call (NULL: the defaults). For accuracy studies and warm starts; the result
+ * does not depend on theta1_guess beyond rounding. */
+typedef struct WheelNumerics {
+    int nodes;            /* Gauss-Legendre nodes per contact segment (<= 0: the default rule;
+                             for wheel_forces / wheel_tangential: the contact's rule) */
+    double theta1_guess;  /* wheel_contact only: the entry angle of a previous contact of the
+                             same wheel, where the sinkage solve starts (NaN or <= 0: none) */
+} WheelNumerics;
 
-/* The same, for accuracy studies and warm starts: the force functions then integrate this
- * contact with `nodes` Gauss-Legendre nodes per segment (<= 0: the default rule), and the
- * sinkage solve starts from theta1_guess, the entry angle of a previous contact of the same
- * wheel (NaN or <= 0: none). The result does not depend on the guess beyond rounding. */
-int wheel_contact_n(const WheelGeom *g, const SoilParams *s, double W, int nodes,
-                    double theta1_guess, WheelContact *c);
+/* Operation 1, the contact: sinkage and angles for load W (eqs. (22)-(23)). Always fills *c
+ * with finite values; the force functions integrate this contact with num->nodes nodes per
+ * segment. Returns the PHYS_* bits (status.h; also in c->status). */
+int wheel_contact(const WheelGeom *g, const SoilParams *s, double W, const WheelNumerics *num,
+                  WheelContact *c);
 
-/* All forces for slip i and side slip angle alpha [rad] on a computed contact.
- * Always fills *f with finite values; returns the WS_* bits (also in f->status, with c->status). */
+/* Operation 2, the forces: all of them for slip i and side slip angle alpha [rad] on a computed
+ * contact. Always fills *f with finite values; returns the PHYS_* bits (also in f->status, with
+ * c->status). It is wheel_tangential followed by wheel_forces_finish. */
 int wheel_forces(const WheelGeom *g, const SoilParams *s, const WheelContact *c,
-                 double i, double alpha, WheelForces *f);
+                 double i, double alpha, const WheelNumerics *num, WheelForces *f);
+
+/* The fast path: operation 2 in its two passes, for a caller that evaluates many slips and
+ * needs the lateral force only at the last one. Used by the differential solve
+ * (driveline.c: every trial slip needs only H or T, i.e. wheel_tangential; the solve keeps the
+ * tangential parts of its last trial in AxleSlips) and by the tractor (tractor.c: the final
+ * forces of each wheel are wheel_forces_finish on that last trial when its slip is the
+ * solution, so a solve pays the lateral integral once, not per trial; docs/performance.md).
+ * wheel_forces(g, s, c, i, alpha, num, f) is identical to wheel_tangential(g, s, c, i, num, &t)
+ * then wheel_forces_finish(g, s, c, &t, alpha, f). */
 
 /* The tangential part of a force evaluation: everything but the lateral force S (eqs. (15)-(20)
- * and the torque) for one slip on one contact. The differential solve keeps the part of its
- * last trial slip, so that the final forces cost only the lateral integral. Read-only for
- * callers; filled with finite values always. */
+ * and the torque) for one slip on one contact. Read-only for callers; filled with finite
+ * values always. */
 typedef struct WheelTangential {
     double i;        /* the slip it is for, after the clamp to [WS_SLIP_MIN, WS_SLIP_MAX] */
     double Z, theta1, theta2;       /* the contact at this slip, as in WheelForces */
     double theta0, a, W, H, R, T;   /* as in WheelForces */
     int nodes;       /* Gauss-Legendre nodes per segment used */
-    int status;      /* WS_* bits (contact and slip) */
+    int status;      /* PHYS_* bits (contact and slip) */
 } WheelTangential;
 
-/* The tangential part for slip i (nodes <= 0: the contact's rule). Returns the WS_* bits. */
+/* Fast path, first pass: the tangential part for slip i (num->nodes <= 0 or num NULL: the
+ * contact's rule). Returns the PHYS_* bits. */
 int wheel_tangential(const WheelGeom *g, const SoilParams *s, const WheelContact *c, double i,
-                     int nodes, WheelTangential *t);
+                     const WheelNumerics *num, WheelTangential *t);
 
-/* All forces from a tangential part t computed on the same contact c: adds the lateral force
- * at side slip alpha. Identical to wheel_forces(g, s, c, t->i, alpha, f), which is this after
- * wheel_tangential. */
+/* Fast path, second pass: all forces from a tangential part t computed on the same contact c,
+ * adding the lateral force at side slip alpha (eq. (21)). */
 int wheel_forces_finish(const WheelGeom *g, const SoilParams *s, const WheelContact *c,
                         const WheelTangential *t, double alpha, WheelForces *f);
-
-/* Thrust H alone (what the differential solve needs), cheaper than wheel_forces. */
-double wheel_thrust(const WheelGeom *g, const SoilParams *s, const WheelContact *c, double i);
-
-/* Torque T alone (the equal-torque differential rule). */
-double wheel_torque(const WheelGeom *g, const SoilParams *s, const WheelContact *c, double i);
-
-/* Convenience: contact + forces in one call. */
-int wheel_soil(const WheelGeom *g, const SoilParams *s, double W, double i, double alpha,
-               WheelContact *c, WheelForces *f);
-
-/* Quadrature control, for accuracy studies: number of Gauss-Legendre nodes per segment
- * (the default rule is used when nodes <= 0). Not thread-global: passed explicitly. */
-int wheel_forces_n(const WheelGeom *g, const SoilParams *s, const WheelContact *c,
-                   double i, double alpha, int nodes, WheelForces *f);
 
 #endif

@@ -1,8 +1,9 @@
 /* RigidWheelSoil: one rigid wheel on soil (docs/model.md section 6) as an FMU.
  *
  * Stateless soil-bin test rig: the outputs follow the inputs (normal load, slip, side slip
- * angle) through wheel_soil(); doStep only recomputes them. This file maps the value array
- * to the physics' structs and back; the FMI plumbing is fmu_framework.c's.
+ * angle) through wheel_contact() and wheel_forces(); doStep only recomputes them. This file
+ * maps the value array to the physics' structs and back; the FMI plumbing is
+ * fmu_framework.c's.
  */
 #include <math.h>
 
@@ -11,6 +12,7 @@
 #include "soil.h"
 #include "wheel_soil.h"
 #include "soil_values.h"
+#include "status_notes.h"
 
 #define DEG_PER_RAD 57.29577951308232
 
@@ -50,6 +52,40 @@ static FmuStatus validate(FmuContext *ctx, const double *v)
     return FMU_OK;
 }
 
+/* The note of one status bit (status_notes.h) with the values of this wheel: the input that
+ * caused it and the limit it met. */
+static void log_wheel_note(FmuContext *ctx, const StatusNote *n, const double *v,
+                           const WheelContact *c)
+{
+    const char *cat = status_note_category(n);
+    switch (n->bit) {
+    case PHYS_WHEEL_LIFTED:
+        fmu_log(ctx, n->status, cat,
+                "normalLoad = %g N <= 0: the wheel has lifted off, all forces are zero",
+                v[VR_normalLoad]);
+        break;
+    case PHYS_SINKAGE_LIMIT:
+        fmu_log(ctx, n->status, cat,
+                "normalLoad = %g N is more than the soil carries: sinkage held just below the "
+                "radius (Z = %g m)", v[VR_normalLoad], c->Z);
+        break;
+    case PHYS_SLIP_SATURATED:
+        fmu_log(ctx, n->status, cat, "slip = %g clamped to [%g, %g]", v[VR_slip], WS_SLIP_MIN,
+                WS_SLIP_MAX);
+        break;
+    case PHYS_ALPHA_CLAMPED:
+        fmu_log(ctx, n->status, cat, "sideSlipAngle = %g deg clamped to +-%g deg",
+                v[VR_sideSlipAngle] * DEG_PER_RAD, WS_ALPHA_MAX * DEG_PER_RAD);
+        break;
+    case PHYS_INVALID:
+        fmu_log(ctx, n->status, cat,
+                "wheel_soil rejected the geometry, soil or inputs: zero forces");
+        break;
+    default:
+        fmu_log(ctx, n->status, cat, "%s", n->text);
+    }
+}
+
 static FmuStatus compute_outputs(FmuContext *ctx, double *v)
 {
     WheelGeom g;
@@ -57,11 +93,13 @@ static FmuStatus compute_outputs(FmuContext *ctx, double *v)
     WheelContact c;
     WheelForces f;
     int bits;
+    size_t k;
     FmuStatus st = FMU_OK;
 
     wheel_geom_from(v, &g);
     soil_from_values(v, &s);
-    bits = wheel_soil(&g, &s, v[VR_normalLoad], v[VR_slip], v[VR_sideSlipAngle], &c, &f);
+    wheel_contact(&g, &s, v[VR_normalLoad], NULL, &c);
+    bits = wheel_forces(&g, &s, &c, v[VR_slip], v[VR_sideSlipAngle], NULL, &f);
 
     /* the contact at this slip (the static one but under wongReece or slip sinkage) */
     v[VR_sinkage] = f.Z;
@@ -74,32 +112,11 @@ static FmuStatus compute_outputs(FmuContext *ctx, double *v)
     v[VR_lateralForce] = f.S;
     v[VR_torque] = f.T;
 
-    if (bits & WS_LIFTED_OFF) {
-        fmu_log(ctx, FMU_WARNING, "logStatusWarning",
-                "normalLoad = %g N <= 0: the wheel has lifted off, all forces are zero",
-                v[VR_normalLoad]);
-        st = FMU_WARNING;
-    }
-    if (bits & WS_SINKAGE_LIMIT) {
-        fmu_log(ctx, FMU_WARNING, "logStatusWarning",
-                "normalLoad = %g N is more than the soil carries: sinkage held just below the "
-                "radius (Z = %g m)", v[VR_normalLoad], c.Z);
-        st = FMU_WARNING;
-    }
-    if (bits & WS_SLIP_CLAMPED) {
-        fmu_log(ctx, FMU_WARNING, "logStatusWarning", "slip = %g clamped to [%g, %g]",
-                v[VR_slip], WS_SLIP_MIN, WS_SLIP_MAX);
-        st = FMU_WARNING;
-    }
-    if (bits & WS_ALPHA_CLAMPED) {
-        fmu_log(ctx, FMU_WARNING, "logStatusWarning", "sideSlipAngle = %g deg clamped to +-%g deg",
-                v[VR_sideSlipAngle] * DEG_PER_RAD, WS_ALPHA_MAX * DEG_PER_RAD);
-        st = FMU_WARNING;
-    }
-    if (bits & WS_BAD_INPUT) {
-        fmu_log(ctx, FMU_ERROR, "logStatusError",
-                "wheel_soil rejected the geometry, soil or inputs: zero forces");
-        st = FMU_ERROR;
+    for (k = 0; k < STATUS_NOTE_COUNT; ++k) {
+        const StatusNote *n = &STATUS_NOTES[k];
+        if (!((unsigned)bits & n->bit)) continue;
+        log_wheel_note(ctx, n, v, &c);
+        if (n->status > st) st = n->status;
     }
     return st;
 }

@@ -16,11 +16,12 @@
 #include "fmu_model.h"
 #include "tractor.h"
 #include "tractor_values.h"
+#include "status_notes.h"
 
 /* The model's working data: POD, copied and serialized verbatim by the FMI layer. */
 typedef struct ModelState {
     TractorState tractor;
-    unsigned logged;        /* TR_* bits whose episode has been logged and not yet ended */
+    unsigned logged;        /* PHYS_* bits whose episode has been logged and not yet ended */
 } ModelState;
 
 static void inputs_from(const double *v, TractorInputs *in)
@@ -87,9 +88,9 @@ static void outputs_to(double *v, const TractorOutputs *o)
     v[VR_force_x] = o->force_x;
     v[VR_force_y] = o->force_y;
     v[VR_moment_z] = o->moment_z;
-    v[VR_status_wheelLiftOff] = (o->status & TR_WHEEL_LIFTED) ? 1.0 : 0.0;
-    v[VR_status_equalTorqueFallback] = (o->status & TR_TORQUE_FALLBACK) ? 1.0 : 0.0;
-    v[VR_status_slipSaturated] = (o->status & TR_SLIP_SATURATED) ? 1.0 : 0.0;
+    v[VR_status_wheelLiftOff] = (o->status & PHYS_WHEEL_LIFTED) ? 1.0 : 0.0;
+    v[VR_status_equalTorqueFallback] = (o->status & PHYS_FALLBACK_EITHER) ? 1.0 : 0.0;
+    v[VR_status_slipSaturated] = (o->status & PHYS_SLIP_SATURATED) ? 1.0 : 0.0;
 }
 
 static FmuStatus validate(FmuContext *ctx, const double *v)
@@ -116,49 +117,6 @@ static FmuStatus validate(FmuContext *ctx, const double *v)
     return FMU_OK;
 }
 
-/* What each status bit means to a user, and how serious it is. A condition is logged when its
- * episode starts (the bit appears) and again only after it has ended, not at every step. */
-typedef struct BitNote {
-    unsigned bit;
-    FmuStatus status;
-    const char *text;
-} BitNote;
-
-static const BitNote BIT_NOTES[] = {
-    { TR_STEER_LOCK, FMU_WARNING,
-      "|steeringWheelAngle| is beyond steering.lock: the lock angle is used" },
-    { TR_STEER_CLAMPED, FMU_WARNING, "a mean tire steer angle beyond 85 deg was clamped" },
-    { TR_FALLBACK_FRONT, FMU_WARNING,
-      "front axle: the equal-thrust rule has no slip root (a wheel is pushed hard); solved by "
-      "equal torque (docs/model.md section 5) until it has one again" },
-    { TR_FALLBACK_REAR, FMU_WARNING,
-      "rear axle: the equal-thrust rule has no slip root (a wheel is pushed hard); solved by "
-      "equal torque (docs/model.md section 5) until it has one again" },
-    { TR_NO_DIFF_ROOT, FMU_WARNING,
-      "an axle's differential has no root even by equal torque: the slip at the end of the "
-      "legal range was used" },
-    { TR_WHEEL_LIFTED, FMU_WARNING,
-      "a wheel has lifted off (normal load <= 0): its forces are zero, its partner carries the "
-      "axle load (the four loads still sum to m g)" },
-    { TR_SINKAGE_LIMIT, FMU_WARNING,
-      "a wheel's load is more than the soil carries: its sinkage is held just below its radius" },
-    { TR_SLIP_SATURATED, FMU_WARNING, "a tire slip reached the edge of its legal range" },
-    { TR_ALPHA_CLAMPED, FMU_WARNING, "a tire side slip angle beyond 85 deg was clamped" },
-    { TR_LOW_SPEED, FMU_WARNING,
-      "speed below 0.01 m/s: the side slip angle is frozen (eq. (35) is singular at V = 0)" },
-    { TR_BAD_INPUT, FMU_WARNING, "a non-finite input was replaced by 0" },
-    { TR_NOT_DRIVEN, FMU_WARNING, "nominalSpeed ~ 0: the axles do not turn, the wheels are locked" },
-    { TR_DIFF_JUMP, FMU_WARNING,
-      "an axle's left-minus-right thrust (or torque) changes sign only across a jump of the "
-      "wheel law: refused as a root (docs/vehicle_motion.md); the torque rule is used, or the "
-      "jump itself when the torque jumps too" },
-    { TR_AGAINST_ROTATION, FMU_WARNING,
-      "a wheel travels against its rotation (dragged backward, or reverse gear while rolling "
-      "forward): its forces are those of its mirror image, a locked wheel (docs/vehicle_motion.md)" },
-    { TR_BAD_PARAMS, FMU_ERROR, "the parameters are inconsistent: nothing was computed" },
-    { TR_NUMERIC, FMU_ERROR, "the step gave a non-finite state and was rejected" },
-};
-
 /* The steering lock, with the value, the limit and the unit: a value far beyond any steering
  * wheel (more than two turns) was most likely meant in degrees, so then say how to pass
  * degrees. */
@@ -177,27 +135,27 @@ static void log_steer_lock(FmuContext *ctx, const double *v, double t)
                 "%.4g rad (%.6g deg): the lock is used", t, x, x * deg, lock, lock * deg);
 }
 
+/* The status bits of one call as log messages (status_notes.h). A condition is logged when its
+ * episode starts (the bit appears) and again only after it has ended, not at every step. */
 static FmuStatus report(FmuContext *ctx, ModelState *m, unsigned status, double t,
                         const double *v)
 {
     FmuStatus worst = FMU_OK;
     size_t k;
-    for (k = 0; k < sizeof BIT_NOTES / sizeof BIT_NOTES[0]; k++) {
-        const BitNote *n = &BIT_NOTES[k];
+    for (k = 0; k < STATUS_NOTE_COUNT; k++) {
+        const StatusNote *n = &STATUS_NOTES[k];
         if (!(status & n->bit)) continue;
         /* errors are reported every time; conditions once per episode */
         if (n->status < FMU_ERROR && (m->logged & n->bit)) continue;
-        if (n->bit == TR_STEER_LOCK && v && isfinite(t))
+        if (n->bit == PHYS_STEER_LOCK && v && isfinite(t))
             log_steer_lock(ctx, v, t);
         else if (isfinite(t))
-            fmu_log(ctx, n->status, n->status >= FMU_ERROR ? "logStatusError" : "logStatusWarning",
-                    "t = %.6g s: %s", t, n->text);
+            fmu_log(ctx, n->status, status_note_category(n), "t = %.6g s: %s", t, n->text);
         else
-            fmu_log(ctx, n->status, n->status >= FMU_ERROR ? "logStatusError" : "logStatusWarning",
-                    "%s", n->text);
+            fmu_log(ctx, n->status, status_note_category(n), "%s", n->text);
         if (n->status > worst) worst = n->status;
     }
-    m->logged = status & ~(unsigned)(TR_BAD_PARAMS | TR_NUMERIC);
+    m->logged = status & ~(unsigned)(PHYS_BAD_PARAMS | PHYS_INVALID);
     return worst;
 }
 
@@ -215,7 +173,7 @@ static FmuStatus initialize(FmuContext *ctx, double *v, void *state, double t0)
     memset(m, 0, sizeof *m);
     m->logged = logged;
     status = tractor_init(&p, &in, &m->tractor, &out);
-    if (status & TR_BAD_PARAMS) return report(ctx, m, status, t0, v);
+    if (status & PHYS_BAD_PARAMS) return report(ctx, m, status, t0, v);
     outputs_to(v, &out);
     return report(ctx, m, status, t0, v);
 }
@@ -230,7 +188,7 @@ static FmuStatus update_outputs(FmuContext *ctx, double *v, void *state)
     params_from(v, &p);
     inputs_from(v, &in);
     status = tractor_outputs(&p, &in, &m->tractor, &out);
-    if (status & (TR_BAD_PARAMS | TR_NUMERIC)) return report(ctx, m, status, NAN, v);
+    if (status & (PHYS_BAD_PARAMS | PHYS_INVALID)) return report(ctx, m, status, NAN, v);
     outputs_to(v, &out);
     return FMU_OK;   /* conditions are reported by the step that meets them */
 }
@@ -309,7 +267,7 @@ static FmuStatus do_step(FmuContext *ctx, double *v, void *state, double t, doub
         return FMU_DISCARD;
     }
     status = tractor_advance(&p, &in, &m->tractor, h, p.step_size, &out);
-    if (status & (TR_BAD_PARAMS | TR_NUMERIC)) return report(ctx, m, status, t + h, v);
+    if (status & (PHYS_BAD_PARAMS | PHYS_INVALID)) return report(ctx, m, status, t + h, v);
     outputs_to(v, &out);
     if (!check_physical(ctx, v, t + h)) return FMU_ERROR;   /* the layer restores the state */
     return report(ctx, m, status, t + h, v);
