@@ -56,12 +56,11 @@ int root_brent(RootFn f, void *ctx, double a, double b, double fa, double fb,
     return root_brent_ftol(f, ctx, a, b, fa, fb, xtol, 0.0, maxit, x);
 }
 
-int root_brent_ftol(RootFn f, void *ctx, double a, double b, double fa, double fb,
-                    double xtol, double ftol, int maxit, double *x)
+/* The bracket as given: -1 when it straddles a sign change (the iteration starts), else the
+ * return code of root_brent with *x set: 0 at an end where f = 0, 1 for no sign change or a
+ * NaN / non-finite end (then the end with the smaller |f|). */
+static int brent_bracket(double a, double b, double fa, double fb, double *x)
 {
-    double c, fc, d, e;
-    int it;
-
     if (isnan(fa) || isnan(fb) || !isfinite(a) || !isfinite(b)) {
         *x = (fabs(fa) <= fabs(fb) || isnan(fb)) ? a : b;
         return 1;
@@ -72,6 +71,45 @@ int root_brent_ftol(RootFn f, void *ctx, double a, double b, double fa, double f
         *x = (fabs(fa) <= fabs(fb)) ? a : b;
         return 1;
     }
+    return -1;
+}
+
+/* One step of Brent's method from the best estimate b (a: the previous one, c: the other end
+ * of the bracket, m = (c - b) / 2): inverse quadratic interpolation (a != c) or the secant,
+ * accepted only if it falls well inside the bracket and the step is shrinking (comparisons
+ * with NaN are false: bisection); else bisection. Updates the step d and the one before, e. */
+static void brent_step(double a, double b, double c, double fa, double fb, double fc, double m,
+                       double tol1, double *d, double *e)
+{
+    if (fabs(*e) >= tol1 && fabs(fa) > fabs(fb)) {
+        double p, q, r, s = fb / fa;
+        if (a == c) {                      /* secant */
+            p = 2.0 * m * s;
+            q = 1.0 - s;
+        } else {                           /* inverse quadratic interpolation */
+            q = fa / fc;
+            r = fb / fc;
+            p = s * (2.0 * m * q * (q - r) - (b - a) * (r - 1.0));
+            q = (q - 1.0) * (r - 1.0) * (s - 1.0);
+        }
+        if (p > 0.0) q = -q; else p = -p;
+        if (2.0 * p < 3.0 * m * q - fabs(tol1 * q) && 2.0 * p < fabs(*e * q)) {
+            *e = *d;
+            *d = p / q;
+            return;
+        }
+    }
+    *d = m;
+    *e = m;
+}
+
+int root_brent_ftol(RootFn f, void *ctx, double a, double b, double fa, double fb,
+                    double xtol, double ftol, int maxit, double *x)
+{
+    double c, fc, d, e;
+    int it, code = brent_bracket(a, b, fa, fb, x);
+
+    if (code >= 0) return code;
     if (!(xtol > 0.0)) xtol = 0.0;
 
     c = a; fc = fa;
@@ -92,29 +130,7 @@ int root_brent_ftol(RootFn f, void *ctx, double a, double b, double fa, double f
             *x = b;
             return 0;
         }
-        if (fabs(e) >= tol1 && fabs(fa) > fabs(fb)) {
-            double p, q, r, s = fb / fa;
-            if (a == c) {                      /* secant */
-                p = 2.0 * m * s;
-                q = 1.0 - s;
-            } else {                           /* inverse quadratic interpolation */
-                q = fa / fc;
-                r = fb / fc;
-                p = s * (2.0 * m * q * (q - r) - (b - a) * (r - 1.0));
-                q = (q - 1.0) * (r - 1.0) * (s - 1.0);
-            }
-            if (p > 0.0) q = -q; else p = -p;
-            /* accept the interpolation only if it falls well inside the bracket and the
-             * step is shrinking (comparisons with NaN are false: bisection) */
-            if (2.0 * p < 3.0 * m * q - fabs(tol1 * q) && 2.0 * p < fabs(e * q)) {
-                e = d;
-                d = p / q;
-            } else {
-                d = m; e = m;
-            }
-        } else {
-            d = m; e = m;
-        }
+        brent_step(a, b, c, fa, fb, fc, m, tol1, &d, &e);
         a = b; fa = fb;
         if (fabs(d) > tol1) b += d;
         else b += (m > 0.0) ? tol1 : -tol1;

@@ -163,60 +163,44 @@ static void contact_set(const WheelGeom *g, const SoilParams *s, double W, doubl
     c->status = status;
 }
 
-/* The static contact of eqs. (22)-(23) (the paper's stress model). */
-static int contact_static(const WheelGeom *g, const SoilParams *s, double W, int nodes,
-                          double theta1_guess, WheelContact *c)
+/* Bracket the root of eq. (23) from the start angle lo. For a rising p(Z) there is one root; a
+ * fitted polynomial may turn down beyond its data, so take the first crossing going up in
+ * theta1: scan up (doubling) for the first residual >= 0, or, if the residual is already >= 0
+ * there, halve down for a residual < 0. Returns 0 when a residual is NaN. */
+static int sinkage_bracket(SinkageCtx *ctx, double lo, double *blo, double *bhi, double *flo_,
+                           double *fhi_)
 {
-    SinkageCtx ctx;
-    double lo, hi, flo, fhi, th1;
-    int status = PHYS_OK;
-
-    if (!c) return PHYS_INVALID;
-    c->nodes = nodes > 0 ? nodes : 0;
-    if (!geom_ok(g) || !soil_ok(s, g->b) || !isfinite(W)) {
-        contact_zero(0.0, PHYS_INVALID, c);
-        return c->status;
-    }
-    if (W <= 0.0) {
-        contact_zero(W, PHYS_WHEEL_LIFTED, c);
-        return c->status;
-    }
-
-    if (s->sinkage_model == SINKAGE_BEKKER
-        && sinkage_newton_bekker(g, s, W,
-                                 theta1_guess > 0.0 ? theta1_guess : sinkage_start(g, s, W),
-                                 &th1)) {
-        contact_set(g, s, W, th1, status, c);
-        return c->status;
-    }
-
-    ctx.s = s; ctx.r = g->r; ctx.b = g->b; ctx.W = W;
-    /* Bracket the root of eq. (23). For a rising p(Z) there is one root; a fitted polynomial
-     * may turn down beyond its data, so take the first crossing going up in theta1: from a
-     * start angle scan up (doubling) for the first residual >= 0, or, if the residual is
-     * already >= 0 there, halve down for a residual < 0. */
-    lo = sinkage_start(g, s, W);
-    flo = sinkage_residual(lo, &ctx);
-    if (isnan(flo)) {
-        contact_zero(0.0, PHYS_INVALID, c);
-        return c->status;
-    }
+    double hi, flo = sinkage_residual(lo, ctx), fhi;
+    if (isnan(flo)) return 0;
     if (flo >= 0.0) {
         hi = lo; fhi = flo;
         while (flo >= 0.0 && lo > theta1_min) {
             hi = lo; fhi = flo;
             lo *= 0.5;
-            flo = sinkage_residual(lo, &ctx);
+            flo = sinkage_residual(lo, ctx);
         }
     } else {
         hi = lo; fhi = flo;
         while (fhi < 0.0 && hi < theta1_max) {
             lo = hi; flo = fhi;
             hi = 2.0 * hi < theta1_max ? 2.0 * hi : theta1_max;
-            fhi = sinkage_residual(hi, &ctx);
+            fhi = sinkage_residual(hi, ctx);
         }
     }
-    if (isnan(flo) || isnan(fhi)) {
+    *blo = lo; *bhi = hi; *flo_ = flo; *fhi_ = fhi;
+    return !(isnan(flo) || isnan(fhi));
+}
+
+/* eq. (23) for any p(Z) law, by bracketing and Brent: the entry angle, or theta1_max with
+ * PHYS_SINKAGE_LIMIT when the soil cannot carry W before Z reaches r. */
+static int contact_bracketed(const WheelGeom *g, const SoilParams *s, double W, WheelContact *c)
+{
+    SinkageCtx ctx;
+    double lo, hi, flo, fhi, th1;
+    int status = PHYS_OK;
+
+    ctx.s = s; ctx.r = g->r; ctx.b = g->b; ctx.W = W;
+    if (!sinkage_bracket(&ctx, sinkage_start(g, s, W), &lo, &hi, &flo, &fhi)) {
         contact_zero(0.0, PHYS_INVALID, c);
         return c->status;
     }
@@ -234,6 +218,33 @@ static int contact_static(const WheelGeom *g, const SoilParams *s, double W, int
         contact_zero(0.0, PHYS_INVALID, c);   /* absurd geometry (overflow): finite zeros */
     }
     return c->status;
+}
+
+/* The static contact of eqs. (22)-(23) (the paper's stress model): the guard, a lifted wheel,
+ * Bekker's law by Newton (from the warm start theta1_guess), any other law by bracketing. */
+static int contact_static(const WheelGeom *g, const SoilParams *s, double W, int nodes,
+                          double theta1_guess, WheelContact *c)
+{
+    double th1;
+
+    if (!c) return PHYS_INVALID;
+    c->nodes = nodes > 0 ? nodes : 0;
+    if (!geom_ok(g) || !soil_ok(s, g->b) || !isfinite(W)) {
+        contact_zero(0.0, PHYS_INVALID, c);
+        return c->status;
+    }
+    if (W <= 0.0) {
+        contact_zero(W, PHYS_WHEEL_LIFTED, c);
+        return c->status;
+    }
+    if (s->sinkage_model == SINKAGE_BEKKER
+        && sinkage_newton_bekker(g, s, W,
+                                 theta1_guess > 0.0 ? theta1_guess : sinkage_start(g, s, W),
+                                 &th1)) {
+        contact_set(g, s, W, th1, PHYS_OK, c);
+        return c->status;
+    }
+    return contact_bracketed(g, s, W, c);
 }
 
 static double wong_reece_theta1(const WheelGeom *g, const SoilParams *s, const WheelContact *c,
@@ -610,13 +621,12 @@ static int contact_ok(const WheelContact *c)
         && c->theta2 <= 0.0 && c->theta2 >= -c->theta1 && isfinite(c->Z);
 }
 
-/* Kinematics of the contact at slip i (already clamped), its segments and rule. */
-/* th0_known: the transition angle when already known (the lateral pass, from the tangential
- * one), else NaN; the lateral pass needs only the segments, not sin theta0 and K'. */
-static void kinematics(const WheelGeom *g, const SoilParams *s, const WheelContact *c, double i,
-                       int nodes, double th0_known, Kinematics *k)
+/* The scalars of the contact at slip i (already clamped): eq. (6)'s q = 1 - i, the paper's
+ * construction for i < 0 (eqs. (7)-(10): theta0, K') and Wong & Reece's theta_m.
+ * tangential: the transition angle is to be computed (else k->th0 is th0_known). */
+static void kinematics_scalars(const WheelGeom *g, const SoilParams *s, const WheelContact *c,
+                               double i, int tangential, double th0_known, Kinematics *k)
 {
-    int tangential = isnan(th0_known);
     k->r = g->r;
     k->inv_K = 1.0 / s->K;
     k->tanphi = c->tan_phi;
@@ -640,43 +650,65 @@ static void kinematics(const WheelGeom *g, const SoilParams *s, const WheelConta
         if (!(k->thm > k->th2)) k->thm = k->th2;
         if (k->thm > k->th1) k->thm = k->th1;
     }
+}
 
-    /* segments between the kinks theta2 <= 0 <= theta0 <= theta1, theta_m (Wong & Reece) and,
-     * under the continuous law at i < 0, the sign changes of j_t (kinks of tau) */
-    {
-        double pts[7], extra[3], front = NAN;
-        int np = 0, ne = 0, m, e;
-        pts[np++] = k->th2;
-        pts[np++] = 0.0;
-        if (k->negative_slip) pts[np++] = k->th0;
-        pts[np++] = k->th1;
-        if (k->wong_reece) extra[ne++] = k->thm;
-        if (i < 0.0 && !k->negative_slip) {
-            ne += jt_sign_changes(k->q, k->th1, k->th2, k->sth1, extra + ne, &front);
-            /* the transition angle reported: where the shear turns from forward to backward */
-            if (tangential) k->th0 = isnan(front) ? k->th1 : front;
-        }
-        for (e = 0; e < ne; ++e) {   /* insert in order */
-            for (m = np; m > 0 && pts[m - 1] > extra[e]; --m) pts[m] = pts[m - 1];
-            pts[m] = extra[e];
-            ++np;
-        }
-        k->nseg = 0;
-        for (m = 0; m + 1 < np; ++m) {
-            Segment *sg;
-            if (!(pts[m + 1] > pts[m])) continue;   /* empty (theta2 = 0, theta0 at an end) */
-            sg = &k->seg[k->nseg++];
-            sg->lo = pts[m];
-            sg->hi = pts[m + 1];
-            sg->negative = sg->hi <= 0.0;
-            sg->region = k->negative_slip && sg->hi <= k->th0 ? REGION_REAR : REGION_FRONT;
-            sg->graded = 0;
-        }
-        if (k->wong_reece && k->nseg > 0) {   /* sigma ~ depth^n at theta1 and theta2 */
-            k->seg[k->nseg - 1].graded = 1;
-            if (k->nseg > 1) k->seg[0].graded = -1;
-        }
+/* The kinks of the integrands, in order: theta2 <= 0 <= theta0 <= theta1, theta_m (Wong &
+ * Reece) and, under the continuous law at i < 0, the sign changes of j_t (kinks of tau; the
+ * front one is the transition angle reported by the tangential pass). Returns their number. */
+static int contact_kinks(Kinematics *k, double i, int tangential, double pts[7])
+{
+    double extra[3], front = NAN;
+    int np = 0, ne = 0, m, e;
+    pts[np++] = k->th2;
+    pts[np++] = 0.0;
+    if (k->negative_slip) pts[np++] = k->th0;
+    pts[np++] = k->th1;
+    if (k->wong_reece) extra[ne++] = k->thm;
+    if (i < 0.0 && !k->negative_slip) {
+        ne += jt_sign_changes(k->q, k->th1, k->th2, k->sth1, extra + ne, &front);
+        /* the transition angle reported: where the shear turns from forward to backward */
+        if (tangential) k->th0 = isnan(front) ? k->th1 : front;
     }
+    for (e = 0; e < ne; ++e) {   /* insert in order */
+        for (m = np; m > 0 && pts[m - 1] > extra[e]; --m) pts[m] = pts[m - 1];
+        pts[m] = extra[e];
+        ++np;
+    }
+    return np;
+}
+
+/* The segments between successive kinks (empty ones skipped: theta2 = 0, theta0 at an end),
+ * with their region (eqs. (7)-(10)) and, under Wong & Reece, the graded end segments. */
+static void contact_segments(Kinematics *k, const double *pts, int np)
+{
+    int m;
+    k->nseg = 0;
+    for (m = 0; m + 1 < np; ++m) {
+        Segment *sg;
+        if (!(pts[m + 1] > pts[m])) continue;
+        sg = &k->seg[k->nseg++];
+        sg->lo = pts[m];
+        sg->hi = pts[m + 1];
+        sg->negative = sg->hi <= 0.0;
+        sg->region = k->negative_slip && sg->hi <= k->th0 ? REGION_REAR : REGION_FRONT;
+        sg->graded = 0;
+    }
+    if (k->wong_reece && k->nseg > 0) {   /* sigma ~ depth^n at theta1 and theta2 */
+        k->seg[k->nseg - 1].graded = 1;
+        if (k->nseg > 1) k->seg[0].graded = -1;
+    }
+}
+
+/* Kinematics of the contact at slip i (already clamped), its segments and rule.
+ * th0_known: the transition angle when already known (the lateral pass, from the tangential
+ * one), else NaN; the lateral pass needs only the segments, not sin theta0 and K'. */
+static void kinematics(const WheelGeom *g, const SoilParams *s, const WheelContact *c, double i,
+                       int nodes, double th0_known, Kinematics *k)
+{
+    double pts[7];
+    int tangential = isnan(th0_known);
+    kinematics_scalars(g, s, c, i, tangential, th0_known, k);
+    contact_segments(k, pts, contact_kinks(k, i, tangential, pts));
     if (nodes <= 0) nodes = c->nodes;
     k->rule = gauss_legendre(nodes > 0 ? nodes : WS_DEFAULT_NODES);
 }
@@ -791,6 +823,55 @@ static int contact_at_slip(const WheelGeom *g, const SoilParams *s, const WheelC
     return status;
 }
 
+/* The guard of the tangential pass: a contact with no load or no valid result, an unusable
+ * geometry, soil (soil.h, the O(1) rule) or contact, a non-finite slip. Returns 1 with *t
+ * filled (zero forces) when there is nothing to integrate. */
+static int tangential_refused(const WheelGeom *g, const SoilParams *s, const WheelContact *c,
+                              double i, WheelTangential *t)
+{
+    if (!c) { tangential_zero(i, PHYS_INVALID, t); return 1; }
+    if (c->status & (PHYS_WHEEL_LIFTED | PHYS_INVALID)) {
+        tangential_zero(i, c->status, t);
+        t->Z = c->Z; t->theta1 = c->theta1; t->theta2 = c->theta2;
+        return 1;
+    }
+    if (!geom_ok(g) || !soil_ok(s, g->b) || !contact_ok(c) || !isfinite(i)) {
+        tangential_zero(i, c->status | PHYS_INVALID, t);
+        return 1;
+    }
+    return 0;
+}
+
+/* The forces of the tangential pass from the sums S over the contact cs at slip i, for the
+ * load W. */
+static void tangential_forces(const WheelGeom *g, const SoilParams *s, double W,
+                              const WheelContact *cs, const Kinematics *k, const Sums *S,
+                              WheelTangential *t)
+{
+    /* eqs. (15)-(16): W = r b [int sigma cos + int tau sin] = a A + B */
+    double rb = g->r * g->b;
+    double A = rb * (S->Pcos + S->tsin_a);
+    double B = rb * s->c * S->tsin_c;
+    double a = (W - B) / A;
+
+    t->Z = cs->Z;
+    t->theta1 = cs->theta1;
+    t->theta2 = cs->theta2;
+    t->theta0 = k->th0;
+    t->a = a;
+    t->W = a * A + B;
+    /* eqs. (17)-(18): H = r b [int tau_front cos - int_{theta2}^{0} sigma sin] (tau_front: the
+     * whole contact's tau but under the paper's law at i < 0) */
+    t->H = rb * (s->c * S->tcos_c[REGION_FRONT] + a * S->tcos_a[REGION_FRONT]
+                 - a * S->Psin_neg);
+    /* eqs. (19)-(20): R = -r b [int_0^{theta1} sigma sin - int_{theta2}^{theta0} tau2 cos] */
+    t->R = -rb * (a * S->Psin_pos
+                  - (s->c * S->tcos_c[REGION_REAR] + a * S->tcos_a[REGION_REAR]));
+    /* torque T = r^2 b int tau */
+    t->T = g->r * rb * (s->c * S->t_c + a * S->t_a);
+    t->nodes = k->rule.n;
+}
+
 int wheel_tangential(const WheelGeom *g, const SoilParams *s, const WheelContact *c, double i,
                      const WheelNumerics *num, WheelTangential *t)
 {
@@ -798,49 +879,19 @@ int wheel_tangential(const WheelGeom *g, const SoilParams *s, const WheelContact
     Kinematics k;
     Sums S;
     WheelContact cs;
-    double A, B, a, rb;
     int status;
 
     if (!t) return PHYS_INVALID;
-    if (!c) { tangential_zero(i, PHYS_INVALID, t); return t->status; }
+    if (tangential_refused(g, s, c, i, t)) return t->status;
     status = c->status;
-    if (status & (PHYS_WHEEL_LIFTED | PHYS_INVALID)) {
-        tangential_zero(i, status, t);
-        t->Z = c->Z; t->theta1 = c->theta1; t->theta2 = c->theta2;
-        return status;
-    }
-    if (!geom_ok(g) || !soil_ok(s, g->b) || !contact_ok(c) || !isfinite(i)) {
-        tangential_zero(i, status | PHYS_INVALID, t);
-        return t->status;
-    }
     if (i > WS_SLIP_MAX) { i = WS_SLIP_MAX; status |= PHYS_SLIP_SATURATED; }
     if (i < WS_SLIP_MIN) { i = WS_SLIP_MIN; status |= PHYS_SLIP_SATURATED; }
 
     status |= contact_at_slip(g, s, c, i, nodes, &cs);
     if (status & PHYS_INVALID) { tangential_zero(i, status, t); return t->status; }
     tangential_sums(g, s, &cs, i, nodes, &k, &S);
-
-    /* eqs. (15)-(16): W = r b [int sigma cos + int tau sin] = a A + B */
-    rb = g->r * g->b;
-    A = rb * (S.Pcos + S.tsin_a);
-    B = rb * s->c * S.tsin_c;
-    a = (c->W - B) / A;
-
+    tangential_forces(g, s, c->W, &cs, &k, &S, t);
     t->i = i;
-    t->Z = cs.Z;
-    t->theta1 = cs.theta1;
-    t->theta2 = cs.theta2;
-    t->theta0 = k.th0;
-    t->a = a;
-    t->W = a * A + B;
-    /* eqs. (17)-(18): H = r b [int tau_front cos - int_{theta2}^{0} sigma sin] (tau_front: the
-     * whole contact's tau but under the paper's law at i < 0) */
-    t->H = rb * (s->c * S.tcos_c[REGION_FRONT] + a * S.tcos_a[REGION_FRONT] - a * S.Psin_neg);
-    /* eqs. (19)-(20): R = -r b [int_0^{theta1} sigma sin - int_{theta2}^{theta0} tau2 cos] */
-    t->R = -rb * (a * S.Psin_pos - (s->c * S.tcos_c[REGION_REAR] + a * S.tcos_a[REGION_REAR]));
-    /* torque T = r^2 b int tau */
-    t->T = g->r * rb * (s->c * S.t_c + a * S.t_a);
-    t->nodes = k.rule.n;
     t->status = status;
     if (!(isfinite(t->a) && isfinite(t->W) && isfinite(t->H) && isfinite(t->R)
           && isfinite(t->T))) {
