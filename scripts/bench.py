@@ -316,7 +316,7 @@ def main(argv=None) -> int:
     names = {"wheel_contact": "wheel_contact (sinkage, cold)",
              "wheel_contact_warm": "wheel_contact (warm start)",
              "wheel_forces": "wheel_forces (all forces)",
-             "wheel_thrust": "wheel_thrust (H only)",
+             "wheel_thrust": "wheel_tangential (H, R, T)",
              "solve_cold": "slip solve, cold",
              "solve_warm_slip": "slip solve, warm (last slip only)",
              "solve_warm": "slip solve, warm (slip + slope)",

@@ -1,7 +1,7 @@
 /* Benchmark of the tractor physics: microseconds per tractor_step and the real-time factor
  * (simulated seconds per wall-clock second) on the reference turn (4WS, steering wheel
  * -250 deg, 1.0 m/s, 10 s), at h = 0.01 s and 0.001 s, for the paper and the consistent
- * scheme, plus the wheel_thrust/wheel_torque calls the differential solves spend per step.
+ * scheme, plus the wheel_tangential calls the differential solves spend per step.
  *
  *   gcc -std=c99 -O2 -Isources/physics fmu_test/c/bench_tractor.c \
  *       sources/physics/[a-z]*.c -lm -o bench_tractor && ./bench_tractor

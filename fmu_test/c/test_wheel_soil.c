@@ -412,7 +412,7 @@ static void test_physics(void)
                Hm, H0);
         check(H0 > Hm, "H jumps up at i = 0 (i >= 0 formula above the i < 0 one)", H0, Hm);
     }
-    /* wheel_thrust and wheel_torque (the differential's fast paths) against the independent
+    /* wheel_tangential's H and T (the differential's fast path) against the independent
      * Simpson integration with its own a and theta0 (not against wheel_forces, which shares
      * their code); 1e-5 relative with a 1e-3 N floor, as the full-force check of section 2 */
     worst = 0.0;
@@ -422,7 +422,7 @@ static void test_physics(void)
         worst = fmax(worst, rel_dev(tangential_at(&g, &s, &c, k / 100.0).H, x.H, 1e-3));
         worst = fmax(worst, rel_dev(tangential_at(&g, &s, &c, k / 100.0).T, x.T, 1e-3));
     }
-    check(worst < 1e-5, "wheel_thrust / wheel_torque vs the independent H / T (Simpson)", worst,
+    check(worst < 1e-5, "wheel_tangential H / T vs the independent H / T (Simpson)", worst,
           0.0);
 
     /* R <= 0, S opposes alpha, S = 0 at alpha = 0, theta0 = theta1 for i >= 0 */

@@ -62,10 +62,10 @@ static inline const char *soil_check_params(const SoilParams *s, double b)
     int k;
     if (!s) return "no soil parameters";
     if (!(isfinite(s->c) && s->c >= 0.0)) return "soil.cohesion must be >= 0";
-    if (!(isfinite(s->phi) && s->phi > 0.0 && s->phi < 0.5 * 3.14159265358979323846))
+    if (!(s->phi > 0.0 && s->phi < 0.5 * 3.14159265358979323846))   /* false for NaN, Inf */
         return "soil.frictionAngle must lie in (0, 90 deg)";
     if (!(isfinite(s->K) && s->K > 0.0)) return "soil.shearModulus must be > 0";
-    if (!(isfinite(s->aw) && s->aw >= 0.5 && s->aw <= 1.0))
+    if (!(s->aw >= 0.5 && s->aw <= 1.0))
         return "soil.rutRecovery must lie in [0.5, 1] (the exit angle must not be positive)";
     if (s->slip_law != SLIP_LAW_CONTINUOUS && s->slip_law != SLIP_LAW_PAPER)
         return "wheel.slipLaw must be continuous (1) or paper (2)";
@@ -73,8 +73,7 @@ static inline const char *soil_check_params(const SoilParams *s, double b)
         return "wheel.stressModel must be paper (1) or wongReece (2)";
     if (s->slip_sinkage != SLIP_SINKAGE_NONE && s->slip_sinkage != SLIP_SINKAGE_LYASKO)
         return "wheel.slipSinkage must be none (1) or lyasko (2)";
-    if (!(isfinite(s->c1) && s->c1 >= 0.0 && isfinite(s->c2) && s->c2 >= 0.0
-          && s->c1 + s->c2 < 1.0))
+    if (!(s->c1 >= 0.0 && s->c2 >= 0.0 && s->c1 + s->c2 < 1.0))   /* false for NaN, Inf */
         return "wheel.maxStressC1 and wheel.maxStressC2 [1] must be >= 0 with "
                "wheel.maxStressC1 + wheel.maxStressC2 < 1 (theta_m below theta1 up to slip 1)";
     if (s->sinkage_model == SINKAGE_BEKKER) {

@@ -141,12 +141,11 @@ static int sinkage_newton_bekker(const WheelGeom *g, const SoilParams *s, double
 
 static void contact_zero(double W, int status, WheelContact *c)
 {
+    int nodes = c->nodes;
+    static const WheelContact zero;   /* every field 0 */
+    *c = zero;
     c->W = isfinite(W) ? W : 0.0;
-    c->Z = 0.0;
-    c->theta1 = 0.0;
-    c->theta2 = 0.0;
-    c->sin_theta1 = 0.0;
-    c->tan_phi = 0.0;
+    c->nodes = nodes;
     c->status = status;
 }
 
@@ -585,33 +584,16 @@ static void integrate_lateral(const Kinematics *k, const Segment *seg, double ta
 
 static void forces_zero(int status, WheelForces *f)
 {
-    f->Z = 0.0;
-    f->theta1 = 0.0;
-    f->theta2 = 0.0;
-    f->theta0 = 0.0;
-    f->a = 0.0;
-    f->W = 0.0;
-    f->H = 0.0;
-    f->R = 0.0;
-    f->F = 0.0;
-    f->S = 0.0;
-    f->T = 0.0;
+    static const WheelForces zero;   /* every field 0 */
+    *f = zero;
     f->status = status;
 }
 
 static void tangential_zero(double i, int status, WheelTangential *t)
 {
+    static const WheelTangential zero;   /* every field 0 */
+    *t = zero;
     t->i = isfinite(i) ? i : 0.0;
-    t->Z = 0.0;
-    t->theta1 = 0.0;
-    t->theta2 = 0.0;
-    t->theta0 = 0.0;
-    t->a = 0.0;
-    t->W = 0.0;
-    t->H = 0.0;
-    t->R = 0.0;
-    t->T = 0.0;
-    t->nodes = 0;
     t->status = status;
 }
 
@@ -679,9 +661,10 @@ static int contact_kinks(Kinematics *k, double i, int tangential, double pts[7])
 
 /* The segments between successive kinks (empty ones skipped: theta2 = 0, theta0 at an end),
  * with their region (eqs. (7)-(10)) and, under Wong & Reece, the graded end segments. */
-static void contact_segments(Kinematics *k, const double *pts, int np)
+static void contact_segments(Kinematics *k, double i, int tangential)
 {
-    int m;
+    double pts[7];
+    int m, np = contact_kinks(k, i, tangential, pts);
     k->nseg = 0;
     for (m = 0; m + 1 < np; ++m) {
         Segment *sg;
@@ -705,10 +688,9 @@ static void contact_segments(Kinematics *k, const double *pts, int np)
 static void kinematics(const WheelGeom *g, const SoilParams *s, const WheelContact *c, double i,
                        int nodes, double th0_known, Kinematics *k)
 {
-    double pts[7];
     int tangential = isnan(th0_known);
     kinematics_scalars(g, s, c, i, tangential, th0_known, k);
-    contact_segments(k, pts, contact_kinks(k, i, tangential, pts));
+    contact_segments(k, i, tangential);
     if (nodes <= 0) nodes = c->nodes;
     k->rule = gauss_legendre(nodes > 0 ? nodes : WS_DEFAULT_NODES);
 }
