@@ -3,8 +3,8 @@
  * functions), and a caller ORs them together unchanged: the tractor's status of one call is the
  * OR of its own bits and those of the modules it called. The FMU model files turn the bits into
  * log messages with one table (sources/models/common/status_notes.h).
- * Plain C, no FMI types. The values are those of the tractor's status since issue 1 (a
- * serialized FMU state keeps its meaning).
+ * Plain C, no FMI types. The values are those of the former tractor bits TR_* (the status
+ * fields of a serialized FMU state keep their meaning).
  */
 #ifndef STATUS_H
 #define STATUS_H
