@@ -25,6 +25,7 @@
 #include "numerics.h"
 
 #include <math.h>
+#include <stddef.h>
 
 /* Default Gauss-Legendre nodes per segment: chosen from fmu_test/c/test_wheel_soil.c
  * (agreement with 64 nodes to 1e-4) and fmu_test/c/bench_wheel_soil.c (cost). */
@@ -33,7 +34,7 @@
 #define WS_PI 3.14159265358979323846
 
 /* Largest entry angle the sinkage solve allows: theta1 = 88 deg, Z = r (1 - cos 88 deg)
- * = 0.965 r. A heavier load than the soil can carry there sets WS_SINKAGE_LIMIT. */
+ * = 0.965 r. A heavier load than the soil can carry there sets PHYS_SINKAGE_LIMIT. */
 static const double theta1_max = 88.0 * WS_PI / 180.0;
 /* Where the bracketing of the sinkage root starts (about 0.9 deg). */
 static const double theta1_start = 1.0 / 64.0;
@@ -51,30 +52,11 @@ static int geom_ok(const WheelGeom *g)
     return g && finite_positive(g->r) && finite_positive(g->b);
 }
 
-/* c >= 0, phi in (0, 90 deg), K > 0, a_w in [0.5, 1], the chosen p(Z) law with finite
- * coefficients, known wheel.* choices. */
-static int soil_ok(const SoilParams *s)
+/* The per-call soil guard: the O(1) part of the one soil-validity rule (soil.h,
+ * soil_check_params); the sampled part is the FMUs' validation, once per parameter set. */
+static int soil_ok(const SoilParams *s, double b)
 {
-    int k;
-    if (!s) return 0;
-    if (!(isfinite(s->c) && s->c >= 0.0)) return 0;
-    if (!(s->phi > 0.0 && s->phi < 0.5 * WS_PI)) return 0;
-    if (!finite_positive(s->K)) return 0;
-    if (!(s->aw >= 0.5 && s->aw <= 1.0)) return 0;
-    if (s->slip_law != SLIP_LAW_CONTINUOUS && s->slip_law != SLIP_LAW_PAPER) return 0;
-    if (s->stress_model != STRESS_PAPER && s->stress_model != STRESS_WONG_REECE) return 0;
-    if (s->slip_sinkage != SLIP_SINKAGE_NONE && s->slip_sinkage != SLIP_SINKAGE_LYASKO) return 0;
-    if (s->stress_model == STRESS_WONG_REECE
-        && !(s->c1 >= 0.0 && s->c2 >= 0.0 && s->c1 + s->c2 < 1.0)) return 0;
-    if (s->sinkage_model == SINKAGE_BEKKER) {
-        return isfinite(s->kc) && isfinite(s->kphi) && isfinite(s->n);
-    }
-    if (s->sinkage_model == SINKAGE_POLYNOMIAL) {
-        for (k = 0; k < 7; ++k)
-            if (!isfinite(s->poly[k])) return 0;
-        return 1;
-    }
-    return 0;
+    return soil_check_params(s, b) == NULL;
 }
 
 /* ------------------------------------------------------------------------------------ */
@@ -159,12 +141,11 @@ static int sinkage_newton_bekker(const WheelGeom *g, const SoilParams *s, double
 
 static void contact_zero(double W, int status, WheelContact *c)
 {
+    int nodes = c->nodes;
+    static const WheelContact zero;   /* every field 0 */
+    *c = zero;
     c->W = isfinite(W) ? W : 0.0;
-    c->Z = 0.0;
-    c->theta1 = 0.0;
-    c->theta2 = 0.0;
-    c->sin_theta1 = 0.0;
-    c->tan_phi = 0.0;
+    c->nodes = nodes;
     c->status = status;
 }
 
@@ -181,72 +162,51 @@ static void contact_set(const WheelGeom *g, const SoilParams *s, double W, doubl
     c->status = status;
 }
 
-int wheel_contact(const WheelGeom *g, const SoilParams *s, double W, WheelContact *c)
+/* Bracket the root of eq. (23) from the start angle lo. For a rising p(Z) there is one root; a
+ * fitted polynomial may turn down beyond its data, so take the first crossing going up in
+ * theta1: scan up (doubling) for the first residual >= 0, or, if the residual is already >= 0
+ * there, halve down for a residual < 0. Returns 0 when a residual is NaN. */
+static int sinkage_bracket(SinkageCtx *ctx, double lo, double *blo, double *bhi, double *flo_,
+                           double *fhi_)
 {
-    return wheel_contact_n(g, s, W, 0, NAN, c);
-}
-
-/* The static contact of eqs. (22)-(23) (the paper's stress model). */
-static int contact_static(const WheelGeom *g, const SoilParams *s, double W, int nodes,
-                          double theta1_guess, WheelContact *c)
-{
-    SinkageCtx ctx;
-    double lo, hi, flo, fhi, th1;
-    int status = WS_OK;
-
-    if (!c) return WS_BAD_INPUT;
-    c->nodes = nodes > 0 ? nodes : 0;
-    if (!geom_ok(g) || !soil_ok(s) || !isfinite(W)) {
-        contact_zero(0.0, WS_BAD_INPUT, c);
-        return c->status;
-    }
-    if (W <= 0.0) {
-        contact_zero(W, WS_LIFTED_OFF, c);
-        return c->status;
-    }
-
-    if (s->sinkage_model == SINKAGE_BEKKER
-        && sinkage_newton_bekker(g, s, W,
-                                 theta1_guess > 0.0 ? theta1_guess : sinkage_start(g, s, W),
-                                 &th1)) {
-        contact_set(g, s, W, th1, status, c);
-        return c->status;
-    }
-
-    ctx.s = s; ctx.r = g->r; ctx.b = g->b; ctx.W = W;
-    /* Bracket the root of eq. (23). For a rising p(Z) there is one root; a fitted polynomial
-     * may turn down beyond its data, so take the first crossing going up in theta1: from a
-     * start angle scan up (doubling) for the first residual >= 0, or, if the residual is
-     * already >= 0 there, halve down for a residual < 0. */
-    lo = sinkage_start(g, s, W);
-    flo = sinkage_residual(lo, &ctx);
-    if (isnan(flo)) {
-        contact_zero(0.0, WS_BAD_INPUT, c);
-        return c->status;
-    }
+    double hi, flo = sinkage_residual(lo, ctx), fhi;
+    if (isnan(flo)) return 0;
     if (flo >= 0.0) {
         hi = lo; fhi = flo;
         while (flo >= 0.0 && lo > theta1_min) {
             hi = lo; fhi = flo;
             lo *= 0.5;
-            flo = sinkage_residual(lo, &ctx);
+            flo = sinkage_residual(lo, ctx);
         }
     } else {
         hi = lo; fhi = flo;
         while (fhi < 0.0 && hi < theta1_max) {
             lo = hi; flo = fhi;
             hi = 2.0 * hi < theta1_max ? 2.0 * hi : theta1_max;
-            fhi = sinkage_residual(hi, &ctx);
+            fhi = sinkage_residual(hi, ctx);
         }
     }
-    if (isnan(flo) || isnan(fhi)) {
-        contact_zero(0.0, WS_BAD_INPUT, c);
+    *blo = lo; *bhi = hi; *flo_ = flo; *fhi_ = fhi;
+    return !(isnan(flo) || isnan(fhi));
+}
+
+/* eq. (23) for any p(Z) law, by bracketing and Brent: the entry angle, or theta1_max with
+ * PHYS_SINKAGE_LIMIT when the soil cannot carry W before Z reaches r. */
+static int contact_bracketed(const WheelGeom *g, const SoilParams *s, double W, WheelContact *c)
+{
+    SinkageCtx ctx;
+    double lo, hi, flo, fhi, th1;
+    int status = PHYS_OK;
+
+    ctx.s = s; ctx.r = g->r; ctx.b = g->b; ctx.W = W;
+    if (!sinkage_bracket(&ctx, sinkage_start(g, s, W), &lo, &hi, &flo, &fhi)) {
+        contact_zero(0.0, PHYS_INVALID, c);
         return c->status;
     }
     if (fhi < 0.0) {
         /* the soil cannot carry W before Z reaches r: hold theta1 at its limit */
         th1 = theta1_max;
-        status |= WS_SINKAGE_LIMIT;
+        status |= PHYS_SINKAGE_LIMIT;
     } else if (flo >= 0.0) {
         th1 = lo;   /* a load below what theta1_min resolves */
     } else {
@@ -254,26 +214,54 @@ static int contact_static(const WheelGeom *g, const SoilParams *s, double W, int
     }
     contact_set(g, s, W, th1, status, c);
     if (!(isfinite(c->Z) && isfinite(c->theta1) && c->theta1 > 0.0)) {
-        contact_zero(0.0, WS_BAD_INPUT, c);   /* absurd geometry (overflow): finite zeros */
+        contact_zero(0.0, PHYS_INVALID, c);   /* absurd geometry (overflow): finite zeros */
     }
     return c->status;
+}
+
+/* The static contact of eqs. (22)-(23) (the paper's stress model): the guard, a lifted wheel,
+ * Bekker's law by Newton (from the warm start theta1_guess), any other law by bracketing. */
+static int contact_static(const WheelGeom *g, const SoilParams *s, double W, int nodes,
+                          double theta1_guess, WheelContact *c)
+{
+    double th1;
+
+    if (!c) return PHYS_INVALID;
+    c->nodes = nodes > 0 ? nodes : 0;
+    if (!geom_ok(g) || !soil_ok(s, g->b) || !isfinite(W)) {
+        contact_zero(0.0, PHYS_INVALID, c);
+        return c->status;
+    }
+    if (W <= 0.0) {
+        contact_zero(W, PHYS_WHEEL_LIFTED, c);
+        return c->status;
+    }
+    if (s->sinkage_model == SINKAGE_BEKKER
+        && sinkage_newton_bekker(g, s, W,
+                                 theta1_guess > 0.0 ? theta1_guess : sinkage_start(g, s, W),
+                                 &th1)) {
+        contact_set(g, s, W, th1, PHYS_OK, c);
+        return c->status;
+    }
+    return contact_bracketed(g, s, W, c);
 }
 
 static double wong_reece_theta1(const WheelGeom *g, const SoilParams *s, const WheelContact *c,
                                 double i, int nodes, double th, int *status);
 
-int wheel_contact_n(const WheelGeom *g, const SoilParams *s, double W, int nodes,
-                    double theta1_guess, WheelContact *c)
+int wheel_contact(const WheelGeom *g, const SoilParams *s, double W, const WheelNumerics *num,
+                  WheelContact *c)
 {
-    int status = contact_static(g, s, W, nodes, theta1_guess, c);
-    if (status & (WS_LIFTED_OFF | WS_BAD_INPUT) || s->stress_model != STRESS_WONG_REECE)
+    int nodes = num ? num->nodes : 0;
+    int status = contact_static(g, s, W, nodes, num ? num->theta1_guess : NAN, c);
+    if (status & (PHYS_WHEEL_LIFTED | PHYS_INVALID) || s->stress_model != STRESS_WONG_REECE)
         return status;
     /* Wong & Reece 1967: the sinkage from vertical equilibrium at zero slip, from the static
      * entry angle of eq. (23) (a lower bound: the average pressure there is the law's at Z) */
-    status &= ~WS_SINKAGE_LIMIT;
+    status &= ~PHYS_SINKAGE_LIMIT;
     {
         double th1 = wong_reece_theta1(g, s, c, 0.0, nodes, c->theta1, &status);
-        if (status & WS_BAD_INPUT) {
+        if (status & PHYS_INVALID) {
             contact_zero(0.0, status, c);
             return status;
         }
@@ -596,33 +584,16 @@ static void integrate_lateral(const Kinematics *k, const Segment *seg, double ta
 
 static void forces_zero(int status, WheelForces *f)
 {
-    f->Z = 0.0;
-    f->theta1 = 0.0;
-    f->theta2 = 0.0;
-    f->theta0 = 0.0;
-    f->a = 0.0;
-    f->W = 0.0;
-    f->H = 0.0;
-    f->R = 0.0;
-    f->F = 0.0;
-    f->S = 0.0;
-    f->T = 0.0;
+    static const WheelForces zero;   /* every field 0 */
+    *f = zero;
     f->status = status;
 }
 
 static void tangential_zero(double i, int status, WheelTangential *t)
 {
+    static const WheelTangential zero;   /* every field 0 */
+    *t = zero;
     t->i = isfinite(i) ? i : 0.0;
-    t->Z = 0.0;
-    t->theta1 = 0.0;
-    t->theta2 = 0.0;
-    t->theta0 = 0.0;
-    t->a = 0.0;
-    t->W = 0.0;
-    t->H = 0.0;
-    t->R = 0.0;
-    t->T = 0.0;
-    t->nodes = 0;
     t->status = status;
 }
 
@@ -632,13 +603,12 @@ static int contact_ok(const WheelContact *c)
         && c->theta2 <= 0.0 && c->theta2 >= -c->theta1 && isfinite(c->Z);
 }
 
-/* Kinematics of the contact at slip i (already clamped), its segments and rule. */
-/* th0_known: the transition angle when already known (the lateral pass, from the tangential
- * one), else NaN; the lateral pass needs only the segments, not sin theta0 and K'. */
-static void kinematics(const WheelGeom *g, const SoilParams *s, const WheelContact *c, double i,
-                       int nodes, double th0_known, Kinematics *k)
+/* The scalars of the contact at slip i (already clamped): eq. (6)'s q = 1 - i, the paper's
+ * construction for i < 0 (eqs. (7)-(10): theta0, K') and Wong & Reece's theta_m.
+ * tangential: the transition angle is to be computed (else k->th0 is th0_known). */
+static void kinematics_scalars(const WheelGeom *g, const SoilParams *s, const WheelContact *c,
+                               double i, int tangential, double th0_known, Kinematics *k)
 {
-    int tangential = isnan(th0_known);
     k->r = g->r;
     k->inv_K = 1.0 / s->K;
     k->tanphi = c->tan_phi;
@@ -662,43 +632,65 @@ static void kinematics(const WheelGeom *g, const SoilParams *s, const WheelConta
         if (!(k->thm > k->th2)) k->thm = k->th2;
         if (k->thm > k->th1) k->thm = k->th1;
     }
+}
 
-    /* segments between the kinks theta2 <= 0 <= theta0 <= theta1, theta_m (Wong & Reece) and,
-     * under the continuous law at i < 0, the sign changes of j_t (kinks of tau) */
-    {
-        double pts[7], extra[3], front = NAN;
-        int np = 0, ne = 0, m, e;
-        pts[np++] = k->th2;
-        pts[np++] = 0.0;
-        if (k->negative_slip) pts[np++] = k->th0;
-        pts[np++] = k->th1;
-        if (k->wong_reece) extra[ne++] = k->thm;
-        if (i < 0.0 && !k->negative_slip) {
-            ne += jt_sign_changes(k->q, k->th1, k->th2, k->sth1, extra + ne, &front);
-            /* the transition angle reported: where the shear turns from forward to backward */
-            if (tangential) k->th0 = isnan(front) ? k->th1 : front;
-        }
-        for (e = 0; e < ne; ++e) {   /* insert in order */
-            for (m = np; m > 0 && pts[m - 1] > extra[e]; --m) pts[m] = pts[m - 1];
-            pts[m] = extra[e];
-            ++np;
-        }
-        k->nseg = 0;
-        for (m = 0; m + 1 < np; ++m) {
-            Segment *sg;
-            if (!(pts[m + 1] > pts[m])) continue;   /* empty (theta2 = 0, theta0 at an end) */
-            sg = &k->seg[k->nseg++];
-            sg->lo = pts[m];
-            sg->hi = pts[m + 1];
-            sg->negative = sg->hi <= 0.0;
-            sg->region = k->negative_slip && sg->hi <= k->th0 ? REGION_REAR : REGION_FRONT;
-            sg->graded = 0;
-        }
-        if (k->wong_reece && k->nseg > 0) {   /* sigma ~ depth^n at theta1 and theta2 */
-            k->seg[k->nseg - 1].graded = 1;
-            if (k->nseg > 1) k->seg[0].graded = -1;
-        }
+/* The kinks of the integrands, in order: theta2 <= 0 <= theta0 <= theta1, theta_m (Wong &
+ * Reece) and, under the continuous law at i < 0, the sign changes of j_t (kinks of tau; the
+ * front one is the transition angle reported by the tangential pass). Returns their number. */
+static int contact_kinks(Kinematics *k, double i, int tangential, double pts[7])
+{
+    double extra[3], front = NAN;
+    int np = 0, ne = 0, m, e;
+    pts[np++] = k->th2;
+    pts[np++] = 0.0;
+    if (k->negative_slip) pts[np++] = k->th0;
+    pts[np++] = k->th1;
+    if (k->wong_reece) extra[ne++] = k->thm;
+    if (i < 0.0 && !k->negative_slip) {
+        ne += jt_sign_changes(k->q, k->th1, k->th2, k->sth1, extra + ne, &front);
+        /* the transition angle reported: where the shear turns from forward to backward */
+        if (tangential) k->th0 = isnan(front) ? k->th1 : front;
     }
+    for (e = 0; e < ne; ++e) {   /* insert in order */
+        for (m = np; m > 0 && pts[m - 1] > extra[e]; --m) pts[m] = pts[m - 1];
+        pts[m] = extra[e];
+        ++np;
+    }
+    return np;
+}
+
+/* The segments between successive kinks (empty ones skipped: theta2 = 0, theta0 at an end),
+ * with their region (eqs. (7)-(10)) and, under Wong & Reece, the graded end segments. */
+static void contact_segments(Kinematics *k, double i, int tangential)
+{
+    double pts[7];
+    int m, np = contact_kinks(k, i, tangential, pts);
+    k->nseg = 0;
+    for (m = 0; m + 1 < np; ++m) {
+        Segment *sg;
+        if (!(pts[m + 1] > pts[m])) continue;
+        sg = &k->seg[k->nseg++];
+        sg->lo = pts[m];
+        sg->hi = pts[m + 1];
+        sg->negative = sg->hi <= 0.0;
+        sg->region = k->negative_slip && sg->hi <= k->th0 ? REGION_REAR : REGION_FRONT;
+        sg->graded = 0;
+    }
+    if (k->wong_reece && k->nseg > 0) {   /* sigma ~ depth^n at theta1 and theta2 */
+        k->seg[k->nseg - 1].graded = 1;
+        if (k->nseg > 1) k->seg[0].graded = -1;
+    }
+}
+
+/* Kinematics of the contact at slip i (already clamped), its segments and rule.
+ * th0_known: the transition angle when already known (the lateral pass, from the tangential
+ * one), else NaN; the lateral pass needs only the segments, not sin theta0 and K'. */
+static void kinematics(const WheelGeom *g, const SoilParams *s, const WheelContact *c, double i,
+                       int nodes, double th0_known, Kinematics *k)
+{
+    int tangential = isnan(th0_known);
+    kinematics_scalars(g, s, c, i, tangential, th0_known, k);
+    contact_segments(k, i, tangential);
     if (nodes <= 0) nodes = c->nodes;
     k->rule = gauss_legendre(nodes > 0 ? nodes : WS_DEFAULT_NODES);
 }
@@ -750,7 +742,7 @@ static double equilibrium_residual(double th1, void *vctx)
 
 /* The entry angle of Wong & Reece's vertical equilibrium at slip i, from the guess th (a
  * previous solution): bracket by factors of 1.25, then Brent to 1e-12 theta1. Sets
- * WS_SINKAGE_LIMIT (and returns theta1_max) when the soil cannot carry W before theta1_max. */
+ * PHYS_SINKAGE_LIMIT (and returns theta1_max) when the soil cannot carry W before theta1_max. */
 static double wong_reece_theta1(const WheelGeom *g, const SoilParams *s, const WheelContact *c,
                                 double i, int nodes, double th, int *status)
 {
@@ -761,9 +753,9 @@ static double wong_reece_theta1(const WheelGeom *g, const SoilParams *s, const W
     if (!(th > theta1_min) || !(th < theta1_max)) th = theta1_start;
     lo = hi = th;
     flo = fhi = equilibrium_residual(th, &x);
-    if (isnan(flo)) { *status |= WS_BAD_INPUT; return th; }
+    if (isnan(flo)) { *status |= PHYS_INVALID; return th; }
     for (it = 0; fhi < 0.0 && it < 200; ++it) {   /* too shallow: go deeper */
-        if (hi >= theta1_max) { *status |= WS_SINKAGE_LIMIT; return theta1_max; }
+        if (hi >= theta1_max) { *status |= PHYS_SINKAGE_LIMIT; return theta1_max; }
         lo = hi; flo = fhi;
         hi = 1.25 * hi < theta1_max ? 1.25 * hi : theta1_max;
         fhi = equilibrium_residual(hi, &x);
@@ -774,7 +766,7 @@ static double wong_reece_theta1(const WheelGeom *g, const SoilParams *s, const W
         lo *= 0.8;
         flo = equilibrium_residual(lo, &x);
     }
-    if (isnan(flo) || isnan(fhi)) { *status |= WS_BAD_INPUT; return th; }
+    if (isnan(flo) || isnan(fhi)) { *status |= PHYS_INVALID; return th; }
     root_brent(equilibrium_residual, &x, lo, hi, flo, fhi, 1e-12 * lo, 100, &root);
     return root;
 }
@@ -799,7 +791,7 @@ static int contact_at_slip(const WheelGeom *g, const SoilParams *s, const WheelC
         double zmax = sinkage_of_theta1(g->r, theta1_max);
         if (Z >= zmax) {
             th1 = theta1_max;
-            status |= WS_SINKAGE_LIMIT;
+            status |= PHYS_SINKAGE_LIMIT;
         } else {
             th1 = 2.0 * asin(sqrt(0.5 * Z / g->r));   /* section 6.2: Z = r (1 - cos theta1) */
         }
@@ -813,59 +805,79 @@ static int contact_at_slip(const WheelGeom *g, const SoilParams *s, const WheelC
     return status;
 }
 
-int wheel_tangential(const WheelGeom *g, const SoilParams *s, const WheelContact *c, double i,
-                     int nodes, WheelTangential *t)
+/* The guard of the tangential pass: a contact with no load or no valid result, an unusable
+ * geometry, soil (soil.h, the O(1) rule) or contact, a non-finite slip. Returns 1 with *t
+ * filled (zero forces) when there is nothing to integrate. */
+static int tangential_refused(const WheelGeom *g, const SoilParams *s, const WheelContact *c,
+                              double i, WheelTangential *t)
 {
-    Kinematics k;
-    Sums S;
-    WheelContact cs;
-    double A, B, a, rb;
-    int status;
-
-    if (!t) return WS_BAD_INPUT;
-    if (!c) { tangential_zero(i, WS_BAD_INPUT, t); return t->status; }
-    status = c->status;
-    if (status & (WS_LIFTED_OFF | WS_BAD_INPUT)) {
-        tangential_zero(i, status, t);
+    if (!c) { tangential_zero(i, PHYS_INVALID, t); return 1; }
+    if (c->status & (PHYS_WHEEL_LIFTED | PHYS_INVALID)) {
+        tangential_zero(i, c->status, t);
         t->Z = c->Z; t->theta1 = c->theta1; t->theta2 = c->theta2;
-        return status;
+        return 1;
     }
-    if (!geom_ok(g) || !soil_ok(s) || !contact_ok(c) || !isfinite(i)) {
-        tangential_zero(i, status | WS_BAD_INPUT, t);
-        return t->status;
+    if (!geom_ok(g) || !soil_ok(s, g->b) || !contact_ok(c) || !isfinite(i)) {
+        tangential_zero(i, c->status | PHYS_INVALID, t);
+        return 1;
     }
-    if (i > WS_SLIP_MAX) { i = WS_SLIP_MAX; status |= WS_SLIP_CLAMPED; }
-    if (i < WS_SLIP_MIN) { i = WS_SLIP_MIN; status |= WS_SLIP_CLAMPED; }
+    return 0;
+}
 
-    status |= contact_at_slip(g, s, c, i, nodes, &cs);
-    if (status & WS_BAD_INPUT) { tangential_zero(i, status, t); return t->status; }
-    tangential_sums(g, s, &cs, i, nodes, &k, &S);
-
+/* The forces of the tangential pass from the sums S over the contact cs at slip i, for the
+ * load W. */
+static void tangential_forces(const WheelGeom *g, const SoilParams *s, double W,
+                              const WheelContact *cs, const Kinematics *k, const Sums *S,
+                              WheelTangential *t)
+{
     /* eqs. (15)-(16): W = r b [int sigma cos + int tau sin] = a A + B */
-    rb = g->r * g->b;
-    A = rb * (S.Pcos + S.tsin_a);
-    B = rb * s->c * S.tsin_c;
-    a = (c->W - B) / A;
+    double rb = g->r * g->b;
+    double A = rb * (S->Pcos + S->tsin_a);
+    double B = rb * s->c * S->tsin_c;
+    double a = (W - B) / A;
 
-    t->i = i;
-    t->Z = cs.Z;
-    t->theta1 = cs.theta1;
-    t->theta2 = cs.theta2;
-    t->theta0 = k.th0;
+    t->Z = cs->Z;
+    t->theta1 = cs->theta1;
+    t->theta2 = cs->theta2;
+    t->theta0 = k->th0;
     t->a = a;
     t->W = a * A + B;
     /* eqs. (17)-(18): H = r b [int tau_front cos - int_{theta2}^{0} sigma sin] (tau_front: the
      * whole contact's tau but under the paper's law at i < 0) */
-    t->H = rb * (s->c * S.tcos_c[REGION_FRONT] + a * S.tcos_a[REGION_FRONT] - a * S.Psin_neg);
+    t->H = rb * (s->c * S->tcos_c[REGION_FRONT] + a * S->tcos_a[REGION_FRONT]
+                 - a * S->Psin_neg);
     /* eqs. (19)-(20): R = -r b [int_0^{theta1} sigma sin - int_{theta2}^{theta0} tau2 cos] */
-    t->R = -rb * (a * S.Psin_pos - (s->c * S.tcos_c[REGION_REAR] + a * S.tcos_a[REGION_REAR]));
+    t->R = -rb * (a * S->Psin_pos
+                  - (s->c * S->tcos_c[REGION_REAR] + a * S->tcos_a[REGION_REAR]));
     /* torque T = r^2 b int tau */
-    t->T = g->r * rb * (s->c * S.t_c + a * S.t_a);
-    t->nodes = k.rule.n;
+    t->T = g->r * rb * (s->c * S->t_c + a * S->t_a);
+    t->nodes = k->rule.n;
+}
+
+int wheel_tangential(const WheelGeom *g, const SoilParams *s, const WheelContact *c, double i,
+                     const WheelNumerics *num, WheelTangential *t)
+{
+    int nodes = num ? num->nodes : 0;
+    Kinematics k;
+    Sums S;
+    WheelContact cs;
+    int status;
+
+    if (!t) return PHYS_INVALID;
+    if (tangential_refused(g, s, c, i, t)) return t->status;
+    status = c->status;
+    if (i > WS_SLIP_MAX) { i = WS_SLIP_MAX; status |= PHYS_SLIP_SATURATED; }
+    if (i < WS_SLIP_MIN) { i = WS_SLIP_MIN; status |= PHYS_SLIP_SATURATED; }
+
+    status |= contact_at_slip(g, s, c, i, nodes, &cs);
+    if (status & PHYS_INVALID) { tangential_zero(i, status, t); return t->status; }
+    tangential_sums(g, s, &cs, i, nodes, &k, &S);
+    tangential_forces(g, s, c->W, &cs, &k, &S, t);
+    t->i = i;
     t->status = status;
     if (!(isfinite(t->a) && isfinite(t->W) && isfinite(t->H) && isfinite(t->R)
           && isfinite(t->T))) {
-        tangential_zero(i, status | WS_BAD_INPUT, t);   /* overflow (absurd loads) */
+        tangential_zero(i, status | PHYS_INVALID, t);   /* overflow (absurd loads) */
     }
     return t->status;
 }
@@ -877,17 +889,17 @@ int wheel_forces_finish(const WheelGeom *g, const SoilParams *s, const WheelCont
     double tl_c = 0.0, tl_a = 0.0, rb;
     int n, status;
 
-    if (!f) return WS_BAD_INPUT;
-    if (!t || !c) { forces_zero(WS_BAD_INPUT, f); return f->status; }
+    if (!f) return PHYS_INVALID;
+    if (!t || !c) { forces_zero(PHYS_INVALID, f); return f->status; }
     status = t->status;
-    if (status & (WS_LIFTED_OFF | WS_BAD_INPUT)) {
+    if (status & (PHYS_WHEEL_LIFTED | PHYS_INVALID)) {
         forces_zero(status, f);
         f->Z = t->Z; f->theta1 = t->theta1; f->theta2 = t->theta2;
         return status;
     }
-    if (!isfinite(alpha)) { forces_zero(status | WS_BAD_INPUT, f); return f->status; }
-    if (alpha > WS_ALPHA_MAX) { alpha = WS_ALPHA_MAX; status |= WS_ALPHA_CLAMPED; }
-    if (alpha < -WS_ALPHA_MAX) { alpha = -WS_ALPHA_MAX; status |= WS_ALPHA_CLAMPED; }
+    if (!isfinite(alpha)) { forces_zero(status | PHYS_INVALID, f); return f->status; }
+    if (alpha > WS_ALPHA_MAX) { alpha = WS_ALPHA_MAX; status |= PHYS_ALPHA_CLAMPED; }
+    if (alpha < -WS_ALPHA_MAX) { alpha = -WS_ALPHA_MAX; status |= PHYS_ALPHA_CLAMPED; }
 
     f->Z = t->Z;
     f->theta1 = t->theta1;
@@ -910,46 +922,16 @@ int wheel_forces_finish(const WheelGeom *g, const SoilParams *s, const WheelCont
         for (n = 0; n < k.nseg; ++n) integrate_lateral(&k, &k.seg[n], tan(alpha), &tl_c, &tl_a);
         rb = g->r * g->b;
         f->S = rb * (s->c * tl_c + t->a * tl_a);
-        if (!isfinite(f->S)) forces_zero(status | WS_BAD_INPUT, f);
+        if (!isfinite(f->S)) forces_zero(status | PHYS_INVALID, f);
     }
     return f->status;
 }
 
-int wheel_forces_n(const WheelGeom *g, const SoilParams *s, const WheelContact *c,
-                   double i, double alpha, int nodes, WheelForces *f)
-{
-    WheelTangential t;
-    if (!f) return WS_BAD_INPUT;
-    wheel_tangential(g, s, c, i, nodes, &t);
-    return wheel_forces_finish(g, s, c, &t, alpha, f);
-}
-
 int wheel_forces(const WheelGeom *g, const SoilParams *s, const WheelContact *c,
-                 double i, double alpha, WheelForces *f)
-{
-    return wheel_forces_n(g, s, c, i, alpha, 0, f);
-}
-
-double wheel_thrust(const WheelGeom *g, const SoilParams *s, const WheelContact *c, double i)
+                 double i, double alpha, const WheelNumerics *num, WheelForces *f)
 {
     WheelTangential t;
-    wheel_tangential(g, s, c, i, 0, &t);
-    return t.H;
-}
-
-double wheel_torque(const WheelGeom *g, const SoilParams *s, const WheelContact *c, double i)
-{
-    WheelTangential t;
-    wheel_tangential(g, s, c, i, 0, &t);
-    return t.T;
-}
-
-int wheel_soil(const WheelGeom *g, const SoilParams *s, double W, double i, double alpha,
-               WheelContact *c, WheelForces *f)
-{
-    WheelContact local;
-    WheelContact *cc = c ? c : &local;
-    wheel_contact(g, s, W, cc);
-    if (!f) return cc->status | WS_BAD_INPUT;
-    return wheel_forces(g, s, cc, i, alpha, f);
+    if (!f) return PHYS_INVALID;
+    wheel_tangential(g, s, c, i, num, &t);
+    return wheel_forces_finish(g, s, c, &t, alpha, f);
 }
