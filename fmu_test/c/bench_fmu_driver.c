@@ -13,7 +13,6 @@
  * scripts/bench.py.
  */
 #define _POSIX_C_SOURCE 200809L
-#include <dlfcn.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -24,6 +23,7 @@
 
 #include "fmi2Functions.h"
 #include "c_test_util.h"
+#include "fmu_loader.h"
 
 #define DEG (3.14159265358979323846 / 180.0)
 
@@ -33,53 +33,6 @@ static double cpu_s(void)
     struct timespec ts;
     clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-/* ---- the FMU's API, looked up by name ----------------------------------------------- */
-
-typedef struct Api {
-    void *lib;
-    fmi2InstantiateTYPE *instantiate;
-    fmi2FreeInstanceTYPE *free_instance;
-    fmi2SetupExperimentTYPE *setup_experiment;
-    fmi2EnterInitializationModeTYPE *enter_init;
-    fmi2ExitInitializationModeTYPE *exit_init;
-    fmi2SetRealTYPE *set_real;
-    fmi2SetIntegerTYPE *set_integer;
-    fmi2GetRealTYPE *get_real;
-    fmi2DoStepTYPE *do_step;
-    fmi2TerminateTYPE *terminate;
-} Api;
-
-static void *sym(void *lib, const char *name)
-{
-    void *p = dlsym(lib, name);
-    if (!p) {
-        fprintf(stderr, "bench_fmu_driver: %s not exported: %s\n", name, dlerror());
-        exit(2);
-    }
-    return p;
-}
-
-static void load_api(const char *so, Api *a)
-{
-    a->lib = dlopen(so, RTLD_NOW | RTLD_LOCAL);
-    if (!a->lib) {
-        fprintf(stderr, "bench_fmu_driver: cannot load %s: %s\n", so, dlerror());
-        exit(2);
-    }
-    /* dlsym returns void *, the FMI types are function pointers: stored through a void **
-     * as POSIX suggests (ISO C leaves object-to-function pointer casts undefined) */
-    *(void **)(&a->instantiate) = sym(a->lib, "fmi2Instantiate");
-    *(void **)(&a->free_instance) = sym(a->lib, "fmi2FreeInstance");
-    *(void **)(&a->setup_experiment) = sym(a->lib, "fmi2SetupExperiment");
-    *(void **)(&a->enter_init) = sym(a->lib, "fmi2EnterInitializationMode");
-    *(void **)(&a->exit_init) = sym(a->lib, "fmi2ExitInitializationMode");
-    *(void **)(&a->set_real) = sym(a->lib, "fmi2SetReal");
-    *(void **)(&a->set_integer) = sym(a->lib, "fmi2SetInteger");
-    *(void **)(&a->get_real) = sym(a->lib, "fmi2GetReal");
-    *(void **)(&a->do_step) = sym(a->lib, "fmi2DoStep");
-    *(void **)(&a->terminate) = sym(a->lib, "fmi2Terminate");
 }
 
 /* ---- what the driver needs from modelDescription.xml -------------------------------- */
@@ -158,7 +111,7 @@ static const char *const OUTPUT_NAMES[NOUT] = {
 };
 
 typedef struct Model {
-    Api api;
+    Fmi2Api api;
     char guid[128];
     char resources[4096];
     fmi2ValueReference vr_swa, vr_vn, vr_mode, vr_step, vr_out[NOUT];
@@ -288,7 +241,7 @@ int main(int argc, char **argv)
         snprintf(m.resources, sizeof m.resources, "file://%s/%s/resources", cwd, argv[1]);
     }
     snprintf(path, sizeof path, "%s/binaries/linux64/Tractor4WS.so", argv[1]);
-    load_api(path, &m.api);
+    fmi2_api_load("bench_fmu_driver", path, &m.api);
 
     printf("Tractor4WS.fmu through fmi2DoStep (C driver, dlopen %s)\n", path);
     printf("reference turn: 4WS, steering wheel -250 deg, 1.0 m/s, %d outputs read per "
@@ -300,6 +253,6 @@ int main(int argc, char **argv)
         bench(&m, 0.001, 0.001, 10.0, 7);
         bench(&m, 0.001, 0.01, 10.0, 7);
     }
-    dlclose(m.api.lib);
+    fmu_lib_close(m.api.lib);
     return 0;
 }

@@ -36,56 +36,16 @@
 #include <stdlib.h>
 #include <string.h>
 
-#ifdef _WIN32
-#include <windows.h>
-typedef HMODULE LibHandle;
-static LibHandle lib_open(const char *path) { return LoadLibraryA(path); }
-static void *lib_sym(LibHandle h, const char *name)
-{
-    FARPROC p = GetProcAddress(h, name);
-    void *q;
-    memcpy(&q, &p, sizeof q); /* function to object pointer, as dlsym returns it */
-    return q;
-}
-static void lib_close(LibHandle h) { FreeLibrary(h); }
-#else
-#include <dlfcn.h>
-typedef void *LibHandle;
-static LibHandle lib_open(const char *path) { return dlopen(path, RTLD_NOW | RTLD_LOCAL); }
-static void *lib_sym(LibHandle h, const char *name) { return dlsym(h, name); }
-static void lib_close(LibHandle h) { dlclose(h); }
-#endif
-
 #include "fmi2Functions.h"
+#include "fmu_loader.h"
 
 #define MAX_INST 4
 #define MAX_STATES 8
 #define MAX_OUT 512
 #define MAX_LINE 8192
 
-typedef struct {
-    fmi2InstantiateTYPE *instantiate;
-    fmi2FreeInstanceTYPE *free_instance;
-    fmi2SetupExperimentTYPE *setup;
-    fmi2EnterInitializationModeTYPE *enter;
-    fmi2ExitInitializationModeTYPE *exit_init;
-    fmi2TerminateTYPE *terminate;
-    fmi2ResetTYPE *reset;
-    fmi2GetRealTYPE *get_real;
-    fmi2SetRealTYPE *set_real;
-    fmi2SetIntegerTYPE *set_integer;
-    fmi2SetBooleanTYPE *set_boolean;
-    fmi2SetStringTYPE *set_string;
-    fmi2DoStepTYPE *do_step;
-    fmi2GetFMUstateTYPE *get_state;
-    fmi2SetFMUstateTYPE *set_state;
-    fmi2FreeFMUstateTYPE *free_state;
-    fmi2SerializedFMUstateSizeTYPE *ser_size;
-    fmi2SerializeFMUstateTYPE *serialize;
-    fmi2DeSerializeFMUstateTYPE *deserialize;
-} Api;
 
-static Api api;
+static Fmi2Api api;
 static fmi2Component inst[MAX_INST];
 static int inst_id[MAX_INST] = {0, 1, 2, 3};
 static double inst_time[MAX_INST];
@@ -160,40 +120,6 @@ static uint64_t fnv1a(const fmi2Byte *p, size_t n)
     return h;
 }
 
-static int load(LibHandle h)
-{
-#define SYM(field, name)                                                   \
-    do {                                                                   \
-        void *p_ = lib_sym(h, name);                                       \
-        if (!p_) {                                                         \
-            fprintf(stderr, "fmu_run: %s not exported\n", name);           \
-            return 0;                                                      \
-        }                                                                  \
-        memcpy(&api.field, &p_, sizeof p_);                                \
-    } while (0)
-    SYM(instantiate, "fmi2Instantiate");
-    SYM(free_instance, "fmi2FreeInstance");
-    SYM(setup, "fmi2SetupExperiment");
-    SYM(enter, "fmi2EnterInitializationMode");
-    SYM(exit_init, "fmi2ExitInitializationMode");
-    SYM(terminate, "fmi2Terminate");
-    SYM(reset, "fmi2Reset");
-    SYM(get_real, "fmi2GetReal");
-    SYM(set_real, "fmi2SetReal");
-    SYM(set_integer, "fmi2SetInteger");
-    SYM(set_boolean, "fmi2SetBoolean");
-    SYM(set_string, "fmi2SetString");
-    SYM(do_step, "fmi2DoStep");
-    SYM(get_state, "fmi2GetFMUstate");
-    SYM(set_state, "fmi2SetFMUstate");
-    SYM(free_state, "fmi2FreeFMUstate");
-    SYM(ser_size, "fmi2SerializedFMUstateSize");
-    SYM(serialize, "fmi2SerializeFMUstate");
-    SYM(deserialize, "fmi2DeSerializeFMUstate");
-#undef SYM
-    return 1;
-}
-
 static int slot(const char *s, int max, int line)
 {
     int k = s ? atoi(s) : -1;
@@ -250,9 +176,9 @@ static void run(FILE *script)
             has_status = 0;
         } else if (!strcmp(cmd, "setup") && a) {
             inst_time[cur] = double_of(a);
-            st = api.setup(current(cur, ln), fmi2False, 0.0, inst_time[cur], fmi2False, 0.0);
+            st = api.setup_experiment(current(cur, ln), fmi2False, 0.0, inst_time[cur], fmi2False, 0.0);
         } else if (!strcmp(cmd, "enter")) {
-            st = api.enter(current(cur, ln));
+            st = api.enter_init(current(cur, ln));
         } else if (!strcmp(cmd, "exit")) {
             st = api.exit_init(current(cur, ln));
         } else if (cmd[1] == '\0' && strchr("ribs", cmd[0]) && a && b) {
@@ -314,7 +240,7 @@ static void run(FILE *script)
         } else if (!strcmp(cmd, "serialize") && a) {
             int k = slot(a, MAX_STATES, ln);
             size_t n = 0;
-            st = api.ser_size(current(cur, ln), states[k], &n);
+            st = api.serialized_size(current(cur, ln), states[k], &n);
             if (st <= fmi2Warning) {
                 free(buffers[k]);
                 buffers[k] = (fmi2Byte *)malloc(n ? n : 1);
@@ -377,19 +303,13 @@ static void run(FILE *script)
 
 int main(int argc, char **argv)
 {
-    LibHandle h;
     FILE *script;
     int k;
     if (argc != 3) {
         fprintf(stderr, "usage: fmu_run <FMU binary> <script>\n");
         return 2;
     }
-    h = lib_open(argv[1]);
-    if (!h) {
-        fprintf(stderr, "fmu_run: cannot load %s\n", argv[1]);
-        return 2;
-    }
-    if (!load(h)) return 2;
+    fmi2_api_load("fmu_run", argv[1], &api);
     script = fopen(argv[2], "r");
     if (!script) {
         fprintf(stderr, "fmu_run: cannot read %s\n", argv[2]);
@@ -403,7 +323,7 @@ int main(int argc, char **argv)
     }
     for (k = 0; k < MAX_INST; k++)
         if (inst[k]) api.free_instance(inst[k]);
-    lib_close(h);
+    fmu_lib_close(api.lib);
     fflush(stdout);
     return 0;
 }
