@@ -124,7 +124,7 @@ typedef struct RunResult {
     double out[NOUT];     /* outputs at the end */
 } RunResult;
 
-static void check(fmi2Status s, const char *what)
+static void require_ok(fmi2Status s, const char *what)
 {
     if (s > fmi2Warning) {
         fprintf(stderr, "bench_fmu_driver: %s failed (%d)\n", what, (int)s);
@@ -155,15 +155,15 @@ static void run_once(const Model *m, double step, double comm, double duration, 
         fprintf(stderr, "bench_fmu_driver: fmi2Instantiate failed\n");
         exit(1);
     }
-    check(m->api.setup_experiment(c, fmi2False, 0.0, 0.0, fmi2True, duration), "setupExperiment");
-    check(m->api.set_integer(c, &m->vr_mode, 1, &mode), "setInteger");
+    require_ok(m->api.setup_experiment(c, fmi2False, 0.0, 0.0, fmi2True, duration), "setupExperiment");
+    require_ok(m->api.set_integer(c, &m->vr_mode, 1, &mode), "setInteger");
     re[0] = step;
-    check(m->api.set_real(c, &m->vr_step, 1, re), "setReal(solver.stepSize)");
+    require_ok(m->api.set_real(c, &m->vr_step, 1, re), "setReal(solver.stepSize)");
     vr_in[0] = m->vr_swa; vr_in[1] = m->vr_vn;
     re[0] = -250.0 * DEG; re[1] = 1.0;
-    check(m->api.set_real(c, vr_in, 2, re), "setReal(inputs)");
-    check(m->api.enter_init(c), "enterInitializationMode");
-    check(m->api.exit_init(c), "exitInitializationMode");
+    require_ok(m->api.set_real(c, vr_in, 2, re), "setReal(inputs)");
+    require_ok(m->api.enter_init(c), "enterInitializationMode");
+    require_ok(m->api.exit_init(c), "exitInitializationMode");
     t1 = now_s();
     r->init_s = t1 - t0;
 
@@ -171,13 +171,13 @@ static void run_once(const Model *m, double step, double comm, double duration, 
     t0 = now_s();
     for (k = 0; k < n; ++k) {
         t = (double)k * comm;
-        check(m->api.do_step(c, t, comm, fmi2True), "doStep");
-        check(m->api.get_real(c, m->vr_out, NOUT, r->out), "getReal");
+        require_ok(m->api.do_step(c, t, comm, fmi2True), "doStep");
+        require_ok(m->api.get_real(c, m->vr_out, NOUT, r->out), "getReal");
     }
     r->step_s = now_s() - t0;
     r->cpu_s = cpu_s() - c0;
 
-    check(m->api.terminate(c), "terminate");
+    require_ok(m->api.terminate(c), "terminate");
     m->api.free_instance(c);
 }
 

@@ -1,15 +1,56 @@
-/* Small helpers shared by the C tests and benchmarks of fmu_test/c: a monotonic clock, a
- * reproducible pseudo-random generator and the test soil with a polynomial pressure law.
+/* Small helpers shared by the C tests and benchmarks of fmu_test/c: the checks (one line a
+ * check, failures counted, the summary and exit status), a monotonic clock, a reproducible
+ * pseudo-random generator and the test soil with a polynomial pressure law.
  * Header-only (static inline, so a file that uses only some of them compiles cleanly);
- * a file that calls now_s() defines _POSIX_C_SOURCE before its first #include. */
+ * now_s() is there for a file that defines _POSIX_C_SOURCE before its first #include. */
 #ifndef C_TEST_UTIL_H
 #define C_TEST_UTIL_H
 
+#include <stdio.h>
 #include <string.h>
 #include <time.h>
 
 #include "soil.h"
 
+/* ---- checks ------------------------------------------------------------------------- */
+
+/* significant digits of got and want in a check's line (a test may define fewer) */
+#ifndef C_TEST_DIGITS
+#define C_TEST_DIGITS 17
+#endif
+
+static int failures = 0;   /* the failed checks (a test may count its own as well) */
+static int checks = 0;     /* the checks made through check() and check_true() */
+
+/* "PASS|FAIL what got <got> want <want>" */
+static inline void check(int ok, const char *what, double got, double want)
+{
+    ++checks;
+    if (!ok) ++failures;
+    printf("%s %-64s got %-*.*g want %.*g\n", ok ? "PASS" : "FAIL", what, C_TEST_DIGITS + 6,
+           C_TEST_DIGITS, got, C_TEST_DIGITS, want);
+}
+
+/* "PASS|FAIL what" */
+static inline void check_true(int ok, const char *what)
+{
+    ++checks;
+    if (!ok) ++failures;
+    printf("%s %s\n", ok ? "PASS" : "FAIL", what);
+}
+
+/* The test's last line, "<name>: OK|FAILED, <n> of <m> checks failed", and its exit
+ * status: 0 when nothing failed. */
+static inline int checks_summary(const char *name)
+{
+    printf("%s: %s, %d of %d checks failed\n", name, failures ? "FAILED" : "OK", failures,
+           checks);
+    return failures ? 1 : 0;
+}
+
+/* ---- clock, random numbers, test soil ----------------------------------------------- */
+
+#if defined(_POSIX_C_SOURCE) && _POSIX_C_SOURCE >= 199309L
 /* seconds on the monotonic clock */
 static inline double now_s(void)
 {
@@ -17,6 +58,7 @@ static inline double now_s(void)
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
+#endif
 
 /* xorshift64: uniform in [lo, hi), reproducible from the seed in *state */
 static inline double uniform(unsigned long long *state, double lo, double hi)

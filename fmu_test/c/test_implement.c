@@ -1,17 +1,12 @@
 /* Standalone tests of implement.c: D497 draft by hand, force against the velocity, the
  * smooth fade near standstill, parameter checks. Exits non-zero on failure. */
 #include "implement.h"
+#include "c_test_util.h"
 
 #include <math.h>
 #include <stdio.h>
 
-static int failures = 0;
 
-static void check(int ok, const char *what, double got, double want)
-{
-    printf("%s %-64s got %.17g want %.17g\n", ok ? "PASS" : "FAIL", what, got, want);
-    if (!ok) ++failures;
-}
 
 static int close_to(double a, double b, double rel) { return fabs(a - b) <= rel * fmax(1.0, fabs(b)); }
 
@@ -72,6 +67,5 @@ int main(void)
     q = p; q.B = -20.0; q.C = 1.0; check(implement_check(&q) != NULL, "B^2 > 4AC with B < 0 rejected", q.B, 0.0);
     q = p; q.B = -15.0; q.C = 1.0; check(implement_check(&q) == NULL, "B < 0 with B^2 <= 4AC accepted", q.B, 0.0);
 
-    printf("%d failure(s)\n", failures);
-    return failures != 0;
+    return checks_summary("test_implement");
 }

@@ -11,13 +11,7 @@
 #include <math.h>
 #include <stdio.h>
 
-static int failures = 0;
 
-static void check(int ok, const char *what, double got, double want)
-{
-    printf("%s  %-58s got %.17g  want %.17g\n", ok ? "PASS" : "FAIL", what, got, want);
-    if (!ok) ++failures;
-}
 
 static unsigned long long rng = 0x9E3779B97F4A7C15ULL;
 
@@ -66,6 +60,5 @@ int main(void)
         check(s == -s2 && c == c2, "sincos_short is odd/even exactly", s + s2, 0.0);
     }
 
-    printf(failures ? "FAILED: %d failure(s)\n" : "OK: %d failure(s)\n", failures);
-    return failures ? 1 : 0;
+    return checks_summary("test_kernels");
 }

@@ -14,6 +14,7 @@
  * Prints the eigenvalues; exits non-zero on a failure.
  */
 #include "tractor.h"
+#include "c_test_util.h"
 
 #include <complex.h>
 #include <math.h>
@@ -22,13 +23,7 @@
 
 #define PI 3.14159265358979323846
 
-static int failures = 0;
 
-static void check_true(int ok, const char *what)
-{
-    printf("%s %s\n", ok ? "PASS" : "FAIL", what);
-    if (!ok) ++failures;
-}
 
 typedef struct Case {
     TractorParams p;
@@ -196,6 +191,5 @@ int main(void)
     }
     check_true(max_re > 0.05 && max_re < 0.15 && max_im > 1.1 && max_im < 1.4,
                "-350 deg 3 m/s: an unstable complex pair, Re in (0.05, 0.15), Im in (1.1, 1.4)");
-    printf("%s: %d failure(s)\n", failures ? "FAILED" : "ALL PASSED", failures);
-    return failures ? 1 : 0;
+    return checks_summary("test_linearized_modes");
 }

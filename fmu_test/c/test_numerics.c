@@ -1,17 +1,12 @@
 /* Standalone tests of numerics.c: Gauss-Legendre exactness, Brent on smooth and
  * discontinuous functions, Runge-Kutta-Gill order. Exits non-zero on failure. */
 #include "numerics.h"
+#include "c_test_util.h"
 
 #include <math.h>
 #include <stdio.h>
 
-static int failures = 0;
 
-static void check(int ok, const char *what, double got, double want)
-{
-    printf("%s %-60s got %.17g want %.17g\n", ok ? "PASS" : "FAIL", what, got, want);
-    if (!ok) ++failures;
-}
 
 static double cubic(double x, void *ctx) { (void)ctx; return x * x * x - 2.0 * x - 5.0; }
 static double step_fn(double x, void *ctx) { return x < *(double *)ctx ? -1.0 : 2.0; }
@@ -88,6 +83,5 @@ int main(void)
         check(order > 3.8 && order < 4.3, "rk_gill order of convergence", order, 4.0);
     }
 
-    printf("%s: %d failure(s)\n", failures ? "FAILED" : "OK", failures);
-    return failures ? 1 : 0;
+    return checks_summary("test_numerics");
 }

@@ -8,6 +8,8 @@
  *   ./test_tractor fmu_test/reference/tractor_reference.csv
  */
 #include "tractor.h"
+#define C_TEST_DIGITS 8   /* got/want in the check lines */
+#include "c_test_util.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -17,19 +19,8 @@
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)
 
-static int failures = 0;
 
-static void check(int ok, const char *what, double got, double want)
-{
-    printf("%s %-66s got %-14.8g want %.8g\n", ok ? "PASS" : "FAIL", what, got, want);
-    if (!ok) ++failures;
-}
 
-static void check_true(int ok, const char *what)
-{
-    printf("%s %s\n", ok ? "PASS" : "FAIL", what);
-    if (!ok) ++failures;
-}
 
 static int close_to(double got, double want, double rel, double abs_tol)
 {
@@ -781,6 +772,5 @@ int main(int argc, char **argv)
     robustness();
     validation();
     cache_follows_wheel_options();
-    printf("%s: %d failure(s)\n", failures ? "FAILED" : "ALL PASSED", failures);
-    return failures ? 1 : 0;
+    return checks_summary("test_tractor");
 }

@@ -9,6 +9,7 @@
 #define _POSIX_C_SOURCE 199309L   /* clock_gettime, in c_test_util.h */
 #include "wheel_soil.h"
 #include "numerics.h"
+#define C_TEST_DIGITS 10   /* got/want in the check lines */
 #include "c_test_util.h"
 
 #include <math.h>
@@ -19,15 +20,7 @@
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)
 
-static int failures = 0;
-static int checks = 0;
 
-static void check(int ok, const char *fmt_what, double got, double want)
-{
-    ++checks;
-    if (!ok) ++failures;
-    printf("%s  %-66s got %.10g  want %.10g\n", ok ? "PASS" : "FAIL", fmt_what, got, want);
-}
 
 static int all_finite(const WheelContact *c, const WheelForces *f)
 {
@@ -840,6 +833,5 @@ int main(int argc, char **argv)
     test_robustness();
     test_continuity();
     test_wong_reece();
-    printf("\n%s: %d of %d checks failed\n", failures ? "FAILED" : "OK", failures, checks);
-    return failures ? 1 : 0;
+    return checks_summary("test_wheel_soil");
 }
