@@ -1,139 +1,60 @@
-/* The FMI 3 layer (sources/fmi3/fmi3_framework.c) on a mock model, for the paths no FMU of
- * the project reaches from outside: a model step that is discarded, fails, or "succeeds" with
- * a non-finite output, and variables no XML of ours has (a constant, a calculated parameter,
- * a local), so fmi3DoStep's terminateSimulation / lastSuccessfulTime and the error state are
- * checked on every branch. The same mock as test_fmi_framework.c (FMI 2 layer):
- * out = k * in + g; a step with in > 7.5 gives out = inf with "OK"; in > 5 is discarded;
- * in < -5 writes NaN and fails.
+/* The FMI 3 layer (sources/fmi3/fmi3_framework.c) on the mock model of mock_model.h, for
+ * the paths no FMU of the project reaches from outside: a model step that is discarded, fails,
+ * or "succeeds" with a non-finite output, and variables no XML of ours has (a constant, a
+ * calculated parameter, a local). The checks that hold for the FMI 2 layer too are in
+ * mock_layer_checks.h, run here through the FMI 3 calls below; every fmi3DoStep they make
+ * also checks the step's outputs (eventHandlingNeeded, earlyReturn, terminateSimulation,
+ * lastSuccessfulTime). This file has the FMI 3 ones: a start time other than 0,
+ * terminateSimulation after a failed step, the typed getters and setters, no logger.
  */
-#include <math.h>
-#include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
-
-#include "fmu_model.h"
+#define MOCK_MODEL_NVARS (MOCK_NV - 1)   /* the layer's time is FMI3_TIME_VR */
+#include "mock_model.h"
 #include "fmi3_var_types.h"
-
-enum { V_IN, V_OUT, V_K, V_G, V_CONST, V_CALC, V_LOCAL, V_MODE, V_FLAG, V_N, NV };
-
-static const FmuVarInfo VARS[NV] = {
-    { "in", V_IN, FMU_REAL, FMU_INPUT, FMU_CONTINUOUS, 1.0, -10.0, 10.0, "" },
-    { "out", V_OUT, FMU_REAL, FMU_OUTPUT, FMU_CONTINUOUS, 0.0, -HUGE_VAL, HUGE_VAL, "" },
-    { "k", V_K, FMU_REAL, FMU_PARAMETER, FMU_FIXED, 2.0, 0.0, 100.0, "" },
-    { "g", V_G, FMU_REAL, FMU_PARAMETER, FMU_TUNABLE, 1.0, -HUGE_VAL, HUGE_VAL, "" },
-    { "c", V_CONST, FMU_REAL, FMU_OUTPUT, FMU_CONSTANT, 3.0, -HUGE_VAL, HUGE_VAL, "" },
-    { "calc", V_CALC, FMU_REAL, FMU_CALCULATED_PARAMETER, FMU_FIXED, 0.0, -HUGE_VAL, HUGE_VAL, "" },
-    { "loc", V_LOCAL, FMU_REAL, FMU_LOCAL, FMU_CONTINUOUS, 0.0, -HUGE_VAL, HUGE_VAL, "" },
-    { "mode", V_MODE, FMU_INTEGER, FMU_PARAMETER, FMU_TUNABLE, 1.0, 1.0, 3.0, "" },
-    { "flag", V_FLAG, FMU_BOOLEAN, FMU_INPUT, FMU_DISCRETE, 0.0, 0.0, 1.0, "" },
-    { "n", V_N, FMU_INTEGER, FMU_INPUT, FMU_DISCRETE, 0.0, 0.0, 5.0, "" },
-};
 
 /* what scripts/gen_fmi3.py would generate: `mode` has named choices, `n` not */
 #define FMI3_MODEL_TYPES_H
 #define FMI3_TIME_VR 10u
 #define FMI3_NVARS 10u
-static const unsigned char FMI3_VAR_TYPES[NV] = {
+static const unsigned char FMI3_VAR_TYPES[MOCK_NV - 1] = {
     FMI3_T_FLOAT64, FMI3_T_FLOAT64, FMI3_T_FLOAT64, FMI3_T_FLOAT64, FMI3_T_FLOAT64,
     FMI3_T_FLOAT64, FMI3_T_FLOAT64, FMI3_T_ENUMERATION, FMI3_T_BOOLEAN, FMI3_T_INT32
 };
 
-typedef struct MockState { long steps; } MockState;
-
-static FmuStatus mock_initialize(FmuContext *ctx, double *v, void *state, double t0)
-{
-    (void)ctx;
-    (void)t0;
-    ((MockState *)state)->steps = 0;
-    v[V_OUT] = v[V_K] * v[V_IN] + v[V_G];
-    return FMU_OK;
-}
-
-static FmuStatus mock_update(FmuContext *ctx, double *v, void *state)
-{
-    (void)ctx;
-    (void)state;
-    v[V_OUT] = v[V_K] * v[V_IN] + v[V_G];
-    return FMU_OK;
-}
-
-static FmuStatus mock_step(FmuContext *ctx, double *v, void *state, double t, double h)
-{
-    (void)t;
-    (void)h;
-    if (v[V_IN] > 7.5) {
-        v[V_OUT] = INFINITY;
-        return FMU_OK;
-    }
-    if (v[V_IN] > 5.0) {
-        fmu_log(ctx, FMU_WARNING, "logStatusWarning", "mock: in = %g > 5: step discarded",
-                v[V_IN]);
-        return FMU_DISCARD;
-    }
-    if (v[V_IN] < -5.0) {
-        v[V_OUT] = NAN;
-        fmu_log(ctx, FMU_ERROR, "logStatusError", "mock: in = %g < -5: step failed", v[V_IN]);
-        return FMU_ERROR;
-    }
-    ((MockState *)state)->steps++;
-    v[V_OUT] = v[V_K] * v[V_IN] + v[V_G];
-    return FMU_OK;
-}
-
-const FmuModelDef FMU_MODEL = {
-    "Mock", "{mock-token}", VARS, NV, sizeof(MockState), NULL, mock_initialize, mock_update,
-    mock_step, NULL
-};
-
 #include "fmi3_framework.c"
 
-/* ---- harness -------------------------------------------------------------------------- */
-
-static int failures, errors_logged;
-static char last_message[1024];
-
-#define CHECK(cond)                                                                     \
-    do {                                                                                \
-        if (!(cond)) {                                                                  \
-            failures++;                                                                 \
-            printf("FAIL %s:%d: %s (last message: %s)\n", __FILE__, __LINE__, #cond,   \
-                   last_message);                                                       \
-        }                                                                               \
-    } while (0)
+/* ---- the FMI 3 calls the shared checks use ---------------------------------------------- */
 
 static void logger(fmi3InstanceEnvironment env, fmi3Status status, fmi3String category,
                    fmi3String message)
 {
     (void)env;
     (void)category;
-    if (status >= fmi3Error) errors_logged++;
-    snprintf(last_message, sizeof last_message, "%s", message);
+    mock_logged((int)status, message);
 }
 
-static fmi3Instance instantiate(void)
+static void *new_instance(void)
 {
-    fmi3Instance c = fmi3InstantiateCoSimulation("mock", "{mock-token}", NULL, fmi3False,
+    fmi3Instance c = fmi3InstantiateCoSimulation("mock", MOCK_GUID, NULL, fmi3False,
                                                  fmi3False, fmi3False, fmi3False, NULL, 0,
                                                  NULL, logger, NULL);
     CHECK(c != NULL);
     return c;
 }
 
-static fmi3Instance started(double t0)
+static int enter_init(void *c)
 {
-    fmi3Instance c = instantiate();
-    CHECK(fmi3EnterInitializationMode(c, fmi3False, 0.0, t0, fmi3False, 0.0) == fmi3OK);
-    CHECK(fmi3ExitInitializationMode(c) == fmi3OK);
-    return c;
+    return fmi3EnterInitializationMode(c, fmi3False, 0.0, 0.0, fmi3False, 0.0);
 }
 
-static fmi3Status set_real(fmi3Instance c, unsigned vr, double x)
+static int exit_init(void *c) { return fmi3ExitInitializationMode(c); }
+
+static int set_real(void *c, unsigned vr, double x)
 {
     fmi3ValueReference r = vr;
     return fmi3SetFloat64(c, &r, 1, &x, 1);
 }
 
-static double get_real(fmi3Instance c, unsigned vr)
+static double get_real(void *c, unsigned vr)
 {
     fmi3ValueReference r = vr;
     fmi3Float64 x = -1.0;
@@ -152,19 +73,41 @@ static StepOut step(fmi3Instance c, double t, double h)
     return o;
 }
 
-static void refused(fmi3Instance c, unsigned vr, const char *reason)
+/* One step and its outputs, where it got as far as writing them: never an event or an early
+ * return; lastSuccessfulTime the end of an accepted step, else the point it started from;
+ * terminateSimulation never for an accepted or a discarded step. */
+static int do_step(void *c, double t, double h)
 {
-    int before = errors_logged;
-    CHECK(set_real(c, vr, 1.0) == fmi3Error);
-    CHECK(errors_logged == before + 1);
-    CHECK(strstr(last_message, reason) != NULL);
+    StepOut o = step(c, t, h);
+    if (o.last != -1.0) {
+        CHECK(!o.ev && !o.early);
+        CHECK(o.last == (o.st <= fmi3Warning ? t + h : t));
+        if (o.st <= fmi3Discard) CHECK(!o.term);
+    }
+    return o.st;
 }
 
-static void test_steps_ok_discarded_failed_nonfinite(void)
+static int get_state(void *c, void **s) { return fmi3GetFMUState(c, s); }
+static int set_state(void *c, void *s) { return fmi3SetFMUState(c, s); }
+static int free_state(void *c, void **s) { return fmi3FreeFMUState(c, s); }
+static int reset_instance(void *c) { return fmi3Reset(c); }
+static int terminate_instance(void *c) { return fmi3Terminate(c); }
+static void free_instance(void *c) { fmi3FreeInstance(c); }
+
+#include "mock_layer_checks.h"
+
+/* ---- FMI 3 only ------------------------------------------------------------------------- */
+
+/* From a start time of 2 s: the step's outputs on each branch, terminateSimulation only once
+ * the model failed, and what the instance allows after a discarded or a failed step. */
+static void test_step_outputs_from_a_start_time_of_2(void)
 {
-    fmi3Instance c = started(2.0);
-    StepOut o = step(c, 2.0, 0.5);
+    fmi3Instance c = new_instance();
+    StepOut o;
     int before;
+    CHECK(fmi3EnterInitializationMode(c, fmi3False, 0.0, 2.0, fmi3False, 0.0) == fmi3OK);
+    CHECK(fmi3ExitInitializationMode(c) == fmi3OK);
+    o = step(c, 2.0, 0.5);
     CHECK(o.st == fmi3OK && !o.ev && !o.term && !o.early && o.last == 2.5);
     CHECK(get_real(c, V_OUT) == 2.0 * 1.0 + 1.0);
 
@@ -178,16 +121,14 @@ static void test_steps_ok_discarded_failed_nonfinite(void)
           strstr(last_message, "last step discarded") != NULL);
     CHECK(fmi3Terminate(c) == fmi3OK);
     CHECK(fmi3Reset(c) == fmi3OK);
-    CHECK(fmi3EnterInitializationMode(c, fmi3False, 0.0, 0.0, fmi3False, 0.0) == fmi3OK);
-    CHECK(fmi3ExitInitializationMode(c) == fmi3OK);
+    CHECK(enter_init(c) == fmi3OK);
+    CHECK(exit_init(c) == fmi3OK);
 
     /* failed: fmi3Error, terminateSimulation, the values from before the step, error state */
     CHECK(set_real(c, V_IN, -6.0) == fmi3OK);
     CHECK(get_real(c, V_OUT) == 2.0 * -6.0 + 1.0);
-    before = errors_logged;
     o = step(c, 0.0, 0.1);
     CHECK(o.st == fmi3Error && o.term && !o.ev && !o.early && o.last == 0.0);
-    CHECK(errors_logged >= before + 2);   /* the model's reason and the layer's */
     CHECK(get_real(c, V_OUT) == 2.0 * -6.0 + 1.0);   /* not the NaN */
     before = errors_logged;
     CHECK(set_real(c, V_IN, 1.0) == fmi3Error && errors_logged == before + 1 &&
@@ -202,8 +143,8 @@ static void test_steps_ok_discarded_failed_nonfinite(void)
     CHECK(fmi3Reset(c) == fmi3OK);
 
     /* a model that says OK with a non-finite output: an error naming the variable */
-    CHECK(fmi3EnterInitializationMode(c, fmi3False, 0.0, 0.0, fmi3False, 0.0) == fmi3OK);
-    CHECK(fmi3ExitInitializationMode(c) == fmi3OK);
+    CHECK(enter_init(c) == fmi3OK);
+    CHECK(exit_init(c) == fmi3OK);
     CHECK(set_real(c, V_IN, 8.0) == fmi3OK);
     o = step(c, 0.0, 0.1);
     CHECK(o.st == fmi3Error && o.term && o.last == 0.0);
@@ -215,17 +156,8 @@ static void test_steps_ok_discarded_failed_nonfinite(void)
 
 static void test_variables_and_types(void)
 {
-    fmi3Instance c = instantiate();
+    fmi3Instance c = started();
     fmi3ValueReference r;
-    refused(c, V_CONST, "it is a constant");
-    refused(c, V_CALC, "it is a calculated parameter");
-    refused(c, V_LOCAL, "it is a local variable");
-    refused(c, V_OUT, "it is an output");
-    refused(c, FMI3_TIME_VR, "independent variable");
-    CHECK(set_real(c, V_K, 3.0) == fmi3OK);   /* fixed: fine before initialization */
-    fmi3FreeInstance(c);
-    c = started(0.0);
-    refused(c, V_K, "fixed parameter");
     {
         fmi3Int64 mode = 2, bad = 4;
         fmi3Int32 n = 9, got = -1, mode32 = 2;
@@ -253,14 +185,12 @@ static void test_variables_and_types(void)
         CHECK(fmi3GetFloat64(c, NULL, 1, &t, 1) == fmi3Error);
         CHECK(fmi3GetFloat64(c, NULL, 0, NULL, 0) == fmi3OK);
     }
-    CHECK(set_real(c, V_IN, 50.0) == fmi3Warning);   /* input: clamped */
-    CHECK(get_real(c, V_IN) == 10.0);
     fmi3FreeInstance(c);
 }
 
 static void test_no_logger_no_crash(void)
 {
-    fmi3Instance c = fmi3InstantiateCoSimulation("quiet", "{mock-token}", NULL, fmi3False,
+    fmi3Instance c = fmi3InstantiateCoSimulation("quiet", MOCK_GUID, NULL, fmi3False,
                                                  fmi3True, fmi3False, fmi3False, NULL, 0, NULL,
                                                  NULL, NULL);
     StepOut o;
@@ -280,9 +210,9 @@ static void test_no_logger_no_crash(void)
 
 int main(void)
 {
-    test_steps_ok_discarded_failed_nonfinite();
+    check_both_layers();
+    test_step_outputs_from_a_start_time_of_2();
     test_variables_and_types();
     test_no_logger_no_crash();
-    printf("test_fmi3_framework: %d failures\n", failures);
-    return failures ? 1 : 0;
+    return mock_summary("test_fmi3_framework");
 }

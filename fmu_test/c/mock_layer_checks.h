@@ -1,0 +1,220 @@
+/* The checks of an FMI layer on the mock model (mock_model.h) that hold for FMI 2 and FMI 3
+ * alike: run by test_fmi_framework.c and test_fmi3_framework.c through the calls each of them
+ * defines before including this file (statuses as ints, FMU_OK .. FMU_FATAL, the values both
+ * FMI versions give them):
+ *
+ *   void *new_instance(void)               instantiated (CHECKed not NULL)
+ *   int enter_init(void *c)                into initialization mode, start time 0, no stop
+ *   int exit_init(void *c)
+ *   int set_real(void *c, unsigned vr, double x)       one Real / Float64
+ *   double get_real(void *c, unsigned vr)               one Real / Float64 (CHECKed)
+ *   int do_step(void *c, double t, double h)            one step (the FMI 3 one also checks
+ *                                                       the step's outputs on every call)
+ *   int get_state(void *c, void **s), set_state(void *c, void *s), free_state(void *c, void **s)
+ *   int reset_instance(void *c), terminate_instance(void *c)
+ *   void free_instance(void *c)
+ *
+ * The layer's own Instance and Snapshot (fmu_core.h) are visible: the test compiles the layer.
+ */
+#ifndef MOCK_LAYER_CHECKS_H
+#define MOCK_LAYER_CHECKS_H
+
+static void *started(void)
+{
+    void *c = new_instance();
+    CHECK(enter_init(c) == FMU_OK);
+    CHECK(exit_init(c) == FMU_OK);
+    return c;
+}
+
+/* A set the layer must refuse with a reason, whatever the value. */
+static void refused(void *c, unsigned vr, const char *reason)
+{
+    int before = errors_logged;
+    CHECK(set_real(c, vr, 1.0) == FMU_ERROR);
+    CHECK(errors_logged == before + 1);
+    CHECK(strstr(last_message, reason) != NULL);
+}
+
+static void check_variables_that_cannot_be_set(void)
+{
+    void *c = new_instance();
+    refused(c, V_CONST, "it is a constant");
+    refused(c, V_CALC, "it is a calculated parameter");
+    refused(c, V_LOCAL, "it is a local variable");
+    refused(c, MOCK_TIME_VR, "independent variable");
+    refused(c, V_OUT, "it is an output");
+    CHECK(set_real(c, V_K, 3.0) == FMU_OK);   /* fixed: fine before initialization */
+    free_instance(c);
+    c = started();
+    refused(c, V_CONST, "it is a constant");
+    refused(c, V_K, "fixed parameter");
+    CHECK(set_real(c, V_G, 2.0) == FMU_OK);   /* tunable */
+    CHECK(get_real(c, V_OUT) == 2.0 * 1.0 + 2.0);
+    CHECK(set_real(c, V_IN, 50.0) == FMU_WARNING);   /* input: clamped */
+    CHECK(get_real(c, V_IN) == 10.0);
+    free_instance(c);
+}
+
+/* A discarded step: the FMU stays where it was, takes no further step, and may go on from
+ * a saved state (or be terminated). */
+static void check_discarded_step(void)
+{
+    void *c = started();
+    void *before = NULL;
+    CHECK(do_step(c, 0.0, 0.1) == FMU_OK);
+    CHECK(get_state(c, &before) == FMU_OK);
+    CHECK(set_real(c, V_IN, 6.0) == FMU_OK);
+    CHECK(do_step(c, 0.1, 0.1) == FMU_DISCARD);
+    CHECK(do_step(c, 0.1, 0.1) == FMU_ERROR);   /* no step after a discarded one */
+    CHECK(set_state(c, before) == FMU_OK);      /* retry from the saved state */
+    CHECK(set_real(c, V_IN, 0.5) == FMU_OK);
+    CHECK(do_step(c, 0.1, 0.05) == FMU_OK);
+    CHECK(do_step(c, 0.15, 0.05) == FMU_OK);
+    CHECK(free_state(c, &before) == FMU_OK && before == NULL);
+    CHECK(set_real(c, V_IN, 6.0) == FMU_OK);
+    CHECK(do_step(c, 0.2, 0.1) == FMU_DISCARD);
+    CHECK(terminate_instance(c) == FMU_OK);     /* legal after a discarded step */
+    free_instance(c);
+}
+
+/* A failed step (the model's NaN, then Error): the values from before it, the error state. */
+static void check_failed_step_leaves_the_old_values(void)
+{
+    void *c = started();
+    void *s = NULL;
+    double out;
+    int before;
+    CHECK(do_step(c, 0.0, 0.1) == FMU_OK);
+    out = get_real(c, V_OUT);
+    CHECK(set_real(c, V_IN, -6.0) == FMU_OK);
+    before = errors_logged;
+    CHECK(do_step(c, 0.1, 0.1) == FMU_ERROR);
+    CHECK(errors_logged >= before + 2);   /* the model's reason and the layer's */
+    CHECK(strstr(last_message, "error state") != NULL);
+    CHECK(get_real(c, V_OUT) == out);                         /* not the model's NaN */
+    CHECK(get_real(c, V_IN) == -6.0);                         /* the inputs as they were set */
+    CHECK(set_real(c, V_IN, 0.0) == FMU_ERROR);               /* error state */
+    CHECK(get_state(c, &s) == FMU_OK);                        /* for diagnosis: allowed */
+    CHECK(set_state(c, s) == FMU_ERROR);                      /* restoring into it: not */
+    CHECK(reset_instance(c) == FMU_OK);
+    CHECK(enter_init(c) == FMU_OK);
+    CHECK(exit_init(c) == FMU_OK);
+    CHECK(do_step(c, 0.0, 0.1) == FMU_OK);
+    CHECK(get_real(c, V_OUT) == out);                         /* a fresh run, the same result */
+    free_instance(c);                                         /* s is freed with the instance */
+}
+
+/* A model that says OK with a non-finite output: an error, the old values kept. */
+static void check_non_finite_result_is_an_error(void)
+{
+    void *c = started();
+    double out;
+    CHECK(do_step(c, 0.0, 0.1) == FMU_OK);
+    out = get_real(c, V_OUT);
+    CHECK(set_real(c, V_IN, 8.0) == FMU_OK);
+    CHECK(do_step(c, 0.1, 0.1) == FMU_ERROR);
+    CHECK(strstr(last_message, "error state") != NULL);
+    CHECK(get_real(c, V_OUT) == out);                         /* not the model's inf */
+    CHECK(do_step(c, 0.1, 0.1) == FMU_ERROR);                 /* error state */
+    free_instance(c);
+}
+
+/* A live FMU state written over (the master owns the memory) is checked like a serialized
+ * one: type, range, validation, the model's state check; refused, the instance unchanged. */
+static void check_a_written_over_state_is_refused(void)
+{
+    void *c = started();
+    Instance *inst = (Instance *)c;
+    void *s = NULL;
+    Snapshot *snap;
+    double v_before[MOCK_MODEL_NVARS];
+    int k;
+    static const struct { unsigned vr; double x; const char *why; } BAD[] = {
+        { V_K, 1e10, "outside its declared range" },     /* fixed parameter beyond max 100 */
+        { V_MODE, 1e10, "not a value of its type" },     /* an Enumeration slot holding 1e10 */
+        { V_MODE, 2.5, "not a value of its type" },
+        { V_FLAG, 0.5, "not a value of its type" },
+        { V_IN, NAN, "not a finite number" },
+        { V_G, 600.0, "validation" },                    /* k * g > 1000 */
+    };
+    CHECK(do_step(c, 0.0, 0.1) == FMU_OK);
+    CHECK(get_state(c, &s) == FMU_OK);
+    snap = (Snapshot *)s;
+    CHECK(set_real(c, V_IN, 0.25) == FMU_OK);
+    memcpy(v_before, inst->s.v, sizeof v_before);
+    for (k = 0; k < (int)(sizeof BAD / sizeof BAD[0]); k++) {
+        double keep = snap->v[BAD[k].vr];
+        snap->v[BAD[k].vr] = BAD[k].x;
+        CHECK(set_state(c, s) == FMU_ERROR);
+        CHECK(strstr(last_message, BAD[k].why) != NULL);
+        CHECK(memcmp(v_before, inst->s.v, sizeof v_before) == 0);
+        snap->v[BAD[k].vr] = keep;
+    }
+    ((MockState *)snap->model_state)->steps = -5;
+    CHECK(set_state(c, s) == FMU_ERROR);
+    CHECK(strstr(last_message, "working data") != NULL);
+    ((MockState *)snap->model_state)->steps = 1;
+    snap->state = 12345;
+    CHECK(set_state(c, s) == FMU_ERROR);
+    snap->state = CS_STEP;
+    CHECK(set_state(c, s) == FMU_OK);
+    CHECK(get_real(c, V_IN) == 1.0);                          /* the saved input is back */
+    free_instance(c);
+}
+
+/* Reading outputs between steps computes them from a copy of the model state. */
+static void check_reading_outputs_leaves_the_model_state_alone(void)
+{
+    void *c = started();
+    Instance *inst = (Instance *)c;
+    CHECK(do_step(c, 0.0, 0.1) == FMU_OK);
+    CHECK(((MockState *)inst->s.model_state)->steps == 1);
+    CHECK(set_real(c, V_IN, 2.0) == FMU_OK);                  /* a provisional input */
+    CHECK(get_real(c, V_OUT) == 2.0 * 2.0 + 1.0);             /* computed from it */
+    CHECK(set_real(c, V_IN, 3.0) == FMU_OK);
+    CHECK(get_real(c, V_OUT) == 2.0 * 3.0 + 1.0);
+    CHECK(((MockState *)inst->s.model_state)->steps == 1);    /* never touched */
+    CHECK(do_step(c, 0.1, 0.1) == FMU_OK);
+    CHECK(((MockState *)inst->s.model_state)->steps == 2);
+    free_instance(c);
+}
+
+/* Cross-variable rules are checked when the values are used, so any set order works. */
+static void check_cross_variable_rules_wait_for_their_use(void)
+{
+    void *c = new_instance();
+    int before;
+    CHECK(enter_init(c) == FMU_OK);
+    CHECK(set_real(c, V_K, 60.0) == FMU_OK);
+    CHECK(set_real(c, V_G, 20.0) == FMU_OK);                  /* k g = 1200: not yet used */
+    CHECK(set_real(c, V_K, 40.0) == FMU_OK);                  /* k g = 800: consistent again */
+    CHECK(exit_init(c) == FMU_OK);
+    CHECK(do_step(c, 0.0, 0.1) == FMU_OK);
+    CHECK(set_real(c, V_G, 30.0) == FMU_OK);                  /* tunable: k g = 1200 */
+    before = errors_logged;
+    CHECK(do_step(c, 0.1, 0.1) == FMU_ERROR);                 /* refused, instance usable */
+    CHECK(errors_logged > before && strstr(last_message, "inconsistent") != NULL);
+    CHECK(set_real(c, V_G, 20.0) == FMU_OK);
+    CHECK(do_step(c, 0.1, 0.1) == FMU_OK);
+    free_instance(c);
+    c = new_instance();
+    CHECK(enter_init(c) == FMU_OK);
+    CHECK(set_real(c, V_K, 60.0) == FMU_OK && set_real(c, V_G, 20.0) == FMU_OK);
+    CHECK(exit_init(c) == FMU_ERROR);
+    free_instance(c);
+}
+
+/* Every check above, in this order. */
+static void check_both_layers(void)
+{
+    check_variables_that_cannot_be_set();
+    check_discarded_step();
+    check_failed_step_leaves_the_old_values();
+    check_non_finite_result_is_an_error();
+    check_a_written_over_state_is_refused();
+    check_reading_outputs_leaves_the_model_state_alone();
+    check_cross_variable_rules_wait_for_their_use();
+}
+
+#endif
