@@ -544,7 +544,30 @@ static int valid_state_value(uint64_t s)
  * from it? Checks the instance state and times, every value against its declared type and
  * range, the model's own parameter validation (a result of it carried in the state is never
  * trusted) and the model's check of its working data, which may drop what the state claims
- * (s is a copy: the model may change it). Logs why and returns 0 when not. */
+ * (s is a copy: the model may change it). Logs why and returns 0 when not.
+ * value_acceptable: one value of it, against its variable's declared type and range. */
+static int value_acceptable(Instance *inst, const char *fname, const FmuVarInfo *var, double x)
+{
+    if (!isfinite(x)) {
+        LOG_ERROR(inst, "%s: state rejected: %s = %g is not a finite number", fname, var->name,
+                  x);
+        return 0;
+    }
+    if (var->type != FMU_REAL && var->type != FMU_STRING &&
+        (x != floor(x) || !(x >= (double)INT_MIN && x <= (double)INT_MAX))) {
+        LOG_ERROR(inst, "%s: state rejected: %s = %.17g is not a value of its type %s", fname,
+                  var->name, x, type_name(var->type));
+        return 0;
+    }
+    if (x < var->min || x > var->max) {
+        LOG_ERROR(inst, "%s: state rejected: %s = %.17g %s outside its declared range "
+                        "[%.17g, %.17g] %s", fname, var->name, x, unit_of(var), var->min,
+                  var->max, unit_of(var));
+        return 0;
+    }
+    return 1;
+}
+
 static int snapshot_acceptable(Instance *inst, Snapshot *s, const char *fname)
 {
     unsigned k;
@@ -559,27 +582,8 @@ static int snapshot_acceptable(Instance *inst, Snapshot *s, const char *fname)
                   s->last_successful_time);
         return 0;
     }
-    for (k = 0; k < FMU_MODEL.nvars; k++) {
-        const FmuVarInfo *var = &FMU_MODEL.vars[k];
-        double x = s->v[k];
-        if (!isfinite(x)) {
-            LOG_ERROR(inst, "%s: state rejected: %s = %g is not a finite number", fname,
-                      var->name, x);
-            return 0;
-        }
-        if (var->type != FMU_REAL && var->type != FMU_STRING &&
-            (x != floor(x) || !(x >= (double)INT_MIN && x <= (double)INT_MAX))) {
-            LOG_ERROR(inst, "%s: state rejected: %s = %.17g is not a value of its type %s",
-                      fname, var->name, x, type_name(var->type));
-            return 0;
-        }
-        if (x < var->min || x > var->max) {
-            LOG_ERROR(inst, "%s: state rejected: %s = %.17g %s outside its declared range "
-                            "[%.17g, %.17g] %s", fname, var->name, x, unit_of(var), var->min,
-                      var->max, unit_of(var));
-            return 0;
-        }
-    }
+    for (k = 0; k < FMU_MODEL.nvars; k++)
+        if (!value_acceptable(inst, fname, &FMU_MODEL.vars[k], s->v[k])) return 0;
     /* Before initialization is over, parameters may legitimately be inconsistent for a
      * while (they are validated at exitInitializationMode); afterwards they must pass. */
     if (FMU_MODEL.validate && !(s->state & (CS_INSTANTIATED | CS_INITIALIZATION)) &&
@@ -773,17 +777,94 @@ FmuStatus fmu_core_serialize(Instance *inst, const char *fname, const void *stat
     return FMU_OK;
 }
 
+/* Deserializing, step by step; each step gives NULL or why the buffer is rejected.
+ * The header: this layer's magic, the format version and the total size. */
+static const char *ser_check_header(Reader *r, size_t size)
+{
+    if (size < 8 + 4 + 8 || memcmp(r->p, FMU_LAYER.ser_magic, 8) != 0)
+        return FMU_LAYER.ser_foreign;
+    r->p += 8;
+    if (get_u(r, 4) != SER_VERSION) return "unsupported format version";
+    if (get_u(r, 8) != (uint64_t)size || size != serialized_size()) return "wrong size";
+    return NULL;
+}
+
+/* Integrity: the FNV-1a checksum (the last 4 bytes, little-endian) of all bytes before it. */
+static const char *ser_check_integrity(const unsigned char *buf, size_t size)
+{
+    uint32_t stored = (uint32_t)buf[size - 4] | (uint32_t)buf[size - 3] << 8 |
+                      (uint32_t)buf[size - 2] << 16 | (uint32_t)buf[size - 1] << 24;
+    return fnv1a(buf, size - 4) == stored ? NULL : "checksum mismatch (corrupt buffer)";
+}
+
+/* Version and GUID: a state of this model and this build of it (its GUID, or instantiation
+ * token), with its number of variables and model state size. */
+static const char *ser_check_identity(Reader *r)
+{
+    if (!get_string_equals(r, FMU_MODEL.identifier)) return "state of another model";
+    if (!get_string_equals(r, FMU_MODEL.guid)) return FMU_LAYER.ser_other_token;
+    if (get_u(r, 4) != FMU_MODEL.nvars) return "wrong number of variables";
+    if (get_u(r, 8) != (uint64_t)FMU_MODEL.state_size) return "wrong model state size";
+    return NULL;
+}
+
+/* The instance's state and times, into tmp. */
+static const char *ser_read_instance(Reader *r, Snapshot *tmp)
+{
+    const char *why = NULL;
+    uint64_t st = get_u(r, 4);
+    if (!valid_state_value(st)) why = "invalid instance state";
+    tmp->state = why ? 0 : (int)st;
+    tmp->dirty = get_u(r, 4) ? 1 : 0;
+    tmp->stop_time_defined = get_u(r, 4) ? 1 : 0;
+    tmp->time = get_double(r);
+    tmp->start_time = get_double(r);
+    tmp->stop_time = get_double(r);
+    tmp->last_successful_time = get_double(r);
+    if (!why && !(isfinite(tmp->time) && isfinite(tmp->start_time) &&
+                  isfinite(tmp->stop_time) && isfinite(tmp->last_successful_time)))
+        why = "non-finite time";
+    return why;
+}
+
+/* The values, into s->v. */
+static const char *ser_read_values(Reader *r, Snapshot *s)
+{
+    const char *why = NULL;
+    size_t k;
+    for (k = 0; k < FMU_MODEL.nvars; k++) {
+        s->v[k] = get_double(r);
+        if (!isfinite(s->v[k])) why = "non-finite value";
+    }
+    return why;
+}
+
+/* The model state: state-size bytes, copied verbatim into s->model_state. */
+static const char *ser_read_model_state(Reader *r, Snapshot *s)
+{
+    const unsigned char *ms = get_bytes(r, FMU_MODEL.state_size);
+    if (!r->ok) return "truncated";
+    if (FMU_MODEL.state_size) memcpy(s->model_state, ms, FMU_MODEL.state_size);
+    return NULL;
+}
+
+static FmuStatus deserialize_rejected(Instance *inst, const char *fname, const char *why,
+                                      Snapshot *s)
+{
+    LOG_ERROR(inst, "%s: rejected: %s", fname, why);
+    if (s) free_snapshot(s);
+    return FMU_ERROR;
+}
+
 /* Rejects (error, logged) a buffer of another FMU or FMI version, another format version, a
  * wrong size or a corrupt one (checksum), and then, as an intact buffer is not a trustworthy
- * one, every state that set_state would refuse. */
+ * one, every state that set_state would refuse (acceptance: snapshot_acceptable). */
 FmuStatus fmu_core_deserialize(Instance *inst, const char *fname, const unsigned char *buf,
                                size_t size, void **state)
 {
-    size_t need = serialized_size(), k;
     Reader r;
     Snapshot tmp, *s;
-    const unsigned char *ms;
-    const char *why = NULL;
+    const char *why;
 
     if (!buf || !state) {
         LOG_ERROR(inst, "%s: NULL buffer or FMUstate", fname);
@@ -793,62 +874,25 @@ FmuStatus fmu_core_deserialize(Instance *inst, const char *fname, const unsigned
     r.p = buf;
     r.end = buf + size;
     r.ok = 1;
-    if (size < 8 + 4 + 8 || memcmp(buf, FMU_LAYER.ser_magic, 8) != 0) {
-        why = FMU_LAYER.ser_foreign;
-    } else {
-        r.p += 8;
-        if (get_u(&r, 4) != SER_VERSION) why = "unsupported format version";
-        else if (get_u(&r, 8) != (uint64_t)size || size != need) why = "wrong size";
-        else if (fnv1a(buf, size - 4) != (uint32_t)(buf[size - 4] | (uint32_t)buf[size - 3] << 8 |
-                                                    (uint32_t)buf[size - 2] << 16 |
-                                                    (uint32_t)buf[size - 1] << 24))
-            why = "checksum mismatch (corrupt buffer)";
-        else if (!get_string_equals(&r, FMU_MODEL.identifier)) why = "state of another model";
-        else if (!get_string_equals(&r, FMU_MODEL.guid)) why = FMU_LAYER.ser_other_token;
-        else if (get_u(&r, 4) != FMU_MODEL.nvars) why = "wrong number of variables";
-        else if (get_u(&r, 8) != (uint64_t)FMU_MODEL.state_size) why = "wrong model state size";
-    }
-    if (!why) {
-        uint64_t st = get_u(&r, 4);
-        if (!valid_state_value(st)) why = "invalid instance state";
-        tmp.state = why ? 0 : (int)st;
-        tmp.dirty = get_u(&r, 4) ? 1 : 0;
-        tmp.stop_time_defined = get_u(&r, 4) ? 1 : 0;
-        tmp.time = get_double(&r);
-        tmp.start_time = get_double(&r);
-        tmp.stop_time = get_double(&r);
-        tmp.last_successful_time = get_double(&r);
-        if (!why && !(isfinite(tmp.time) && isfinite(tmp.start_time) &&
-                      isfinite(tmp.stop_time) && isfinite(tmp.last_successful_time)))
-            why = "non-finite time";
-    }
-    if (why) {
-        LOG_ERROR(inst, "%s: rejected: %s", fname, why);
-        return FMU_ERROR;
-    }
+    why = ser_check_header(&r, size);
+    if (!why) why = ser_check_integrity(buf, size);
+    if (!why) why = ser_check_identity(&r);
+    if (!why) why = ser_read_instance(&r, &tmp);
+    if (why) return deserialize_rejected(inst, fname, why, NULL);
     s = new_snapshot(inst);
     if (!s) {
         LOG_ERROR(inst, "%s: out of memory", fname);
         return FMU_ERROR;
     }
-    for (k = 0; k < FMU_MODEL.nvars; k++) {
-        s->v[k] = get_double(&r);
-        if (!isfinite(s->v[k])) why = "non-finite value";
-    }
-    ms = get_bytes(&r, FMU_MODEL.state_size);
-    if (!r.ok) why = "truncated";
-    if (why) {
-        LOG_ERROR(inst, "%s: rejected: %s", fname, why);
-        free_snapshot(s);
-        return FMU_ERROR;
-    }
-    if (FMU_MODEL.state_size) memcpy(s->model_state, ms, FMU_MODEL.state_size);
+    why = ser_read_values(&r, s);
+    if (ser_read_model_state(&r, s)) why = "truncated";
+    if (why) return deserialize_rejected(inst, fname, why, s);
     tmp.magic = FMU_LAYER.snapshot_magic;
     tmp.model = &FMU_MODEL;
     tmp.v = s->v;
     tmp.model_state = s->model_state;
     *s = tmp;
-    /* an intact buffer is not a trustworthy one: the same checks as set_state */
+    /* acceptance: an intact buffer is not a trustworthy one, the same checks as set_state */
     if (!snapshot_acceptable(inst, s, fname)) {
         free_snapshot(s);
         return FMU_ERROR;
@@ -866,34 +910,52 @@ static int times_match(double a, double b)
     return fabs(a - b) <= 1e-9 * (scale > 1.0 ? scale : 1.0);
 }
 
+/* The step's arguments: the master's communication point is the FMU's time (within the
+ * tolerance), the step size positive and finite, the step's end not beyond a defined stop
+ * time. Logs why and returns 0 when not. */
+static int step_arguments_ok(Instance *inst, const char *fname, double current, double h)
+{
+    double t = inst->s.time, t_end;
+    if (!isfinite(current) || !times_match(current, t)) {
+        LOG_ERROR(inst, "%s: currentCommunicationPoint %.17g s does not match the FMU's "
+                        "time %.17g s (tolerance 1e-9 relative, at least 1e-9 s)", fname,
+                  current, t);
+        return 0;
+    }
+    if (!(h > 0.0) || !isfinite(h)) {
+        LOG_ERROR(inst, "%s: communicationStepSize %g must be positive and finite", fname, h);
+        return 0;
+    }
+    t_end = current + h;
+    if (inst->s.stop_time_defined && t_end > inst->s.stop_time &&
+        !times_match(t_end, inst->s.stop_time)) {
+        LOG_ERROR(inst, "%s: step to %.17g goes beyond the stop time %.17g", fname, t_end,
+                  inst->s.stop_time);
+        return 0;
+    }
+    return 1;
+}
+
+/* After a failed or discarded step: the values and the model state from before it. */
+static void step_undo(Instance *inst)
+{
+    if (FMU_MODEL.state_size)
+        memcpy(inst->s.model_state, inst->scratch.model_state, FMU_MODEL.state_size);
+    memcpy(inst->s.v, inst->candidate, FMU_MODEL.nvars * sizeof(double));
+}
+
 FmuStatus fmu_core_do_step(Instance *inst, double current, double h)
 {
 #define fname FMU_LAYER.do_step_name   /* read only where a message needs it */
     double t, t_end;
     FmuStatus ms;
     if (!fmu_core_check_call(inst, fname, CS_STEP)) return FMU_ERROR;
-    t = inst->s.time;
-    if (!isfinite(current) || !times_match(current, t)) {
-        LOG_ERROR(inst, "%s: currentCommunicationPoint %.17g s does not match the FMU's "
-                        "time %.17g s (tolerance 1e-9 relative, at least 1e-9 s)", fname,
-                  current, t);
-        return FMU_ERROR;
-    }
+    if (!step_arguments_ok(inst, fname, current, h)) return FMU_ERROR;
     /* Time belongs to the master: within the tolerance its communication point is taken as
      * the time, so the FMU's time never drifts from a master that passes t = k h (a sum
      * t += h kept here would leave the tolerance after some 5e7 steps of 1 ms). */
     t = current;
-    if (!(h > 0.0) || !isfinite(h)) {
-        LOG_ERROR(inst, "%s: communicationStepSize %g must be positive and finite", fname, h);
-        return FMU_ERROR;
-    }
     t_end = t + h;
-    if (inst->s.stop_time_defined && t_end > inst->s.stop_time &&
-        !times_match(t_end, inst->s.stop_time)) {
-        LOG_ERROR(inst, "%s: step to %.17g goes beyond the stop time %.17g", fname, t_end,
-                  inst->s.stop_time);
-        return FMU_ERROR;
-    }
     if (inst->params_pending && FMU_MODEL.validate) {
         FmuStatus vs = FMU_MODEL.validate(inst, inst->s.v);
         if (vs >= FMU_ERROR) {
@@ -910,11 +972,7 @@ FmuStatus fmu_core_do_step(Instance *inst, double current, double h)
         memcpy(inst->scratch.model_state, inst->s.model_state, FMU_MODEL.state_size);
     ms = FMU_MODEL.do_step(inst, inst->s.v, inst->s.model_state, t, h);
     ms = values_check(inst, ms, fname);
-    if (ms >= FMU_DISCARD) {
-        if (FMU_MODEL.state_size)
-            memcpy(inst->s.model_state, inst->scratch.model_state, FMU_MODEL.state_size);
-        memcpy(inst->s.v, inst->candidate, FMU_MODEL.nvars * sizeof(double));
-    }
+    if (ms >= FMU_DISCARD) step_undo(inst);
     if (ms == FMU_DISCARD) {
         inst->s.state = CS_STEP_FAILED;
         LOG_WARNING(inst, "%s: the step from %g by %g was discarded by the model", fname, t, h);
