@@ -148,7 +148,8 @@ static void logger(fmi3InstanceEnvironment e, fmi3Status status, fmi3String cate
 {
     Env *env = (Env *)e;
     if (!env) return;
-    if (env_message(env, (int)status, category, message != NULL)) printf("    [%d %s] %s\n", (int)status, category, message);
+    if (env_message(env, (int)status, category, message != NULL))
+        printf("    [%d %s] %s\n", (int)status, category, message);
 }
 
 /* ---- values ------------------------------------------------------------------------- */

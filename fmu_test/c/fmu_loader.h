@@ -30,7 +30,10 @@ static inline void fmu_lib_close(FmuLib lib) { FreeLibrary(lib); }
 #else
 #include <dlfcn.h>
 typedef void *FmuLib;
-static inline FmuLib fmu_lib_dlopen(const char *path) { return dlopen(path, RTLD_NOW | RTLD_LOCAL); }
+static inline FmuLib fmu_lib_dlopen(const char *path)
+{
+    return dlopen(path, RTLD_NOW | RTLD_LOCAL);
+}
 static inline void *fmu_lib_dlsym(FmuLib lib, const char *name) { return dlsym(lib, name); }
 static inline const char *fmu_lib_error(void)
 {

@@ -330,7 +330,7 @@ void fmu_core_reset(Instance *inst)
 /* ------------------------------------------------------------------------------------ */
 /* Getting values                                                                       */
 
-static const char *type_name(FmuType t)
+const char *fmu_core_type_name(FmuType t)
 {
     switch (t) {
     case FMU_REAL: return "Real";
@@ -403,6 +403,28 @@ FmuStatus fmu_core_int_value(const Instance *inst, const char *fname, unsigned v
     }
     *out = (int)x;
     return FMU_OK;
+}
+
+FmuStatus fmu_core_get_values(Instance *inst, const char *fname, const unsigned vr[], size_t nvr,
+                              void *values, int kind, int integer, FmuValuePut put)
+{
+    size_t k;
+    FmuStatus st = fmu_core_get_prepare(inst, fname, vr, nvr, values, kind);
+    if (st >= FMU_ERROR) return st;
+    for (k = 0; k < nvr; k++) {
+        double x;
+        if (vr[k] >= FMU_MODEL.nvars) {
+            x = inst->s.time;   /* the layer's own time variable (FMI 3), past the model's */
+        } else if (integer) {
+            int i;
+            if (fmu_core_int_value(inst, fname, vr[k], &i) != FMU_OK) return FMU_ERROR;
+            x = (double)i;
+        } else {
+            x = inst->s.v[vr[k]];
+        }
+        put(values, k, x);
+    }
+    return st;
 }
 
 /* ------------------------------------------------------------------------------------ */
@@ -556,7 +578,7 @@ static int value_acceptable(Instance *inst, const char *fname, const FmuVarInfo 
     if (var->type != FMU_REAL && var->type != FMU_STRING &&
         (x != floor(x) || !(x >= (double)INT_MIN && x <= (double)INT_MAX))) {
         LOG_ERROR(inst, "%s: state rejected: %s = %.17g is not a value of its type %s", fname,
-                  var->name, x, type_name(var->type));
+                  var->name, x, fmu_core_type_name(var->type));
         return 0;
     }
     if (x < var->min || x > var->max) {
@@ -604,6 +626,7 @@ static int snapshot_acceptable(Instance *inst, Snapshot *s, const char *fname)
 FmuStatus fmu_core_get_state(Instance *inst, const char *fname, void **state)
 {
     Snapshot *s;
+    if (!fmu_core_check_call(inst, fname, CS_ANY_BUT_FATAL)) return FMU_ERROR;
     if (!state) {
         LOG_ERROR(inst, "%s: FMUstate is NULL", fname);
         return FMU_ERROR;
@@ -620,6 +643,7 @@ FmuStatus fmu_core_get_state(Instance *inst, const char *fname, void **state)
 
 FmuStatus fmu_core_set_state(Instance *inst, const char *fname, const void *state)
 {
+    if (!fmu_core_check_call(inst, fname, CS_MASK_SET_STATE)) return FMU_ERROR;
     if (!is_snapshot(state)) {
         LOG_ERROR(inst, "%s: not an FMU state of this FMU", fname);
         return FMU_ERROR;
@@ -640,6 +664,7 @@ FmuStatus fmu_core_set_state(Instance *inst, const char *fname, const void *stat
  * allocator of the instance that made it). */
 FmuStatus fmu_core_free_state(Instance *inst, const char *fname, void **state)
 {
+    if (!fmu_core_check_call(inst, fname, CS_ANY_BUT_FATAL)) return FMU_ERROR;
     if (!state || !*state) return FMU_OK;
     if (!is_snapshot(*state)) {
         LOG_ERROR(inst, "%s: not an FMU state of this FMU", fname);
@@ -733,6 +758,7 @@ static uint32_t fnv1a(const unsigned char *b, size_t n)
 FmuStatus fmu_core_serialized_size(Instance *inst, const char *fname, const void *state,
                                    size_t *size)
 {
+    if (!fmu_core_check_call(inst, fname, CS_ANY_BUT_FATAL)) return FMU_ERROR;
     if (!is_snapshot(state) || !size) {
         LOG_ERROR(inst, "%s: not an FMU state of this FMU, or size NULL", fname);
         return FMU_ERROR;
@@ -747,6 +773,7 @@ FmuStatus fmu_core_serialize(Instance *inst, const char *fname, const void *stat
     const Snapshot *s = (const Snapshot *)state;
     size_t need = serialized_size(), k;
     Writer w;
+    if (!fmu_core_check_call(inst, fname, CS_ANY_BUT_FATAL)) return FMU_ERROR;
     if (!is_snapshot(state) || !buf) {
         LOG_ERROR(inst, "%s: not an FMU state of this FMU, or buffer NULL", fname);
         return FMU_ERROR;
@@ -866,6 +893,7 @@ FmuStatus fmu_core_deserialize(Instance *inst, const char *fname, const unsigned
     Snapshot tmp, *s;
     const char *why;
 
+    if (!fmu_core_check_call(inst, fname, CS_ANY_BUT_FATAL)) return FMU_ERROR;
     if (!buf || !state) {
         LOG_ERROR(inst, "%s: NULL buffer or FMUstate", fname);
         return FMU_ERROR;

@@ -181,11 +181,22 @@ FmuStatus fmu_core_get_prepare(FmuCore *inst, const char *fname, const unsigned 
                                size_t nvr, const void *values, int kind);
 /* v[vr] as an int; FMU_ERROR (logged) when it is not an integer value of the int range. */
 FmuStatus fmu_core_int_value(const FmuCore *inst, const char *fname, unsigned vr, int *out);
+/* A getter's whole call: fmu_core_get_prepare, then each value handed to put (values[k] =
+ * x in the layer's type); with `integer` an Integer/Enumeration value is checked to be an int
+ * first (fmu_core_int_value). A value reference past the model's variables, which the
+ * layer's check_vr let through, is the layer's own time variable (FMI 3's `time`). */
+typedef void (*FmuValuePut)(void *values, size_t k, double x);
+FmuStatus fmu_core_get_values(FmuCore *inst, const char *fname, const unsigned vr[], size_t nvr,
+                              void *values, int kind, int integer, FmuValuePut put);
+/* "Real", "Integer", "Enumeration", "Boolean", "String" */
+const char *fmu_core_type_name(FmuType t);
 /* The whole call checked before anything is applied; cross-variable checks deferred. */
 FmuStatus fmu_core_set_values(FmuCore *inst, const char *fname, const unsigned vr[], size_t nvr,
                               const void *values, int kind, FmuValueAt value_at);
 
 /* ---- FMU state ------------------------------------------------------------------------- */
+/* Each checks that it is legal in the instance's state (logged if not): every state but
+ * fatal; set_state every state but error and fatal (CS_MASK_SET_STATE). */
 FmuStatus fmu_core_get_state(FmuCore *inst, const char *fname, void **state);
 FmuStatus fmu_core_set_state(FmuCore *inst, const char *fname, const void *state);
 FmuStatus fmu_core_free_state(FmuCore *inst, const char *fname, void **state);

@@ -48,10 +48,6 @@ typedef struct FmuInstance Instance;
 #define MASK_Terminate            (ST_STEP_COMPLETE | ST_STEP_FAILED)
 #define MASK_Reset                ST_ANY_BUT_FATAL
 #define MASK_Set                  CS_MASK_SET
-#define MASK_GetFMUstate          ST_ANY_BUT_FATAL
-#define MASK_SetFMUstate          CS_MASK_SET_STATE
-#define MASK_FreeFMUstate         ST_ANY_BUT_FATAL
-#define MASK_Serialize            ST_ANY_BUT_FATAL
 #define MASK_DoStep               ST_STEP_COMPLETE
 #define MASK_GetStatus            (ST_STEP_COMPLETE | ST_STEP_FAILED | ST_TERMINATED)
 
@@ -83,17 +79,6 @@ static void emit(const Instance *inst, FmuStatus status, const char *category, c
                  msg);
 }
 
-static const char *type_name(FmuType t)
-{
-    switch (t) {
-    case FMU_REAL: return "Real";
-    case FMU_INTEGER: return "Integer";
-    case FMU_ENUMERATION: return "Enumeration";
-    case FMU_BOOLEAN: return "Boolean";
-    default: return "String";
-    }
-}
-
 /* Does a variable of type t belong to the fmi2Get/SetXXX of kind `kind`? */
 static int type_matches(FmuType t, FmuType kind)
 {
@@ -110,7 +95,7 @@ static int check_vr(const Instance *inst, const char *fname, unsigned vr, int ki
     }
     if (!type_matches(FMU_MODEL.vars[vr].type, (FmuType)kind)) {
         LOG_ERROR(inst, "%s: variable %s (vr %u) is of type %s", fname, FMU_MODEL.vars[vr].name,
-                  vr, type_name(FMU_MODEL.vars[vr].type));
+                  vr, fmu_core_type_name(FMU_MODEL.vars[vr].type));
         return 0;
     }
     return 1;
@@ -309,43 +294,33 @@ FMI2_Export fmi2Status fmi2Reset(fmi2Component c)
 /* Getting values: legal in initializationMode, stepComplete, stepFailed, terminated and  */
 /* error (outputs computed on demand from a copy of the model state: fmu_core.c)          */
 
+/* values[k] = x, for the typed getters */
+static void real_put(void *p, size_t k, double x) { ((fmi2Real *)p)[k] = x; }
+static void integer_put(void *p, size_t k, double x) { ((fmi2Integer *)p)[k] = (fmi2Integer)x; }
+static void boolean_put(void *p, size_t k, double x)
+{
+    ((fmi2Boolean *)p)[k] = x != 0.0 ? fmi2True : fmi2False;
+}
+
 FMI2_Export fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                                    fmi2Real value[])
 {
-    Instance *inst = (Instance *)c;
-    size_t k;
-    fmi2Status st = to_fmi2(fmu_core_get_prepare(inst, "fmi2GetReal", vr, nvr, value, FMU_REAL));
-    if (st >= fmi2Error) return st;
-    for (k = 0; k < nvr; k++) value[k] = inst->s.v[vr[k]];
-    return st;
+    return to_fmi2(fmu_core_get_values((Instance *)c, "fmi2GetReal", vr, nvr, value, FMU_REAL,
+                                       0, real_put));
 }
 
 FMI2_Export fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[],
                                       size_t nvr, fmi2Integer value[])
 {
-    Instance *inst = (Instance *)c;
-    size_t k;
-    fmi2Status st = to_fmi2(fmu_core_get_prepare(inst, "fmi2GetInteger", vr, nvr, value,
-                                                 FMU_INTEGER));
-    if (st >= fmi2Error) return st;
-    for (k = 0; k < nvr; k++) {
-        int x;
-        if (fmu_core_int_value(inst, "fmi2GetInteger", vr[k], &x) != FMU_OK) return fmi2Error;
-        value[k] = (fmi2Integer)x;
-    }
-    return st;
+    return to_fmi2(fmu_core_get_values((Instance *)c, "fmi2GetInteger", vr, nvr, value,
+                                       FMU_INTEGER, 1, integer_put));
 }
 
 FMI2_Export fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[],
                                       size_t nvr, fmi2Boolean value[])
 {
-    Instance *inst = (Instance *)c;
-    size_t k;
-    fmi2Status st = to_fmi2(fmu_core_get_prepare(inst, "fmi2GetBoolean", vr, nvr, value,
-                                                 FMU_BOOLEAN));
-    if (st >= fmi2Error) return st;
-    for (k = 0; k < nvr; k++) value[k] = inst->s.v[vr[k]] != 0.0 ? fmi2True : fmi2False;
-    return st;
+    return to_fmi2(fmu_core_get_values((Instance *)c, "fmi2GetBoolean", vr, nvr, value,
+                                       FMU_BOOLEAN, 0, boolean_put));
 }
 
 FMI2_Export fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
@@ -408,43 +383,34 @@ FMI2_Export fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference v
 /* Legal in every state but fatal. Reuses *FMUstate if it is one of ours. */
 FMI2_Export fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
 {
-    Instance *inst = (Instance *)c;
-    if (!check_call(inst, "fmi2GetFMUstate", MASK_GetFMUstate)) return fmi2Error;
-    return to_fmi2(fmu_core_get_state(inst, "fmi2GetFMUstate", FMUstate));
+    return to_fmi2(fmu_core_get_state((Instance *)c, "fmi2GetFMUstate", FMUstate));
 }
 
 /* Legal in every state but error and fatal. */
 FMI2_Export fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate)
 {
-    Instance *inst = (Instance *)c;
-    if (!check_call(inst, "fmi2SetFMUstate", MASK_SetFMUstate)) return fmi2Error;
-    return to_fmi2(fmu_core_set_state(inst, "fmi2SetFMUstate", FMUstate));
+    return to_fmi2(fmu_core_set_state((Instance *)c, "fmi2SetFMUstate", FMUstate));
 }
 
 /* Legal in every state but fatal; *FMUstate becomes NULL. */
 FMI2_Export fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
 {
-    Instance *inst = (Instance *)c;
-    if (!check_call(inst, "fmi2FreeFMUstate", MASK_FreeFMUstate)) return fmi2Error;
-    return to_fmi2(fmu_core_free_state(inst, "fmi2FreeFMUstate", FMUstate));
+    return to_fmi2(fmu_core_free_state((Instance *)c, "fmi2FreeFMUstate", FMUstate));
 }
 
 /* Legal in every state but fatal. */
 FMI2_Export fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate FMUstate,
                                                   size_t *size)
 {
-    Instance *inst = (Instance *)c;
-    if (!check_call(inst, "fmi2SerializedFMUstateSize", MASK_Serialize)) return fmi2Error;
-    return to_fmi2(fmu_core_serialized_size(inst, "fmi2SerializedFMUstateSize", FMUstate, size));
+    return to_fmi2(fmu_core_serialized_size((Instance *)c, "fmi2SerializedFMUstateSize",
+                                            FMUstate, size));
 }
 
 /* Legal in every state but fatal. */
 FMI2_Export fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUstate,
                                              fmi2Byte serializedState[], size_t size)
 {
-    Instance *inst = (Instance *)c;
-    if (!check_call(inst, "fmi2SerializeFMUstate", MASK_Serialize)) return fmi2Error;
-    return to_fmi2(fmu_core_serialize(inst, "fmi2SerializeFMUstate", FMUstate,
+    return to_fmi2(fmu_core_serialize((Instance *)c, "fmi2SerializeFMUstate", FMUstate,
                                       (unsigned char *)serializedState, size));
 }
 
@@ -453,9 +419,7 @@ FMI2_Export fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUst
 FMI2_Export fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedState[],
                                                size_t size, fmi2FMUstate *FMUstate)
 {
-    Instance *inst = (Instance *)c;
-    if (!check_call(inst, "fmi2DeSerializeFMUstate", MASK_Serialize)) return fmi2Error;
-    return to_fmi2(fmu_core_deserialize(inst, "fmi2DeSerializeFMUstate",
+    return to_fmi2(fmu_core_deserialize((Instance *)c, "fmi2DeSerializeFMUstate",
                                         (const unsigned char *)serializedState, size, FMUstate));
 }
 /* ------------------------------------------------------------------------------------ */
@@ -542,11 +506,17 @@ static fmi2Status status_not_provided(Instance *inst, const char *fname, fmi2Sta
     return fmi2Discard;
 }
 
+/* An inquiry of a type this FMU has no status of. */
+static fmi2Status no_status(Instance *inst, const char *fname, const void *value,
+                            fmi2StatusKind s)
+{
+    if (status_prepare(inst, fname, value) != fmi2OK) return fmi2Error;
+    return status_not_provided(inst, fname, s);
+}
+
 FMI2_Export fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *value)
 {
-    Instance *inst = (Instance *)c;
-    if (status_prepare(inst, "fmi2GetStatus", value) != fmi2OK) return fmi2Error;
-    return status_not_provided(inst, "fmi2GetStatus", s);
+    return no_status((Instance *)c, "fmi2GetStatus", value, s);
 }
 
 FMI2_Export fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s,
@@ -564,9 +534,7 @@ FMI2_Export fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s
 FMI2_Export fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind s,
                                             fmi2Integer *value)
 {
-    Instance *inst = (Instance *)c;
-    if (status_prepare(inst, "fmi2GetIntegerStatus", value) != fmi2OK) return fmi2Error;
-    return status_not_provided(inst, "fmi2GetIntegerStatus", s);
+    return no_status((Instance *)c, "fmi2GetIntegerStatus", value, s);
 }
 
 FMI2_Export fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s,
@@ -584,7 +552,5 @@ FMI2_Export fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKin
 FMI2_Export fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s,
                                            fmi2String *value)
 {
-    Instance *inst = (Instance *)c;
-    if (status_prepare(inst, "fmi2GetStringStatus", value) != fmi2OK) return fmi2Error;
-    return status_not_provided(inst, "fmi2GetStringStatus", s);
+    return no_status((Instance *)c, "fmi2GetStringStatus", value, s);
 }

@@ -57,10 +57,6 @@ typedef struct FmuInstance Instance;
 #define MASK_Reset                ST_ANY_BUT_FATAL
 #define MASK_Get                  CS_MASK_GET
 #define MASK_Set                  CS_MASK_SET
-#define MASK_GetFMUState          ST_ANY_BUT_FATAL
-#define MASK_SetFMUState          CS_MASK_SET_STATE
-#define MASK_FreeFMUState         ST_ANY_BUT_FATAL
-#define MASK_Serialize            ST_ANY_BUT_FATAL
 #define MASK_DoStep               ST_STEP_MODE
 
 static const char *state_name(int s)
@@ -96,6 +92,16 @@ static fmi3Status to_fmi3(FmuStatus s) { return (fmi3Status)s; }
 static int check_call(const Instance *inst, const char *fname, int legal_states)
 {
     return fmu_core_check_call(inst, fname, legal_states);
+}
+
+/* A function this FMU never allows (legal to call in every state but fatal): fmi3Error with
+ * the reason "<fname>: <why>". */
+static fmi3Status never_legal(fmi3Instance instance, const char *fname, const char *why)
+{
+    Instance *inst = (Instance *)instance;
+    if (!check_call(inst, fname, ST_ANY_BUT_FATAL)) return fmi3Error;
+    LOG_ERROR(inst, "%s: %s", fname, why);
+    return fmi3Error;
 }
 
 /* ------------------------------------------------------------------------------------ */
@@ -345,11 +351,8 @@ FMI3_Export fmi3Status fmi3ExitInitializationMode(fmi3Instance instance)
 /* Never legal: there is no event mode to leave (hasEventMode = false). */
 FMI3_Export fmi3Status fmi3EnterEventMode(fmi3Instance instance)
 {
-    Instance *inst = (Instance *)instance;
-    if (!check_call(inst, "fmi3EnterEventMode", ST_ANY_BUT_FATAL)) return fmi3Error;
-    LOG_ERROR(inst, "fmi3EnterEventMode: event mode is not supported (hasEventMode = false; "
-                    "the FMU has no events)");
-    return fmi3Error;
+    return never_legal(instance, "fmi3EnterEventMode", "event mode is not supported "
+                       "(hasEventMode = false; the FMU has no events)");
 }
 
 FMI3_Export fmi3Status fmi3EnterStepMode(fmi3Instance instance)
@@ -370,23 +373,17 @@ FMI3_Export fmi3Status fmi3UpdateDiscreteStates(fmi3Instance instance,
                                                 fmi3Boolean *nextEventTimeDefined,
                                                 fmi3Float64 *nextEventTime)
 {
-    Instance *inst = (Instance *)instance;
     (void)discreteStatesNeedUpdate; (void)terminateSimulation;
     (void)nominalsOfContinuousStatesChanged; (void)valuesOfContinuousStatesChanged;
     (void)nextEventTimeDefined; (void)nextEventTime;
-    if (!check_call(inst, "fmi3UpdateDiscreteStates", ST_ANY_BUT_FATAL)) return fmi3Error;
-    LOG_ERROR(inst, "fmi3UpdateDiscreteStates: event mode is not supported (hasEventMode = "
-                    "false)");
-    return fmi3Error;
+    return never_legal(instance, "fmi3UpdateDiscreteStates",
+                       "event mode is not supported (hasEventMode = false)");
 }
 
 FMI3_Export fmi3Status fmi3EvaluateDiscreteStates(fmi3Instance instance)
 {
-    Instance *inst = (Instance *)instance;
-    if (!check_call(inst, "fmi3EvaluateDiscreteStates", ST_ANY_BUT_FATAL)) return fmi3Error;
-    LOG_ERROR(inst, "fmi3EvaluateDiscreteStates: not provided (providesEvaluateDiscreteStates "
-                    "= false)");
-    return fmi3Error;
+    return never_legal(instance, "fmi3EvaluateDiscreteStates",
+                       "not provided (providesEvaluateDiscreteStates = false)");
 }
 
 /* Legal in Step Mode (also after a discarded step). */
@@ -427,78 +424,64 @@ FMI3_Export fmi3Status fmi3ExitConfigurationMode(fmi3Instance instance)
 /* ------------------------------------------------------------------------------------ */
 /* Getting values (outputs computed on demand from a copy of the model state: fmu_core.c)  */
 
-/* Checks common to the getters of a project type (all scalars: nValues == nvr). */
-static fmi3Status get_prepare(Instance *inst, const char *fname, const fmi3ValueReference vr[],
-                              size_t nvr, const void *values, size_t nValues, int kind)
+/* Every variable of this FMU is a scalar: nValues == nvr (else logged). */
+static int scalars_only(Instance *inst, const char *fname, size_t nvr, size_t nValues)
+{
+    if (nvr == nValues) return 1;
+    LOG_ERROR(inst, "%s: nValues = %lu but %lu value references (every variable of this FMU "
+                    "is a scalar)", fname, (unsigned long)nValues, (unsigned long)nvr);
+    return 0;
+}
+
+/* The getters of a project type: the call's checks, then the values through the core. */
+static fmi3Status get_values(Instance *inst, const char *fname, const fmi3ValueReference vr[],
+                             size_t nvr, void *values, size_t nValues, int kind,
+                             FmuValuePut put)
 {
     if (!check_call(inst, fname, MASK_Get)) return fmi3Error;
-    if (nvr != nValues) {
-        LOG_ERROR(inst, "%s: nValues = %lu but %lu value references (every variable of this "
-                        "FMU is a scalar)", fname, (unsigned long)nValues, (unsigned long)nvr);
-        return fmi3Error;
-    }
-    return to_fmi3(fmu_core_get_prepare(inst, fname, vr, nvr, values, kind));
+    if (!scalars_only(inst, fname, nvr, nValues)) return fmi3Error;
+    return to_fmi3(fmu_core_get_values(inst, fname, vr, nvr, values, kind,
+                                       kind == FMI3_T_INT32 || kind == FMI3_T_ENUMERATION,
+                                       put));
 }
 
-static double value_of(const Instance *inst, fmi3ValueReference vr)
+/* values[k] = x, for the typed getters */
+static void float64_put(void *p, size_t k, double x) { ((fmi3Float64 *)p)[k] = x; }
+static void int32_put(void *p, size_t k, double x) { ((fmi3Int32 *)p)[k] = (fmi3Int32)x; }
+static void int64_put(void *p, size_t k, double x) { ((fmi3Int64 *)p)[k] = (fmi3Int64)x; }
+static void boolean_put(void *p, size_t k, double x)
 {
-    return vr == FMI3_TIME_VR ? inst->s.time : inst->s.v[vr];
+    ((fmi3Boolean *)p)[k] = x != 0.0 ? fmi3True : fmi3False;
 }
 
+/* The time variable reads the FMU's time. */
 FMI3_Export fmi3Status fmi3GetFloat64(fmi3Instance instance, const fmi3ValueReference vr[],
                                       size_t nvr, fmi3Float64 values[], size_t nValues)
 {
-    Instance *inst = (Instance *)instance;
-    size_t k;
-    fmi3Status st = get_prepare(inst, "fmi3GetFloat64", vr, nvr, values, nValues,
-                                FMI3_T_FLOAT64);
-    if (st >= fmi3Error) return st;
-    for (k = 0; k < nvr; k++) values[k] = value_of(inst, vr[k]);
-    return st;
+    return get_values((Instance *)instance, "fmi3GetFloat64", vr, nvr, values, nValues,
+                      FMI3_T_FLOAT64, float64_put);
 }
 
 FMI3_Export fmi3Status fmi3GetInt32(fmi3Instance instance, const fmi3ValueReference vr[],
                                     size_t nvr, fmi3Int32 values[], size_t nValues)
 {
-    Instance *inst = (Instance *)instance;
-    size_t k;
-    fmi3Status st = get_prepare(inst, "fmi3GetInt32", vr, nvr, values, nValues, FMI3_T_INT32);
-    if (st >= fmi3Error) return st;
-    for (k = 0; k < nvr; k++) {
-        int x;
-        if (fmu_core_int_value(inst, "fmi3GetInt32", vr[k], &x) != FMU_OK) return fmi3Error;
-        values[k] = (fmi3Int32)x;
-    }
-    return st;
+    return get_values((Instance *)instance, "fmi3GetInt32", vr, nvr, values, nValues,
+                      FMI3_T_INT32, int32_put);
 }
 
 /* Enumerations are read and written as Int64 (FMI 3.0, section 2.2.6.1). */
 FMI3_Export fmi3Status fmi3GetInt64(fmi3Instance instance, const fmi3ValueReference vr[],
                                     size_t nvr, fmi3Int64 values[], size_t nValues)
 {
-    Instance *inst = (Instance *)instance;
-    size_t k;
-    fmi3Status st = get_prepare(inst, "fmi3GetInt64", vr, nvr, values, nValues,
-                                FMI3_T_ENUMERATION);
-    if (st >= fmi3Error) return st;
-    for (k = 0; k < nvr; k++) {
-        int x;
-        if (fmu_core_int_value(inst, "fmi3GetInt64", vr[k], &x) != FMU_OK) return fmi3Error;
-        values[k] = (fmi3Int64)x;
-    }
-    return st;
+    return get_values((Instance *)instance, "fmi3GetInt64", vr, nvr, values, nValues,
+                      FMI3_T_ENUMERATION, int64_put);
 }
 
 FMI3_Export fmi3Status fmi3GetBoolean(fmi3Instance instance, const fmi3ValueReference vr[],
                                       size_t nvr, fmi3Boolean values[], size_t nValues)
 {
-    Instance *inst = (Instance *)instance;
-    size_t k;
-    fmi3Status st = get_prepare(inst, "fmi3GetBoolean", vr, nvr, values, nValues,
-                                FMI3_T_BOOLEAN);
-    if (st >= fmi3Error) return st;
-    for (k = 0; k < nvr; k++) values[k] = inst->s.v[vr[k]] != 0.0 ? fmi3True : fmi3False;
-    return st;
+    return get_values((Instance *)instance, "fmi3GetBoolean", vr, nvr, values, nValues,
+                      FMI3_T_BOOLEAN, boolean_put);
 }
 
 /* A type this FMU has no variable of: nvr = 0 is fine, any value reference an error. */
@@ -603,11 +586,7 @@ static fmi3Status set_values(Instance *inst, const char *fname, const fmi3ValueR
                              FmuValueAt value_at)
 {
     if (!check_call(inst, fname, MASK_Set)) return fmi3Error;
-    if (nvr != nValues) {
-        LOG_ERROR(inst, "%s: nValues = %lu but %lu value references (every variable of this "
-                        "FMU is a scalar)", fname, (unsigned long)nValues, (unsigned long)nvr);
-        return fmi3Error;
-    }
+    if (!scalars_only(inst, fname, nvr, nValues)) return fmi3Error;
     return to_fmi3(fmu_core_set_values(inst, fname, vr, nvr, values, kind, value_at));
 }
 
@@ -650,42 +629,33 @@ FMI3_Export fmi3Status fmi3SetBoolean(fmi3Instance instance, const fmi3ValueRefe
 /* Legal in every state but fatal. Reuses *FMUState if it is one of ours. */
 FMI3_Export fmi3Status fmi3GetFMUState(fmi3Instance instance, fmi3FMUState *FMUState)
 {
-    Instance *inst = (Instance *)instance;
-    if (!check_call(inst, "fmi3GetFMUState", MASK_GetFMUState)) return fmi3Error;
-    return to_fmi3(fmu_core_get_state(inst, "fmi3GetFMUState", FMUState));
+    return to_fmi3(fmu_core_get_state((Instance *)instance, "fmi3GetFMUState", FMUState));
 }
 
 /* Legal in every state but error and fatal. */
 FMI3_Export fmi3Status fmi3SetFMUState(fmi3Instance instance, fmi3FMUState FMUState)
 {
-    Instance *inst = (Instance *)instance;
-    if (!check_call(inst, "fmi3SetFMUState", MASK_SetFMUState)) return fmi3Error;
-    return to_fmi3(fmu_core_set_state(inst, "fmi3SetFMUState", FMUState));
+    return to_fmi3(fmu_core_set_state((Instance *)instance, "fmi3SetFMUState", FMUState));
 }
 
 /* Legal in every state but fatal; *FMUState becomes NULL. */
 FMI3_Export fmi3Status fmi3FreeFMUState(fmi3Instance instance, fmi3FMUState *FMUState)
 {
-    Instance *inst = (Instance *)instance;
-    if (!check_call(inst, "fmi3FreeFMUState", MASK_FreeFMUState)) return fmi3Error;
-    return to_fmi3(fmu_core_free_state(inst, "fmi3FreeFMUState", FMUState));
+    return to_fmi3(fmu_core_free_state((Instance *)instance, "fmi3FreeFMUState", FMUState));
 }
 
 FMI3_Export fmi3Status fmi3SerializedFMUStateSize(fmi3Instance instance, fmi3FMUState FMUState,
                                                   size_t *size)
 {
-    Instance *inst = (Instance *)instance;
-    if (!check_call(inst, "fmi3SerializedFMUStateSize", MASK_Serialize)) return fmi3Error;
-    return to_fmi3(fmu_core_serialized_size(inst, "fmi3SerializedFMUStateSize", FMUState, size));
+    return to_fmi3(fmu_core_serialized_size((Instance *)instance, "fmi3SerializedFMUStateSize",
+                                            FMUState, size));
 }
 
 FMI3_Export fmi3Status fmi3SerializeFMUState(fmi3Instance instance, fmi3FMUState FMUState,
                                              fmi3Byte serializedState[], size_t size)
 {
-    Instance *inst = (Instance *)instance;
-    if (!check_call(inst, "fmi3SerializeFMUState", MASK_Serialize)) return fmi3Error;
-    return to_fmi3(fmu_core_serialize(inst, "fmi3SerializeFMUState", FMUState, serializedState,
-                                      size));
+    return to_fmi3(fmu_core_serialize((Instance *)instance, "fmi3SerializeFMUState", FMUState,
+                                      serializedState, size));
 }
 
 /* Rejects (fmi3Error, logged) a buffer of another FMU or FMI version, another format
@@ -694,10 +664,8 @@ FMI3_Export fmi3Status fmi3DeserializeFMUState(fmi3Instance instance,
                                                const fmi3Byte serializedState[], size_t size,
                                                fmi3FMUState *FMUState)
 {
-    Instance *inst = (Instance *)instance;
-    if (!check_call(inst, "fmi3DeserializeFMUState", MASK_Serialize)) return fmi3Error;
-    return to_fmi3(fmu_core_deserialize(inst, "fmi3DeserializeFMUState", serializedState, size,
-                                        FMUState));
+    return to_fmi3(fmu_core_deserialize((Instance *)instance, "fmi3DeserializeFMUState",
+                                        serializedState, size, FMUState));
 }
 
 /* ------------------------------------------------------------------------------------ */
@@ -705,10 +673,9 @@ FMI3_Export fmi3Status fmi3DeserializeFMUState(fmi3Instance instance,
 
 static fmi3Status not_provided(fmi3Instance instance, const char *fname, const char *why)
 {
-    Instance *inst = (Instance *)instance;
-    if (!check_call(inst, fname, ST_ANY_BUT_FATAL)) return fmi3Error;
-    LOG_ERROR(inst, "%s: not provided (%s)", fname, why);
-    return fmi3Error;
+    char reason[256];
+    snprintf(reason, sizeof reason, "not provided (%s)", why);
+    return never_legal(instance, fname, reason);
 }
 
 FMI3_Export fmi3Status fmi3GetNumberOfVariableDependencies(fmi3Instance instance,
@@ -734,33 +701,20 @@ FMI3_Export fmi3Status fmi3GetVariableDependencies(fmi3Instance instance,
                         "the dependencies are in the modelDescription's ModelStructure");
 }
 
-FMI3_Export fmi3Status fmi3GetDirectionalDerivative(fmi3Instance instance,
-                                                    const fmi3ValueReference unknowns[],
-                                                    size_t nUnknowns,
-                                                    const fmi3ValueReference knowns[],
-                                                    size_t nKnowns, const fmi3Float64 seed[],
-                                                    size_t nSeed, fmi3Float64 sensitivity[],
-                                                    size_t nSensitivity)
-{
-    (void)unknowns; (void)nUnknowns; (void)knowns; (void)nKnowns; (void)seed; (void)nSeed;
-    (void)sensitivity; (void)nSensitivity;
-    return not_provided(instance, "fmi3GetDirectionalDerivative",
-                        "providesDirectionalDerivatives = false");
-}
+/* fmi3GetDirectionalDerivative and fmi3GetAdjointDerivative take the same arguments. */
+#define NOT_PROVIDED_DERIVATIVE(fname, why)                                                \
+    FMI3_Export fmi3Status fname(fmi3Instance instance, const fmi3ValueReference unknowns[], \
+                                 size_t nUnknowns, const fmi3ValueReference knowns[],       \
+                                 size_t nKnowns, const fmi3Float64 seed[], size_t nSeed,    \
+                                 fmi3Float64 sensitivity[], size_t nSensitivity)            \
+    {                                                                                      \
+        (void)unknowns; (void)nUnknowns; (void)knowns; (void)nKnowns; (void)seed;          \
+        (void)nSeed; (void)sensitivity; (void)nSensitivity;                                \
+        return not_provided(instance, #fname, why);                                        \
+    }
 
-FMI3_Export fmi3Status fmi3GetAdjointDerivative(fmi3Instance instance,
-                                                const fmi3ValueReference unknowns[],
-                                                size_t nUnknowns,
-                                                const fmi3ValueReference knowns[],
-                                                size_t nKnowns, const fmi3Float64 seed[],
-                                                size_t nSeed, fmi3Float64 sensitivity[],
-                                                size_t nSensitivity)
-{
-    (void)unknowns; (void)nUnknowns; (void)knowns; (void)nKnowns; (void)seed; (void)nSeed;
-    (void)sensitivity; (void)nSensitivity;
-    return not_provided(instance, "fmi3GetAdjointDerivative",
-                        "providesAdjointDerivatives = false");
-}
+NOT_PROVIDED_DERIVATIVE(fmi3GetDirectionalDerivative, "providesDirectionalDerivatives = false")
+NOT_PROVIDED_DERIVATIVE(fmi3GetAdjointDerivative, "providesAdjointDerivatives = false")
 
 FMI3_Export fmi3Status fmi3GetOutputDerivatives(fmi3Instance instance,
                                                 const fmi3ValueReference vr[], size_t nvr,
