@@ -1,5 +1,6 @@
 /* Small helpers shared by the C tests and benchmarks of fmu_test/c: the checks (one line a
- * check, failures counted, the summary and exit status), a monotonic clock, a reproducible
+ * check or a silent CHECK(), failures counted, the summary and exit status), a monotonic
+ * clock, a reproducible
  * pseudo-random generator and the test soil with a polynomial pressure law.
  * Header-only (static inline, so a file that uses only some of them compiles cleanly);
  * now_s() is there for a file that defines _POSIX_C_SOURCE before its first #include. */
@@ -38,6 +39,20 @@ static inline void check_true(int ok, const char *what)
     if (!ok) ++failures;
     printf("%s %s\n", ok ? "PASS" : "FAIL", what);
 }
+
+/* CHECK(cond): counted; silent when it holds, else "FAIL <file>:<line>: <cond>" and the
+ * test's C_TEST_NOTE (a string expression, e.g. the last message an FMU logged). */
+#ifndef C_TEST_NOTE
+#define C_TEST_NOTE ""
+#endif
+#define CHECK(cond)                                                                     \
+    do {                                                                                \
+        ++checks;                                                                       \
+        if (!(cond)) {                                                                  \
+            ++failures;                                                                 \
+            printf("FAIL %s:%d: %s%s\n", __FILE__, __LINE__, #cond, C_TEST_NOTE);       \
+        }                                                                               \
+    } while (0)
 
 /* The test's last line, "<name>: OK|FAILED, <n> of <m> checks failed", and its exit
  * status: 0 when nothing failed. */

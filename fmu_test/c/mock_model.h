@@ -1,6 +1,7 @@
 /* The mock model both FMI-layer tests compile their layer against (test_fmi_framework.c:
  * sources/fmi2/fmu_framework.c, test_fmi3_framework.c: sources/fmi3/fmi3_framework.c), with
- * their harness: CHECK, the logger's last message, the count of errors logged. The checks
+ * their harness: CHECK (c_test_util.h) with the logger's last message, the count of errors
+ * logged. The checks
  * that apply to both layers are in mock_layer_checks.h.
  *
  * Mock model: out = k * in + g. A step with in > 5 is discarded (Discard); one with in < -5
@@ -117,35 +118,25 @@ const FmuModelDef FMU_MODEL = {
     mock_initialize, mock_update, mock_step, mock_check_state
 };
 
-/* ---- harness -------------------------------------------------------------------------- */
+/* ---- harness: c_test_util.h's CHECK, with the last message logged on a failure --------- */
 
-static int failures, checks, errors_logged;
+static int errors_logged;
 static char last_message[1024];
+static char failure_note[1100];
 
-/* Counts the check; prints a failed one with its line and the last message logged. */
-#define CHECK(cond)                                                                     \
-    do {                                                                                \
-        checks++;                                                                       \
-        if (!(cond)) {                                                                  \
-            failures++;                                                                 \
-            printf("FAIL %s:%d: %s (last message: %s)\n", __FILE__, __LINE__, #cond,   \
-                   last_message);                                                       \
-        }                                                                               \
-    } while (0)
+static const char *last_message_note(void)
+{
+    snprintf(failure_note, sizeof failure_note, " (last message: %s)", last_message);
+    return failure_note;
+}
+#define C_TEST_NOTE last_message_note()
+#include "c_test_util.h"
 
 /* The logger's part both layers share: the message kept, an error counted. */
 static void mock_logged(int status, const char *message)
 {
     if (status >= (int)FMU_ERROR) errors_logged++;
     snprintf(last_message, sizeof last_message, "%s", message ? message : "(NULL)");
-}
-
-/* The test's last line and exit status. */
-static int mock_summary(const char *name)
-{
-    printf("%s: %s, %d of %d checks failed\n", name, failures ? "FAILED" : "all passed",
-           failures, checks);
-    return failures ? 1 : 0;
 }
 
 #endif

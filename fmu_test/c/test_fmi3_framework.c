@@ -214,5 +214,5 @@ int main(void)
     test_step_outputs_from_a_start_time_of_2();
     test_variables_and_types();
     test_no_logger_no_crash();
-    return mock_summary("test_fmi3_framework");
+    return checks_summary("test_fmi3_framework");
 }

@@ -188,5 +188,5 @@ int main(void)
     test_out_of_memory_everywhere();
     CHECK(live_blocks == 0);
     CHECK(bad_format == 0);
-    return mock_summary("test_fmi_framework");
+    return checks_summary("test_fmi_framework");
 }
