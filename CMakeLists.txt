@@ -56,11 +56,21 @@ function(t4ws_strict target)
   endif()
 endfunction()
 
+# ---- one FMU: add_fmu() ------------------------------------------------------------------
 # add_fmu(<modelIdentifier> XML <modelDescription.xml> MODEL_SOURCE <Model_model.c>
 #         [PHYSICS_SOURCES <physics .c files>...])
-# Generates <modelIdentifier>_vars.h from the XML (scripts/gen_vars.py), compiles the shared
-# FMI layer, the model and the physics into <modelIdentifier>.so (only fmi2* exported) and
-# packages build/<modelIdentifier>.fmu with its sources flattened (scripts/package_fmu.py).
+# Everything one FMU needs, from this one call:
+#  - <modelIdentifier>_vars.h generated from the XML (scripts/gen_vars.py);
+#  - the FMI 2.0 binary build/lib/<id>.so (the shared FMI layer, the model and the physics;
+#    only fmi2* exported) and, where mingw-w64 is installed, the win64 DLL of the same sources
+#    (cmake/platforms.cmake: the win64 tree runs these add_fmu() calls too);
+#  - build/<id>.fmu with those binaries and its sources flattened (scripts/package_fmu.py);
+#  - the FMI 3.0 variant build/fmi3/<id>.fmu (t4ws_add_fmu3 below);
+#  - the robustness drivers build/fmu_stress_<id> and build/fmi3/fmu3_stress_<id>
+#    (fmu_test/c/fmu_stress.c, fmu3_stress.c) that `make fuzz`, `make sanitize-test`,
+#    `make valgrind` and the conformance tests run;
+#  - its entry in the registry build/fmus.json (t4ws_register_fmu below), which the Makefile
+#    and every test that runs on each FMU read: nothing else lists the FMUs.
 function(add_fmu NAME)
   cmake_parse_arguments(ARG "" "XML;MODEL_SOURCE" "PHYSICS_SOURCES" ${ARGN})
   if(NOT ARG_XML OR NOT ARG_MODEL_SOURCE)
@@ -68,6 +78,11 @@ function(add_fmu NAME)
   endif()
   get_filename_component(xml ${ARG_XML} ABSOLUTE)
   get_filename_component(model_src ${ARG_MODEL_SOURCE} ABSOLUTE)
+  foreach(f ${xml} ${model_src})
+    if(NOT EXISTS ${f})
+      message(FATAL_ERROR "add_fmu(${NAME}): ${f} does not exist")
+    endif()
+  endforeach()
   get_filename_component(model_dir ${model_src} DIRECTORY)
   file(GLOB model_headers CONFIGURE_DEPENDS ${model_dir}/*.h ${SRC}/models/common/*.h)
   set(gen_dir ${CMAKE_CURRENT_BINARY_DIR}/generated/${NAME})
@@ -110,90 +125,82 @@ function(add_fmu NAME)
     VERBATIM)
   add_custom_target(${NAME}_fmu ALL DEPENDS ${fmu})
   t4ws_platform_target(${NAME})
+
+  if(NOT T4WS_CROSS_WIN64)   # host only: the win64 tree builds the FMI 2.0 DLLs alone
+    t4ws_add_stress(${NAME})
+    t4ws_add_fmu3(${NAME} XML ${xml})
+  endif()
+  t4ws_register_fmu(${NAME} ${xml} ${model_dir} ${model_src})
+endfunction()
+
+# ---- the robustness driver of one FMU: fmu_stress_<FMU> dlopen()s that FMU's .so (plain,
+# sanitized or under valgrind) and fuzzes its FMI API, or runs it on many threads
+# (fmu_test/c/fmu_stress.c). Built per FMU with the FMU's generated variable table.
+find_package(Threads REQUIRED)
+function(t4ws_add_stress NAME)
+  set(stress fmu_stress_${NAME})
+  add_executable(${stress} ${CMAKE_CURRENT_SOURCE_DIR}/fmu_test/c/fmu_stress.c
+                 ${CMAKE_CURRENT_BINARY_DIR}/generated/${NAME}/${NAME}_vars.h)
+  target_compile_definitions(${stress} PRIVATE "VARS_HEADER=\"${NAME}_vars.h\"")
+  target_include_directories(${stress} PRIVATE ${FMI2_INCLUDE_DIR} ${SRC}/fmi2
+                             ${CMAKE_CURRENT_BINARY_DIR}/generated/${NAME})
+  target_link_libraries(${stress} PRIVATE ${CMAKE_DL_LIBS} Threads::Threads m)
+  set_target_properties(${stress} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  add_dependencies(${stress} ${NAME})
+  t4ws_strict(${stress})
+endfunction()
+
+# ---- the FMU registry: build/fmus.json, rewritten by every add_fmu() at configure time.
+# Per FMU: its name, its FMI 2.0 XML, its model directory (which holds test_inputs.toml, the
+# values the tests drive it with), its model source, the FMI versions and platforms built,
+# and the paths of what add_fmu() made. Read by src/t4ws/registry.py (the Makefile's FMU list:
+# `python -m t4ws.registry names build`; fmu_test/conftest.py's ALL_FMUS).
+set_property(GLOBAL PROPERTY T4WS_FMU_NAMES "")
+set_property(GLOBAL PROPERTY T4WS_FMU_JSON "")
+set(T4WS_REGISTRY ${CMAKE_CURRENT_BINARY_DIR}/fmus.json)
+function(t4ws_register_fmu NAME xml model_dir model_src)
+  set(b ${CMAKE_CURRENT_BINARY_DIR})
+  set(versions "\"2.0\"")
+  set(platforms "\"${T4WS_HOST_PLATFORM}\"")
+  if(T4WS_WIN64_ENABLED)
+    string(APPEND platforms ", \"win64\"")
+  endif()
+  set(extra "")
+  if(NOT T4WS_CROSS_WIN64)
+    string(APPEND versions ", \"3.0\"")
+    string(APPEND extra ",\n      \"fmi3_fmu\": \"${b}/fmi3/${NAME}.fmu\""
+                        ",\n      \"fmi3_binary\": \"${b}/fmi3/lib/${NAME}.so\""
+                        ",\n      \"stress\": \"${b}/fmu_stress_${NAME}\""
+                        ",\n      \"fmi3_stress\": \"${b}/fmi3/fmu3_stress_${NAME}\"")
+  endif()
+  string(CONCAT entry "    {\n      \"name\": \"${NAME}\",\n      \"xml\": \"${xml}\""
+            ",\n      \"model_dir\": \"${model_dir}\",\n      \"model_source\": \"${model_src}\""
+            ",\n      \"fmi_versions\": [${versions}],\n      \"platforms\": [${platforms}]"
+            ",\n      \"fmu\": \"${b}/${NAME}.fmu\""
+            ",\n      \"binary\": \"${b}/lib/${NAME}${CMAKE_SHARED_LIBRARY_SUFFIX}\""
+            "${extra}\n    }")
+  get_property(names GLOBAL PROPERTY T4WS_FMU_NAMES)
+  if(NAME IN_LIST names)
+    message(FATAL_ERROR "add_fmu(${NAME}): an FMU of that name is already registered")
+  endif()
+  get_property(json GLOBAL PROPERTY T4WS_FMU_JSON)
+  if(names)
+    string(APPEND json ",\n")
+  endif()
+  string(APPEND json "${entry}")
+  set_property(GLOBAL APPEND PROPERTY T4WS_FMU_NAMES ${NAME})
+  set_property(GLOBAL PROPERTY T4WS_FMU_JSON "${json}")
+  file(WRITE ${T4WS_REGISTRY}
+       "{\n  \"about\": \"The FMUs of this build, written by add_fmu() in CMakeLists.txt\",\n"
+       "  \"fmus\": [\n${json}\n  ]\n}\n")
 endfunction()
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/platforms.cmake)
 
-# ---- the FMUs -------------------------------------------------------------------------
-add_fmu(RigidWheelSoil
-  XML sources/models/RigidWheelSoil/modelDescription.xml
-  MODEL_SOURCE sources/models/RigidWheelSoil/RigidWheelSoil_model.c
-  PHYSICS_SOURCES ${PHYS}/wheel_soil.c ${PHYS}/soil.c ${PHYS}/numerics.c ${PHYS}/gauss_tables.c)
-
-if(EXISTS ${SRC}/models/Tractor4WS/Tractor4WS_model.c)
-  add_fmu(Tractor4WS
-    XML modelDescription.xml
-    MODEL_SOURCE sources/models/Tractor4WS/Tractor4WS_model.c
-    PHYSICS_SOURCES ${PHYS}/tractor.c ${PHYS}/steering.c ${PHYS}/driveline.c
-                    ${PHYS}/wheel_soil.c ${PHYS}/soil.c ${PHYS}/numerics.c ${PHYS}/gauss_tables.c)
-endif()
-
-if(EXISTS ${SRC}/models/Implement/Implement_model.c)
-  add_fmu(Implement
-    XML sources/models/Implement/modelDescription.xml
-    MODEL_SOURCE sources/models/Implement/Implement_model.c
-    PHYSICS_SOURCES ${PHYS}/implement.c)
-endif()
-
-# ---- C tests and benchmarks: every fmu_test/c/test_*.c and bench_*.c ---------------------
-file(GLOB C_TESTS CONFIGURE_DEPENDS
-  ${CMAKE_CURRENT_SOURCE_DIR}/fmu_test/c/test_*.c
-  ${CMAKE_CURRENT_SOURCE_DIR}/fmu_test/c/bench_*.c)
-if(PHYSICS_SOURCES AND NOT T4WS_CROSS_WIN64)  # host tests only, not in the win64 tree
-  add_library(t4ws_physics STATIC ${PHYSICS_SOURCES})
-  target_include_directories(t4ws_physics PUBLIC ${PHYS})
-  target_link_libraries(t4ws_physics PUBLIC m)
-  t4ws_strict(t4ws_physics)
-  foreach(test_src ${C_TESTS})
-    get_filename_component(test_name ${test_src} NAME_WE)
-    add_executable(${test_name} ${test_src})
-    target_link_libraries(${test_name} PRIVATE t4ws_physics)
-    set_target_properties(${test_name} PROPERTIES
-      RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-    t4ws_strict(${test_name})
-  endforeach()
-endif()
-# The FMU benchmark driver dlopen()s an FMU: it needs the FMI headers and libdl, not the physics.
-if(TARGET bench_fmu_driver)
-  target_include_directories(bench_fmu_driver PRIVATE ${FMI2_INCLUDE_DIR})
-  target_link_libraries(bench_fmu_driver PRIVATE ${CMAKE_DL_LIBS})
-endif()
-# The defaults check compiles the Tractor4WS XML's generated table and the model's mapping.
-if(TARGET test_defaults)
-  target_include_directories(test_defaults PRIVATE ${SRC}/fmi2 ${SRC}/models/common
-    ${SRC}/models/Tractor4WS ${CMAKE_CURRENT_BINARY_DIR}/generated/Tractor4WS)
-  add_dependencies(test_defaults Tractor4WS)
-endif()
-# The FMI layer's own test compiles fmu_framework.c against a mock model.
-if(TARGET test_fmi_framework)
-  target_include_directories(test_fmi_framework PRIVATE ${FMI2_INCLUDE_DIR} ${SRC}/fmi2)
-  target_sources(test_fmi_framework PRIVATE ${FMU_CORE})
-endif()
-
-# ---- robustness driver: fmu_stress_<FMU> dlopen()s that FMU's .so (plain, sanitized or under
-# valgrind) and fuzzes its FMI API, or runs it on many threads (fmu_test/c/fmu_stress.c). Built
-# once per FMU with the FMU's generated variable table. `make fuzz`, `make sanitize-test`,
-# `make valgrind` run them.
-find_package(Threads REQUIRED)
-foreach(fmu_name RigidWheelSoil Tractor4WS Implement)
-  if(TARGET ${fmu_name} AND NOT T4WS_CROSS_WIN64)
-    set(stress fmu_stress_${fmu_name})
-    add_executable(${stress} ${CMAKE_CURRENT_SOURCE_DIR}/fmu_test/c/fmu_stress.c
-                   ${CMAKE_CURRENT_BINARY_DIR}/generated/${fmu_name}/${fmu_name}_vars.h)
-    target_compile_definitions(${stress} PRIVATE "VARS_HEADER=\"${fmu_name}_vars.h\"")
-    target_include_directories(${stress} PRIVATE ${FMI2_INCLUDE_DIR} ${SRC}/fmi2
-                               ${CMAKE_CURRENT_BINARY_DIR}/generated/${fmu_name})
-    target_link_libraries(${stress} PRIVATE ${CMAKE_DL_LIBS} Threads::Threads m)
-    set_target_properties(${stress} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-    add_dependencies(${stress} ${fmu_name})
-    t4ws_strict(${stress})
-  endif()
-endforeach()
-
 # (host build only: the win64 tree builds the FMI 2.0 DLLs; FMI 3.0 is linux64 for now)
 if(NOT T4WS_CROSS_WIN64)
 # ---- FMI 3.0 variants (docs/fmi3.md) ------------------------------------------------------
-# Every FMU above also as an FMI 3.0 co-simulation FMU in build/fmi3/: the same model and
+# Every FMU also as an FMI 3.0 co-simulation FMU in build/fmi3/: the same model and
 # physics sources (taken from the FMI 2.0 target, so a source added there comes along) with
 # the FMI 3 layer sources/fmi3/fmi3_framework.c instead of the FMI 2 one, and an FMI 3.0
 # modelDescription generated from the FMU's FMI 2.0 XML by scripts/gen_fmi3.py at build time.
@@ -205,9 +212,10 @@ endif()
 set(FMI3_LAYER ${SRC}/fmi3/fmi3_framework.c)
 file(GLOB FMI3_LAYER_HEADERS CONFIGURE_DEPENDS ${SRC}/fmi3/*.h)
 set(FMI3_OUT ${CMAKE_CURRENT_BINARY_DIR}/fmi3)
+endif()
 
-# add_fmu3(<modelIdentifier> XML <FMI 2.0 modelDescription.xml>): after add_fmu(<same>).
-function(add_fmu3 NAME)
+# t4ws_add_fmu3(<modelIdentifier> XML <FMI 2.0 modelDescription.xml>): called by add_fmu().
+function(t4ws_add_fmu3 NAME)
   cmake_parse_arguments(ARG "" "XML" "" ${ARGN})
   get_filename_component(xml ${ARG_XML} ABSOLUTE)
   set(gen_dir ${CMAKE_CURRENT_BINARY_DIR}/generated/${NAME})
@@ -286,18 +294,68 @@ function(add_fmu3 NAME)
   t4ws_strict(${stress})
 endfunction()
 
+
+# ---- the FMUs: one add_fmu() each (a new one: scripts/new_fmu.py, docs/development.md) ----
+add_fmu(RigidWheelSoil
+  XML sources/models/RigidWheelSoil/modelDescription.xml
+  MODEL_SOURCE sources/models/RigidWheelSoil/RigidWheelSoil_model.c
+  PHYSICS_SOURCES ${PHYS}/wheel_soil.c ${PHYS}/soil.c ${PHYS}/numerics.c ${PHYS}/gauss_tables.c)
+
+if(EXISTS ${SRC}/models/Tractor4WS/Tractor4WS_model.c)
+  add_fmu(Tractor4WS
+    XML modelDescription.xml
+    MODEL_SOURCE sources/models/Tractor4WS/Tractor4WS_model.c
+    PHYSICS_SOURCES ${PHYS}/tractor.c ${PHYS}/steering.c ${PHYS}/driveline.c
+                    ${PHYS}/wheel_soil.c ${PHYS}/soil.c ${PHYS}/numerics.c ${PHYS}/gauss_tables.c)
+endif()
+
+if(EXISTS ${SRC}/models/Implement/Implement_model.c)
+  add_fmu(Implement
+    XML sources/models/Implement/modelDescription.xml
+    MODEL_SOURCE sources/models/Implement/Implement_model.c
+    PHYSICS_SOURCES ${PHYS}/implement.c)
+endif()
+
+# (scripts/new_fmu.py adds a new FMU's add_fmu() call above this line)
+
+# ---- C tests and benchmarks: every fmu_test/c/test_*.c and bench_*.c ---------------------
+file(GLOB C_TESTS CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/fmu_test/c/test_*.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/fmu_test/c/bench_*.c)
+if(PHYSICS_SOURCES AND NOT T4WS_CROSS_WIN64)  # host tests only, not in the win64 tree
+  add_library(t4ws_physics STATIC ${PHYSICS_SOURCES})
+  target_include_directories(t4ws_physics PUBLIC ${PHYS})
+  target_link_libraries(t4ws_physics PUBLIC m)
+  t4ws_strict(t4ws_physics)
+  foreach(test_src ${C_TESTS})
+    get_filename_component(test_name ${test_src} NAME_WE)
+    add_executable(${test_name} ${test_src})
+    target_link_libraries(${test_name} PRIVATE t4ws_physics)
+    set_target_properties(${test_name} PROPERTIES
+      RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    t4ws_strict(${test_name})
+  endforeach()
+endif()
+# The FMU benchmark driver dlopen()s an FMU: it needs the FMI headers and libdl, not the physics.
+if(TARGET bench_fmu_driver)
+  target_include_directories(bench_fmu_driver PRIVATE ${FMI2_INCLUDE_DIR})
+  target_link_libraries(bench_fmu_driver PRIVATE ${CMAKE_DL_LIBS})
+endif()
+# The defaults check compiles the Tractor4WS XML's generated table and the model's mapping.
+if(TARGET test_defaults)
+  target_include_directories(test_defaults PRIVATE ${SRC}/fmi2 ${SRC}/models/common
+    ${SRC}/models/Tractor4WS ${CMAKE_CURRENT_BINARY_DIR}/generated/Tractor4WS)
+  add_dependencies(test_defaults Tractor4WS)
+endif()
+# The FMI layer's own test compiles fmu_framework.c against a mock model.
+if(TARGET test_fmi_framework)
+  target_include_directories(test_fmi_framework PRIVATE ${FMI2_INCLUDE_DIR} ${SRC}/fmi2)
+  target_sources(test_fmi_framework PRIVATE ${FMU_CORE})
+endif()
+
 # The FMI 3 layer's own test compiles fmi3_framework.c against a mock model.
 if(TARGET test_fmi3_framework)
   target_include_directories(test_fmi3_framework PRIVATE ${FMI3_INCLUDE_DIR} ${SRC}/fmi3
                              ${SRC}/fmi2)
   target_sources(test_fmi3_framework PRIVATE ${FMU_CORE})
 endif()
-
-add_fmu3(RigidWheelSoil XML sources/models/RigidWheelSoil/modelDescription.xml)
-if(TARGET Tractor4WS)
-  add_fmu3(Tractor4WS XML modelDescription.xml)
-endif()
-if(TARGET Implement)
-  add_fmu3(Implement XML sources/models/Implement/modelDescription.xml)
-endif()
-endif()  # NOT T4WS_CROSS_WIN64: the FMI 3.0 variants

@@ -113,7 +113,10 @@ sanitize: $(STAMP)
 
 # Robustness (docs: fmu_test/c/fmu_stress.c): every FMU's binary driven by fmu_stress_<FMU>,
 # random call orders and values (fuzz) and parallel threads (bitwise equal to sequential runs).
-FMU_NAMES     := RigidWheelSoil Tractor4WS Implement
+# The FMUs of a build directory are the ones its registry lists (<build>/fmus.json, written by
+# add_fmu() in CMakeLists.txt at configure time): `$(call fmus_in,<build dir>)` at the start
+# of a recipe line sets $$fmus to their names (and stops the recipe if there is no registry).
+fmus_in = fmus=$$($(PY) -m t4ws.registry names $(1)) || exit 1;
 FUZZ_CASES    ?= 5000
 FUZZ_SEED     ?= 1
 SANITIZE_CASES ?= 2000
@@ -125,9 +128,9 @@ export ASAN_OPTIONS  ?= detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS ?= print_stacktrace=1:halt_on_error=1
 
 fuzz: all
-	@for m in $(FMU_NAMES); do \
+	@$(call fmus_in,$(BUILD)) for m in $$fmus; do \
 	  $(BUILD)/fmu_stress_$$m fuzz $(BUILD)/lib/$$m.so $(FUZZ_CASES) $(FUZZ_SEED) || exit 1; done
-	@for m in $(FMU_NAMES); do \
+	@$(call fmus_in,$(BUILD)) for m in $$fmus; do \
 	  $(BUILD)/fmi3/fmu3_stress_$$m fuzz $(BUILD)/fmi3/lib/$$m.so $(FUZZ_CASES) $(FUZZ_SEED) || exit 1; done
 
 # The ASan + UBSan build: its C unit tests (with their reference table, as test_c_units.py
@@ -140,11 +143,11 @@ sanitize-test: sanitize
 	  [ -f $$r ] || r=fmu_test/reference/wheel_reference.csv; [ -f $$r ] || r=; \
 	  $$t $$r > $$l 2>&1 && echo "$$n (ASan+UBSan): passed" || \
 	    { tail -50 $$l; echo "$$n (ASan+UBSan): FAILED, log $$l"; exit 1; }; done
-	@for m in $(FMU_NAMES); do \
+	@$(call fmus_in,$(BUILD)/sanitize) for m in $$fmus; do \
 	  $(BUILD)/sanitize/fmu_stress_$$m fuzz $(BUILD)/sanitize/lib/$$m.so $(SANITIZE_CASES) \
 	    $(FUZZ_SEED) && \
 	  $(BUILD)/sanitize/fmu_stress_$$m threads $(BUILD)/sanitize/lib/$$m.so 2 200 0.05 || exit 1; done
-	@for m in $(FMU_NAMES); do \
+	@$(call fmus_in,$(BUILD)/sanitize) for m in $$fmus; do \
 	  $(BUILD)/sanitize/fmi3/fmu3_stress_$$m fuzz $(BUILD)/sanitize/fmi3/lib/$$m.so \
 	    $(SANITIZE_CASES) $(FUZZ_SEED) && \
 	  $(BUILD)/sanitize/fmi3/fmu3_stress_$$m threads $(BUILD)/sanitize/fmi3/lib/$$m.so 2 200 0.05 \
@@ -162,10 +165,10 @@ sanitize-test: sanitize
 # memcheck on the plain build: no invalid access, no leak (any kind but still-reachable).
 valgrind: all
 	@command -v valgrind >/dev/null || { echo "valgrind not installed (apt-get install -y valgrind)"; exit 1; }
-	@for m in $(FMU_NAMES); do \
+	@$(call fmus_in,$(BUILD)) for m in $$fmus; do \
 	  $(VALGRIND) $(BUILD)/fmu_stress_$$m fuzz $(BUILD)/lib/$$m.so $(VALGRIND_CASES) $(FUZZ_SEED) && \
 	  $(VALGRIND) $(BUILD)/fmu_stress_$$m threads $(BUILD)/lib/$$m.so 2 20 || exit 1; done
-	@for m in $(FMU_NAMES); do \
+	@$(call fmus_in,$(BUILD)) for m in $$fmus; do \
 	  $(VALGRIND) $(BUILD)/fmi3/fmu3_stress_$$m fuzz $(BUILD)/fmi3/lib/$$m.so $(VALGRIND_CASES) \
 	    $(FUZZ_SEED) && \
 	  $(VALGRIND) $(BUILD)/fmi3/fmu3_stress_$$m threads $(BUILD)/fmi3/lib/$$m.so 2 20 || exit 1; done

@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Package an FMI 3.0 co-simulation FMU (stdlib only); called by CMake's add_fmu3().
+"""Package an FMI 3.0 co-simulation FMU (stdlib only); called by CMake's add_fmu()
+(its FMI 3.0 part, t4ws_add_fmu3).
 
     package_fmu3.py --xml <Model>_fmi3.xml --binary build/fmi3/lib/Model.so
                     --out build/fmi3/Model.fmu [--platform x86_64-linux] file.c file.h ...

@@ -37,7 +37,12 @@ def ensure_built(name: str = "Tractor4WS") -> Path:
     A lock file in the build directory keeps parallel callers (pytest workers,
     sweep processes) from running make at the same time.
     """
-    path = fmu_path(name)
+    return ensure_made(fmu_path(name))
+
+
+def ensure_made(path: Path) -> Path:
+    """Return ``path`` (a file that ``make`` makes), running ``make fmus`` (or plain ``make``)
+    first if it is missing, under the build directory's lock."""
     if path.is_file():
         return path
     BUILD_DIR.mkdir(parents=True, exist_ok=True)
