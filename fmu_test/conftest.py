@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from t4ws import paths
+from t4ws import paths, registry
 
 REPO_ROOT = paths.REPO_ROOT
 
@@ -66,20 +66,80 @@ def wheel_reference_csv(reference_dir) -> Path:
     return path
 
 
-#: Every FMU of the project: the checks that hold for any FMU run on each of them.
-ALL_FMUS = ("RigidWheelSoil", "Tractor4WS", "Implement")
-
-
 #: Where any_fmu takes the FMUs from instead of build/ (`make sanitize-test` points it at
 #: build/sanitize, the ASan+UBSan build, and preloads the sanitizer runtimes into Python).
 FMU_DIR_ENV = "T4WS_FMU_DIR"
+FMU_BUILD_DIR = (Path(os.environ[FMU_DIR_ENV]).resolve() if os.environ.get(FMU_DIR_ENV)
+                 else paths.BUILD_DIR)
+
+#: Every FMU of the project: the checks that hold for any FMU run on each of them. The list is
+#: the registry that add_fmu() in CMakeLists.txt writes (build/fmus.json, t4ws.registry).
+ALL_FMUS = registry.names(FMU_BUILD_DIR)
+
+
+class FmuInputs:
+    """The values the tests drive one FMU with: test_inputs.toml in the FMU's model directory
+    (sources/models/<FMU>/, the registry's model_dir). Inputs it does not name keep their
+    start values. A table the FMU has no entry for: `drive` is {} (the start values),
+    `typical_start` is `drive`, `operating_points` is [drive]; a check that needs `driven` or
+    `refused_combination` fails naming the file and the table to add (`<table> = false` says
+    the FMU has none: that check is skipped)."""
+
+    def __init__(self, name: str):
+        self.name = name
+        self.path = registry.test_inputs_path(name, FMU_BUILD_DIR)
+        self.table = registry.test_inputs(name, FMU_BUILD_DIR)
+
+    @property
+    def drive(self) -> dict:
+        return dict(self.table.get("drive", {}))
+
+    @property
+    def typical_start(self) -> dict:
+        return dict(self.table.get("typical_start", self.drive))
+
+    @property
+    def operating_points(self) -> list[dict]:
+        return [dict(p) for p in self.table.get("operating_points", [self.drive])]
+
+    def required(self, key: str, what: str):
+        if key not in self.table:
+            pytest.fail(f"{self.name}: no [{key}] in {self.path} ({what}); add it, or "
+                        f"`{key} = false` if the FMU has none", pytrace=False)
+        if self.table[key] is False:
+            pytest.skip(f"{self.name} has no {key} ({self.path})")
+        return self.table[key]
+
+    @property
+    def driven(self) -> tuple[str, float, str]:
+        """(input, value, output): the output is positive after a step with input = value."""
+        d = self.required("driven", "an input, a value, an output then positive")
+        return d["input"], d["value"], d["output"]
+
+    @property
+    def refused_combination(self) -> tuple[dict, list[str]]:
+        """(values, words): values each in range that validation refuses together, and words
+        of the refusal's message."""
+        d = self.required("refused_combination", "values in range that validation refuses "
+                                                 "together, and words of its message")
+        return dict(d["values"]), list(d["words"])
+
+
+_FMU_INPUTS: dict[str, FmuInputs] = {}
+
+
+def fmu_inputs(name: str) -> FmuInputs:
+    """The test inputs of the FMU `name` (cached)."""
+    if name not in _FMU_INPUTS:
+        _FMU_INPUTS[name] = FmuInputs(name)
+    return _FMU_INPUTS[name]
 
 
 @pytest.fixture(scope="session", params=ALL_FMUS)
 def any_fmu(request) -> Path:
     """build/<FMU>.fmu for each FMU of the project in turn, built if missing."""
     if os.environ.get(FMU_DIR_ENV):
-        path = Path(os.environ[FMU_DIR_ENV]).resolve() / f"{request.param}.fmu"
+        path = FMU_BUILD_DIR / f"{request.param}.fmu"
         assert path.is_file(), f"{path} missing ({FMU_DIR_ENV} is set)"
         return path
     return paths.ensure_built(request.param)

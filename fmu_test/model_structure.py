@@ -29,38 +29,11 @@ import re
 import sys
 from pathlib import Path
 
-HERE = Path(__file__).resolve().parent
+from conftest import ALL_FMUS, fmu_inputs   # beside this file (fmu_test/)
+from fmu_slave import ERROR, OK, WARNING, Slave
 
-from fmu_slave import ERROR, OK, WARNING, Slave   # beside this file (fmu_test/)
-
-DEG = math.pi / 180.0
-
-#: Operating points (input values) per FMU; unlisted inputs keep their start values.
-OPERATING_POINTS = {
-    "Tractor4WS": [
-        {"steeringWheelAngle": -250 * DEG, "nominalSpeed": 1.0, "hitch.forceX": -2000.0,
-         "hitch.forceY": 300.0},
-        {"steeringWheelAngle": 40 * DEG, "nominalSpeed": 2.0, "hitch.forceX": -500.0,
-         "hitch.forceY": -200.0, "vehicle.rollShareFront": 0.5},
-        {"steeringWheelAngle": -100 * DEG, "nominalSpeed": 1.5, "hitch.forceX": -4000.0,
-         "hitch.forceY": 1000.0, "vehicle.rollShareFront": 0.3, "steeringMode": 1},
-    ],
-    "RigidWheelSoil": [
-        {"normalLoad": 5000.0, "slip": 0.2, "sideSlipAngle": 0.05},
-        {"normalLoad": 8000.0, "slip": -0.3, "sideSlipAngle": -0.1},
-    ],
-    "Implement": [
-        {"hitch.velocityX": 1.2, "hitch.velocityY": 0.1},
-        {"hitch.velocityX": -0.8, "hitch.velocityY": 0.3},
-        {"hitch.velocityX": 0.02, "hitch.velocityY": -0.01},   # the low-speed fade
-    ],
-}
-
-XML_OF = {
-    "Tractor4WS": HERE.parent / "modelDescription.xml",
-    "RigidWheelSoil": HERE.parent / "sources" / "models" / "RigidWheelSoil" / "modelDescription.xml",
-    "Implement": HERE.parent / "sources" / "models" / "Implement" / "modelDescription.xml",
-}
+# The operating points (input values) per FMU: `operating_points` of its test_inputs.toml
+# (conftest.fmu_inputs); unlisted inputs keep their start values.
 
 
 def _deltas(var, x: float) -> list[float]:
@@ -111,7 +84,7 @@ def measure(fmu, unzipdir=None) -> dict:
     booleans = [v.name for v in vars_ if v.causality == "output" and v.type == "Boolean"]
     deps = {n: set() for n in outputs}
     init = {n: set() for n in outputs}
-    for point in OPERATING_POINTS[ident]:
+    for point in fmu_inputs(ident).operating_points:
         # communication points: perturb each input after a few steps
         s = _start(fmu, unzipdir, point)
         assert s.exit_init() <= WARNING, s.logged(ERROR)
@@ -227,10 +200,11 @@ def write_structure(xml_path: Path, m: dict) -> None:
 
 
 def main(argv):
-    from t4ws import paths
+    from t4ws import paths, registry
     write = "--write" in argv
     rc = 0
-    for ident, xml in XML_OF.items():
+    for ident in ALL_FMUS:
+        xml = registry.xml(ident)
         fmu = paths.ensure_built(ident)
         m = measure(fmu)
         if write:

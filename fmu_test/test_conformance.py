@@ -27,18 +27,12 @@ import pytest
 from fmpy import read_model_description
 from fmpy.fmi2 import fmi2CoSimulation, fmi2ModelExchange
 
+from conftest import ALL_FMUS, fmu_inputs
 from fmu_slave import DISCARD, ERROR, OK, WARNING, Slave, status_of
 from t4ws import paths
 
 DEG = math.pi / 180.0
 FMU_TEST = Path(__file__).resolve().parent
-
-#: Inputs that make each FMU do something (the other inputs keep their start values).
-DRIVE = {
-    "RigidWheelSoil": {"slip": 0.2, "sideSlipAngle": 0.05},
-    "Tractor4WS": {"steeringWheelAngle": -250 * DEG},
-    "Implement": {"hitch.velocityX": 1.2, "hitch.velocityY": 0.1},
-}
 
 #: Every function of the FMI 2.0 co-simulation API (common + co-simulation sections).
 CS_API = [
@@ -72,8 +66,9 @@ def real_inputs(s: Slave):
 
 
 def input_value(s: Slave, var, t: float, seed: int) -> float:
-    """A smooth input signal per variable and seed, around DRIVE's value or the start."""
-    base = DRIVE[identifier(s)].get(var.name, float(var.start or 0.0))
+    """A smooth input signal per variable and seed, around the FMU's drive value (its
+    test_inputs.toml) or the start."""
+    base = fmu_inputs(identifier(s)).drive.get(var.name, float(var.start or 0.0))
     return base + 0.1 * (abs(base) + 0.1) * math.sin(0.7 * t + seed + var.valueReference)
 
 
@@ -126,14 +121,6 @@ def slave(any_fmu, any_fmu_dir):
 
 # ---- capability flags and exports ---------------------------------------------------------
 
-# A typical run of each FMU, for comparisons between builds.
-TYPICAL_START = {
-    "Tractor4WS": {"steeringWheelAngle": math.radians(-250.0), "nominalSpeed": 1.5},
-    "RigidWheelSoil": {"normalLoad": 6000.0, "slip": 0.25, "sideSlipAngle": math.radians(4.0)},
-    "Implement": {"hitch.velocityX": -0.8, "hitch.velocityY": 0.1},
-}
-
-
 def test_the_source_fmu_compiles_through_fmpy_and_gives_identical_outputs(any_fmu, tmp_path):
     """Binaries removed, the FMU's own sources/ (listed in <SourceFiles>) rebuilt by fmpy's
     build_platform_binary: a source FMU for any platform. Outputs equal the shipped binary's."""
@@ -149,7 +136,7 @@ def test_the_source_fmu_compiles_through_fmpy_and_gives_identical_outputs(any_fm
     (tmp_path / "cmake").mkdir()
     build_platform_binary(str(src_dir), build_dir=str(tmp_path / "cmake"))
     assert (src_dir / "binaries" / "linux64" / f"{any_fmu.stem}.so").is_file()
-    start = TYPICAL_START[any_fmu.stem]
+    start = fmu_inputs(any_fmu.stem).typical_start   # a typical run
     a = simulate_fmu(str(any_fmu), start_values=start, stop_time=1.0, output_interval=0.05)
     b = simulate_fmu(str(src_dir), start_values=start, stop_time=1.0, output_interval=0.05)
     assert a.dtype.names == b.dtype.names and len(a.dtype.names) > 1
@@ -302,7 +289,8 @@ def produce_state_file(fmu: str, out_dir: str) -> None:
 def test_a_serialized_state_crosses_a_process_boundary(any_fmu, any_fmu_dir, tmp_path):
     code = (f"import test_conformance as t; t.produce_state_file({str(any_fmu)!r}, "
             f"{str(tmp_path)!r})\n")
-    env = dict(os.environ, PYTHONPATH=str(FMU_TEST))
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(
+        [str(FMU_TEST)] + ([os.environ["PYTHONPATH"]] if os.environ.get("PYTHONPATH") else [])))
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                           cwd=tmp_path, env=env)
     assert done.returncode == 0, done.stderr[-3000:]
@@ -322,7 +310,7 @@ def test_a_state_of_another_fmu_is_refused(any_fmu, any_fmu_dir, slave):
     a live state the binary that made it, tell them apart (a state of another FMU given to
     fmi2SetFMUstate would read past its arrays)."""
     start(slave)
-    for other_name in ("RigidWheelSoil", "Tractor4WS", "Implement"):
+    for other_name in ALL_FMUS:
         if other_name == any_fmu.stem:
             continue
         other = Slave(paths.ensure_built(other_name), instance_name="other")
@@ -748,7 +736,7 @@ def test_libcosim_alone_gives_the_outputs_of_fmpy(any_fmu):
     from fmpy import simulate_fmu
     md = read_model_description(str(any_fmu))
     names = [v.name for v in md.modelVariables if v.causality == "output" and v.type == "Real"]
-    start_values = DRIVE[any_fmu.stem]
+    start_values = fmu_inputs(any_fmu.stem).drive
     stop, step = 2.0, 0.01
     r = simulate_fmu(str(any_fmu), stop_time=stop, output_interval=step,
                      start_values=start_values, output=names)
@@ -908,11 +896,7 @@ def test_a_state_never_smuggles_in_what_validation_refuses(any_fmu, any_fmu_dir)
     """Each value in its range, the combination refused by the model's validation (which the
     state's own "parameters validated" flag must not skip): the polynomial pressure-sinkage
     law with all coefficients 0, an implement whose draft overflows."""
-    forged = {
-        "RigidWheelSoil": ({"soil.sinkageModel": 2}, ["soil"]),
-        "Tractor4WS": ({"soil.sinkageModel": 2}, ["soil"]),
-        "Implement": ({"draft.A": 1e300, "draft.width": 1e10}, ["draft"]),
-    }[any_fmu.stem]
+    forged = fmu_inputs(any_fmu.stem).refused_combination
     s = new_slave(any_fmu, any_fmu_dir)
     try:
         data = stepped_state(s)

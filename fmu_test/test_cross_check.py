@@ -11,8 +11,9 @@ import shutil
 
 import numpy as np
 import pytest
+from fmpy import read_model_description
 
-from conftest import script_module
+from conftest import ALL_FMUS, script_module
 from t4ws import platforms
 
 cross_check = script_module("cross_check")
@@ -20,7 +21,7 @@ cross_check = script_module("cross_check")
 # fmpy's validate_result imports from scipy.ndimage.filters (deprecated, still there)
 pytestmark = pytest.mark.filterwarnings("ignore:Please import:DeprecationWarning")
 
-MODELS = tuple(cross_check.CASES)
+MODELS = ALL_FMUS   # every FMU of the registry: what `make cross-check` writes
 PLATFORMS = ("linux64", "win64")
 
 
@@ -69,7 +70,7 @@ def test_every_model_folder_has_the_files_the_rules_ask_for(xc_tree, model, plat
     ref = read(d / f"{model}_ref.csv")
     assert 2 <= len(ref.dtype.names) <= 11  # time + at most 10 variables
     assert ref["time"][0] == 0.0 and ref["time"][-1] == pytest.approx(
-        float(cross_check.CASES[model]["stop"]))
+        cross_check.case_for(model, read_model_description(str(d / f"{model}.fmu")))["stop"])
     assert all(p.stat().st_size < 1e6 for p in d.iterdir() if p.suffix != ".fmu")
     with __import__("zipfile").ZipFile(d / f"{model}.fmu") as z:
         assert f"binaries/{platform}/{model}{platforms.SUFFIX[platform]}" in z.namelist()

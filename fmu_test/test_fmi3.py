@@ -33,16 +33,15 @@ from fmpy.fmi2 import FMU2Slave
 from fmpy.fmi3 import FMU3Slave, fmi3Boolean, fmi3Float64
 from fmpy.validation import validate_fmu
 
-from conftest import ALL_FMUS, REPO_ROOT, script_module
-from t4ws import paths
+from conftest import ALL_FMUS, FMU_BUILD_DIR, REPO_ROOT, fmu_inputs, script_module
+from t4ws import paths, registry
 from t4ws.choices import variable_choices
 
 script_module("gen_vars")
 gen_fmi3 = script_module("gen_fmi3")
 
-FMI2_XML = {"Tractor4WS": REPO_ROOT / "modelDescription.xml",
-            "RigidWheelSoil": REPO_ROOT / "sources/models/RigidWheelSoil/modelDescription.xml",
-            "Implement": REPO_ROOT / "sources/models/Implement/modelDescription.xml"}
+#: Each FMU's FMI 2.0 modelDescription.xml (the registry add_fmu() writes).
+FMI2_XML = {name: registry.xml(name, FMU_BUILD_DIR) for name in ALL_FMUS}
 FMI3_DIR = Path(os.environ.get("T4WS_FMU_DIR", paths.BUILD_DIR)) / "fmi3"
 FMI2_DIR = Path(os.environ.get("T4WS_FMU_DIR", paths.BUILD_DIR))
 
@@ -475,10 +474,11 @@ def test_reset_gives_a_bitwise_rerun(wheel3):
     assert np.array_equal(_run(f, 20).view(np.uint64), first.view(np.uint64))
 
 
-@pytest.mark.parametrize("name,vr_in", [("RigidWheelSoil", "slip"),
-                                        ("Tractor4WS", "steeringWheelAngle"),
-                                        ("Implement", "hitch.velocityX")])
+# the input varied: the first of each FMU's drive inputs (its test_inputs.toml)
+@pytest.mark.parametrize("name,vr_in", [(n, next(iter(fmu_inputs(n).drive), None))
+                                        for n in ALL_FMUS])
 def test_fmu_state_get_set_serialize_round_trips(name, vr_in):
+    assert vr_in, f"{name}: no [drive] inputs in {fmu_inputs(name).path}"
     a = Fmu3(name, "a")
     b = Fmu3(name, "b")
     try:

@@ -25,17 +25,10 @@ import numpy as np
 import pytest
 from fmpy import simulate_fmu
 
-from conftest import ALL_FMUS
+from conftest import ALL_FMUS, fmu_inputs
 from test_fmi3 import FMI3_DIR, Fmu3, fmi3_fmu
 
 DEG = math.pi / 180.0
-
-#: Inputs that make each FMU do something (as test_conformance.DRIVE).
-DRIVE = {
-    "RigidWheelSoil": {"slip": 0.2, "sideSlipAngle": 0.05},
-    "Tractor4WS": {"steeringWheelAngle": -250 * DEG},
-    "Implement": {"hitch.velocityX": 1.2, "hitch.velocityY": 0.1},
-}
 
 #: A rising polynomial pressure-sinkage law p(Z) = 2e6 Z + 1e7 Z^2 [Pa].
 POLYNOMIAL = {"soil.sinkageModel": 2, "soil.poly1": 2e6, "soil.poly2": 1e7}
@@ -52,7 +45,7 @@ def float_values(f: Fmu3):
 
 
 def input_value(name: str, var, t: float, seed: int) -> float:
-    base = DRIVE[name].get(var.name, float(var.start or 0.0))
+    base = fmu_inputs(name).drive.get(var.name, float(var.start or 0.0))
     return base + 0.1 * (abs(base) + 0.1) * math.sin(0.7 * t + seed + var.valueReference)
 
 
@@ -160,11 +153,7 @@ def test_a_forged_fmi3_state_out_of_type_or_range_is_refused_and_changes_nothing
 def test_a_forged_fmi3_state_never_smuggles_in_what_validation_refuses(name):
     """Each value in its range, the combination refused by the model's validation: the
     polynomial soil law with all coefficients 0, an implement whose draft overflows."""
-    forged, words = {
-        "RigidWheelSoil": ({"soil.sinkageModel": 2}, ["soil"]),
-        "Tractor4WS": ({"soil.sinkageModel": 2}, ["soil"]),
-        "Implement": ({"draft.A": 1e300, "draft.width": 1e10}, ["draft"]),
-    }[name]
+    forged, words = fmu_inputs(name).refused_combination
     f = stepped(name)
     try:
         refused_state(f, forge(f, state_bytes(f), forged), *words, "validation")

@@ -11,6 +11,8 @@ from ctypes import (CFUNCTYPE, POINTER, Structure, byref, c_char, c_char_p, c_do
 import pytest
 from fmpy import read_model_description
 
+from conftest import fmu_inputs
+
 OK, WARNING, DISCARD, ERROR = 0, 1, 2, 3
 LOGGER = CFUNCTYPE(None, c_void_p, c_char_p, c_int, c_char_p, c_char_p)
 ALLOC = CFUNCTYPE(c_void_p, c_size_t, c_size_t)
@@ -21,12 +23,6 @@ STEP_FINISHED = CFUNCTYPE(None, c_void_p, c_int)
 class Callbacks(Structure):
     _fields_ = [("logger", LOGGER), ("allocateMemory", ALLOC), ("freeMemory", FREE),
                 ("stepFinished", STEP_FINISHED), ("componentEnvironment", c_void_p)]
-
-
-#: Per FMU: an input, a value for it, and an output that is then positive after a step.
-DRIVEN = {"RigidWheelSoil": ("slip", 0.2, "thrust"),     # a driven wheel pulls
-          "Tractor4WS": ("nominalSpeed", 1.0, "speed"),   # the tractor moves
-          "Implement": ("hitch.velocityX", 1.0, "draft")}  # the implement resists
 
 
 @pytest.fixture
@@ -78,7 +74,8 @@ def test_null_logger_and_memory_callbacks_run_a_whole_simulation(lib_and_md):
     c = lib.fmi2Instantiate(b"bare", 1, md.guid.encode(), None, byref(cb), 0, 1)
     assert c
     vr = {v.name: v.valueReference for v in md.modelVariables}
-    name_in, value_in, name_out = DRIVEN[md.coSimulation.modelIdentifier]
+    # an input, a value for it, and an output then positive (the FMU's test_inputs.toml)
+    name_in, value_in, name_out = fmu_inputs(md.coSimulation.modelIdentifier).driven
     try:
         assert lib.fmi2DoStep(c, 0.0, 0.1, 1) == ERROR     # illegal, and no logger to tell
         assert lib.fmi2SetupExperiment(c, 0, 0.0, 0.0, 1, 1.0) == OK

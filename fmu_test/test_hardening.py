@@ -19,16 +19,10 @@ import struct
 import pytest
 from fmpy import simulate_fmu
 
+from conftest import fmu_inputs
 from fmu_slave import ERROR, OK, WARNING, Slave
 
 DEG = math.pi / 180.0
-
-#: Inputs that make each FMU do something (as test_conformance.DRIVE).
-DRIVE = {
-    "RigidWheelSoil": {"slip": 0.2, "sideSlipAngle": 0.05},
-    "Tractor4WS": {"steeringWheelAngle": -250 * DEG},
-    "Implement": {"hitch.velocityX": 1.2, "hitch.velocityY": 0.1},
-}
 
 #: A rising polynomial pressure-sinkage law p(Z) = 2e6 Z + 1e7 Z^2 [Pa].
 POLYNOMIAL = {"soil.sinkageModel": 2, "soil.poly1": 2e6, "soil.poly2": 1e7}
@@ -66,7 +60,7 @@ def test_every_declared_bound_is_accepted_and_computes(any_fmu, any_fmu_dir):
         s = Slave(any_fmu, unzipdir=str(any_fmu_dir), instance_name="bounds")
         try:
             assert s.setup(0.0) == OK and s.enter_init() == OK
-            values = dict(DRIVE[name])
+            values = fmu_inputs(name).drive
             values[var.name] = bound if var.type == "Real" else int(bound)
             st = s.set(**{k.replace(".", "__"): x for k, x in values.items()})
             if st > WARNING:

@@ -156,7 +156,7 @@ def test_fmu_state_serialized_on_one_platform_continues_on_the_other(fmu_binarie
     md = read_model_description(str(fmu))
     h = float(md.defaultExperiment.stepSize)
     saved = tmp_path / "state.bin"
-    first = platforms.SCENARIOS[md.coSimulation.modelIdentifier](md)
+    first = platforms.scenario(md)
     first.lines = [ln for ln in first.lines if ln not in ("terminate", "free")]
     first.add("getstate", 0).add("serialize", 0).add("save", 0, saved)
     first.add("mark", "cont").step(h, 100).add("mark", "end")

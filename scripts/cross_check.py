@@ -76,6 +76,24 @@ CASES = {
 }
 
 
+def case_for(model: str, md) -> dict:
+    """The model's case of CASES; a model without one (a new FMU) gets a plain one: its Real
+    inputs held at their start values over its DefaultExperiment (10 s of 0.01 s if it has
+    none), its (at most 10) Real outputs."""
+    if model in CASES:
+        return CASES[model]
+    de = md.defaultExperiment
+    stop = float(de.stopTime) if de is not None and de.stopTime is not None else 10.0
+    step = float(de.stepSize) if de is not None and de.stepSize is not None else 0.01
+    ins = [v for v in md.modelVariables if v.causality == "input" and v.type == "Real"]
+    outs = [v.name for v in md.modelVariables if v.causality == "output" and v.type == "Real"]
+    return dict(stop=stop, step=step, knots=[0.0, stop],
+                inputs={v.name: (lambda t, x=float(v.start or 0.0): x) for v in ins},
+                outputs=outs[:10],
+                what="its inputs held at their start values (a model without a case of its own "
+                     "in scripts/cross_check.py)")
+
+
 def input_table(case):
     """The _in.csv rows: the knots, with a duplicated time where an input jumps."""
     rows = []
@@ -246,11 +264,19 @@ def main(argv=None):
     ap.add_argument("--out", default="out/cross-check", type=Path)
     ap.add_argument("--fmu-dir", default=paths.BUILD_DIR if paths else Path("build"), type=Path)
     ap.add_argument("--platforms", nargs="+", default=["linux64", "win64"])
-    ap.add_argument("--models", nargs="+", default=list(CASES))
+    # every FMU of the build (its registry, written by add_fmu()), else the models of CASES
+    ap.add_argument("--models", nargs="+", default=None)
     ap.add_argument("--import-only", action="store_true",
                     help="only let fmpy import the FMUs of its own platform from an existing "
                          "--out tree (e.g. on Windows: the win64 results side), then validate")
     args = ap.parse_args(argv)
+    if args.models is None:
+        from_registry = paths is not None and (args.fmu_dir / "fmus.json").is_file()
+        if from_registry:
+            from t4ws import registry
+            args.models = list(registry.names(args.fmu_dir))
+        else:
+            args.models = list(CASES)
 
     if args.import_only:
         host, problems = fmpy.platform, []
@@ -275,9 +301,9 @@ def main(argv=None):
     work = Path(tempfile.mkdtemp(prefix="t4ws_xc_"))
     try:
         for model in args.models:
-            case = CASES[model]
             fmu = args.fmu_dir / f"{model}.fmu"
             md = read_model_description(str(fmu))
+            case = case_for(model, md)
             outs = case["outputs"] or [v.name for v in platforms.real_outputs(md)]
             in_names, in_rows = input_table(case)
             bins = platforms.extract_binaries(fmu, work / model)

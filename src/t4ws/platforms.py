@@ -279,14 +279,37 @@ def fuzz_state(md, seed: int, n_ops: int = 300) -> Script:
     return s.add("use", 0).add("free").add("use", 1).add("free")
 
 
+def input_sweep(md, n=500) -> Script:
+    """Any FMU (one without a scenario of its own): each Real input swung around its start
+    value within its declared range, at its DefaultExperiment's step size."""
+    h = 0.01 if md.defaultExperiment is None or md.defaultExperiment.stepSize is None \
+        else float(md.defaultExperiment.stepSize)
+    inputs = [v for v in md.modelVariables if v.causality == "input" and v.type == "Real"]
+    s = Script(md.guid).add("new", 0, "sweep")
+    s.add("out", *[v.valueReference for v in real_outputs(md)]).init().add("get")
+    for k in range(n):
+        for j, v in enumerate(inputs):
+            lo, hi = _input_range(v)
+            x0 = min(max(float(v.start or 0.0), lo), hi)
+            x = x0 + 0.25 * (hi - lo) * math.sin(0.05 * k + j)
+            s.real(v.valueReference, min(max(x, lo), hi))
+        s.step(h, 1)
+    return s.add("terminate").add("free")
+
+
 SCENARIOS = {"Tractor4WS": reference_turn, "RigidWheelSoil": wheel_table,
              "Implement": implement_run}
+
+
+def scenario(md) -> Script:
+    """The FMU's scenario of SCENARIOS, input_sweep for any other FMU."""
+    return SCENARIOS.get(md.coSimulation.modelIdentifier, input_sweep)(md)
 
 
 def platform_check(md, seed: int = 1) -> Script:
     """The FMU's scenario (marks "scenario" .. "fuzz") then fuzz_state (marks A, B, C, end)."""
     s = Script(md.guid).add("mark", "scenario")
-    s.lines += SCENARIOS[md.coSimulation.modelIdentifier](md).lines[1:]
+    s.lines += scenario(md).lines[1:]
     s.add("mark", "fuzz")
     s.lines += fuzz_state(md, seed).lines[1:]
     return s
