@@ -72,9 +72,13 @@ FMU_DIR_ENV = "T4WS_FMU_DIR"
 FMU_BUILD_DIR = (Path(os.environ[FMU_DIR_ENV]).resolve() if os.environ.get(FMU_DIR_ENV)
                  else paths.BUILD_DIR)
 
-#: Every FMU of the project: the checks that hold for any FMU run on each of them. The list is
-#: the registry that add_fmu() in CMakeLists.txt writes (build/fmus.json, t4ws.registry).
-ALL_FMUS = registry.names(FMU_BUILD_DIR)
+#: The build directory whose registry (fmus.json, written by add_fmu() in CMakeLists.txt; read
+#: by t4ws.registry) lists the FMUs: T4WS_FMU_DIR's if it has one, else build/.
+REGISTRY_DIR = (FMU_BUILD_DIR if (FMU_BUILD_DIR / registry.REGISTRY).is_file()
+                else paths.BUILD_DIR)
+
+#: Every FMU of the project: the checks that hold for any FMU run on each of them.
+ALL_FMUS = registry.names(REGISTRY_DIR)
 
 
 class FmuInputs:
@@ -87,8 +91,8 @@ class FmuInputs:
 
     def __init__(self, name: str):
         self.name = name
-        self.path = registry.test_inputs_path(name, FMU_BUILD_DIR)
-        self.table = registry.test_inputs(name, FMU_BUILD_DIR)
+        self.path = registry.test_inputs_path(name, REGISTRY_DIR)
+        self.table = registry.test_inputs(name, REGISTRY_DIR)
 
     @property
     def drive(self) -> dict:

@@ -33,7 +33,7 @@ from fmpy.fmi2 import FMU2Slave
 from fmpy.fmi3 import FMU3Slave, fmi3Boolean, fmi3Float64
 from fmpy.validation import validate_fmu
 
-from conftest import ALL_FMUS, FMU_BUILD_DIR, REPO_ROOT, fmu_inputs, script_module
+from conftest import ALL_FMUS, REGISTRY_DIR, REPO_ROOT, fmu_inputs, script_module
 from t4ws import paths, registry
 from t4ws.choices import variable_choices
 
@@ -41,7 +41,7 @@ script_module("gen_vars")
 gen_fmi3 = script_module("gen_fmi3")
 
 #: Each FMU's FMI 2.0 modelDescription.xml (the registry add_fmu() writes).
-FMI2_XML = {name: registry.xml(name, FMU_BUILD_DIR) for name in ALL_FMUS}
+FMI2_XML = {name: registry.xml(name, REGISTRY_DIR) for name in ALL_FMUS}
 FMI3_DIR = Path(os.environ.get("T4WS_FMU_DIR", paths.BUILD_DIR)) / "fmi3"
 FMI2_DIR = Path(os.environ.get("T4WS_FMU_DIR", paths.BUILD_DIR))
 
