@@ -83,8 +83,8 @@ def case_for(model: str, md) -> dict:
     if model in CASES:
         return CASES[model]
     de = md.defaultExperiment
-    stop = float(de.stopTime) if de is not None and de.stopTime is not None else 10.0
-    step = float(de.stepSize) if de is not None and de.stepSize is not None else 0.01
+    stop = float(getattr(de, "stopTime", None) or 10.0)
+    step = float(getattr(de, "stepSize", None) or 0.01)
     ins = [v for v in md.modelVariables if v.causality == "input" and v.type == "Real"]
     outs = [v.name for v in md.modelVariables if v.causality == "output" and v.type == "Real"]
     return dict(stop=stop, step=step, knots=[0.0, stop],
@@ -92,6 +92,15 @@ def case_for(model: str, md) -> dict:
                 outputs=outs[:10],
                 what="its inputs held at their start values (a model without a case of its own "
                      "in scripts/cross_check.py)")
+
+
+def default_models(fmu_dir: Path) -> list[str]:
+    """Every FMU of the build in fmu_dir (its registry fmus.json, written by add_fmu()); the
+    models of CASES where there is no registry (or no t4ws package: --import-only)."""
+    if paths is not None and (fmu_dir / "fmus.json").is_file():
+        from t4ws import registry
+        return list(registry.names(fmu_dir))
+    return list(CASES)
 
 
 def input_table(case):
@@ -270,13 +279,7 @@ def main(argv=None):
                     help="only let fmpy import the FMUs of its own platform from an existing "
                          "--out tree (e.g. on Windows: the win64 results side), then validate")
     args = ap.parse_args(argv)
-    if args.models is None:
-        from_registry = paths is not None and (args.fmu_dir / "fmus.json").is_file()
-        if from_registry:
-            from t4ws import registry
-            args.models = list(registry.names(args.fmu_dir))
-        else:
-            args.models = list(CASES)
+    args.models = args.models or default_models(args.fmu_dir)
 
     if args.import_only:
         host, problems = fmpy.platform, []
