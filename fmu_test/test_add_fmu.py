@@ -136,3 +136,25 @@ def test_the_per_fmu_tests_pass_on_it(fourth):
     passed = int(re.search(r"(\d+) passed", summary).group(1))
     assert "failed" not in summary and "error" not in summary, out[-4000:]
     assert passed >= 50, f"only {passed} per-FMU checks ran on {NAME}: {summary}"
+
+
+def test_a_table_the_new_fmu_lacks_is_named_not_a_key_error(fourth):
+    """Without [driven] and [refused_combination] the two checks that need them fail saying
+    which file lacks which table; without [typical_start] the drive values are used."""
+    repo, _, env = fourth
+    inputs = repo / "sources" / "models" / NAME / "test_inputs.toml"
+    full = inputs.read_text(encoding="utf-8")
+    inputs.write_text("[drive]\nu = 3.0\n", encoding="utf-8")
+    try:
+        done = subprocess.run(
+            [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
+             "fmu_test/test_fmi_layer.py", "fmu_test/test_conformance.py",
+             "-k", f"{NAME} and (null_logger or never_smuggles or source_fmu_compiles)"],
+            cwd=repo, env=env, capture_output=True, text=True, timeout=600)
+    finally:
+        inputs.write_text(full, encoding="utf-8")
+    out = done.stdout
+    assert "2 failed, 1 passed" in out.strip().splitlines()[-1], out[-4000:]
+    assert "KeyError" not in out, out[-4000:]
+    for table in ("driven", "refused_combination"):
+        assert f"{NAME}: no [{table}] in {inputs}" in out, out[-4000:]
