@@ -97,4 +97,16 @@ static inline void soil_polynomial(SoilParams *s)
     memcpy(s->poly, poly, sizeof poly);
 }
 
+#ifdef WHEEL_SOIL_H
+/* The tangential part of the wheel law at slip i (wheel_soil.h's fast path: H, R, T), for
+ * the tests of the wheel and the tractor physics. */
+static inline WheelTangential tangential_at(const WheelGeom *g, const SoilParams *s,
+                                            const WheelContact *c, double i)
+{
+    WheelTangential t;
+    wheel_tangential(g, s, c, i, NULL, &t);
+    return t;
+}
+#endif
+
 #endif

@@ -19,17 +19,6 @@
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)
 
-/* The tangential part of the wheel law at slip i (wheel_soil.h's fast path: H, R, T). */
-static WheelTangential tangential_at(const WheelGeom *g, const SoilParams *s,
-                                     const WheelContact *c, double i)
-{
-    WheelTangential t;
-    wheel_tangential(g, s, c, i, NULL, &t);
-    return t;
-}
-
-
-
 
 static int close_to(double got, double want, double rel, double abs_tol)
 {

@@ -20,17 +20,6 @@
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)
 
-
-
-/* The tangential part of the wheel law at slip i (wheel_soil.h's fast path: H, R, T). */
-static WheelTangential tangential_at(const WheelGeom *g, const SoilParams *s,
-                                     const WheelContact *c, double i)
-{
-    WheelTangential t;
-    wheel_tangential(g, s, c, i, NULL, &t);
-    return t;
-}
-
 /* The contact for load W, then the forces at (i, alpha): the two operations in a row. */
 static int contact_and_forces(const WheelGeom *g, const SoilParams *s, double W, double i,
                               double alpha, WheelContact *c, WheelForces *f)

@@ -79,4 +79,5 @@ const FmuModelDef FMU_MODEL = {
     NULL,   /* update_outputs: y does not follow u directly */
     lag_do_step,
     lag_check_state,
+    NULL,   /* parameters_changed: nothing is derived from the parameters */
 };
