@@ -665,6 +665,7 @@ static void validation(void)
 #define REJECT(field, value)                                                    \
     do {                                                                        \
         q = p; q.field = value; why = tractor_validate(&q);                     \
+        ++checks;                                                               \
         printf("%s validate rejects %s = %g: %s\n", why ? "PASS" : "FAIL", #field, \
                (double)(value), why ? why : "(accepted)");                      \
         if (!why) ++failures;                                                   \
