@@ -318,6 +318,9 @@ endif()
 
 # (scripts/new_fmu.py adds a new FMU's add_fmu() call above this line)
 
+# the win64 tree, for every FMU registered above (cmake/platforms.cmake)
+t4ws_win64_tree()
+
 # ---- C tests and benchmarks: every fmu_test/c/test_*.c and bench_*.c ---------------------
 file(GLOB C_TESTS CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/fmu_test/c/test_*.c

@@ -1,7 +1,8 @@
 # Platforms inside every FMU (issue 12): binaries/linux64/<id>.so from this tree and
 # binaries/win64/<id>.dll from a second CMake tree, build/win64/, cross-compiled with
 # mingw-w64 (toolchain file cmake/mingw-w64-x86_64.cmake). Included by CMakeLists.txt after
-# add_fmu() is defined; add_fmu() calls the two functions below.
+# add_fmu() is defined; add_fmu() calls t4ws_platform_binaries() and t4ws_platform_target()
+# below, and CMakeLists.txt calls t4ws_win64_tree() once after the last add_fmu().
 #
 #   T4WS_WIN64=AUTO (default): the win64 tree is built when x86_64-w64-mingw32-gcc is found
 #   (`apt-get install gcc-mingw-w64-x86-64`, scripts/install_deps.sh); ON: required; OFF: never.
@@ -42,18 +43,24 @@ endif()
 
 if(T4WS_WIN64_ENABLED)
   set(T4WS_WIN64_DIR ${CMAKE_CURRENT_BINARY_DIR}/win64)
-  file(GLOB _t4ws_models CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sources/models/*/*_model.c)
-  set(_t4ws_dlls ${T4WS_WIN64_DIR}/fmu_run.exe)
-  foreach(_m ${_t4ws_models})
-    get_filename_component(_n ${_m} NAME_WE)
-    string(REGEX REPLACE "_model$" "" _n ${_n})
-    list(APPEND _t4ws_dlls ${T4WS_WIN64_DIR}/lib/${_n}.dll)
-  endforeach()
-  include(ExternalProject)
-  if(POLICY CMP0225)
-    cmake_policy(SET CMP0225 NEW)  # no install step anyway
+endif()
+include(ExternalProject)
+if(POLICY CMP0225)
+  cmake_policy(SET CMP0225 NEW)  # no install step anyway
+endif()
+
+# t4ws_win64_tree(): called once after the last add_fmu(). The win64 tree, whose products
+# are the DLLs of the FMUs add_fmu() registered (the registry's names) and fmu_run.exe.
+# Rebuilt (incrementally) on every build of this tree: its sources are this tree's.
+function(t4ws_win64_tree)
+  if(NOT T4WS_WIN64_ENABLED)
+    return()
   endif()
-  # Rebuilt (incrementally) on every build of this tree: its sources are this tree's.
+  get_property(names GLOBAL PROPERTY T4WS_FMU_NAMES)
+  set(dlls ${T4WS_WIN64_DIR}/fmu_run.exe)
+  foreach(n ${names})
+    list(APPEND dlls ${T4WS_WIN64_DIR}/lib/${n}.dll)
+  endforeach()
   ExternalProject_Add(t4ws_win64
     SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}
     BINARY_DIR ${T4WS_WIN64_DIR}
@@ -64,9 +71,9 @@ if(T4WS_WIN64_ENABLED)
                -DFMI2_INCLUDE_DIR=${FMI2_INCLUDE_DIR}
     BUILD_ALWAYS ON
     INSTALL_COMMAND ""
-    BUILD_BYPRODUCTS ${_t4ws_dlls}
+    BUILD_BYPRODUCTS ${dlls}
     USES_TERMINAL_BUILD ON)
-endif()
+endfunction()
 
 # t4ws_platform_binaries(<id> <args var> <deps var>): package_fmu.py's --binary arguments
 # for FMU <id> (platform=file) and the files they need.
