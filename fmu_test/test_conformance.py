@@ -173,7 +173,7 @@ def test_status_inquiries_answer_as_the_standard_says(slave):
     start(slave)
     run(slave, steps=3, h=0.1)
     assert status_of(f.fmi2GetRealStatus, c, LAST_SUCCESSFUL_TIME, byref(real)) == OK
-    assert real.value == pytest.approx(0.3, abs=1e-12)
+    assert real.value == 2 * 0.1 + 0.1, "the master's last communication point + its step, exactly"
     assert status_of(f.fmi2GetBooleanStatus, c, TERMINATED, byref(flag)) == OK
     assert flag.value == 0, "the FMU never asks to end the simulation"
     # no asynchronous steps: every other kind is fmi2Discard (the standard's answer for a
