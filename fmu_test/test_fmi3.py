@@ -30,11 +30,13 @@ import pytest
 from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave
-from fmpy.fmi3 import FMU3Slave, fmi3Boolean, fmi3Float64
+from fmpy.fmi3 import (FMU3Slave, fmi3Boolean, fmi3Float64, fmi3Int32, fmi3Int64,
+                       fmi3ValueReference)
 from fmpy.validation import validate_fmu
 
 from conftest import ALL_FMUS, REGISTRY_DIR, REPO_ROOT, fmu_inputs, script_module
 from fmu_helpers import source_fmu
+from fmu_slave import OK, WARNING, status_of
 from t4ws import paths, registry
 from t4ws.choices import variable_choices
 
@@ -267,14 +269,19 @@ def test_implement_run_is_bitwise_the_fmi2_one():
 
 class Fmu3:
     """An fmpy FMU3Slave with its log collected; raw doStep via ctypes (fmpy raises before
-    one could read the output arguments of a refused step)."""
+    one could read the output arguments of a refused step). `unzip`: an extracted copy of the
+    FMU to use (kept on close), else one of its own (removed on close).
 
-    def __init__(self, name, instance="t", **instantiate_kw):
+    It also answers the calls of fmu_slave.Slave that return a status (start, set, do_step,
+    get, logged, free), so a test written against Slave drives either FMI version."""
+
+    def __init__(self, name, instance="t", unzip=None, **instantiate_kw):
         self.path = fmi3_fmu(name)
         self.md = read_model_description(str(self.path))
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
         self.var = {v.name: v for v in self.md.modelVariables}
-        self.unzip = extract(str(self.path))
+        self._own_unzip = unzip is None
+        self.unzip = str(unzip) if unzip else extract(str(self.path))
         self.log = []
         self.fmu = FMU3Slave(guid=self.md.guid, unzipDirectory=self.unzip,
                              modelIdentifier=name, instanceName=instance)
@@ -316,7 +323,53 @@ class Fmu3:
         try:
             self.fmu.freeInstance()
         finally:
-            shutil.rmtree(self.unzip, ignore_errors=True)
+            if self._own_unzip:
+                shutil.rmtree(self.unzip, ignore_errors=True)
+
+    # ---- the status-returning calls of fmu_slave.Slave -----------------------------------
+    #: the setter of each FMI 3 variable type the XMLs use (an Enumeration is set as Int64)
+    _SETTERS = {"Float64": ("fmi3SetFloat64", fmi3Float64, float),
+                "Int32": ("fmi3SetInt32", fmi3Int32, int),
+                "Enumeration": ("fmi3SetInt64", fmi3Int64, int),
+                "Boolean": ("fmi3SetBoolean", fmi3Boolean, bool)}
+
+    def set(self, **values):
+        """Set variables by name ('__' for '.'), one call per type; the worst status."""
+        by_type = {}
+        for key, x in values.items():
+            var = self.var[key.replace("__", ".")]
+            by_type.setdefault(var.type, {})[var.valueReference] = x
+        st = OK
+        for kind, vals in by_type.items():
+            fname, ctype, conv = self._SETTERS[kind]
+            n = len(vals)
+            st = max(st, status_of(getattr(self.fmu, fname), self.fmu.component,
+                                   (fmi3ValueReference * n)(*vals), n,
+                                   (ctype * n)(*[conv(x) for x in vals.values()]), n))
+        return st
+
+    def start(self, start=0.0, stop=None, **values):
+        """Enter initialization, set values, exit initialization: into Step Mode."""
+        self.fmu.enterInitializationMode(startTime=start, stopTime=stop)
+        if values:
+            assert self.set(**values) <= WARNING, self.errors()
+        self.fmu.exitInitializationMode()
+
+    def do_step(self, t, h):
+        return self.raw_step(t, h)[0]
+
+    def get(self, *names):
+        """(status, {name: value}) for Float64 variables."""
+        n = len(names)
+        out = (fmi3Float64 * n)()
+        st = status_of(self.fmu.fmi3GetFloat64, self.fmu.component,
+                       (fmi3ValueReference * n)(*[self.vr[k] for k in names]), n, out, n)
+        return st, dict(zip(names, out))
+
+    def logged(self):
+        return [m for _, _, m in self.log]
+
+    free = close
 
 
 @pytest.fixture

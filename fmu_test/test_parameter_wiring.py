@@ -11,7 +11,8 @@ disagree (the parameter changes the outputs by more than the bands, in its own w
 Then every parameter of every FMU's XML (Tractor4WS, RigidWheelSoil, Implement), one at a
 time, changed on a running instance (tunable: between steps, fixed: at instantiation), must
 change the next step's results, or be declared to act only in another case, which is then
-checked (the second half of this file).
+checked (the second half of this file); on the FMI 2.0 and the FMI 3.0 FMUs alike, from one
+table of cases.
 """
 from __future__ import annotations
 
@@ -21,6 +22,7 @@ import independent as ind
 import turn_check as tc
 from fmu_slave import OK, WARNING, Slave
 from t4ws import paths
+from test_fmi3 import Fmu3, fmi3_fmu
 
 DEG = ind.DEG
 THETA, SPEED, FHX, FHY, STEPS = -250 * DEG, 1.0, -900.0, 180.0, 25
@@ -160,6 +162,10 @@ def test_tread_swap_is_told_apart(fmu):
 # A parameter that cannot act in the running case is declared in `elsewhere`, with the
 # reason, the case where it does act (checked there the same way), and, when its change is
 # legal in the running case, the check that it really changes nothing there.
+#
+# Each case runs on both FMI versions of the FMU (FMI_VERSIONS): the FMI 3.0 layer has its own
+# set calls (fmi3SetFloat64/Int32/Int64 for an Enumeration/Boolean) over the shared core that
+# tells the model of a parameter change; one table (RIGS) for both.
 
 #: relative change of an output below which two runs are taken as equal: a tunable change
 #: makes the model drop its evaluation cache, and evaluating again from the warm start of the
@@ -239,21 +245,38 @@ STEPS_BEFORE = 1
 H_STEP = 0.01
 
 
+#: the FMI versions of each FMU (build/<FMU>.fmu and build/fmi3/<FMU>.fmu): the same cases,
+#: driven through fmu_slave.Slave (FMI 2.0) or test_fmi3.Fmu3 (FMI 3.0), which set, step and
+#: read alike; the FMI 3 XML is generated from the FMI 2 one (test_fmi3.py)
+FMI_VERSIONS = (2, 3)
+
+
+def _fmu_path(version, model):
+    return paths.ensure_built(model) if version == 2 else fmi3_fmu(model)
+
+
 @pytest.fixture(scope="module")
 def unzipped():
-    """model -> (its FMU, the FMU extracted once for all instances of the module)."""
+    """(version, model) -> (its FMU, the FMU extracted once for all instances of the module)."""
     import shutil
     from fmpy import extract
     cache = {}
 
-    def get(model):
-        if model not in cache:
-            path = paths.ensure_built(model)
-            cache[model] = (path, extract(str(path)))
-        return cache[model]
+    def get(version, model):
+        if (version, model) not in cache:
+            path = _fmu_path(version, model)
+            cache[version, model] = (path, extract(str(path)))
+        return cache[version, model]
     yield get
     for _, unzipdir in cache.values():
         shutil.rmtree(unzipdir, ignore_errors=True)
+
+
+def _instance(unzipped, version, model):
+    path, unzipdir = unzipped(version, model)
+    if version == 2:
+        return Slave(path, unzipdir=unzipdir)
+    return Fmu3(model, unzip=unzipdir)
 
 
 def _key(name):
@@ -261,19 +284,19 @@ def _key(name):
 
 
 def _outputs(s):
-    names = [v.name for v in s.md.modelVariables if v.causality == "output" and v.type == "Real"]
+    names = [v.name for v in s.md.modelVariables
+             if v.causality == "output" and v.type in ("Real", "Float64")]
     st, v = s.get(*names)
     assert st == OK, s.logged()
     return v
 
 
-def _next_step(unzipped, model, base, name=None, value=None):
+def _next_step(unzipped, version, model, base, name=None, value=None):
     """Outputs after the step that follows the change of `name` to `value` (none: the same
-    run unchanged), the running case with the overrides `base`; a fixed parameter is set at
-    instantiation, a tunable one between step STEPS_BEFORE and the next. None when the FMU
-    refuses the change (status of the step)."""
-    path, unzipdir = unzipped(model)
-    s = Slave(path, unzipdir=unzipdir)
+    run unchanged), the running case with the overrides `base`, on the FMU of FMI `version`;
+    a fixed parameter is set at instantiation, a tunable one between step STEPS_BEFORE and
+    the next. None when the FMU refuses the change (status of the step)."""
+    s = _instance(unzipped, version, model)
     fixed = name is not None and s.var[name].variability == "fixed"
     values = {_key(k): v for k, v in dict(RIGS[model]["inputs"], **base).items()}
     if fixed:
@@ -297,64 +320,71 @@ def _change(a, b, names):
 
 
 def _cases():
-    for model, rig in RIGS.items():
-        for name in sorted(rig["change"]):
-            yield pytest.param(model, name, id=f"{model}-{name}")
-        for name in sorted(rig["elsewhere"]):
-            yield pytest.param(model, name, id=f"{model}-{name}-elsewhere")
+    for version in FMI_VERSIONS:
+        for model, rig in RIGS.items():
+            for name in sorted(rig["change"]):
+                yield pytest.param(version, model, name, id=f"fmi{version}-{model}-{name}")
+            for name in sorted(rig["elsewhere"]):
+                yield pytest.param(version, model, name,
+                                   id=f"fmi{version}-{model}-{name}-elsewhere")
 
 
 @pytest.mark.parametrize("model", sorted(RIGS))
-def test_every_parameter_of_every_xml_has_an_effect_case(unzipped, model):
+@pytest.mark.parametrize("version", FMI_VERSIONS, ids=lambda v: f"fmi{v}")
+def test_every_parameter_of_every_xml_has_an_effect_case(unzipped, version, model):
     """Each parameter of the XML in `change` or `elsewhere` (not both), each new value another
     value inside its declared range."""
-    path, unzipdir = unzipped(model)
-    s = Slave(path, unzipdir=unzipdir, instantiate=False)
+    from fmpy import read_model_description
+    path, _ = unzipped(version, model)
+    md = read_model_description(str(path))
+    var = {v.name: v for v in md.modelVariables}
     rig = RIGS[model]
-    params = {v.name for v in s.md.modelVariables if v.causality == "parameter"}
+    params = {v.name for v in md.modelVariables if v.causality == "parameter"}
     assert set(rig["change"]) & set(rig["elsewhere"]) == set()
     assert params == set(rig["change"]) | set(rig["elsewhere"]), "a parameter without a case"
     news = dict(rig["change"], **{k: e[2] for k, e in rig["elsewhere"].items()})
     for name, x in news.items():
-        var = s.var[name]
-        start = {"true": 1.0, "false": 0.0}.get(str(var.start), var.start)
+        v = var[name]
+        start = {"true": 1.0, "false": 0.0}.get(str(v.start), v.start)
         assert float(x) != float(start), name
-        if var.min is not None:
-            assert float(x) >= float(var.min), name
-        if var.max is not None:
-            assert float(x) <= float(var.max), name
+        if v.min is not None:
+            assert float(x) >= float(v.min), name
+        if v.max is not None:
+            assert float(x) <= float(v.max), name
 
 
-@pytest.mark.parametrize("model,name", list(_cases()))
-def test_parameter_changes_the_next_step(unzipped, model, name):
+@pytest.mark.parametrize("version,model,name", list(_cases()))
+def test_parameter_changes_the_next_step(unzipped, version, model, name):
     rig = RIGS[model]
     if name in rig["change"]:
         base, value = {}, rig["change"][name]
     else:
         _, base, value, _ = rig["elsewhere"][name]
-    before, _ = _next_step(unzipped, model, base)
-    after, fixed = _next_step(unzipped, model, base, name, value)
+    before, _ = _next_step(unzipped, version, model, base)
+    after, fixed = _next_step(unzipped, version, model, base, name, value)
     assert after is not None, f"{name} = {value} refused in its case {base}"
     names = rig["state"] if rig["state"] and not fixed else list(before)
     change = _change(before, after, names)
     assert change > EFFECT, (
-        f"{name} changed to {value} ({'at instantiation' if fixed else 'between steps'}, case "
-        f"{base}) left the next step's {'state' if names is rig['state'] else 'outputs'} as "
-        f"they were (largest relative change {change:.3g})")
+        f"FMI {version}: {name} changed to {value} "
+        f"({'at instantiation' if fixed else 'between steps'}, case {base}) left the next "
+        f"step's {'state' if names is rig['state'] else 'outputs'} as they were (largest "
+        f"relative change {change:.3g})")
 
 
-@pytest.mark.parametrize("model,name", [
-    pytest.param(m, n, id=f"{m}-{n}") for m, rig in RIGS.items() for n in sorted(rig["elsewhere"])])
-def test_declared_no_effect_holds_in_the_running_case(unzipped, model, name):
+@pytest.mark.parametrize("version,model,name", [
+    pytest.param(v, m, n, id=f"fmi{v}-{m}-{n}")
+    for v in FMI_VERSIONS for m, rig in RIGS.items() for n in sorted(rig["elsewhere"])])
+def test_declared_no_effect_holds_in_the_running_case(unzipped, version, model, name):
     """What `elsewhere` declares is true: in the running case the change leaves every output
     of the next step as it was (or, where it is not legal alone, the FMU refuses it)."""
     why, _, value, legal_alone = RIGS[model]["elsewhere"][name]
-    before, _ = _next_step(unzipped, model, {})
-    after, _ = _next_step(unzipped, model, {}, name, value)
+    before, _ = _next_step(unzipped, version, model, {})
+    after, _ = _next_step(unzipped, version, model, {}, name, value)
     if not legal_alone:
-        assert after is None, f"{name} = {value} alone was accepted: {why}?"
+        assert after is None, f"FMI {version}: {name} = {value} alone was accepted: {why}?"
         return
     assert after is not None
     change = _change(before, after, list(before))
-    assert change <= NOISE, f"{name} = {value} declared without effect ({why}) changed the " \
-                            f"outputs by {change:.3g}"
+    assert change <= NOISE, f"FMI {version}: {name} = {value} declared without effect " \
+                            f"({why}) changed the outputs by {change:.3g}"
