@@ -208,22 +208,22 @@ static FmuStatus update_outputs(FmuContext *ctx, double *v, void *state)
 /* Bounds of a physical state of this tractor (runaway detection, item "outputs that are no
  * longer physical are an error"): far beyond anything the declared inputs can produce
  * (nominalSpeed <= 10 m/s), far below where the arithmetic fails. */
-#define PHYS_SPEED_MAX 50.0          /* m/s: 5 x the largest nominalSpeed */
-#define PHYS_YAW_RATE_MAX 100.0      /* rad/s: 16 turns a second */
-#define PHYS_ACCELERATION_MAX 1000.0 /* m/s^2, about 100 g */
-#define PHYS_POSITION_MAX 1.0e8      /* m: 1e9 s at 10 m/s is 1e10 m, but no field is 1e5 km */
+#define RUNAWAY_SPEED_MAX 50.0          /* m/s: 5 x the largest nominalSpeed */
+#define RUNAWAY_YAW_RATE_MAX 100.0      /* rad/s: 16 turns a second */
+#define RUNAWAY_ACCELERATION_MAX 1000.0 /* m/s^2, about 100 g */
+#define RUNAWAY_POSITION_MAX 1.0e8      /* m: 1e9 s at 10 m/s is 1e10 m, but no field is 1e5 km */
 
 /* 1 when the outputs in v describe a physical state, else 0 with the first one that does
  * not logged (its name, value, bound and unit). */
 static int check_physical(FmuContext *ctx, const double *v, double t)
 {
     static const struct { unsigned vr; const char *name; double max; const char *unit; } B[] = {
-        { VR_speed, "speed", PHYS_SPEED_MAX, "m/s" },
-        { VR_yawRate, "yawRate", PHYS_YAW_RATE_MAX, "rad/s" },
-        { VR_acceleration_x, "acceleration.x", PHYS_ACCELERATION_MAX, "m/s2" },
-        { VR_acceleration_y, "acceleration.y", PHYS_ACCELERATION_MAX, "m/s2" },
-        { VR_position_x, "position.x", PHYS_POSITION_MAX, "m" },
-        { VR_position_y, "position.y", PHYS_POSITION_MAX, "m" },
+        { VR_speed, "speed", RUNAWAY_SPEED_MAX, "m/s" },
+        { VR_yawRate, "yawRate", RUNAWAY_YAW_RATE_MAX, "rad/s" },
+        { VR_acceleration_x, "acceleration.x", RUNAWAY_ACCELERATION_MAX, "m/s2" },
+        { VR_acceleration_y, "acceleration.y", RUNAWAY_ACCELERATION_MAX, "m/s2" },
+        { VR_position_x, "position.x", RUNAWAY_POSITION_MAX, "m" },
+        { VR_position_y, "position.y", RUNAWAY_POSITION_MAX, "m" },
     };
     size_t k;
     for (k = 0; k < sizeof B / sizeof B[0]; k++) {
@@ -247,12 +247,12 @@ static FmuStatus do_step(FmuContext *ctx, double *v, void *state, double t, doub
     TractorInputs in;
     TractorOutputs out;
     unsigned status;
-    double work;
+    double cost, work;   /* budget units per internal step, and of this doStep */
     inputs_from(v, &in);
     if (!m->tractor.configured)   /* the layer validated the parameters: never here */
         return report(ctx, m, PHYS_BAD_PARAMS, t + h, v);
-    work = ceil(h / p->step_size) *
-           (p->scheme == TRACTOR_SCHEME_CONSISTENT ? CONSISTENT_SCHEME_COST : 1.0);
+    cost = p->scheme == TRACTOR_SCHEME_CONSISTENT ? CONSISTENT_SCHEME_COST : 1.0;
+    work = ceil(h / p->step_size) * cost;
     if (!(work <= MAX_WORK_PER_DOSTEP)) {
         fmu_log(ctx, FMU_WARNING, "logStatusWarning",
                 "t = %.6g s: a communication step of %g s is %g internal steps of "
@@ -260,9 +260,7 @@ static FmuStatus do_step(FmuContext *ctx, double *v, void *state, double t, doub
                 "paper scheme, about a second; the consistent scheme counts %g): not computed, "
                 "use communication steps of at most %g s", t, h, ceil(h / p->step_size),
                 p->step_size, MAX_WORK_PER_DOSTEP, CONSISTENT_SCHEME_COST,
-                p->step_size * floor(MAX_WORK_PER_DOSTEP /
-                                     (p->scheme == TRACTOR_SCHEME_CONSISTENT
-                                      ? CONSISTENT_SCHEME_COST : 1.0)));
+                p->step_size * floor(MAX_WORK_PER_DOSTEP / cost));
         return FMU_DISCARD;
     }
     status = tractor_advance(&m->tractor, &in, h, p->step_size, &out);
@@ -287,16 +285,16 @@ static FmuStatus check_state(FmuContext *ctx, const double *v, void *state)
     dyn[5] = st->psi; dyn[6] = st->ax; dyn[7] = st->ay;
     for (k = 0; k < 8 && !why; k++)
         if (!isfinite(dyn[k])) why = "a non-finite speed, angle, position or acceleration";
-    if (!why && !(fabs(st->V) <= PHYS_SPEED_MAX))   /* V is signed: reverse gear */
+    if (!why && !(fabs(st->V) <= RUNAWAY_SPEED_MAX))   /* V is signed: reverse gear */
         why = "|speed| beyond 50 m/s";
-    else if (!why && !(fabs(st->omega) <= PHYS_YAW_RATE_MAX))
+    else if (!why && !(fabs(st->omega) <= RUNAWAY_YAW_RATE_MAX))
         why = "|yawRate| beyond 100 rad/s";
     else if (!why && !(fabs(st->beta) <= 3.2))
         why = "|sideSlipAngle| beyond pi";
-    else if (!why && !(fabs(st->X) <= PHYS_POSITION_MAX && fabs(st->Y) <= PHYS_POSITION_MAX))
+    else if (!why && !(fabs(st->X) <= RUNAWAY_POSITION_MAX && fabs(st->Y) <= RUNAWAY_POSITION_MAX))
         why = "a position beyond 1e8 m";
-    else if (!why && !(fabs(st->ax) <= PHYS_ACCELERATION_MAX &&
-                       fabs(st->ay) <= PHYS_ACCELERATION_MAX))
+    else if (!why && !(fabs(st->ax) <= RUNAWAY_ACCELERATION_MAX &&
+                       fabs(st->ay) <= RUNAWAY_ACCELERATION_MAX))
         why = "an acceleration beyond 1000 m/s2";
     for (k = 0; k < 2 && !why; k++) {
         if (!(isnan(st->slip_guess[k]) || isfinite(st->slip_guess[k])) ||
