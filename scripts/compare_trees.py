@@ -101,10 +101,8 @@ def _hex_list(values):
     return [float(v).hex() for v in values]
 
 
-def dump_tree(tree):
-    """Simulate every case on every FMU of tree; {fmu label: {case: {var: [hex]}}}."""
-    from fmpy import read_model_description, simulate_fmu
-    results = {}
+def _tree_fmus(tree):
+    """[(FMI version label, path)] of the FMUs a tree built (the container is left out)."""
     fmus = []
     for sub, label in (("build", "fmi2"), (os.path.join("build", "fmi3"), "fmi3")):
         d = os.path.join(tree, sub)
@@ -113,29 +111,69 @@ def dump_tree(tree):
                      if f.endswith(".fmu") and f != "TractorImplement.fmu"]
     if not fmus:
         raise SystemExit(f"error: no FMUs in {tree}/build (run make there first)")
-    for label, path in fmus:
+    return fmus
+
+
+def _run_case(path, outputs, values, stop, dt):
+    """{var: [hex]} of one case (time included), or {"error": text} when it failed."""
+    from fmpy import simulate_fmu
+    try:
+        res = simulate_fmu(path, start_values=values, stop_time=stop, output_interval=dt,
+                           output=outputs, validate=False, logger=lambda *args: None)
+    except Exception as exc:   # a failing case is a result too
+        return {"error": f"{type(exc).__name__}: {exc}"}
+    entry = {"time": _hex_list(res["time"])}
+    for name in outputs:
+        entry[name] = _hex_list(res[name])
+    return entry
+
+
+def dump_tree(tree):
+    """Simulate every case on every FMU of tree; {fmu label: {case: {var: [hex]}}}."""
+    from fmpy import read_model_description
+    results = {}
+    for label, path in _tree_fmus(tree):
         md = read_model_description(path)
         model = md.coSimulation.modelIdentifier
         outputs = [v.name for v in md.modelVariables if v.causality == "output"]
         names = {v.name for v in md.modelVariables}
-        key = f"{label}/{model}"
-        results[key] = {}
-        for case, values, stop, dt in _cases(model):
-            values = {k: v for k, v in values.items() if k in names}
-            try:
-                res = simulate_fmu(path, start_values=values, stop_time=stop,
-                                   output_interval=dt, output=outputs, validate=False)
-                entry = {"time": _hex_list(res["time"])}
-                for name in outputs:
-                    entry[name] = _hex_list(res[name])
-            except Exception as exc:   # a failing case is a result too
-                entry = {"error": f"{type(exc).__name__}: {exc}"}
-            results[key][case] = entry
+        results[f"{label}/{model}"] = {
+            case: _run_case(path, outputs, {k: v for k, v in values.items() if k in names},
+                            stop, dt)
+            for case, values, stop, dt in _cases(model)}
     return results
 
 
+def _first_difference(xs, ys):
+    """(index, old value, new value) of the first point where two hex series differ."""
+    k = next((j for j, (x, y) in enumerate(zip(xs, ys)) if x != y), min(len(xs), len(ys)))
+    old = float.fromhex(xs[k]) if k < len(xs) else None
+    new = float.fromhex(ys[k]) if k < len(ys) else None
+    return k, old, new
+
+
+def _diff_case(where, ca, cb, lines, max_report, count):
+    """Compare one case of two dumps; returns the running count of differing series."""
+    if ca is None or cb is None:
+        lines.append(f"{where}: case only in one tree")
+        return count + 1
+    if "error" in ca or "error" in cb:
+        if ca.get("error") != cb.get("error"):
+            lines.append(f"{where}: {ca.get('error', 'ok')} -> {cb.get('error', 'ok')}")
+            return count + 1
+        return count
+    for var in sorted(set(ca) & set(cb)):
+        if ca[var] != cb[var]:
+            count += 1
+            if count <= max_report:
+                k, old, new = _first_difference(ca[var], cb[var])
+                lines.append(f"{where} {var}: first differs at point {k}: {old!r} -> {new!r}")
+    return count
+
+
 def diff(a, b, max_report=20):
-    """Differences between two dumps: (count of differing series, report lines)."""
+    """Differences between two dumps: (count of differing series, report lines). Outputs
+    that only one tree has are listed in the lines but not counted."""
     lines, count = [], 0
     for fmu in sorted(set(a) | set(b)):
         if fmu not in a or fmu not in b:
@@ -144,27 +182,10 @@ def diff(a, b, max_report=20):
         only_old, only_new = set(), set()
         for case in sorted(set(a[fmu]) | set(b[fmu])):
             ca, cb = a[fmu].get(case), b[fmu].get(case)
-            if ca is None or cb is None:
-                count += 1
-                lines.append(f"{fmu} {case}: case only in one tree")
-                continue
-            if "error" in ca or "error" in cb:
-                if ca.get("error") != cb.get("error"):
-                    count += 1
-                    lines.append(f"{fmu} {case}: {ca.get('error', 'ok')} -> {cb.get('error', 'ok')}")
-                continue
-            only_old |= set(ca) - set(cb)
-            only_new |= set(cb) - set(ca)
-            for var in sorted(set(ca) & set(cb)):
-                if ca[var] != cb[var]:
-                    count += 1
-                    if count <= max_report:
-                        k = next((j for j, (x, y) in enumerate(zip(ca[var], cb[var])) if x != y),
-                                 min(len(ca[var]), len(cb[var])))
-                        old = float.fromhex(ca[var][k]) if k < len(ca[var]) else None
-                        new = float.fromhex(cb[var][k]) if k < len(cb[var]) else None
-                        lines.append(f"{fmu} {case} {var}: first differs at point {k}: "
-                                     f"{old!r} -> {new!r}")
+            count = _diff_case(f"{fmu} {case}", ca, cb, lines, max_report, count)
+            if ca and cb and "error" not in ca and "error" not in cb:
+                only_old |= set(ca) - set(cb)
+                only_new |= set(cb) - set(ca)
         if only_old:
             lines.append(f"{fmu}: outputs only in the old tree: {', '.join(sorted(only_old))}")
         if only_new:
