@@ -156,11 +156,7 @@ sanitize-test: sanitize
 	T4WS_FMU_DIR=$(BUILD)/sanitize ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 \
 	  LD_PRELOAD="$$(cc -print-file-name=libasan.so) $$(cc -print-file-name=libubsan.so)" \
 	  $(PY) -m pytest -q -p no:cacheprovider fmu_test/test_conformance.py \
-	    fmu_test/test_fmi_layer.py -k "not c_driver"
-	T4WS_FMU_DIR=$(BUILD)/sanitize ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 \
-	  LD_PRELOAD="$$(cc -print-file-name=libasan.so) $$(cc -print-file-name=libubsan.so)" \
-	  $(PY) -m pytest -q -p no:cacheprovider fmu_test/test_fmi3.py fmu_test/test_fmi3_hardening.py \
-	    -k "not c_driver and not ecos"
+	    fmu_test/test_fmi_layer.py -k "not c_driver and not ecos"
 
 # memcheck on the plain build: no invalid access, no leak (any kind but still-reachable).
 valgrind: all

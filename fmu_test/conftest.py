@@ -1,5 +1,7 @@
-"""Fixtures: the built FMUs (built on demand with `make`), a RigidWheelSoil instance, the
-reference data. The helpers the tests share are in fmu_helpers.py.
+"""Fixtures: the built FMUs (built on demand with `make`), each FMU of the project in each FMI
+version (`any_fmu`, `fmi_version`), a RigidWheelSoil instance, the reference data; the
+`isolated` and `fmi` markers. The helpers the tests share are in fmu_helpers.py (test modules
+import them from there, never from this file).
 
 The FMUs come from build/ (``make`` builds them; t4ws.paths.ensure_built runs it when one is
 missing). The reference data live in fmu_test/reference/ (each CSV with a .md beside it
@@ -12,24 +14,9 @@ from pathlib import Path
 
 import pytest
 
-from t4ws import paths, registry
-
-REPO_ROOT = paths.REPO_ROOT
-
-
-def script_module(name: str):
-    """A build or tool script of scripts/ (not part of the t4ws package) as a module, loaded
-    from its file and registered under its name, so that the scripts it imports by name
-    (gen_fmi3 imports gen_vars) are found once loaded too."""
-    import importlib.util
-    import sys
-    if name not in sys.modules:
-        spec = importlib.util.spec_from_file_location(name, REPO_ROOT / "scripts" / f"{name}.py")
-        module = importlib.util.module_from_spec(spec)
-        sys.modules[name] = module
-        spec.loader.exec_module(module)
-    return sys.modules[name]
-REFERENCE_DIR = REPO_ROOT / "fmu_test" / "reference"
+from fmu_helpers import (ALL_FMUS, FMI_VERSIONS, FMU_BUILD_DIR, FMU_DIR_ENV, REFERENCE_DIR,
+                         REPO_ROOT, built_fmu)
+from t4ws import paths
 
 # fmpy.build runs `cmake`: make the venv's pinned one findable even without a system cmake.
 _venv_bin = REPO_ROOT / ".venv" / "bin"
@@ -89,79 +76,6 @@ def wheel_reference_csv(reference_dir) -> Path:
     return path
 
 
-#: Where any_fmu takes the FMUs from instead of build/ (`make sanitize-test` points it at
-#: build/sanitize, the ASan+UBSan build, and preloads the sanitizer runtimes into Python).
-FMU_DIR_ENV = "T4WS_FMU_DIR"
-FMU_BUILD_DIR = (Path(os.environ[FMU_DIR_ENV]).resolve() if os.environ.get(FMU_DIR_ENV)
-                 else paths.BUILD_DIR)
-
-#: The build directory whose registry (fmus.json, written by add_fmu() in CMakeLists.txt; read
-#: by t4ws.registry) lists the FMUs: T4WS_FMU_DIR's if it has one, else build/.
-REGISTRY_DIR = (FMU_BUILD_DIR if (FMU_BUILD_DIR / registry.REGISTRY).is_file()
-                else paths.BUILD_DIR)
-
-#: Every FMU of the project: the checks that hold for any FMU run on each of them.
-ALL_FMUS = registry.names(REGISTRY_DIR)
-
-
-class FmuInputs:
-    """The values the tests drive one FMU with: test_inputs.toml in the FMU's model directory
-    (sources/models/<FMU>/, the registry's model_dir). Inputs it does not name keep their
-    start values. A table the FMU has no entry for: `drive` is {} (the start values),
-    `typical_start` is `drive`, `operating_points` is [drive]; a check that needs `driven` or
-    `refused_combination` fails naming the file and the table to add (`<table> = false` says
-    the FMU has none: that check is skipped)."""
-
-    def __init__(self, name: str):
-        self.name = name
-        self.path = registry.test_inputs_path(name, REGISTRY_DIR)
-        self.table = registry.test_inputs(name, REGISTRY_DIR)
-
-    @property
-    def drive(self) -> dict:
-        return dict(self.table.get("drive", {}))
-
-    @property
-    def typical_start(self) -> dict:
-        return dict(self.table.get("typical_start", self.drive))
-
-    @property
-    def operating_points(self) -> list[dict]:
-        return [dict(p) for p in self.table.get("operating_points", [self.drive])]
-
-    def required(self, key: str, what: str):
-        if key not in self.table:
-            pytest.fail(f"{self.name}: no [{key}] in {self.path} ({what}); add it, or "
-                        f"`{key} = false` if the FMU has none", pytrace=False)
-        if self.table[key] is False:
-            pytest.skip(f"{self.name} has no {key} ({self.path})")
-        return self.table[key]
-
-    @property
-    def driven(self) -> tuple[str, float, str]:
-        """(input, value, output): the output is positive after a step with input = value."""
-        d = self.required("driven", "an input, a value, an output then positive")
-        return d["input"], d["value"], d["output"]
-
-    @property
-    def refused_combination(self) -> tuple[dict, list[str]]:
-        """(values, words): values each in range that validation refuses together, and words
-        of the refusal's message."""
-        d = self.required("refused_combination", "values in range that validation refuses "
-                                                 "together, and words of its message")
-        return dict(d["values"]), list(d["words"])
-
-
-_FMU_INPUTS: dict[str, FmuInputs] = {}
-
-
-def fmu_inputs(name: str) -> FmuInputs:
-    """The test inputs of the FMU `name` (cached)."""
-    if name not in _FMU_INPUTS:
-        _FMU_INPUTS[name] = FmuInputs(name)
-    return _FMU_INPUTS[name]
-
-
 @pytest.fixture(scope="session", params=ALL_FMUS)
 def any_fmu(request) -> Path:
     """build/<FMU>.fmu for each FMU of the project in turn, built if missing."""
@@ -179,6 +93,31 @@ def any_fmu_dir(any_fmu, tmp_path_factory) -> Path:
     return Path(extract(str(any_fmu), str(tmp_path_factory.mktemp(any_fmu.stem))))
 
 
+# ---- each FMU in each FMI version: a test that takes `fmi_version` runs on FMI 2.0 and 3.0
+# (ids fmi2, fmi3), or only on the versions its @pytest.mark.fmi(...) names; `fmu` is the
+# any_fmu FMU in that version, `fmu_dir` it extracted once per session.
+
+def pytest_generate_tests(metafunc):
+    if "fmi_version" in metafunc.fixturenames:
+        marker = metafunc.definition.get_closest_marker("fmi")
+        versions = marker.args if marker else FMI_VERSIONS
+        metafunc.parametrize("fmi_version", versions, ids=[f"fmi{v}" for v in versions],
+                             scope="session")
+
+
+@pytest.fixture(scope="session")
+def fmu(any_fmu, fmi_version) -> Path:
+    """The FMU of any_fmu in the FMI version fmi_version (build/ or build/fmi3/)."""
+    return any_fmu if fmi_version == 2 else built_fmu(any_fmu.stem, 3)
+
+
+@pytest.fixture(scope="session")
+def fmu_dir(fmu, fmi_version, tmp_path_factory) -> Path:
+    """fmu extracted once per session."""
+    from fmpy import extract
+    return Path(extract(str(fmu), str(tmp_path_factory.mktemp(f"{fmu.stem}_fmi{fmi_version}"))))
+
+
 # ---- crash isolation: @pytest.mark.isolated runs the test body in a forked child process,
 # so that a crash (segfault, abort) in an FMU call fails that one test with the signal's name
 # instead of ending the whole pytest run and hiding every later result.
@@ -186,6 +125,8 @@ def any_fmu_dir(any_fmu, tmp_path_factory) -> Path:
 def pytest_configure(config):
     config.addinivalue_line("markers", "isolated: run the test body in a forked child process "
                                        "(a crash fails only this test)")
+    config.addinivalue_line("markers", "fmi(*versions): the FMI versions a test that takes "
+                                       "fmi_version runs on (default: 2 and 3)")
 
 
 @pytest.hookimpl(tryfirst=True)

@@ -1,24 +1,147 @@
-"""Helpers the test modules share, each in this one home (fixtures are in conftest.py; the FMI
-2.0 master of the tests is fmu_slave.Slave).
+"""Helpers the test modules share, each in this one home (the fixtures are in conftest.py, which
+takes what it needs from here; the test master of both FMI versions is fmu_slave.Slave /
+fmu_slave.Slave3). A test module imports from here, never from conftest.py or another test
+module.
 
-- ``built_fmu``: an FMU from where the ``any_fmu`` fixture takes them (build/ or T4WS_FMU_DIR);
+- the project: ``REPO_ROOT``, ``REFERENCE_DIR``, ``script_module`` (a script of scripts/ as a
+  module), ``ALL_FMUS`` (the registry's FMUs), ``fmu_inputs`` (each FMU's test_inputs.toml),
+  ``built_fmu`` (an FMU of either FMI version from build/ or T4WS_FMU_DIR);
 - ``FMI2_CS_API``: every function of the FMI 2.0 co-simulation API;
 - ``POLYNOMIAL``: a rising polynomial pressure-sinkage law;
-- the serialized FMU state (layout in sources/fmi2/fmu_core.c, the FMI 3 one the same with its
+- a generic master's run, the same on every FMU and either version: ``open_slave``,
+  ``real_inputs``, ``real_vrs``, ``input_value``, ``start``, ``run``, ``produce_state_file``;
+- the serialized FMU state (layout in sources/fmi2/fmu_core.c, one per FMI version with its
   own opening): ``fnv1a`` (its checksum), ``state_value_offset`` (where the values start),
   ``with_doubles`` (a state with some doubles replaced and the checksum recomputed: what anyone
-  can make of a state without any forging skill);
+  can make of a state without any forging skill), ``state_bytes``, ``forge``,
+  ``refused_state``;
+- ``refused``: an fmpy call refused with fmiError and a logged reason;
 - ``source_fmu``: an FMU with its binaries removed and rebuilt from its sources/ by fmpy.
 """
 from __future__ import annotations
 
+import math
 import os
 import shutil
 import struct
 from pathlib import Path
 from typing import Mapping
 
-from t4ws import paths
+import pytest
+
+from fmu_slave import ERROR, OK, SLAVES, WARNING
+from t4ws import paths, registry
+
+# ---- the project ------------------------------------------------------------------------------
+
+REPO_ROOT = paths.REPO_ROOT
+REFERENCE_DIR = REPO_ROOT / "fmu_test" / "reference"
+
+
+def script_module(name: str):
+    """A build or tool script of scripts/ (not part of the t4ws package) as a module, loaded
+    from its file and registered under its name, so that the scripts it imports by name
+    (gen_fmi3 imports gen_vars) are found once loaded too."""
+    import importlib.util
+    import sys
+    if name not in sys.modules:
+        spec = importlib.util.spec_from_file_location(name, REPO_ROOT / "scripts" / f"{name}.py")
+        module = importlib.util.module_from_spec(spec)
+        sys.modules[name] = module
+        spec.loader.exec_module(module)
+    return sys.modules[name]
+
+
+#: Where any_fmu takes the FMUs from instead of build/ (`make sanitize-test` points it at
+#: build/sanitize, the ASan+UBSan build, and preloads the sanitizer runtimes into Python).
+FMU_DIR_ENV = "T4WS_FMU_DIR"
+FMU_BUILD_DIR = (Path(os.environ[FMU_DIR_ENV]).resolve() if os.environ.get(FMU_DIR_ENV)
+                 else paths.BUILD_DIR)
+
+#: The build directory whose registry (fmus.json, written by add_fmu() in CMakeLists.txt; read
+#: by t4ws.registry) lists the FMUs: T4WS_FMU_DIR's if it has one, else build/.
+REGISTRY_DIR = (FMU_BUILD_DIR if (FMU_BUILD_DIR / registry.REGISTRY).is_file()
+                else paths.BUILD_DIR)
+
+#: Every FMU of the project: the checks that hold for any FMU run on each of them.
+ALL_FMUS = registry.names(REGISTRY_DIR)
+
+#: The FMI versions every FMU is built for (`make` builds both).
+FMI_VERSIONS = (2, 3)
+
+
+def fmu_dir(version: int = 2) -> Path:
+    """Where the FMUs of an FMI version are: build/ (or T4WS_FMU_DIR), FMI 3.0 in its fmi3/."""
+    return FMU_BUILD_DIR if version == 2 else FMU_BUILD_DIR / "fmi3"
+
+
+def built_fmu(name: str, version: int = 2) -> Path:
+    """The FMU `name` of FMI `version` from where any_fmu takes them (build/, or
+    T4WS_FMU_DIR), built by `make` if missing (not under T4WS_FMU_DIR)."""
+    path = fmu_dir(version) / f"{name}.fmu"
+    if not path.is_file() and not os.environ.get(FMU_DIR_ENV):
+        paths.ensure_built(name)   # `make` builds both versions
+    assert path.is_file(), f"{path} missing (`make` builds it)"
+    return path
+
+
+class FmuInputs:
+    """The values the tests drive one FMU with: test_inputs.toml in the FMU's model directory
+    (sources/models/<FMU>/, the registry's model_dir). Inputs it does not name keep their
+    start values. A table the FMU has no entry for: `drive` is {} (the start values),
+    `typical_start` is `drive`, `operating_points` is [drive]; a check that needs `driven` or
+    `refused_combination` fails naming the file and the table to add (`<table> = false` says
+    the FMU has none: that check is skipped)."""
+
+    def __init__(self, name: str):
+        self.name = name
+        self.path = registry.test_inputs_path(name, REGISTRY_DIR)
+        self.table = registry.test_inputs(name, REGISTRY_DIR)
+
+    @property
+    def drive(self) -> dict:
+        return dict(self.table.get("drive", {}))
+
+    @property
+    def typical_start(self) -> dict:
+        return dict(self.table.get("typical_start", self.drive))
+
+    @property
+    def operating_points(self) -> list[dict]:
+        return [dict(p) for p in self.table.get("operating_points", [self.drive])]
+
+    def required(self, key: str, what: str):
+        if key not in self.table:
+            pytest.fail(f"{self.name}: no [{key}] in {self.path} ({what}); add it, or "
+                        f"`{key} = false` if the FMU has none", pytrace=False)
+        if self.table[key] is False:
+            pytest.skip(f"{self.name} has no {key} ({self.path})")
+        return self.table[key]
+
+    @property
+    def driven(self) -> tuple[str, float, str]:
+        """(input, value, output): the output is positive after a step with input = value."""
+        d = self.required("driven", "an input, a value, an output then positive")
+        return d["input"], d["value"], d["output"]
+
+    @property
+    def refused_combination(self) -> tuple[dict, list[str]]:
+        """(values, words): values each in range that validation refuses together, and words
+        of the refusal's message."""
+        d = self.required("refused_combination", "values in range that validation refuses "
+                                                 "together, and words of its message")
+        return dict(d["values"]), list(d["words"])
+
+
+_FMU_INPUTS: dict[str, FmuInputs] = {}
+
+
+def fmu_inputs(name: str) -> FmuInputs:
+    """The test inputs of the FMU `name` (cached)."""
+    if name not in _FMU_INPUTS:
+        _FMU_INPUTS[name] = FmuInputs(name)
+    return _FMU_INPUTS[name]
+
 
 #: Every function of the FMI 2.0 co-simulation API (common + co-simulation sections).
 FMI2_CS_API = (
@@ -38,11 +161,75 @@ FMI2_CS_API = (
 POLYNOMIAL = {"soil.sinkageModel": 2, "soil.poly1": 2e6, "soil.poly2": 1e7}
 
 
-def built_fmu(name: str) -> Path:
-    """The FMU `name` from where any_fmu takes them (build/, or T4WS_FMU_DIR)."""
-    if os.environ.get("T4WS_FMU_DIR"):
-        return Path(os.environ["T4WS_FMU_DIR"]).resolve() / f"{name}.fmu"
-    return paths.ensure_built(name)
+# ---- a generic master's run: the same on every FMU and FMI version ---------------------------
+
+def open_slave(fmu, unzipdir=None, name="instance", version: int = 2, **kw):
+    """An instance of `fmu` through the test master of its FMI version."""
+    return SLAVES[version](fmu, unzipdir=str(unzipdir) if unzipdir else None,
+                           instance_name=name, **kw)
+
+
+def identifier(s) -> str:
+    return s.md.coSimulation.modelIdentifier
+
+
+def real_vrs(s) -> list[int]:
+    """Every real variable but FMI 3.0's independent time."""
+    return [v.valueReference for v in s.md.modelVariables
+            if v.type == s.REAL and v.causality != "independent"]
+
+
+def real_inputs(s):
+    return [v for v in s.md.modelVariables if v.causality == "input" and v.type == s.REAL]
+
+
+def input_value(s, var, t: float, seed: int) -> float:
+    """A smooth input signal per variable and seed, around the FMU's drive value (its
+    test_inputs.toml) or the start."""
+    base = fmu_inputs(identifier(s)).drive.get(var.name, float(var.start or 0.0))
+    return base + 0.1 * (abs(base) + 0.1) * math.sin(0.7 * t + seed + var.valueReference)
+
+
+def start(s, seed: int = 0, stop: float | None = None):
+    """Into stepComplete / Step Mode with the inputs of `seed` at t = 0."""
+    assert s.setup(0.0, stop) == OK
+    assert s.enter_init() == OK
+    ins = real_inputs(s)
+    assert s.set_real_vr([v.valueReference for v in ins],
+                         [input_value(s, v, 0.0, seed) for v in ins]) <= WARNING
+    assert s.exit_init() <= WARNING
+
+
+def run(s, seed: int = 0, steps: int = 10, h: float = 0.05, t0: float = 0.0) -> bytes:
+    """Step with varying inputs; all reals after every step, as bytes."""
+    ins = real_inputs(s)
+    vrs = real_vrs(s)
+    out = []
+    for k in range(steps):
+        t = t0 + k * h
+        assert s.set_real_vr([v.valueReference for v in ins],
+                             [input_value(s, v, t, seed) for v in ins]) <= WARNING
+        assert s.do_step(t, h) <= WARNING, s.logged()
+        st, values = s.get_real_vr(vrs)
+        assert st <= WARNING
+        assert all(math.isfinite(x) for x in values)
+        out.append(struct.pack(f"{len(values)}d", *values))
+    return b"".join(out)
+
+
+def produce_state_file(fmu: str, out_dir: str, version: int = 2) -> None:
+    """(Run in a separate Python process.) Start, step, serialize the state to state.bin and
+    the continuation's outputs to expected.bin."""
+    from fmpy import extract
+    s = open_slave(fmu, extract(fmu, str(Path(out_dir, "fmu"))), "producer", version)
+    start(s, seed=3)
+    run(s, seed=3, steps=4)
+    _, state = s.get_state()
+    _, data = s.serialize(state)
+    Path(out_dir, "state.bin").write_bytes(data)
+    Path(out_dir, "expected.bin").write_bytes(run(s, seed=3, steps=6, t0=0.2))
+    s.free_state(state)
+    s.free()
 
 
 # ---- the serialized FMU state -----------------------------------------------------------------
@@ -77,6 +264,62 @@ def with_doubles(data: bytes, at: Mapping[int, float]) -> bytes:
         struct.pack_into("<d", buf, off, float(x))
     struct.pack_into("<I", buf, len(buf) - 4, fnv1a(bytes(buf[:-4])))
     return bytes(buf)
+
+
+def state_bytes(s) -> bytes:
+    """The instance's whole mutable data (its serialized FMU state)."""
+    st, state = s.get_state()
+    assert st == OK
+    st, data = s.serialize(state)
+    assert st == OK
+    s.free_state(state)
+    return data
+
+
+def value_offset(s, data: bytes) -> int:
+    """Byte offset of v[0] in a serialized state of the instance's FMU (its version's opening
+    checked)."""
+    return state_value_offset(data, identifier(s), magic=s.STATE_MAGIC)
+
+
+def n_state_values(s) -> int:
+    """How many values a serialized state carries (all variables but FMI 3.0's time)."""
+    return sum(1 for v in s.md.modelVariables if v.causality != "independent")
+
+
+def forge(s, data: bytes, **values) -> bytes:
+    """data with the given variables (use '__' for '.') replaced, checksum recomputed: what
+    anyone can make of a serialized state without any forging skill."""
+    off = value_offset(s, data)
+    return with_doubles(data, {off + 8 * s.vr[key.replace("__", ".")]: x
+                               for key, x in values.items()})
+
+
+def refused_state(s, data: bytes, *words: str) -> None:
+    """The forged state is refused by fmiDeSerializeFMUstate with a reason naming words."""
+    s.clear_log()
+    st, state = s.deserialize(data)
+    if st == OK:
+        s.free_state(state)
+    assert st == ERROR, f"a forged state was accepted ({words})"
+    text = " ".join(s.logged(ERROR))
+    assert all(w in text for w in words), (words, s.messages)
+
+
+# ---- a refused call ---------------------------------------------------------------------------
+
+def refused(s, call, *args, fragment: str = "") -> list[str]:
+    """`call(*args)` (an fmpy method of s.fmu) is refused with fmiError and a logged reason
+    containing `fragment`; the new error messages."""
+    from fmpy.fmi1 import FMICallException
+    n = len(s.logged(ERROR))
+    with pytest.raises(FMICallException) as e:
+        call(*args)
+    assert e.value.status == ERROR
+    new = s.logged(ERROR)[n:]
+    assert new, f"{call.__name__}: an error without a logged reason"
+    assert fragment in " ".join(new), new
+    return new
 
 
 # ---- a source FMU ---------------------------------------------------------------------------

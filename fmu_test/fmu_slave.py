@@ -1,19 +1,26 @@
-"""A thin FMI 2.0 co-simulation master for conformance tests, on fmpy's FMU2Slave.
+"""A thin co-simulation master for the tests, one interface for both FMI versions: `Slave` on
+fmpy's FMU2Slave (FMI 2.0), `Slave3` on its FMU3Slave (FMI 3.0); `SLAVES[version]` is the one
+for a version.
 
-Unlike fmpy's convenience methods, every call returns the fmi2Status (fmpy raises on
-fmi2Error/fmi2Fatal; that is caught and turned back into the status), and the logger
-collects the FMU's messages, formatted by fmpy's native logger proxy.
+Unlike fmpy's convenience methods, every call returns the status (fmpy raises on Error/Fatal;
+that is caught and turned back into the status), and the logger collects the FMU's messages
+(FMI 2.0: formatted by fmpy's native logger proxy). What differs between the versions is a
+class attribute: VERSION, REAL (the type name of a real variable), STATE_MAGIC (the opening
+of a serialized FMU state), PLATFORM (the binaries/ folder).
 """
 from __future__ import annotations
 
 import itertools
 import weakref
+import shutil
 from ctypes import byref, c_char, c_size_t, c_void_p, cast, POINTER
 
 from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import (FMU2Slave, defaultCallbacks, fmi2Boolean, fmi2CallbackFunctions,
                        fmi2CallbackLoggerTYPE, fmi2Integer, fmi2Real, fmi2ValueReference)
+from fmpy.fmi3 import (FMU3Slave, fmi3Boolean, fmi3Byte, fmi3Float64, fmi3Int32, fmi3Int64,
+                       fmi3ValueReference)
 from fmpy.logging import addLoggerProxy
 
 OK, WARNING, DISCARD, ERROR, FATAL = 0, 1, 2, 3, 4
@@ -46,6 +53,9 @@ def status_of(call, *args):
 
 
 class Slave:
+    """An FMI 2.0 instance (instantiated unless `instantiate` is false)."""
+    VERSION, REAL, STATE_MAGIC, PLATFORM = 2, "Real", b"T4WSFMU", "linux64"
+
     def __init__(self, fmu_path, unzipdir=None, instance_name="instance", logging_on=True,
                  instantiate=True):
         self.md = read_model_description(str(fmu_path))
@@ -98,6 +108,12 @@ class Slave:
 
     def reset(self):
         return status_of(self.fmu.fmi2Reset, self.c)
+
+    def last_successful_time(self):
+        """(status, the time the last doStep reached): fmi2GetRealStatus(fmi2LastSuccessfulTime)."""
+        value = fmi2Real()
+        st = status_of(self.fmu.fmi2GetRealStatus, self.c, 2, byref(value))
+        return st, value.value
 
     def terminate(self):
         return status_of(self.fmu.fmi2Terminate, self.c)
@@ -156,8 +172,9 @@ class Slave:
         return st, out[0]
 
     # ---- FMU state -------------------------------------------------------------------
-    def get_state(self):
-        state = c_void_p()
+    def get_state(self, state=None):
+        """(status, the instance's FMU state): a new one, or written over `state`."""
+        state = c_void_p() if state is None else state
         st = status_of(self.fmu.fmi2GetFMUstate, self.c, byref(state))
         return st, state
 
@@ -180,3 +197,175 @@ class Slave:
         st = status_of(self.fmu.fmi2DeSerializeFMUstate, self.c, cast(buf, POINTER(c_char)),
                        len(data), byref(state))
         return st, state
+
+
+class Slave3:
+    """The FMI 3.0 flavour of Slave: the same calls, on fmpy's FMU3Slave (its `fmi3*` functions,
+    which take the raw arguments; a status above Warning is caught and returned). FMI 3.0 has
+    no fmi3SetupExperiment: `setup` keeps the start and stop times for `enter_init`
+    (fmi3EnterInitializationMode takes them). `do_step_outputs` gives the output arguments of
+    fmi3DoStep too. `unzipdir`: an extracted copy of the FMU to use (kept), else one of its own
+    (removed by `free`); `instantiate_kw`: fmpy's instantiate options (eventModeUsed, ...)."""
+    VERSION, REAL, STATE_MAGIC, PLATFORM = 3, "Float64", b"T4WSFM3", "x86_64-linux"
+
+    #: the setter and getter of each FMI 3 variable type the XMLs use (an Enumeration: Int64)
+    _TYPES = {"Float64": ("Float64", fmi3Float64, float),
+              "Int32": ("Int32", fmi3Int32, int),
+              "Enumeration": ("Int64", fmi3Int64, int),
+              "Boolean": ("Boolean", fmi3Boolean, bool)}
+
+    def __init__(self, fmu_path, unzipdir=None, instance_name="instance", logging_on=True,
+                 instantiate=True, **instantiate_kw):
+        self.md = read_model_description(str(fmu_path))
+        self._own_unzip = unzipdir is None
+        self.unzipdir = str(unzipdir) if unzipdir else extract(str(fmu_path))
+        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
+        self.var = {v.name: v for v in self.md.modelVariables}
+        self._type_of_vr = {v.valueReference: v.type for v in self.md.modelVariables}
+        self.messages = []   # (status, category, message)
+        self._times = (0.0, None)
+        self._last_time = None
+        self.fmu = FMU3Slave(guid=self.md.guid, unzipDirectory=self.unzipdir,
+                             modelIdentifier=self.md.coSimulation.modelIdentifier,
+                             instanceName=instance_name)
+        if instantiate:
+            self.fmu.instantiate(loggingOn=logging_on, logMessage=self._log, **instantiate_kw)
+        self.c = self.fmu.component
+
+    def _log(self, env, status, category, message):
+        self.messages.append((status, (category or b"").decode(), (message or b"").decode()))
+
+    def logged(self, status=None):
+        return [m for s, _, m in self.messages if status is None or s == status]
+
+    def clear_log(self):
+        self.messages.clear()
+
+    # ---- lifecycle -------------------------------------------------------------------
+    def setup(self, start=0.0, stop=None):
+        self._times = (start, stop)
+        return OK
+
+    def enter_init(self):
+        start, stop = self._times
+        return status_of(self.fmu.fmi3EnterInitializationMode, self.c, False, 0.0, start,
+                         stop is not None, stop if stop is not None else 0.0)
+
+    def exit_init(self):
+        return status_of(self.fmu.fmi3ExitInitializationMode, self.c)
+
+    def start(self, start=0.0, stop=None, **values):
+        """enter initialization (with the times), set values, exit: into Step Mode."""
+        assert self.setup(start, stop) == OK
+        assert self.enter_init() == OK, self.messages
+        if values:
+            assert self.set(**values) <= WARNING, self.messages
+        assert self.exit_init() <= WARNING, self.messages
+
+    def do_step_outputs(self, t, h):
+        """(status, eventHandlingNeeded, terminateSimulation, earlyReturn, lastSuccessfulTime)
+        of one fmi3DoStep (the output arguments preset to true and -1)."""
+        ev, term, early, last = fmi3Boolean(True), fmi3Boolean(True), fmi3Boolean(True), \
+            fmi3Float64(-1.0)
+        st = status_of(self.fmu.fmi3DoStep, self.c, t, h, True, byref(ev), byref(term),
+                       byref(early), byref(last))
+        self._last_time = last.value
+        return st, ev.value, term.value, early.value, last.value
+
+    def do_step(self, t, h):
+        return self.do_step_outputs(t, h)[0]
+
+    def last_successful_time(self):
+        """(OK, lastSuccessfulTime of the last fmi3DoStep)."""
+        return OK, self._last_time
+
+    def reset(self):
+        return status_of(self.fmu.fmi3Reset, self.c)
+
+    def terminate(self):
+        return status_of(self.fmu.fmi3Terminate, self.c)
+
+    def free(self):
+        try:
+            self.fmu.freeInstance()
+        finally:
+            if self._own_unzip:
+                shutil.rmtree(self.unzipdir, ignore_errors=True)
+
+    # ---- values ----------------------------------------------------------------------
+    def _set_typed(self, kind, vrs, values):
+        name, ctype, conv = self._TYPES[kind]
+        n = len(vrs)
+        return status_of(getattr(self.fmu, f"fmi3Set{name}"), self.c,
+                         (fmi3ValueReference * n)(*vrs), n,
+                         (ctype * n)(*[conv(x) for x in values]), n)
+
+    def _get_typed(self, kind, vrs):
+        name, ctype, _ = self._TYPES[kind]
+        n = len(vrs)
+        out = (ctype * n)()
+        st = status_of(getattr(self.fmu, f"fmi3Get{name}"), self.c,
+                       (fmi3ValueReference * n)(*vrs), n, out, n)
+        return st, list(out)
+
+    def set_real_vr(self, vrs, values):
+        return self._set_typed("Float64", vrs, values)
+
+    def set_integer_vr(self, vrs, values):
+        """fmi3SetInt64 for an Enumeration (by the first reference's type), else fmi3SetInt32."""
+        kind = "Enumeration" if self._type_of_vr.get(vrs[0]) == "Enumeration" else "Int32"
+        return self._set_typed(kind, vrs, values)
+
+    def get_real_vr(self, vrs):
+        return self._get_typed("Float64", vrs)
+
+    def set(self, **values):
+        """Set variables by name (use '__' for '.'), one call per type; the worst status."""
+        by_type = {}
+        for key, x in values.items():
+            var = self.var[key.replace("__", ".")]
+            by_type.setdefault(var.type, {})[var.valueReference] = x
+        st = OK
+        for kind, vals in by_type.items():
+            st = max(st, self._set_typed(kind, list(vals), list(vals.values())))
+        return st
+
+    def get(self, *names):
+        """(status, {name: value}) for Float64 variables."""
+        st, vals = self.get_real_vr([self.vr[n] for n in names])
+        return st, dict(zip(names, vals))
+
+    def get_integer(self, name):
+        kind = "Enumeration" if self.var[name].type == "Enumeration" else "Int32"
+        st, vals = self._get_typed(kind, [self.vr[name]])
+        return st, vals[0]
+
+    # ---- FMU state -------------------------------------------------------------------
+    def get_state(self, state=None):
+        """(status, the instance's FMU state): a new one, or written over `state`."""
+        state = c_void_p() if state is None else state
+        st = status_of(self.fmu.fmi3GetFMUState, self.c, byref(state))
+        return st, state
+
+    def set_state(self, state):
+        return status_of(self.fmu.fmi3SetFMUState, self.c, state)
+
+    def free_state(self, state):
+        return status_of(self.fmu.fmi3FreeFMUState, self.c, byref(state))
+
+    def serialize(self, state):
+        size = c_size_t()
+        assert status_of(self.fmu.fmi3SerializedFMUStateSize, self.c, state, byref(size)) == OK
+        buf = (fmi3Byte * size.value)()
+        st = status_of(self.fmu.fmi3SerializeFMUState, self.c, state, buf, size)
+        return st, bytes(buf)
+
+    def deserialize(self, data: bytes):
+        state = c_void_p()
+        buf = (fmi3Byte * len(data)).from_buffer_copy(data)
+        st = status_of(self.fmu.fmi3DeserializeFMUState, self.c, buf, len(data), byref(state))
+        return st, state
+
+
+#: The test master of each FMI version.
+SLAVES = {2: Slave, 3: Slave3}

@@ -29,7 +29,7 @@ import re
 import sys
 from pathlib import Path
 
-from conftest import ALL_FMUS, fmu_inputs   # beside this file (fmu_test/)
+from fmu_helpers import ALL_FMUS, fmu_inputs   # beside this file (fmu_test/)
 from fmu_slave import ERROR, OK, WARNING, Slave
 
 # The operating points (input values) per FMU: `operating_points` of its test_inputs.toml

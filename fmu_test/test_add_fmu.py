@@ -22,7 +22,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import REPO_ROOT
+from fmu_helpers import REPO_ROOT
 
 NAME = "FourthFmu"    # unique as a -k expression: no test name contains it
 

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import REPO_ROOT, REFERENCE_DIR
+from fmu_helpers import REPO_ROOT, REFERENCE_DIR
 from t4ws import paths
 
 C_TESTS = sorted(p.stem for p in (REPO_ROOT / "fmu_test" / "c").glob("test_*.c"))

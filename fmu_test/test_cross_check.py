@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 from fmpy import read_model_description
 
-from conftest import ALL_FMUS, script_module
+from fmu_helpers import ALL_FMUS, script_module
 from t4ws import platforms
 
 cross_check = script_module("cross_check")

@@ -11,7 +11,7 @@ from ctypes import (CFUNCTYPE, POINTER, Structure, byref, c_char, c_char_p, c_do
 import pytest
 from fmpy import read_model_description
 
-from conftest import fmu_inputs
+from fmu_helpers import fmu_inputs
 
 OK, WARNING, DISCARD, ERROR = 0, 1, 2, 3
 LOGGER = CFUNCTYPE(None, c_void_p, c_char_p, c_int, c_char_p, c_char_p)

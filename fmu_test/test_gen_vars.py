@@ -10,7 +10,7 @@ import xml.etree.ElementTree as ET
 
 import pytest
 
-from conftest import REPO_ROOT
+from fmu_helpers import REPO_ROOT
 
 XML = REPO_ROOT / "sources" / "models" / "RigidWheelSoil" / "modelDescription.xml"
 GEN = REPO_ROOT / "scripts" / "gen_vars.py"

@@ -18,7 +18,7 @@ import math
 import pytest
 from fmpy import simulate_fmu
 
-from conftest import fmu_inputs
+from fmu_helpers import fmu_inputs
 from fmu_helpers import POLYNOMIAL, built_fmu
 from fmu_slave import ERROR, OK, WARNING, Slave
 

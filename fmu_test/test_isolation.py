@@ -8,7 +8,7 @@ import sys
 
 import pytest
 
-from conftest import REPO_ROOT
+from fmu_helpers import REPO_ROOT
 
 CRASHING = '''
 import ctypes

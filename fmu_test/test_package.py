@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import REPO_ROOT
+from fmu_helpers import REPO_ROOT
 
 COMMANDS = ("t4ws", "t4ws-turn", "t4ws-wheel", "t4ws-system", "t4ws-sweep", "t4ws-paper")
 

@@ -20,9 +20,8 @@ import pytest
 
 import independent as ind
 import turn_check as tc
+from fmu_helpers import FMI_VERSIONS, built_fmu, open_slave
 from fmu_slave import OK, WARNING, Slave
-from t4ws import paths
-from test_fmi3 import Fmu3, fmi3_fmu
 
 DEG = ind.DEG
 THETA, SPEED, FHX, FHY, STEPS = -250 * DEG, 1.0, -900.0, 180.0, 25
@@ -82,7 +81,7 @@ CASES = {
 
 @pytest.fixture(scope="module")
 def fmu():
-    return paths.ensure_built("Tractor4WS")
+    return built_fmu("Tractor4WS")
 
 
 def test_every_parameter_of_the_xml_has_a_case(fmu):
@@ -245,14 +244,9 @@ STEPS_BEFORE = 1
 H_STEP = 0.01
 
 
-#: the FMI versions of each FMU (build/<FMU>.fmu and build/fmi3/<FMU>.fmu): the same cases,
-#: driven through fmu_slave.Slave (FMI 2.0) or test_fmi3.Fmu3 (FMI 3.0), which set, step and
-#: read alike; the FMI 3 XML is generated from the FMI 2 one (test_fmi3.py)
-FMI_VERSIONS = (2, 3)
-
-
-def _fmu_path(version, model):
-    return paths.ensure_built(model) if version == 2 else fmi3_fmu(model)
+# the FMI versions of each FMU (build/<FMU>.fmu and build/fmi3/<FMU>.fmu, FMI_VERSIONS): the
+# same cases, driven through fmu_slave.Slave (FMI 2.0) or Slave3 (FMI 3.0), which set, step
+# and read alike; the FMI 3 XML is generated from the FMI 2 one (test_conformance.py)
 
 
 @pytest.fixture(scope="module")
@@ -264,7 +258,7 @@ def unzipped():
 
     def get(version, model):
         if (version, model) not in cache:
-            path = _fmu_path(version, model)
+            path = built_fmu(model, version)
             cache[version, model] = (path, extract(str(path)))
         return cache[version, model]
     yield get
@@ -274,9 +268,7 @@ def unzipped():
 
 def _instance(unzipped, version, model):
     path, unzipdir = unzipped(version, model)
-    if version == 2:
-        return Slave(path, unzipdir=unzipdir)
-    return Fmu3(model, unzip=unzipdir)
+    return open_slave(path, unzipdir, version=version)
 
 
 def _key(name):

@@ -6,7 +6,7 @@ import subprocess
 import sys
 import xml.etree.ElementTree as ET
 
-from conftest import REPO_ROOT
+from fmu_helpers import REPO_ROOT
 
 GENERATOR = REPO_ROOT / "scripts" / "gen_readme_tables.py"
 VARIABLES_MD = REPO_ROOT / "docs" / "variables.md"

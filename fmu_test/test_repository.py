@@ -7,7 +7,7 @@ import xml.etree.ElementTree as ET
 
 import yaml
 
-from conftest import REPO_ROOT
+from fmu_helpers import REPO_ROOT
 
 XMLS = [REPO_ROOT / "modelDescription.xml",
         *sorted(REPO_ROOT.glob("sources/models/*/modelDescription.xml"))]

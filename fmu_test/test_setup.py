@@ -7,7 +7,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-from conftest import REPO_ROOT
+from fmu_helpers import REPO_ROOT
 
 
 def _make_venv(tmp_path, python: Path):

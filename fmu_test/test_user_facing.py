@@ -10,7 +10,7 @@ import xml.etree.ElementTree as ET
 
 import pytest
 
-from conftest import REPO_ROOT
+from fmu_helpers import REPO_ROOT
 from fmu_slave import OK, Slave
 from t4ws.simulate import simulate_turn, steady_turn
 from t4ws.sweep import CaseError, check_cases, run_sweep

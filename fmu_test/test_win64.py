@@ -22,7 +22,7 @@ import subprocess
 import pytest
 from fmpy import read_model_description
 
-from conftest import ALL_FMUS
+from fmu_helpers import ALL_FMUS
 from fmu_helpers import FMI2_CS_API
 from t4ws import paths, platforms
 
