@@ -9,7 +9,8 @@ module.
 - ``FMI2_CS_API``: every function of the FMI 2.0 co-simulation API;
 - ``POLYNOMIAL``: a rising polynomial pressure-sinkage law;
 - a generic master's run, the same on every FMU and either version: ``open_slave``,
-  ``real_inputs``, ``real_vrs``, ``input_value``, ``start``, ``run``, ``produce_state_file``;
+  ``real_inputs``, ``real_vrs``, ``input_value``, ``start``, ``run``, ``non_finite_outputs``,
+  ``produce_state_file``;
 - the serialized FMU state (layout in sources/fmi2/fmu_core.c, one per FMI version with its
   own opening): ``fnv1a`` (its checksum), ``state_value_offset`` (where the values start),
   ``with_doubles`` (a state with some doubles replaced and the checksum recomputed: what anyone
@@ -215,6 +216,13 @@ def run(s, seed: int = 0, steps: int = 10, h: float = 0.05, t0: float = 0.0) -> 
         assert all(math.isfinite(x) for x in values)
         out.append(struct.pack(f"{len(values)}d", *values))
     return b"".join(out)
+
+
+def non_finite_outputs(s) -> tuple[int, list[str]]:
+    """(status of the get, the real outputs that are not finite)."""
+    names = [v.name for v in s.md.modelVariables if v.causality == "output" and v.type == s.REAL]
+    st, v = s.get(*names)
+    return st, [n for n in names if not math.isfinite(v[n])]
 
 
 def produce_state_file(fmu: str, out_dir: str, version: int = 2) -> None:

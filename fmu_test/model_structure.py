@@ -1,5 +1,5 @@
 """The real input -> output structure of an FMU, measured on its binary, and the XML's
-ModelStructure written from it (issue 11).
+ModelStructure written from it.
 
 measure(fmu) perturbs each known within the same instant and records which outputs move:
 

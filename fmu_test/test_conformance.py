@@ -1378,8 +1378,11 @@ def libcosim_last_values(fmu: Path, start_values: dict, names: list, stop: float
     variables = {v.name.decode(): v for v in ex.slave_variables(idx)}
     for name, value in start_values.items():
         var = variables[name]
-        assert var.type == CosimVariableType.REAL.value
-        assert ex.real_initial_value(idx, var.reference, float(value))
+        if var.type == CosimVariableType.INTEGER.value:   # a choice (steeringMode, ...)
+            assert ex.integer_initial_value(idx, var.reference, int(value))
+        else:
+            assert var.type == CosimVariableType.REAL.value
+            assert ex.real_initial_value(idx, var.reference, float(value))
     obs = CosimObserver.create_last_value()
     ex.add_observer(obs)
     assert ex.simulate_until(int(round(stop * 1e9)))
@@ -1387,20 +1390,24 @@ def libcosim_last_values(fmu: Path, start_values: dict, names: list, stop: float
 
 
 def test_libcosim_alone_gives_the_outputs_of_fmpy(any_fmu):
-    """libcosim (FMI 2.0) and fmpy on each FMU alone, its drive inputs: every output equal at
-    the end. Systems of several FMUs under libcosim: test_system.py, test_ssp.py."""
+    """libcosim (FMI 2.0) and fmpy on each FMU alone, at its drive inputs and at each operating
+    point of its test_inputs.toml (Tractor4WS: turns 4WS and 2WS, with hitch forces; the
+    steering mode an Integer start value): every output equal after 2 s. Systems of several
+    FMUs under libcosim: test_system.py, test_ssp.py."""
     md = read_model_description(str(any_fmu))
     names = [v.name for v in md.modelVariables if v.causality == "output" and v.type == "Real"]
-    start_values = fmu_inputs(any_fmu.stem).drive
+    points = [fmu_inputs(any_fmu.stem).drive]
+    points += [p for p in fmu_inputs(any_fmu.stem).operating_points if p not in points]
     stop, step = 2.0, 0.01
-    r = simulate_fmu(str(any_fmu), stop_time=stop, output_interval=step,
-                     start_values=start_values, output=names)
-    c = libcosim_last_values(any_fmu, start_values, names, stop, step)
-    worst = max(abs(c[n] - float(r[n][-1])) / max(1.0, abs(float(r[n][-1]))) for n in names)
-    print(f"{any_fmu.stem}: {len(names)} outputs at t = {stop} s, worst relative difference "
-          f"{worst:.3g}")
-    for n in names:
-        assert c[n] == pytest.approx(float(r[n][-1]), rel=1e-9, abs=1e-12), n
+    for start_values in points:
+        r = simulate_fmu(str(any_fmu), stop_time=stop, output_interval=step,
+                         start_values=start_values, output=names)
+        c = libcosim_last_values(any_fmu, start_values, names, stop, step)
+        worst = max(abs(c[n] - float(r[n][-1])) / max(1.0, abs(float(r[n][-1]))) for n in names)
+        print(f"{any_fmu.stem} at {start_values}: {len(names)} outputs at t = {stop} s, worst "
+              f"relative difference {worst:.3g}")
+        for n in names:
+            assert c[n] == pytest.approx(float(r[n][-1]), rel=1e-9, abs=1e-12), (start_values, n)
 
 
 def _ecospy():

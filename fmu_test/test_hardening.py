@@ -1,4 +1,4 @@
-"""Issue 11: every declared bound is a value the FMU computes, any set order works, and the
+"""Every declared bound is a value the FMU computes, any set order works, and the
 ModelStructure's dependencies are the C's real structure.
 
 * Every declared min and max of every FMU (FMI 2.0 bounds are inclusive), one at a time:

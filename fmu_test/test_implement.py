@@ -198,7 +198,7 @@ def test_negative_draft_polynomial_is_rejected_with_reason(implement):
     s = implement()
     s.clear_log()
     # A + B S + C S^2 < 0 near S = 10: a cross-variable rule, checked at the next doStep
-    # (issue 11: any set order works), which is refused with the instance unchanged
+    # (any set order works), which is refused with the instance unchanged
     assert s.set(draft__B=-20.0, draft__C=1.0) == OK
     assert s.do_step(0.0, 0.1) == ERROR
     text = " ".join(s.logged(ERROR))

@@ -1,4 +1,4 @@
-"""Issue 10: every turn of the paper's grid reaches a steady state, on several soils.
+"""Every turn of the paper's grid reaches a steady state, on several soils.
 
 The grid of section 5 (Figs. 11a-b; scripts/reproduce_paper.py): 2WS and 4WS, steering wheel
 angle -50 ... -450 deg in steps of 50, nominal speed 0.5 ... 3 m/s in steps of 0.5, i.e. 108

@@ -183,7 +183,7 @@ def test_input_above_its_declared_range_is_clamped_with_a_warning(wheel):
     ("tire.radius", 0.0, "outside its declared range"),
     ("tire.radius", -0.3, "outside its declared range"),
     ("tire.width", 0.0, "outside its declared range"),
-    # the declared ranges are what the model computes (issue 11): the single-value rules of
+    # the declared ranges are what the model computes: the single-value rules of
     # the soil (phi in (0, 90 deg), K > 0, a_w in [0.5, 1]) are declared minimums and maximums
     ("soil.frictionAngle", 0.0, "outside its declared range"),
     ("soil.frictionAngle", math.radians(90.0), "outside its declared range"),
@@ -204,7 +204,7 @@ def test_bad_parameter_is_rejected_with_a_reason_and_values_kept(wheel, name, va
 
 def test_polynomial_law_must_increase(wheel):
     """Cross-variable rules are checked when the values are used (exitInitializationMode, the
-    next doStep), so the law may be chosen before its coefficients (issue 11)."""
+    next doStep), so the law may be chosen before its coefficients."""
     assert wheel.setup() == OK and wheel.enter_init() == OK
     wheel.clear_log()
     assert wheel.set(soil__sinkageModel=2) == OK      # all coefficients still zero

@@ -10,7 +10,7 @@
    Bekker law: W = (kc/b + kphi) Z^n 2 a_w b r theta1, Z = r (1 - cos theta1).
 4. Tractor4WS accepts every set and reaches a steady reference turn (-250 deg, 1 m/s, 4WS),
    except on the sets where today's wheel law, discontinuous in slip at i = 0, makes the
-   inner front wheel's slip cycle across zero (issue 10): those are expected failures.
+   inner front wheel's slip cycle across zero: those are expected failures.
 5. By name from Python: the sweep's ``soil=dry_sand`` gives the numbers of the set's values.
 """
 from __future__ import annotations
@@ -30,12 +30,12 @@ SETS = soils.names()
 #: The sets on which the reference turn does not settle today, and why.
 NOT_SETTLING = {
     "dry_sand": "limit cycle: the inner front wheel's slip cycles across i = 0 (-0.0023 ... "
-                "+0.0036), where the wheel law switches branch (issue 10)",
+                "+0.0036), where the wheel law switches branch",
     "snow_harrison": "limit cycle: the inner front wheel's slip cycles across i = 0 (-0.0057 ... "
-                     "+0.0066), where the wheel law switches branch (issue 10)",
+                     "+0.0066), where the wheel law switches branch",
 }
 
-#: The literature's soil kinds the library must cover (issue 12).
+#: The literature's soil kinds the library must cover.
 KINDS = ("dry_sand", "sandy_loam", "clayey_soil", "heavy_clay", "snow")
 
 

@@ -1,7 +1,11 @@
-"""Tractor4WS as an FMU: what issue #3 says must hold.
+"""Tractor4WS as an FMU: the paper's turns (finite outputs, the independent reference, the
+steady-state balances, 4WS = 2WS at the phase change angle, the left/right mirror, straight
+ahead, the initial values of eq. (33), Ackermann angles), a doStep of any length, tunable
+soil, bad input and extreme cases. The driveline's fallback, reverse gear and lift-off are in
+test_vehicle_motion.py; libcosim against fmpy in test_conformance.py.
 
 Everything here goes through the built FMU (fmpy's simulate_fmu, its FMU2Slave via
-fmu_slave.Slave, and libcosimpy), never through the C functions directly, so it tests
+fmu_slave.Slave), never through the C functions directly, so it tests
 what a user gets.
 """
 from __future__ import annotations
@@ -14,6 +18,7 @@ import pytest
 from fmpy import simulate_fmu
 
 import independent as ind
+from fmu_helpers import non_finite_outputs
 from fmu_slave import ERROR, OK, WARNING, Slave
 
 DEG = math.pi / 180.0
@@ -267,13 +272,6 @@ def test_tunable_soil_takes_effect_at_the_next_step(tractor_fmu):
 
 # ---- bad input and extreme cases ---------------------------------------------------------
 
-def finite_outputs(slave):
-    names = [v.name for v in slave.md.modelVariables if v.causality == "output" and v.type == "Real"]
-    st, v = slave.get(*names)
-    bad = [n for n in names if not math.isfinite(v[n])]
-    return st, bad
-
-
 def step_n(slave, n, h=0.01, t0=0.0):
     worst, t = OK, t0
     for _ in range(n):
@@ -288,7 +286,7 @@ def test_standstill_gives_warning_and_finite_outputs(tractor_fmu):
     worst, _ = step_n(s, 50)
     assert worst <= WARNING
     assert any("speed" in m.lower() or "nominalspeed" in m.lower() for m in s.logged(WARNING))
-    st, bad = finite_outputs(s)
+    st, bad = non_finite_outputs(s)
     assert st == OK and bad == []
     s.free()
 
@@ -308,86 +306,6 @@ def test_steering_beyond_lock_is_clamped_with_one_warning(tractor_fmu):
     assert v["tire.fl.steerAngle"] == v2["tire.fl.steerAngle"]
     s.free()
     s2.free()
-
-
-@pytest.mark.parametrize("slip_law", (1, 2), ids=("continuous", "paper"))
-def test_no_thrust_root_falls_back_to_equal_torque(tractor_fmu, slip_law):
-    """Tight 4WS turn from the kinematic start: pushed wheels, equal-thrust rule without root.
-    Under the paper's slip law the rear thrust jumps at i = 0 and the refused jump leaves the
-    axle to equal torque (equal torques asserted); under both laws the inner front wheel is
-    later dragged against its rotation (slip at the end of the range)."""
-    from fmpy.fmi2 import fmi2Boolean, fmi2ValueReference
-    from fmu_slave import status_of
-    s = Slave(tractor_fmu)
-    s.start(steeringWheelAngle=-450 * DEG, nominalSpeed=3.0, wheel__slipLaw=slip_law)
-    flag_vr = (fmi2ValueReference * 2)(s.vr["status.equalTorqueFallback"],
-                                       s.vr["status.slipSaturated"])
-    names = [f"tire.{w}.{q}" for w in WHEELS for q in ("thrust", "torque", "slip", "steerAngle")]
-    names += ["speed", "sideSlipAngle", "yawRate"]
-    equal_torque = at_domain_end = 0
-    for k in range(100):
-        assert s.do_step(k * 0.01, 0.01) <= WARNING
-        flags = (fmi2Boolean * 2)()
-        assert status_of(s.fmu.fmi2GetBoolean, s.c, flag_vr, 2, flags) == OK
-        _, v = s.get(*names)
-        for l, r in (("fl", "fr"), ("rl", "rr")):
-            # the slip solve's residual band: 1e-8 (|X_l| + |X_r|) (driveline.h), 10x margin
-            band = lambda q: 1e-7 * (abs(v[f"tire.{l}.{q}"]) + abs(v[f"tire.{r}.{q}"])) + 1e-9
-            dH = abs(v[f"tire.{l}.thrust"] - v[f"tire.{r}.thrust"])
-            dT = abs(v[f"tire.{l}.torque"] - v[f"tire.{r}.torque"])
-            if dH <= band("thrust"):
-                continue                      # the paper's rule held on this axle
-            if min(abs(v[f"tire.{l}.slip"]), abs(v[f"tire.{r}.slip"])) < 1e-6:
-                continue                      # the root on H's jump at i = 0 (section 5):
-                                              # test_turn_outputs checks that bracket
-            assert flags[0], f"step {k}: axle {l}/{r} has unequal thrusts, no fallback flagged"
-            if dT <= band("torque"):
-                equal_torque += 1             # the fallback's rule: T_l = T_r
-            else:
-                # no equal-torque root either (docs/model.md §5): a slip at the domain end, and
-                # the step says so: a rim spinning in place (i = 1), or a wheel dragged against
-                # its rotation (V_c > 0, V_f < 0), whose law case is its mirror image, the
-                # locked wheel i = -50 (docs/vehicle_motion.md §2)
-                assert flags[1], f"step {k}: axle {l}/{r}: torques {dT:g} N m apart, not saturated"
-                ends = [w for w in (l, r) if v[f"tire.{w}.slip"] == pytest.approx(1.0, abs=1e-9)
-                        or v[f"tire.{w}.slip"] == -50.0]
-                assert ends, f"step {k}: axle {l}/{r}: no slip at the end of the range"
-                for w in ends:
-                    if v[f"tire.{w}.slip"] == -50.0:
-                        # that wheel really travels backward: eq. (24) from the CG motion
-                        g = ind.geometry(ind.DEFAULTS)
-                        _, vf = ind.wheel_kinematics(v["speed"], v["sideSlipAngle"], v["yawRate"],
-                                                     g["x"][w], g["y"][w], v[f"tire.{w}.steerAngle"])
-                        assert vf < 0.0, f"step {k}: {w} at slip -50 while rolling forward"
-                at_domain_end += 1
-    assert at_domain_end > 0, "no axle left the equal-thrust rule at the end of the range"
-    if slip_law == 2:
-        assert equal_torque > 0, "the paper's jump at i = 0 left no axle to equal torque"
-    print(f"fallback steps: {equal_torque} with equal torques, {at_domain_end} at the domain end")
-    msgs = [m for m in s.logged(WARNING) if "equal torque" in m]
-    st, bad = finite_outputs(s)
-    assert bad == []
-    if not msgs:
-        pytest.fail("expected the equal-torque fallback to be logged in a -450 deg, 3 m/s 4WS turn")
-    # 8 episodes (front and rear): besides the spin at 0.8 s, the start transient's rear slips
-    # cross the wheel law's jump at i = 0 (t = 0.03-0.56 s), which is refused as a root
-    assert len(msgs) <= 8, "the fallback is logged once per episode, not every step"
-    s.free()
-
-
-def test_wheel_lift_off_is_reported_and_finite(tractor_fmu):
-    """A high CG in a fast tight turn lifts the inner wheel."""
-    s = Slave(tractor_fmu)
-    s.start(steeringWheelAngle=-450 * DEG, nominalSpeed=3.0, vehicle__cgHeight=3.0,
-            vehicle__treadRear=0.6, vehicle__treadFront=0.6)
-    worst, _ = step_n(s, 300)
-    st, bad = finite_outputs(s)
-    assert bad == []
-    lifted = [m for m in s.logged(WARNING) if "lifted off" in m]
-    assert lifted, "lift-off must be logged"
-    _, v = s.get(*[f"tire.{w}.normalLoad" for w in WHEELS])
-    assert min(v.values()) >= 0.0
-    s.free()
 
 
 @pytest.mark.parametrize("ratio", [0.0, 1.0, -0.2, 1.5, float("nan")])
@@ -417,45 +335,9 @@ def test_nan_input_is_refused_and_state_kept(tractor_fmu):
     assert after == before
     worst, _ = step_n(s, 10, t0=0.1)
     assert worst == OK
-    st, bad = finite_outputs(s)
+    st, bad = non_finite_outputs(s)
     assert st == OK and bad == []
     s.free()
-
-
-# ---- an independent master --------------------------------------------------------------
-
-def libcosim_run(fmu, start, names, stop, step):
-    from libcosimpy.CosimEnums import CosimVariableType
-    from libcosimpy.CosimExecution import CosimExecution
-    from libcosimpy.CosimObserver import CosimObserver
-    from libcosimpy.CosimSlave import CosimLocalSlave
-
-    ex = CosimExecution.from_step_size(step_size=int(round(step * 1e9)))
-    idx = ex.add_local_slave(CosimLocalSlave(fmu_path=str(fmu), instance_name="tractor"))
-    variables = {v.name.decode(): v for v in ex.slave_variables(idx)}
-    for name, value in start.items():
-        var = variables[name]
-        if var.type == CosimVariableType.INTEGER.value:
-            assert ex.integer_initial_value(idx, var.reference, int(value))
-        else:
-            assert ex.real_initial_value(idx, var.reference, float(value))
-    obs = CosimObserver.create_last_value()
-    ex.add_observer(obs)
-    assert ex.simulate_until(int(round(stop * 1e9)))
-    refs = [variables[n].reference for n in names]
-    return dict(zip(names, obs.last_real_values(idx, refs)))
-
-
-@pytest.mark.parametrize("mode", ["fourWheel", "twoWheel"])
-def test_libcosim_and_fmpy_agree(tractor_fmu, mode):
-    start = {"steeringWheelAngle": -250 * DEG, "nominalSpeed": 1.0, "steeringMode": MODE[mode]}
-    names = ["speed", "sideSlipAngle", "yawRate", "position.x", "position.y", "heading",
-             "tire.rl.slip", "tire.fr.lateralForce", "tire.rr.normalLoad"]
-    r = simulate_fmu(str(tractor_fmu), stop_time=5.0, output_interval=0.01, start_values=start,
-                     output=names)
-    c = libcosim_run(tractor_fmu, start, names, stop=5.0, step=0.01)
-    for n in names:
-        assert c[n] == pytest.approx(float(r[n][-1]), rel=1e-9, abs=1e-12), n
 
 
 def test_polynomial_soil_must_rise_with_sinkage(tractor_fmu):

@@ -11,9 +11,11 @@ do not come from the C code (independent.py, turn_check.py for the formulas and 
   initial values (31)-(33), with the reported force sums held through each step.
 
 Cases: the paper's 4WS -250 deg turn at 1 m/s (where a sign error in the hitch velocity or
-the PTO path shows: straight ahead they are 0 either way), 2WS, and an asymmetric tractor
+the PTO path shows: straight ahead they are 0 either way), 2WS, an asymmetric tractor
 (unequal treads, a roll share, different tires, a hitch force) where a left/right or
-front/rear mix-up shows.
+front/rear mix-up shows, a right turn, values set between steps, the paper scheme's step
+splitting. The reverse-gear and lift-off runs, checked the same way, are in
+test_vehicle_motion.py (the home of those scenarios).
 """
 from __future__ import annotations
 
@@ -103,16 +105,11 @@ def test_asymmetric_tractor_with_hitch_force_every_output_every_step(tractor_fmu
     assert abs(W["fl"] - W["fr"]) > 50.0 and abs(W["rl"] - W["rr"]) > 50.0
 
 
-def test_right_turn_every_output_and_the_mirror_of_the_left_one(tractor_fmu):
-    """A right turn of the default (symmetric) tractor mirrors the left one wheel by wheel; the
-    checker holds for both directions (the signs of eq. (24) and of the roll transfer)."""
+def test_right_turn_every_output_every_step(tractor_fmu):
+    """The checker holds for a right turn too (the signs of eq. (24) and of the roll transfer).
+    That it mirrors the left one wheel by wheel: test_tractor_fmu.py, the mirror's home."""
     r = tc.record(tractor_fmu, {}, 250 * DEG, 1.0, 100)
     tc.check_run(r, {}, 250 * DEG, 1.0)
-    left = tc.record(tractor_fmu, {}, -250 * DEG, 1.0, 100)
-    for a, b in (("fl", "fr"), ("rl", "rr")):
-        np.testing.assert_allclose(r[f"tire.{a}.normalLoad"], left[f"tire.{b}.normalLoad"],
-                                   rtol=1e-9)
-    np.testing.assert_allclose(r["position.y"], -left["position.y"], atol=1e-9)
 
 
 def _outputs_now(s, names):
@@ -154,80 +151,6 @@ def test_input_or_tunable_set_between_steps_reaches_the_outputs_at_once(tractor_
     c.sample(r, 1)
     c.report()
     assert rows[12] != rows[11], "the change shows in the outputs"
-
-
-def test_rear_axle_alone_in_the_equal_torque_fallback_is_flagged(tractor_fmu):
-    """4WS -350 deg at 3 m/s with a rear gain of 0.6 and the CG forward (cgRatio 0.3), under the
-    paper's slip law (wheel.slipLaw = paper: the thrust jumps at i = 0): the rear wheels'
-    equal-thrust residual changes sign only across that jump, which is refused as a root
-    (docs/vehicle_motion.md §1), while the front keeps a true root. Those steps must raise
-    status.equalTorqueFallback, and the rear torques are then equal (the fallback's rule)
-    while the rear thrusts are not. (Under the default continuous law this turn has true
-    roots on both axles: no fallback.)"""
-    over = {"steering.rearGain": 0.6, "vehicle.cgRatio": 0.3, "wheel.slipLaw": 2}
-    r = tc.record(tractor_fmu, over, -350 * DEG, 3.0, 60)
-
-    def apart(k, l, rgt, q, rel, floor=1e-9):
-        a, b = r[f"tire.{l}.{q}"][k], r[f"tire.{rgt}.{q}"][k]
-        return abs(a - b) > rel * (abs(a) + abs(b)) + floor
-
-    # a fallback's thrusts differ grossly (e.g. 0.14 vs 34.6 N); 1e-3 keeps the slip solve's
-    # own stopping band (1e-8 of the residual, or a bracket of 1e-10 in u) out of it
-    rear_only = [k for k in range(len(r["time"]))
-                 if apart(k, "rl", "rr", "thrust", 1e-3) and not apart(k, "fl", "fr", "thrust", 1e-3)
-                 and min(abs(r["tire.rl.slip"][k]), abs(r["tire.rr.slip"][k])) > 1e-6]
-    assert len(rear_only) >= 3, "the case no longer puts the rear axle alone in the fallback"
-    for k in rear_only:
-        assert r["fallback"][k] == 1.0, f"step {k}: rear axle by equal torque, flag not set"
-        # equal torque to the solve's band: 1e-8 of the residual, or a bracket of ~1e-10 in u
-        # times dT/du ~ 1e4 N m, i.e. ~1e-6 N m (these torques are as small as 0.01 N m)
-        assert not apart(k, "rl", "rr", "torque", 1e-6, 1e-5), f"step {k}: rear torques differ"
-
-
-def test_lift_off_every_output_every_step(tractor_fmu):
-    """A high CG (1.6 m) in a fast turn (4WS -250 deg, 3 m/s, 1.5 s): the inner wheels lift
-    (docs/vehicle_motion.md §3). Every output is checked as in the other turns, with the loads
-    of the lift-off rules (independent.normal_loads: the capped transfer leaves the inner
-    wheel exactly 0 and its partner the whole axle load, the four summing to m g to 1e-12),
-    status.wheelLiftOff equal to whether a rule acted, and a lifted wheel without forces."""
-    over = {"vehicle.cgHeight": 1.6}
-    r = tc.record(tractor_fmu, over, -250 * DEG, 3.0, 150)
-    tc.check_run(r, over, -250 * DEG, 3.0)
-    lifted = np.flatnonzero(r["liftoff"])
-    assert len(lifted) >= 20, "the case no longer lifts a wheel"
-    zero = [k for k in lifted if min(r[f"tire.{w}.normalLoad"][k] for w in ind.WHEELS) == 0.0]
-    assert len(zero) >= 20, "lift-off flagged but no wheel carries exactly 0"
-
-
-def test_reverse_gear_every_output_every_step(tractor_fmu):
-    """Reverse gear (nominalSpeed -1 m/s, 4WS -250 deg, 1.5 s): eq. (25)'s axle speeds are
-    negative and every wheel travels backward, so each is evaluated as its mirror image
-    (docs/vehicle_motion.md §2: side slip atan2(V_l, |V_f|), H, R, F, T with their sign
-    changed, S kept). Every output checked as forward, with the signed V in eq. (35), the
-    path, the hitch and PTO and RAD = |V| / |omega|; the initial omega is the forward one
-    negated (eqs. (31)-(33) with V = v_n)."""
-    r = tc.record(tractor_fmu, {}, -250 * DEG, -1.0, 150)
-    assert np.all(r["speed"] < 0.0), "the tractor backs"
-    tc.check_run(r, {}, -250 * DEG, -1.0)
-    fwd = ind.initial_state(ind.params_with(), -250 * DEG, 1.0)
-    assert r["yawRate"][0] == pytest.approx(-fwd[2], rel=1e-12)
-    assert r["sideSlipAngle"][0] == pytest.approx(fwd[1], rel=1e-12)
-
-
-def test_axle_lift_off_under_a_high_pull_every_output(tractor_fmu):
-    """A 20 kN rearward pull on a 1.2 m high hitch (4WS -100 deg, 1 m/s): the pitch moment
-    takes more than the front axle's static load, so the front axle carries 0 and the rear
-    the whole m g (docs/vehicle_motion.md §3, rule 1) at the start; every output checked over
-    the 9 steps before the pull drags a wheel against its rotation. Not the transient: the
-    deceleration of 11 m/s2 makes beta' ~ F / (m V) reach 35 1/s, where a 4th-order step of
-    0.01 s is off the exact held-force solution by 6e-9 (step 1) to 6e-6 m/s (step 9), as
-    classical RK4 is (measured): the transient band of 1e-9 is for the turns' slow dynamics."""
-    over = {"hitch.height": 1.2}
-    r = tc.record(tractor_fmu, over, -100 * DEG, 1.0, 9, fhx=-20000.0)
-    tc.check_run(r, over, -100 * DEG, 1.0, fhx=-20000.0, transient=False)
-    mg = ind.DEFAULTS["vehicle.mass"] * ind.G
-    assert r["tire.fl.normalLoad"][0] == r["tire.fr.normalLoad"][0] == 0.0
-    assert r["tire.rl.normalLoad"][0] + r["tire.rr.normalLoad"][0] == pytest.approx(mg, rel=1e-12)
 
 
 def test_paper_scheme_splits_the_steps_its_rate_rule_names(tractor_fmu):

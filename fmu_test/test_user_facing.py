@@ -46,7 +46,7 @@ def test_main_job_steering_beyond_the_lock_is_not_ok(tmp_path):
 
 
 def test_main_job_speed_beyond_its_range_is_clamped_and_said(tmp_path):
-    """nominalSpeed < 0 is the reverse gear (issue 10); beyond the declared -10 m/s it is
+    """nominalSpeed < 0 is the reverse gear; beyond the declared -10 m/s it is
     clamped, and the run is not "ok"."""
     done = _turn(tmp_path, "--speed", "-12", "--mode", "2WS")
     assert done.returncode == 1

@@ -1,8 +1,12 @@
-"""Issue 10, the vehicle part: a differential that finds true roots, motion in any direction
-(reverse gear, dragged backward, side slip through +-180 deg), kinetic energy that never grows
-without drive, lift-off with loads that still sum to m g. docs/vehicle_motion.md has the rules.
+"""The vehicle's motion, the one home of these scenarios: a differential that finds true
+roots or falls back to equal torque (and says so), motion in any direction (reverse gear,
+dragged backward, side slip through +-180 deg), kinetic energy that never grows without
+drive, lift-off of a wheel or an axle with loads that still sum to m g.
+docs/vehicle_motion.md has the rules.
 
-Everything goes through the built Tractor4WS FMU (fmu_slave.Slave), as a user drives it.
+Everything goes through the built Tractor4WS FMU (fmu_slave.Slave), as a user drives it; the
+reverse and lift-off runs also check every output at every step against independent
+expectations (turn_check.py, as the turns of test_turn_outputs.py).
 """
 from __future__ import annotations
 
@@ -11,7 +15,10 @@ import math
 import numpy as np
 import pytest
 
-from fmu_slave import Slave
+import independent as ind
+import turn_check as tc
+from fmu_helpers import non_finite_outputs
+from fmu_slave import OK, WARNING, Slave, status_of
 
 DEG = math.pi / 180.0
 G = 9.80665
@@ -21,8 +28,8 @@ RADIUS_FRONT = 0.40      # tire.front.radius (default)
 RADIUS_REAR = 0.55
 WHEELS = ("fl", "fr", "rl", "rr")
 MODE = {"twoWheel": 1, "fourWheel": 2}
-#: A nearly frictionless soil (soil.frictionAngle must be > 0): the issue's "frictionless soil".
-#: c = 0 and the smallest friction angle the FMU declares (0.01 rad): a nearly frictionless soil
+#: A nearly frictionless soil (soil.frictionAngle must be > 0): c = 0 and the smallest friction
+#: angle the FMU declares (0.01 rad)
 WEAK_SOIL = {"soil.cohesion": 0.0, "soil.frictionAngle": 0.01}
 
 
@@ -65,14 +72,14 @@ def power(r):
             + r["moment.z"] * r["yawRate"])
 
 
-# ---- item 2: the differential ------------------------------------------------------------
+# ---- the differential: equal thrust, or the equal-torque fallback -----------------------
 
 AXLES = (("fl", "fr", RADIUS_FRONT), ("rl", "rr", RADIUS_REAR))
 LOADS = [f"tire.{w}.{q}" for w in WHEELS for q in ("thrust", "normalLoad", "slip")]
 
 
 def test_equal_thrust_is_a_true_root_or_the_axle_says_it_fell_back(tractor_fmu):
-    """The issue's case: K = 3 mm (the paper's measured soil), 4WS -350 deg at 1.92 m/s. The
+    """K = 3 mm (the paper's measured soil), 4WS -350 deg at 1.92 m/s. The
     wheel law jumps at i = 0 (thrust 172 -> 534 N); the front slip crossed zero every 6 steps
     and the solve took the jump as the root (H_l != H_r). Now every step either has
     |H_l - H_r| <= 1e-6 W on each axle, or the fallback flag is set."""
@@ -91,8 +98,106 @@ def test_equal_thrust_is_a_true_root_or_the_axle_says_it_fell_back(tractor_fmu):
                        f"slips {r[f'tire.{left}.slip'][k]:.3g}/{r[f'tire.{right}.slip'][k]:.3g}")
     assert not bad, "equal thrust taken at a jump, no fallback flagged: " + "; ".join(bad)
 
+def _fallback_kind(k, v, flags, l, r):
+    """How the axle l/r met the differential at step k (outputs v, flags equalTorqueFallback and
+    slipSaturated): None (equal thrusts, or the root on H's jump at i = 0), "equal torque"
+    (the fallback's rule T_l = T_r) or "domain end" (no equal-torque root either), each
+    asserted to be flagged."""
+    # the slip solve's residual band: 1e-8 (|X_l| + |X_r|) (driveline.h), 10x margin
+    band = lambda q: 1e-7 * (abs(v[f"tire.{l}.{q}"]) + abs(v[f"tire.{r}.{q}"])) + 1e-9
+    if abs(v[f"tire.{l}.thrust"] - v[f"tire.{r}.thrust"]) <= band("thrust"):
+        return None                           # the paper's rule held on this axle
+    if min(abs(v[f"tire.{l}.slip"]), abs(v[f"tire.{r}.slip"])) < 1e-6:
+        return None                           # the root on H's jump at i = 0 (section 5):
+                                              # test_rear_axle_alone_... checks that bracket
+    assert flags[0], f"step {k}: axle {l}/{r} has unequal thrusts, no fallback flagged"
+    dT = abs(v[f"tire.{l}.torque"] - v[f"tire.{r}.torque"])
+    if dT <= band("torque"):
+        return "equal torque"
+    # no equal-torque root either (docs/model.md §5): a slip at the domain end, and the step
+    # says so: a rim spinning in place (i = 1), or a wheel dragged against its rotation
+    # (V_c > 0, V_f < 0), whose law case is its mirror image, the locked wheel i = -50
+    # (docs/vehicle_motion.md §2)
+    assert flags[1], f"step {k}: axle {l}/{r}: torques {dT:g} N m apart, not saturated"
+    ends = [w for w in (l, r) if v[f"tire.{w}.slip"] == pytest.approx(1.0, abs=1e-9)
+            or v[f"tire.{w}.slip"] == -50.0]
+    assert ends, f"step {k}: axle {l}/{r}: no slip at the end of the range"
+    for w in ends:
+        if v[f"tire.{w}.slip"] == -50.0:
+            # that wheel really travels backward: eq. (24) from the CG motion
+            g = ind.geometry(ind.DEFAULTS)
+            _, vf = ind.wheel_kinematics(v["speed"], v["sideSlipAngle"], v["yawRate"],
+                                         g["x"][w], g["y"][w], v[f"tire.{w}.steerAngle"])
+            assert vf < 0.0, f"step {k}: {w} at slip -50 while rolling forward"
+    return "domain end"
 
-# ---- item 5: any direction ---------------------------------------------------------------
+
+@pytest.mark.parametrize("slip_law", (1, 2), ids=("continuous", "paper"))
+def test_no_thrust_root_falls_back_to_equal_torque(tractor_fmu, slip_law):
+    """Tight 4WS turn from the kinematic start: pushed wheels, equal-thrust rule without root.
+    Under the paper's slip law the rear thrust jumps at i = 0 and the refused jump leaves the
+    axle to equal torque (equal torques asserted); under both laws the inner front wheel is
+    later dragged against its rotation (slip at the end of the range). The fallback is
+    logged once per episode, the outputs stay finite."""
+    from fmpy.fmi2 import fmi2Boolean, fmi2ValueReference
+    s = Slave(tractor_fmu)
+    s.start(steeringWheelAngle=-450 * DEG, nominalSpeed=3.0, wheel__slipLaw=slip_law)
+    flag_vr = (fmi2ValueReference * 2)(s.vr["status.equalTorqueFallback"],
+                                       s.vr["status.slipSaturated"])
+    names = [f"tire.{w}.{q}" for w in WHEELS for q in ("thrust", "torque", "slip", "steerAngle")]
+    names += ["speed", "sideSlipAngle", "yawRate"]
+    kinds = []
+    for k in range(100):
+        assert s.do_step(k * 0.01, 0.01) <= WARNING
+        flags = (fmi2Boolean * 2)()
+        assert status_of(s.fmu.fmi2GetBoolean, s.c, flag_vr, 2, flags) == OK
+        _, v = s.get(*names)
+        kinds += [_fallback_kind(k, v, flags, l, r) for l, r in (("fl", "fr"), ("rl", "rr"))]
+    equal_torque, at_domain_end = kinds.count("equal torque"), kinds.count("domain end")
+    assert at_domain_end > 0, "no axle left the equal-thrust rule at the end of the range"
+    if slip_law == 2:
+        assert equal_torque > 0, "the paper's jump at i = 0 left no axle to equal torque"
+    print(f"fallback steps: {equal_torque} with equal torques, {at_domain_end} at the domain end")
+    msgs = [m for m in s.logged(WARNING) if "equal torque" in m]
+    st, bad = non_finite_outputs(s)
+    assert bad == []
+    if not msgs:
+        pytest.fail("expected the equal-torque fallback to be logged in a -450 deg, 3 m/s 4WS turn")
+    # 8 episodes (front and rear): besides the spin at 0.8 s, the start transient's rear slips
+    # cross the wheel law's jump at i = 0 (t = 0.03-0.56 s), which is refused as a root
+    assert len(msgs) <= 8, "the fallback is logged once per episode, not every step"
+    s.free()
+
+
+def test_rear_axle_alone_in_the_equal_torque_fallback_is_flagged(tractor_fmu):
+    """4WS -350 deg at 3 m/s with a rear gain of 0.6 and the CG forward (cgRatio 0.3), under the
+    paper's slip law (wheel.slipLaw = paper: the thrust jumps at i = 0): the rear wheels'
+    equal-thrust residual changes sign only across that jump, which is refused as a root
+    (docs/vehicle_motion.md §1), while the front keeps a true root. Those steps must raise
+    status.equalTorqueFallback, and the rear torques are then equal (the fallback's rule)
+    while the rear thrusts are not. (Under the default continuous law this turn has true
+    roots on both axles: no fallback.)"""
+    over = {"steering.rearGain": 0.6, "vehicle.cgRatio": 0.3, "wheel.slipLaw": 2}
+    r = tc.record(tractor_fmu, over, -350 * DEG, 3.0, 60)
+
+    def apart(k, l, rgt, q, rel, floor=1e-9):
+        a, b = r[f"tire.{l}.{q}"][k], r[f"tire.{rgt}.{q}"][k]
+        return abs(a - b) > rel * (abs(a) + abs(b)) + floor
+
+    # a fallback's thrusts differ grossly (e.g. 0.14 vs 34.6 N); 1e-3 keeps the slip solve's
+    # own stopping band (1e-8 of the residual, or a bracket of 1e-10 in u) out of it
+    rear_only = [k for k in range(len(r["time"]))
+                 if apart(k, "rl", "rr", "thrust", 1e-3) and not apart(k, "fl", "fr", "thrust", 1e-3)
+                 and min(abs(r["tire.rl.slip"][k]), abs(r["tire.rr.slip"][k])) > 1e-6]
+    assert len(rear_only) >= 3, "the case no longer puts the rear axle alone in the fallback"
+    for k in rear_only:
+        assert r["fallback"][k] == 1.0, f"step {k}: rear axle by equal torque, flag not set"
+        # equal torque to the solve's band: 1e-8 of the residual, or a bracket of ~1e-10 in u
+        # times dT/du ~ 1e4 N m, i.e. ~1e-6 N m (these torques are as small as 0.01 N m)
+        assert not apart(k, "rl", "rr", "torque", 1e-6, 1e-5), f"step {k}: rear torques differ"
+
+
+# ---- any direction: reverse gear, dragged backward ---------------------------------------
 
 KIN = ["speed", "sideSlipAngle", "yawRate", "turningRadius", "turningCentre.x",
        "turningCentre.y", "position.x", "position.y", "heading"]
@@ -191,7 +296,22 @@ def test_a_pull_smaller_than_the_traction_does_not_drag_it_back(tractor_fmu):
     assert r["speed"][-1] > 0.3
 
 
-# ---- item 5: energy ----------------------------------------------------------------------
+def test_reverse_gear_every_output_every_step(tractor_fmu):
+    """Reverse gear (nominalSpeed -1 m/s, 4WS -250 deg, 1.5 s): eq. (25)'s axle speeds are
+    negative and every wheel travels backward, so each is evaluated as its mirror image
+    (docs/vehicle_motion.md §2: side slip atan2(V_l, |V_f|), H, R, F, T with their sign
+    changed, S kept). Every output checked as forward, with the signed V in eq. (35), the
+    path, the hitch and PTO and RAD = |V| / |omega|; the initial omega is the forward one
+    negated (eqs. (31)-(33) with V = v_n)."""
+    r = tc.record(tractor_fmu, {}, -250 * DEG, -1.0, 150)
+    assert np.all(r["speed"] < 0.0), "the tractor backs"
+    tc.check_run(r, {}, -250 * DEG, -1.0)
+    fwd = ind.initial_state(ind.params_with(), -250 * DEG, 1.0)
+    assert r["yawRate"][0] == pytest.approx(-fwd[2], rel=1e-12)
+    assert r["sideSlipAngle"][0] == pytest.approx(fwd[1], rel=1e-12)
+
+
+# ---- energy ------------------------------------------------------------------------------
 
 #: wheel-centre positions of the default tractor (docs/model.md §1): x = l_f or -l_r, y = +-t/2
 WHEEL_XY = {"fl": (0.45 * 1.70, 0.55), "fr": (0.45 * 1.70, -0.55),
@@ -250,7 +370,7 @@ def test_energy_balance_of_a_driven_slide_on_a_frictionless_soil(tractor_fmu):
     assert np.max(np.abs(r["speed"])) <= 3.0
 
 
-# ---- item 6: lift-off --------------------------------------------------------------------
+# ---- lift-off: a wheel, an axle ----------------------------------------------------------
 
 @pytest.mark.parametrize("case", ["fast sharp turn, high CG", "lateral hitch force"])
 def test_lifted_wheel_loads_still_sum_to_m_g(tractor_fmu, case):
@@ -261,7 +381,11 @@ def test_lifted_wheel_loads_still_sum_to_m_g(tractor_fmu, case):
         s.set(**{"hitch.forceY": -15000.0})
     names = [f"tire.{w}.normalLoad" for w in WHEELS] + ["status.wheelLiftOff"]
     r = record(s, names, 3.0)
+    st, bad = non_finite_outputs(s)
+    logged = [m for m in s.logged(WARNING) if "lifted off" in m]
     s.free()
+    assert bad == []
+    assert logged, "lift-off must be logged"
     W = np.array([r[f"tire.{w}.normalLoad"] for w in WHEELS])
     lifted = np.any(W <= 0.0, axis=0)
     assert np.any(lifted), "the case must lift a wheel"
@@ -269,3 +393,34 @@ def test_lifted_wheel_loads_still_sum_to_m_g(tractor_fmu, case):
     total = W.sum(axis=0)
     assert np.max(np.abs(total / (MASS * G) - 1.0)) <= 1e-9
     assert np.all(r["status.wheelLiftOff"][lifted] > 0.5), "the flag says so"
+
+
+def test_lift_off_every_output_every_step(tractor_fmu):
+    """A high CG (1.6 m) in a fast turn (4WS -250 deg, 3 m/s, 1.5 s): the inner wheels lift
+    (docs/vehicle_motion.md §3). Every output is checked as in the other turns, with the loads
+    of the lift-off rules (independent.normal_loads: the capped transfer leaves the inner
+    wheel exactly 0 and its partner the whole axle load, the four summing to m g to 1e-12),
+    status.wheelLiftOff equal to whether a rule acted, and a lifted wheel without forces."""
+    over = {"vehicle.cgHeight": 1.6}
+    r = tc.record(tractor_fmu, over, -250 * DEG, 3.0, 150)
+    tc.check_run(r, over, -250 * DEG, 3.0)
+    lifted = np.flatnonzero(r["liftoff"])
+    assert len(lifted) >= 20, "the case no longer lifts a wheel"
+    zero = [k for k in lifted if min(r[f"tire.{w}.normalLoad"][k] for w in ind.WHEELS) == 0.0]
+    assert len(zero) >= 20, "lift-off flagged but no wheel carries exactly 0"
+
+
+def test_axle_lift_off_under_a_high_pull_every_output(tractor_fmu):
+    """A 20 kN rearward pull on a 1.2 m high hitch (4WS -100 deg, 1 m/s): the pitch moment
+    takes more than the front axle's static load, so the front axle carries 0 and the rear
+    the whole m g (docs/vehicle_motion.md §3, rule 1) at the start; every output checked over
+    the 9 steps before the pull drags a wheel against its rotation. Not the transient: the
+    deceleration of 11 m/s2 makes beta' ~ F / (m V) reach 35 1/s, where a 4th-order step of
+    0.01 s is off the exact held-force solution by 6e-9 (step 1) to 6e-6 m/s (step 9), as
+    classical RK4 is (measured): the transient band of 1e-9 is for the turns' slow dynamics."""
+    over = {"hitch.height": 1.2}
+    r = tc.record(tractor_fmu, over, -100 * DEG, 1.0, 9, fhx=-20000.0)
+    tc.check_run(r, over, -100 * DEG, 1.0, fhx=-20000.0, transient=False)
+    mg = ind.DEFAULTS["vehicle.mass"] * ind.G
+    assert r["tire.fl.normalLoad"][0] == r["tire.fr.normalLoad"][0] == 0.0
+    assert r["tire.rl.normalLoad"][0] + r["tire.rr.normalLoad"][0] == pytest.approx(mg, rel=1e-12)

@@ -1,4 +1,4 @@
-"""The wheel-soil laws of issue 10 through the RigidWheelSoil FMU (docs/wheel_soil_laws.md):
+"""The wheel-soil laws through the RigidWheelSoil FMU (docs/wheel_soil_laws.md):
 continuity in slip (wheel.slipLaw), the Wong-Reece stress model against a public peer
 (wheel.stressModel), slip sinkage (wheel.slipSinkage), and their parameters' validation.
 """
@@ -85,7 +85,7 @@ def continuity(wheel, soil, extra):
 
 @pytest.mark.parametrize("soil", list(SOILS))
 def test_default_law_is_continuous_in_slip(wheel, soil):
-    """Issue 10: thrust, tractive force, torque/r and lateral force have no jump beyond what
+    """Thrust, tractive force, torque/r and lateral force have no jump beyond what
     the neighbouring slopes predict, on four soils, 2-8 kN, side slip 0-0.3 rad, i over
     [-0.5, 0.9] by 1e-3 and around 0 by 1e-7 (the default wheel.slipLaw = continuous)."""
     ratio, where = continuity(wheel, soil, {})
@@ -215,7 +215,7 @@ def test_bad_law_parameters_are_rejected_by_name(wheel, name, value, words):
 
 @pytest.mark.parametrize("law,settles", [(1, True), (2, False)])
 def test_tractor_turn_that_limit_cycles_under_the_papers_law_settles(tractor_fmu, law, settles):
-    """Issue 10: 4WS -350 deg at 1.92 m/s with the paper's measured K = 3 mm. Under the
+    """4WS -350 deg at 1.92 m/s with the paper's measured K = 3 mm. Under the
     paper's law the front slip crosses zero every few steps and dV/dt swings (max |dV/dt| ~0.5
     m/s^2 in the last second of 30 s); under the continuous law (the default) the turn reaches
     a steady state with |dV/dt|, |dbeta/dt|, |domega/dt| < 1e-6 over the last second."""
