@@ -44,8 +44,11 @@ def blocks():
 
 
 def test_fences_are_found():
-    """The parser sees the blocks (so an empty parametrization cannot pass silently)."""
+    """The parser sees the blocks (so an empty parametrization cannot pass silently), the
+    system examples of docs/systems.md among them."""
     assert any(lang == "python" for *_, lang, _ in blocks())
+    systems = [b for b in blocks() if b[0] == Path("docs", "systems.md") and b[3] == "python"]
+    assert len(systems) >= 5, "docs/systems.md's Python examples"
     text = "a\n```python\nprint(1)\n```\n```console\n$ make test\n```\n"
     assert [(m.group(1), m.group(2)) for m in FENCE.finditer(text)] == [
         ("python", "print(1)\n"), ("console", "$ make test\n")]
@@ -55,8 +58,7 @@ def test_fences_are_found():
 def built():
     for name in ("Tractor4WS", "RigidWheelSoil", "Implement"):
         paths.ensure_built(name)
-    # docs/systems.md's examples use build/TractorImplement.fmu and the SSPs (`make systems`):
-    # in a fresh build directory they came only from test_systems_doc, which runs later
+    # docs/systems.md's examples use build/TractorImplement.fmu and the SSPs (`make systems`)
     ssp.ensure_built()
     container.ensure_built()
     return REPO_ROOT

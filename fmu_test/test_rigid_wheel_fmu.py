@@ -31,7 +31,11 @@ def stepping(wheel, **values):
 
 # ---- the model description and the packaging -------------------------------------------
 
-def test_interface_is_the_one_of_interface_md(rigid_wheel_fmu):
+def test_inputs_outputs_variabilities_and_choice_types_are_the_published_interface(
+        rigid_wheel_fmu):
+    """The names users connect to (docs/variables.md, "RigidWheelSoil"): the inputs and outputs
+    in their order, tire.radius fixed and the soil tunable, the sinkage model an Integer of
+    named items (libcosim ignores FMI Enumerations), the side slip angle in rad shown in deg."""
     md = read_model_description(str(rigid_wheel_fmu))
     by_name = {v.name: v for v in md.modelVariables}
     assert [v.name for v in md.modelVariables if v.causality == "input"] == \
