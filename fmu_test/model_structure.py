@@ -29,11 +29,11 @@ import re
 import sys
 from pathlib import Path
 
-from fmu_helpers import ALL_FMUS, fmu_inputs   # beside this file (fmu_test/)
+from fmu_helpers import ALL_FMUS, fmu_inputs
 from fmu_slave import ERROR, OK, WARNING, Slave
 
 # The operating points (input values) per FMU: `operating_points` of its test_inputs.toml
-# (conftest.fmu_inputs); unlisted inputs keep their start values.
+# (fmu_helpers.fmu_inputs); unlisted inputs keep their start values.
 
 
 def _deltas(var, x: float) -> list[float]:
@@ -70,6 +70,66 @@ def _start(fmu, unzipdir, point, steps=5, h=0.1):
     return s
 
 
+def _trials(v, x):
+    """(the value of v at the point, the other values tried): a real moved by _deltas, a
+    Boolean negated, a choice another item."""
+    if v.type == "Real":
+        x = float(x)
+        return x, [x + d for d in _deltas(v, x)]
+    if v.type == "Boolean":
+        x = x in (True, "true", "1", 1)
+        return x, [not x]
+    x = int(x)
+    top = v.max if v.max is not None else getattr(v.declaredType, "max", None)
+    return x, [x + 1 if top is None or x + 1 <= int(top) else x - 1]
+
+
+def _output_dependencies(fmu, unzipdir, point, inputs, deps):
+    """At a communication point after a few steps: perturb each input, add it to the
+    dependencies of the outputs that move."""
+    s = _start(fmu, unzipdir, point)
+    assert s.exit_init() <= WARNING, s.logged(ERROR)
+    for k in range(5):
+        assert s.do_step(0.1 * k, 0.1) <= WARNING, s.logged(ERROR)
+    st, base = _reals(s)
+    assert st <= WARNING
+    for u in inputs:
+        x = point.get(u.name, float(u.start))
+        for d in _deltas(u, x):
+            assert _set(s, u.name, x + d) <= WARNING
+            st, moved = _reals(s)
+            assert st <= WARNING, s.logged(ERROR)
+            for n in _moved(base, moved):
+                deps[n].add(u.name)
+        assert _set(s, u.name, x) <= WARNING
+    s.free()
+
+
+def _initial_dependencies(fmu, unzipdir, point, knowns, init):
+    """In initializationMode: perturb each input and parameter, add it to the initial
+    dependencies of the outputs that move (a value the FMU refuses is skipped)."""
+    s = _start(fmu, unzipdir, point)
+    st, base = _reals(s)
+    assert st <= WARNING, s.logged(ERROR)
+    for v in knowns:
+        x, trials = _trials(v, point.get(v.name, v.start))
+        for trial in trials:
+            if _set(s, v.name, trial) > WARNING:
+                continue
+            st, moved = _reals(s)
+            if st <= WARNING:
+                for n in _moved(base, moved):
+                    init[n].add(v.name)
+        assert _set(s, v.name, x) <= WARNING
+    s.free()
+
+
+def _variables(s, causality, type_=None):
+    """The instance's variables of a causality (and a type, when given)."""
+    return [v for v in s.md.modelVariables
+            if v.causality == causality and type_ in (None, v.type)]
+
+
 def measure(fmu, unzipdir=None) -> dict:
     """{'outputs': {output: set(inputs)}, 'initial': {output: set(knowns)},
     'booleans': [names], 'inputs': [...], 'parameters': [...]} observed on the binary."""
@@ -77,57 +137,15 @@ def measure(fmu, unzipdir=None) -> dict:
     unzipdir = unzipdir or extract(str(fmu))
     probe = Slave(fmu, unzipdir=unzipdir, instantiate=False)
     ident = probe.md.coSimulation.modelIdentifier
-    vars_ = probe.md.modelVariables
-    inputs = [v for v in vars_ if v.causality == "input" and v.type == "Real"]
-    params = [v for v in vars_ if v.causality == "parameter"]
-    outputs = [v.name for v in vars_ if v.causality == "output"]
-    booleans = [v.name for v in vars_ if v.causality == "output" and v.type == "Boolean"]
+    inputs = _variables(probe, "input", "Real")
+    params = _variables(probe, "parameter")
+    outputs = [v.name for v in _variables(probe, "output")]
+    booleans = [v.name for v in _variables(probe, "output", "Boolean")]
     deps = {n: set() for n in outputs}
     init = {n: set() for n in outputs}
     for point in fmu_inputs(ident).operating_points:
-        # communication points: perturb each input after a few steps
-        s = _start(fmu, unzipdir, point)
-        assert s.exit_init() <= WARNING, s.logged(ERROR)
-        for k in range(5):
-            assert s.do_step(0.1 * k, 0.1) <= WARNING, s.logged(ERROR)
-        st, base = _reals(s)
-        assert st <= WARNING
-        for u in inputs:
-            x = point.get(u.name, float(u.start))
-            for d in _deltas(u, x):
-                assert _set(s, u.name, x + d) <= WARNING
-                st, moved = _reals(s)
-                assert st <= WARNING, s.logged(ERROR)
-                for n in _moved(base, moved):
-                    deps[n].add(u.name)
-            assert _set(s, u.name, x) <= WARNING
-        s.free()
-        # initialization: perturb each input and parameter in initializationMode
-        s = _start(fmu, unzipdir, point)
-        st, base = _reals(s)
-        assert st <= WARNING, s.logged(ERROR)
-        for v in inputs + params:
-            x = point.get(v.name, v.start)
-            if v.type == "Real":
-                x = float(x)
-                trials = [x + d for d in _deltas(v, x)]
-            elif v.type == "Boolean":
-                x = x in (True, "true", "1", 1)
-                trials = [not x]
-            else:                       # a choice: another item
-                x = int(x)
-                dt = v.declaredType
-                top = v.max if v.max is not None else getattr(dt, "max", None)
-                trials = [x + 1 if top is None or x + 1 <= int(top) else x - 1]
-            for trial in trials:
-                if _set(s, v.name, trial) > WARNING:
-                    continue
-                st, moved = _reals(s)
-                if st <= WARNING:
-                    for n in _moved(base, moved):
-                        init[n].add(v.name)
-            assert _set(s, v.name, x) <= WARNING
-        s.free()
+        _output_dependencies(fmu, unzipdir, point, inputs, deps)
+        _initial_dependencies(fmu, unzipdir, point, inputs + params, init)
     return {"outputs": deps, "initial": init, "booleans": booleans,
             "inputs": [v.name for v in inputs], "parameters": [v.name for v in params]}
 

@@ -40,44 +40,52 @@ def bounds(s: Slave):
     return out
 
 
+def _bound_problem(s, probe, var, bound) -> str | None:
+    """What goes wrong with var = bound (its declared min or max) in the fresh instance s, the
+    FMU's drive inputs set: refused, refused at exitInitializationMode (unless as a
+    cross-variable error naming the variables), a failed step or a non-finite value in 1 s
+    of simulated time; None when it computes."""
+    reals = [v for v in probe.md.modelVariables if v.type == "Real"]
+    assert s.setup(0.0) == OK and s.enter_init() == OK
+    values = fmu_inputs(probe.md.coSimulation.modelIdentifier).drive
+    values[var.name] = bound if var.type == "Real" else int(bound)
+    if s.set(**{k.replace(".", "__"): x for k, x in values.items()}) > WARNING:
+        return f"{var.name} = {bound:g}: refused by fmi2Set ({s.logged(ERROR)})"
+    st = s.exit_init()
+    if st > WARNING:
+        text = " ".join(s.logged(ERROR))
+        named = [v.name for v in probe.md.modelVariables if v.name in text]
+        if var.name in text and len(named) >= 2:
+            return None    # a cross-variable error naming the variables: acceptable
+        return f"{var.name} = {bound:g}: exitInitializationMode {st}: {text}"
+    return _run_problem(s, f"{var.name} = {bound:g}", reals)
+
+
+def _run_problem(s, what: str, reals) -> str | None:
+    """A failed step or a non-finite value in 1 s of simulated time; None when it computes."""
+    h = 0.05
+    for k in range(20):
+        st = s.do_step(k * h, h)
+        if st > WARNING:
+            return f"{what}: doStep {k} gave {st}: {s.logged(ERROR)[-2:]}"
+        got, vals = s.get_real_vr([v.valueReference for v in reals])
+        bad = [(v.name, x) for v, x in zip(reals, vals) if not math.isfinite(x)]
+        if got > WARNING or bad:
+            return f"{what}: step {k}: status {got}, {bad}"
+    return None
+
+
 def test_every_declared_bound_is_accepted_and_computes(any_fmu, any_fmu_dir):
     probe = Slave(any_fmu, unzipdir=str(any_fmu_dir), instantiate=False)
-    name = probe.md.coSimulation.modelIdentifier
     problems = []
-    reals = [v for v in probe.md.modelVariables if v.type == "Real"]
     for var, bound in bounds(probe):
         s = Slave(any_fmu, unzipdir=str(any_fmu_dir), instance_name="bounds")
         try:
-            assert s.setup(0.0) == OK and s.enter_init() == OK
-            values = fmu_inputs(name).drive
-            values[var.name] = bound if var.type == "Real" else int(bound)
-            st = s.set(**{k.replace(".", "__"): x for k, x in values.items()})
-            if st > WARNING:
-                problems.append(f"{var.name} = {bound:g}: refused by fmi2Set ({s.logged(ERROR)})")
-                continue
-            st = s.exit_init()
-            if st > WARNING:
-                text = " ".join(s.logged(ERROR))
-                named = [v.name for v in probe.md.modelVariables if v.name in text]
-                if var.name in text and len(named) >= 2:
-                    continue    # a cross-variable error naming the variables: acceptable
-                problems.append(f"{var.name} = {bound:g}: exitInitializationMode {st}: {text}")
-                continue
-            h = 0.05
-            for k in range(20):     # 1 s of simulated time
-                st = s.do_step(k * h, h)
-                if st > WARNING:
-                    problems.append(f"{var.name} = {bound:g}: doStep {k} gave {st}: "
-                                    f"{s.logged(ERROR)[-2:]}")
-                    break
-                got, vals = s.get_real_vr([v.valueReference for v in reals])
-                bad = [(v.name, x) for v, x in zip(reals, vals) if not math.isfinite(x)]
-                if got > WARNING or bad:
-                    problems.append(f"{var.name} = {bound:g}: step {k}: status {got}, {bad}")
-                    break
+            problems.append(_bound_problem(s, probe, var, bound))
         finally:
             s.free()
-    assert not problems, f"{name}: declared bounds the FMU does not compute:\n  " + \
+    problems = [p for p in problems if p]
+    assert not problems, f"{any_fmu.stem}: declared bounds the FMU does not compute:\n  " + \
         "\n  ".join(problems)
 
 

@@ -88,14 +88,21 @@ def test_ssd_is_the_osp_system_and_its_connectors_are_fmu_variables(ssp_path):
     assert {c: comp.source for c, comp in system.components.items()} == \
         {c: f"resources/{f}.fmu" for c, f in fmus.items()}
     for c, comp in system.components.items():
-        variables = {v.name: v for v in system_sim.load_fmu(paths.ensure_built(fmus[c])).model_description.modelVariables}
-        for kind, names in (("input", comp.inputs), ("output", comp.outputs)):
-            for name in names:
-                assert name in variables and variables[name].causality == kind, (c, name, kind)
-        for ps in comp.bindings:
-            for name in ps.values:
-                assert variables[name].causality in ("parameter", "input"), (c, name)
+        _connectors_are_fmu_variables(c, comp, fmus[c])
     assert system.step_size == 0.01 and system.stop_time == 8.0
+
+
+def _connectors_are_fmu_variables(c, comp, fmu_name):
+    """The component's connectors are variables of its FMU of that causality; its parameter
+    bindings set parameters or inputs."""
+    variables = {v.name: v for v in system_sim.load_fmu(paths.ensure_built(fmu_name))
+                 .model_description.modelVariables}
+    for kind, names in (("input", comp.inputs), ("output", comp.outputs)):
+        for name in names:
+            assert name in variables and variables[name].causality == kind, (c, name, kind)
+    for ps in comp.bindings:
+        for name in ps.values:
+            assert variables[name].causality in ("parameter", "input"), (c, name)
 
 
 @pytest.mark.parametrize("case_name", list(system_sim.CASES))

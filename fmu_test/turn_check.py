@@ -126,17 +126,22 @@ class Checker:
 
     # ------------------------------------------------------------------ per sample
     def sample(self, r: dict, k: int, wheels=True):
-        p, g = self.p, self.g
+        """Every output of sample k of the run r against its independent expectation."""
         o = {n: float(a[k]) for n, a in r.items()}
-        V, beta, omega = o["speed"], o["sideSlipAngle"], o["yawRate"]
-        m = p["vehicle.mass"]
+        self._kinematics(o, k)
+        W = self._normal_loads(r, o, k)
+        vf = self._forces(o, k, W)
+        self._driveline(o, k, vf)
+        if wheels:
+            self._wheel_law(o, k, vf)
 
-        # steering (section 4), independent of the state
+    def _kinematics(self, o: dict, k: int):
+        """Steering (section 4), independent of the state; rigid-body kinematics of the CG."""
+        p = self.p
+        V, beta, omega = o["speed"], o["sideSlipAngle"], o["yawRate"]
         d = ind.steer_angles(p, self.theta_sw)
         for w in WHEELS:
             self.expect(f"tire.{w}.steerAngle", k, o[f"tire.{w}.steerAngle"], d[w], 1e-11, 1e-13)
-
-        # rigid-body kinematics of the CG motion
         self.expect("hitch.velocityX", k, o["hitch.velocityX"], V * math.cos(beta))
         self.expect("hitch.velocityY", k, o["hitch.velocityY"],
                     V * math.sin(beta) - omega * p["hitch.offset"])
@@ -148,7 +153,10 @@ class Checker:
             self.expect("turningCentre.x", k, o["turningCentre.x"], -V * math.sin(beta) / omega)
             self.expect("turningCentre.y", k, o["turningCentre.y"], V * math.cos(beta) / omega)
 
-        # normal loads (section 7) from the accelerations of the previous sample
+    def _normal_loads(self, r: dict, o: dict, k: int) -> dict:
+        """The normal loads (section 7) from the accelerations of the previous sample, returned;
+        the lift-off flag and the sum m g checked."""
+        p = self.p
         ax = float(r["acceleration.x"][k - 1]) if k > 0 else 0.0
         ay = float(r["acceleration.y"][k - 1]) if k > 0 else 0.0
         W = ind.normal_loads(p, ax, ay, self.fhx, self.fhy)
@@ -164,7 +172,14 @@ class Checker:
         self.expect("status.wheelLiftOff", k, o["liftoff"], float(lifted), 0.0, 0.0)
         self.expect("sum of the normal loads", k, sum(o[f"tire.{w}.normalLoad"] for w in WHEELS),
                     p["vehicle.mass"] * ind.G, 1e-12, 0.0)
+        return W
 
+    def _forces(self, o: dict, k: int, W: dict) -> dict:
+        """Each tire's side slip (eq. (24)) and load W; the force sums (1)-(3), a = F / m and
+        eq. (35). Returns each wheel's forward speed V_f."""
+        p, g = self.p, self.g
+        V, beta, omega = o["speed"], o["sideSlipAngle"], o["yawRate"]
+        m = p["vehicle.mass"]
         Fx, Fy, Mz = self.fhx, self.fhy, -p["hitch.offset"] * self.fhy
         vf = {}
         for w in WHEELS:
@@ -191,11 +206,14 @@ class Checker:
         self.expect("derivative.speed", k, o["derivative.speed"], Vd, 1e-11, 1e-12)
         self.expect("derivative.sideSlipAngle", k, o["derivative.sideSlipAngle"], bd, 1e-11, 1e-12)
         self.expect("derivative.yawRate", k, o["derivative.yawRate"], od, 1e-11, 1e-12)
+        return vf
 
-        # driveline (25)-(30): the right slip follows from the left one by the open
-        # differential (2 V_c,axle = V_c,l + V_c,r, V_c = V_f / (1 - i)), V_c,axle = kappa v_n
-        # (front) or v_n (rear); the left slip is the root of the differential's rule
-        # (equal thrust, or equal torque), whose two sides the wheel-law check below pins
+    def _driveline(self, o: dict, k: int, vf: dict):
+        """Driveline (25)-(30): the right slip follows from the left one by the open
+        differential (2 V_c,axle = V_c,l + V_c,r, V_c = V_f / (1 - i)), V_c,axle = kappa v_n
+        (front) or v_n (rear); the left slip is the root of the differential's rule (equal
+        thrust, or equal torque), whose two sides the wheel-law check pins."""
+        p = self.p
         vc_axle = {"f": p["driveline.leadRatio"] * self.vn, "r": self.vn}
         for ax_, (l, rgt) in (("f", ("fl", "fr")), ("r", ("rl", "rr"))):
             vcl = vf[l] / (1.0 - o[f"tire.{l}.slip"])
@@ -222,32 +240,32 @@ class Checker:
                     ql, qr, band = eq("torque", rad)
             self.expect(f"tire.{l}.slip", k, ql, qr, 0.0, band)
 
-        # each tire's forces from the wheel law on its reported load, slip and side slip
-        if wheels:
-            soil = ind.Soil.from_params(p)
-            wr_solve = soil.stress_model == 2 and soil.slip_sinkage == 1
-            for w in WHEELS:
-                front = w[0] == "f"
-                rad = p["tire.front.radius" if front else "tire.rear.radius"]
-                wid = p["tire.front.width" if front else "tire.rear.width"]
-                # the mirror mapping (docs/vehicle_motion.md §2): the law knows a wheel
-                # travelling forward; a wheel travelling backward (V_f < 0) is its mirror image
-                # x -> -x: side slip atan2(V_l, |V_f|), H, R, F, T back with their sign changed
-                alpha = o[f"tire.{w}.sideSlipAngle"]
-                back = vf[w] < 0.0
-                a_law = math.atan2(math.sin(alpha), abs(math.cos(alpha)))
-                e = ind.wheel(o[f"tire.{w}.normalLoad"], o[f"tire.{w}.slip"],
-                              a_law, rad, wid, ind.Soil.from_params(p))
-                if back:
-                    e = dict(e, **{q: -e[q] for q in ("H", "R", "F", "T")})
-                for q, key in (("sinkage", "Z"), ("entryAngle", "theta1"), ("exitAngle", "theta2"),
-                               ("thrust", "H"), ("rollingResistance", "R"),
-                               ("tractiveForce", "F"), ("lateralForce", "S"), ("torque", "T")):
-                    tight = q in ("sinkage", "entryAngle", "exitAngle")  # no shear integral
-                    rel_tight = REL_WR_SINKAGE if wr_solve else 1e-11
-                    self.expect(f"tire.{w}.{q}", k, o[f"tire.{w}.{q}"], e[key],
-                                rel_tight if tight else REL_WHEEL,
-                                1e-13 if tight else ABS_WHEEL * o[f"tire.{w}.normalLoad"])
+    def _wheel_law(self, o: dict, k: int, vf: dict):
+        """Each tire's forces from the wheel law on its reported load, slip and side slip."""
+        p = self.p
+        soil = ind.Soil.from_params(p)
+        wr_solve = soil.stress_model == 2 and soil.slip_sinkage == 1
+        for w in WHEELS:
+            front = w[0] == "f"
+            rad = p["tire.front.radius" if front else "tire.rear.radius"]
+            wid = p["tire.front.width" if front else "tire.rear.width"]
+            # the mirror mapping (docs/vehicle_motion.md §2): the law knows a wheel travelling
+            # forward; a wheel travelling backward (V_f < 0) is its mirror image x -> -x: side
+            # slip atan2(V_l, |V_f|), H, R, F, T back with their sign changed
+            alpha = o[f"tire.{w}.sideSlipAngle"]
+            a_law = math.atan2(math.sin(alpha), abs(math.cos(alpha)))
+            e = ind.wheel(o[f"tire.{w}.normalLoad"], o[f"tire.{w}.slip"],
+                          a_law, rad, wid, ind.Soil.from_params(p))
+            if vf[w] < 0.0:
+                e = dict(e, **{q: -e[q] for q in ("H", "R", "F", "T")})
+            for q, key in (("sinkage", "Z"), ("entryAngle", "theta1"), ("exitAngle", "theta2"),
+                           ("thrust", "H"), ("rollingResistance", "R"),
+                           ("tractiveForce", "F"), ("lateralForce", "S"), ("torque", "T")):
+                tight = q in ("sinkage", "entryAngle", "exitAngle")  # no shear integral
+                rel_tight = REL_WR_SINKAGE if wr_solve else 1e-11
+                self.expect(f"tire.{w}.{q}", k, o[f"tire.{w}.{q}"], e[key],
+                            rel_tight if tight else REL_WHEEL,
+                            1e-13 if tight else ABS_WHEEL * o[f"tire.{w}.normalLoad"])
 
     def initial(self, r: dict):
         V, beta, omega = ind.initial_state(self.p, self.theta_sw, self.vn)
