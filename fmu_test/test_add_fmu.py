@@ -6,8 +6,8 @@ FMU is made from the template scripts/fmu_template/, configured and built (only 
 targets, linux64, -j2), and then: its FMI 2.0 and 3.0 FMUs hold their binaries and sources,
 the registry lists it (so the Makefile's robustness loops and every per-FMU test take it),
 both stress drivers run on it, docs/variables.md has its table, and the per-FMU checks of
-test_conformance.py, test_fmi_layer.py, test_hardening.py, test_fmi3.py and
-test_fmi3_hardening.py pass on it, run in the copy (about a minute on 2 cores).
+test_conformance.py (both FMI versions), test_fmi_layer.py and test_hardening.py pass on it,
+run in the copy (about a minute on 2 cores).
 """
 from __future__ import annotations
 
@@ -28,8 +28,7 @@ NAME = "FourthFmu"    # unique as a -k expression: no test name contains it
 
 #: The per-FMU test files run on the new FMU in the copy, all but the one check that needs the
 #: other FMUs built too (a state of another FMU refused).
-PER_FMU_TESTS = ["test_conformance.py", "test_fmi_layer.py", "test_hardening.py",
-                 "test_fmi3.py", "test_fmi3_hardening.py"]
+PER_FMU_TESTS = ["test_conformance.py", "test_fmi_layer.py", "test_hardening.py"]
 
 
 def run(args, cwd, env=None, timeout=600):
