@@ -71,7 +71,7 @@ ALL_FMUS = registry.names(REGISTRY_DIR)
 FMI_VERSIONS = (2, 3)
 
 
-def fmu_dir(version: int = 2) -> Path:
+def version_dir(version: int = 2) -> Path:
     """Where the FMUs of an FMI version are: build/ (or T4WS_FMU_DIR), FMI 3.0 in its fmi3/."""
     return FMU_BUILD_DIR if version == 2 else FMU_BUILD_DIR / "fmi3"
 
@@ -79,7 +79,7 @@ def fmu_dir(version: int = 2) -> Path:
 def built_fmu(name: str, version: int = 2) -> Path:
     """The FMU `name` of FMI `version` from where any_fmu takes them (build/, or
     T4WS_FMU_DIR), built by `make` if missing (not under T4WS_FMU_DIR)."""
-    path = fmu_dir(version) / f"{name}.fmu"
+    path = version_dir(version) / f"{name}.fmu"
     if not path.is_file() and not os.environ.get(FMU_DIR_ENV):
         paths.ensure_built(name)   # `make` builds both versions
     assert path.is_file(), f"{path} missing (`make` builds it)"

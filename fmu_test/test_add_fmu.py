@@ -153,7 +153,9 @@ def test_a_table_the_new_fmu_lacks_is_named_not_a_key_error(fourth):
     finally:
         inputs.write_text(full, encoding="utf-8")
     out = done.stdout
-    assert "2 failed, 1 passed" in out.strip().splitlines()[-1], out[-4000:]
+    # null_logger needs [driven]; never_smuggles (FMI 2.0 and 3.0) [refused_combination];
+    # source_fmu_compiles (FMI 2.0 and 3.0) falls back to the drive values
+    assert "3 failed, 2 passed" in out.strip().splitlines()[-1], out[-4000:]
     assert "KeyError" not in out, out[-4000:]
     for table in ("driven", "refused_combination"):
         assert f"{NAME}: no [{table}] in {inputs}" in out, out[-4000:]

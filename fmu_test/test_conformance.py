@@ -46,12 +46,12 @@ from fmpy.fmi2 import fmi2CoSimulation, fmi2ModelExchange
 from fmpy.fmi3 import FMU3Slave
 
 from fmu_helpers import (ALL_FMUS, FMI2_CS_API, POLYNOMIAL, REGISTRY_DIR, REPO_ROOT, built_fmu,
-                         fmu_dir as version_dir, fmu_inputs, forge, identifier, input_value,
-                         n_state_values, open_slave, real_inputs, real_vrs, refused,
-                         refused_state, run, script_module, source_fmu, start, state_bytes,
-                         value_offset, with_doubles)
-from fmu_slave import DISCARD, ERROR, OK, SLAVES, WARNING, Slave, Slave3, status_of
-from t4ws import paths, registry
+                         fmu_inputs, forge, identifier, input_value, n_state_values,
+                         open_slave, real_inputs, real_vrs, refused, refused_state, run,
+                         script_module, source_fmu, start, state_bytes, value_offset,
+                         version_dir, with_doubles)
+from fmu_slave import DISCARD, ERROR, OK, SLAVES, WARNING, status_of
+from t4ws import registry
 from t4ws.choices import variable_choices
 
 FMU_TEST = Path(__file__).resolve().parent

@@ -43,7 +43,8 @@ def test_a_crashing_test_fails_alone_and_the_run_goes_on(tmp_path):
     done = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
                            "-o", "addopts=", "-rA", str(tmp_path)],
                           capture_output=True, text=True, timeout=300,
-                          env=dict(os.environ, PYTHONPATH=str(REPO_ROOT / "scripts")),
+                          # conftest.py takes its helpers from fmu_helpers.py beside it
+                          env=dict(os.environ, PYTHONPATH=str(REPO_ROOT / "fmu_test")),
                           cwd=tmp_path)
     out = done.stdout + done.stderr
     assert "2 failed, 2 passed, 1 skipped" in out, out
