@@ -45,7 +45,7 @@ def test_speed_above_nominal_is_paid_by_the_drive(case):
         pars = soils.load(pars)
     ss = steady_turn(case["angle"], case["speed"], "fourWheel", duration=20, parameters=pars)
     assert ss["reached"], ss["reason"]
-    assert ss["V"] > case["speed"]            # the case of the issue: faster than v_n
+    assert ss["V"] > case["speed"]            # the case: faster than v_n
     powers = wheel_powers(ss)
     total_veh = sum(p for _, p in powers.values())
     total_in = sum(p for p, _ in powers.values())

@@ -153,7 +153,7 @@ def test_wong_reece_polynomial_law_equals_bekker_when_it_is_the_same_law(wheel, 
 
 def test_wong_reece_sinks_deeper_than_the_static_sinkage(wheel):
     """The paper's static sinkage (average pressure, eqs. 22-23) is below the equilibrium one
-    (the issue: 38-45 % on clay and sand); the Wong-Reece sinkage also grows with slip."""
+    (by 38-45 % on clay and sand); the Wong-Reece sinkage also grows with slip."""
     paper = Rig(wheel)
     z_static = paper(slip=0.1)["sinkage"]
     wheel.reset()
