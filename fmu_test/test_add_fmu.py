@@ -6,8 +6,8 @@ FMU is made from the template scripts/fmu_template/, configured and built (only 
 targets, linux64, -j2), and then: its FMI 2.0 and 3.0 FMUs hold their binaries and sources,
 the registry lists it (so the Makefile's robustness loops and every per-FMU test take it),
 both stress drivers run on it, docs/variables.md has its table, and the per-FMU checks of
-test_conformance.py, test_fmi_layer.py, test_hardening.py, test_fmi3.py and
-test_fmi3_hardening.py pass on it, run in the copy (about a minute on 2 cores).
+test_conformance.py (both FMI versions), test_fmi_layer.py and test_hardening.py pass on it,
+run in the copy (about a minute on 2 cores).
 """
 from __future__ import annotations
 
@@ -22,14 +22,13 @@ from pathlib import Path
 
 import pytest
 
-from conftest import REPO_ROOT
+from fmu_helpers import REPO_ROOT
 
 NAME = "FourthFmu"    # unique as a -k expression: no test name contains it
 
 #: The per-FMU test files run on the new FMU in the copy, all but the one check that needs the
 #: other FMUs built too (a state of another FMU refused).
-PER_FMU_TESTS = ["test_conformance.py", "test_fmi_layer.py", "test_hardening.py",
-                 "test_fmi3.py", "test_fmi3_hardening.py"]
+PER_FMU_TESTS = ["test_conformance.py", "test_fmi_layer.py", "test_hardening.py"]
 
 
 def run(args, cwd, env=None, timeout=600):
@@ -154,7 +153,9 @@ def test_a_table_the_new_fmu_lacks_is_named_not_a_key_error(fourth):
     finally:
         inputs.write_text(full, encoding="utf-8")
     out = done.stdout
-    assert "2 failed, 1 passed" in out.strip().splitlines()[-1], out[-4000:]
+    # null_logger needs [driven]; never_smuggles (FMI 2.0 and 3.0) [refused_combination];
+    # source_fmu_compiles (FMI 2.0 and 3.0) falls back to the drive values
+    assert "3 failed, 2 passed" in out.strip().splitlines()[-1], out[-4000:]
     assert "KeyError" not in out, out[-4000:]
     for table in ("driven", "refused_combination"):
         assert f"{NAME}: no [{table}] in {inputs}" in out, out[-4000:]

@@ -31,7 +31,11 @@ def stepping(wheel, **values):
 
 # ---- the model description and the packaging -------------------------------------------
 
-def test_interface_is_the_one_of_interface_md(rigid_wheel_fmu):
+def test_inputs_outputs_variabilities_and_choice_types_are_the_published_interface(
+        rigid_wheel_fmu):
+    """The names users connect to (docs/variables.md, "RigidWheelSoil"): the inputs and outputs
+    in their order, tire.radius fixed and the soil tunable, the sinkage model an Integer of
+    named items (libcosim ignores FMI Enumerations), the side slip angle in rad shown in deg."""
     md = read_model_description(str(rigid_wheel_fmu))
     by_name = {v.name: v for v in md.modelVariables}
     assert [v.name for v in md.modelVariables if v.causality == "input"] == \
@@ -183,7 +187,7 @@ def test_input_above_its_declared_range_is_clamped_with_a_warning(wheel):
     ("tire.radius", 0.0, "outside its declared range"),
     ("tire.radius", -0.3, "outside its declared range"),
     ("tire.width", 0.0, "outside its declared range"),
-    # the declared ranges are what the model computes (issue 11): the single-value rules of
+    # the declared ranges are what the model computes: the single-value rules of
     # the soil (phi in (0, 90 deg), K > 0, a_w in [0.5, 1]) are declared minimums and maximums
     ("soil.frictionAngle", 0.0, "outside its declared range"),
     ("soil.frictionAngle", math.radians(90.0), "outside its declared range"),
@@ -204,7 +208,7 @@ def test_bad_parameter_is_rejected_with_a_reason_and_values_kept(wheel, name, va
 
 def test_polynomial_law_must_increase(wheel):
     """Cross-variable rules are checked when the values are used (exitInitializationMode, the
-    next doStep), so the law may be chosen before its coefficients (issue 11)."""
+    next doStep), so the law may be chosen before its coefficients."""
     assert wheel.setup() == OK and wheel.enter_init() == OK
     wheel.clear_log()
     assert wheel.set(soil__sinkageModel=2) == OK      # all coefficients still zero

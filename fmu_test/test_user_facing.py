@@ -10,7 +10,7 @@ import xml.etree.ElementTree as ET
 
 import pytest
 
-from conftest import REPO_ROOT
+from fmu_helpers import REPO_ROOT
 from fmu_slave import OK, Slave
 from t4ws.simulate import simulate_turn, steady_turn
 from t4ws.sweep import CaseError, check_cases, run_sweep
@@ -46,7 +46,7 @@ def test_main_job_steering_beyond_the_lock_is_not_ok(tmp_path):
 
 
 def test_main_job_speed_beyond_its_range_is_clamped_and_said(tmp_path):
-    """nominalSpeed < 0 is the reverse gear (issue 10); beyond the declared -10 m/s it is
+    """nominalSpeed < 0 is the reverse gear; beyond the declared -10 m/s it is
     clamped, and the run is not "ok"."""
     done = _turn(tmp_path, "--speed", "-12", "--mode", "2WS")
     assert done.returncode == 1
