@@ -40,9 +40,12 @@ set(T4WS_SANITIZERS -fsanitize=address,undefined,float-cast-overflow
 
 set(SRC ${CMAKE_CURRENT_SOURCE_DIR}/sources)
 set(PHYS ${SRC}/physics)
-set(FMI2_LAYER ${SRC}/fmi2/fmu_framework.c)
-# the version-independent core both FMI layers are thin APIs over (sources/fmi2/fmu_core.h)
-set(FMU_CORE ${SRC}/fmi2/fmu_core.c)
+set(FMI2_LAYER ${SRC}/fmi2/fmi2_layer.c)
+# the version-independent core both FMI layers are thin APIs over (sources/fmu/fmu_core.h),
+# and the contract with the models (sources/fmu/fmu_model.h)
+set(FMU_DIR ${SRC}/fmu)
+set(FMU_CORE ${FMU_DIR}/fmu_core.c)
+file(GLOB FMU_CORE_HEADERS CONFIGURE_DEPENDS ${FMU_DIR}/*.h)
 file(GLOB FMI2_LAYER_HEADERS CONFIGURE_DEPENDS ${SRC}/fmi2/*.h)
 file(GLOB PHYSICS_HEADERS CONFIGURE_DEPENDS ${PHYS}/*.h)
 file(GLOB PHYSICS_SOURCES CONFIGURE_DEPENDS ${PHYS}/*.c)
@@ -103,7 +106,7 @@ function(add_fmu NAME)
     C_VISIBILITY_PRESET hidden
     LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/lib)
   target_include_directories(${NAME} PRIVATE
-    ${FMI2_INCLUDE_DIR} ${SRC}/fmi2 ${PHYS} ${model_dir} ${SRC}/models/common ${gen_dir})
+    ${FMI2_INCLUDE_DIR} ${SRC}/fmi2 ${FMU_DIR} ${PHYS} ${model_dir} ${SRC}/models/common ${gen_dir})
   target_link_libraries(${NAME} PRIVATE m)
   if(NOT FMU_SANITIZE)
     target_link_options(${NAME} PRIVATE -Wl,--no-undefined)
@@ -111,7 +114,7 @@ function(add_fmu NAME)
   t4ws_strict(${NAME})
 
   set(fmu ${CMAKE_CURRENT_BINARY_DIR}/${NAME}.fmu)
-  set(packaged ${FMI2_LAYER} ${FMU_CORE} ${FMI2_LAYER_HEADERS} ${model_src} ${model_headers}
+  set(packaged ${FMI2_LAYER} ${FMU_CORE} ${FMU_CORE_HEADERS} ${FMI2_LAYER_HEADERS} ${model_src} ${model_headers}
                ${ARG_PHYSICS_SOURCES} ${PHYSICS_HEADERS} ${vars_h})
   # binaries/<platform>/ of the FMU: this tree's own, and the win64 sub-build's (see below)
   t4ws_platform_binaries(${NAME} binary_args binary_deps)
@@ -142,7 +145,7 @@ function(t4ws_add_stress NAME)
   add_executable(${stress} ${CMAKE_CURRENT_SOURCE_DIR}/fmu_test/c/fmu_stress.c
                  ${CMAKE_CURRENT_BINARY_DIR}/generated/${NAME}/${NAME}_vars.h)
   target_compile_definitions(${stress} PRIVATE "VARS_HEADER=\"${NAME}_vars.h\"")
-  target_include_directories(${stress} PRIVATE ${FMI2_INCLUDE_DIR} ${SRC}/fmi2
+  target_include_directories(${stress} PRIVATE ${FMI2_INCLUDE_DIR} ${FMU_DIR}
                              ${CMAKE_CURRENT_BINARY_DIR}/generated/${NAME})
   target_link_libraries(${stress} PRIVATE ${CMAKE_DL_LIBS} Threads::Threads m)
   set_target_properties(${stress} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
@@ -202,14 +205,14 @@ if(NOT T4WS_CROSS_WIN64)
 # ---- FMI 3.0 variants (docs/fmi3.md) ------------------------------------------------------
 # Every FMU also as an FMI 3.0 co-simulation FMU in build/fmi3/: the same model and
 # physics sources (taken from the FMI 2.0 target, so a source added there comes along) with
-# the FMI 3 layer sources/fmi3/fmi3_framework.c instead of the FMI 2 one, and an FMI 3.0
+# the FMI 3 layer sources/fmi3/fmi3_layer.c instead of the FMI 2 one, and an FMI 3.0
 # modelDescription generated from the FMU's FMI 2.0 XML by scripts/gen_fmi3.py at build time.
 # The FMI 3.0 headers come from fmpy's c-code too (never copied here).
 set(FMI3_INCLUDE_DIR "${FMI2_INCLUDE_DIR}" CACHE PATH "Directory with fmi3Functions.h")
 if(NOT EXISTS "${FMI3_INCLUDE_DIR}/fmi3Functions.h")
   message(FATAL_ERROR "no fmi3Functions.h in ${FMI3_INCLUDE_DIR} (fmpy >= 0.3 ships them)")
 endif()
-set(FMI3_LAYER ${SRC}/fmi3/fmi3_framework.c)
+set(FMI3_LAYER ${SRC}/fmi3/fmi3_layer.c)
 file(GLOB FMI3_LAYER_HEADERS CONFIGURE_DEPENDS ${SRC}/fmi3/*.h)
 set(FMI3_OUT ${CMAKE_CURRENT_BINARY_DIR}/fmi3)
 endif()
@@ -245,7 +248,7 @@ function(t4ws_add_fmu3 NAME)
     endif()
   endforeach()
   list(REMOVE_DUPLICATES model_dirs)
-  set(headers ${SRC}/fmi2/fmu_model.h ${SRC}/fmi2/fmu_core.h ${FMI3_LAYER_HEADERS}
+  set(headers ${FMU_CORE_HEADERS} ${FMI3_LAYER_HEADERS}
               ${gen_dir}/${NAME}_vars.h ${types_h})
   foreach(d ${model_dirs} ${SRC}/models/common)
     file(GLOB hs CONFIGURE_DEPENDS ${d}/*.h)
@@ -262,7 +265,7 @@ function(t4ws_add_fmu3 NAME)
     C_VISIBILITY_PRESET hidden
     LIBRARY_OUTPUT_DIRECTORY ${FMI3_OUT}/lib)
   target_include_directories(${lib} PRIVATE
-    ${FMI3_INCLUDE_DIR} ${SRC}/fmi3 ${SRC}/fmi2 ${model_dirs} ${SRC}/models/common
+    ${FMI3_INCLUDE_DIR} ${SRC}/fmi3 ${FMU_DIR} ${model_dirs} ${SRC}/models/common
     ${gen_dir} ${gen3_dir})
   target_link_libraries(${lib} PRIVATE m)
   if(NOT FMU_SANITIZE)
@@ -287,7 +290,7 @@ function(t4ws_add_fmu3 NAME)
   add_executable(${stress} ${CMAKE_CURRENT_SOURCE_DIR}/fmu_test/c/fmu3_stress.c ${types_h})
   add_dependencies(${stress} ${lib})
   target_compile_definitions(${stress} PRIVATE "VARS_HEADER=\"${NAME}_vars.h\"")
-  target_include_directories(${stress} PRIVATE ${FMI3_INCLUDE_DIR} ${SRC}/fmi3 ${SRC}/fmi2
+  target_include_directories(${stress} PRIVATE ${FMI3_INCLUDE_DIR} ${SRC}/fmi3 ${FMU_DIR}
                              ${gen_dir} ${gen3_dir})
   target_link_libraries(${stress} PRIVATE ${CMAKE_DL_LIBS} Threads::Threads m)
   set_target_properties(${stress} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${FMI3_OUT})
@@ -301,20 +304,16 @@ add_fmu(RigidWheelSoil
   MODEL_SOURCE sources/models/RigidWheelSoil/RigidWheelSoil_model.c
   PHYSICS_SOURCES ${PHYS}/wheel_soil.c ${PHYS}/soil.c ${PHYS}/numerics.c ${PHYS}/gauss_tables.c)
 
-if(EXISTS ${SRC}/models/Tractor4WS/Tractor4WS_model.c)
-  add_fmu(Tractor4WS
-    XML modelDescription.xml
-    MODEL_SOURCE sources/models/Tractor4WS/Tractor4WS_model.c
-    PHYSICS_SOURCES ${PHYS}/tractor.c ${PHYS}/steering.c ${PHYS}/driveline.c
-                    ${PHYS}/wheel_soil.c ${PHYS}/soil.c ${PHYS}/numerics.c ${PHYS}/gauss_tables.c)
-endif()
+add_fmu(Tractor4WS
+  XML modelDescription.xml
+  MODEL_SOURCE sources/models/Tractor4WS/Tractor4WS_model.c
+  PHYSICS_SOURCES ${PHYS}/tractor.c ${PHYS}/steering.c ${PHYS}/driveline.c
+                  ${PHYS}/wheel_soil.c ${PHYS}/soil.c ${PHYS}/numerics.c ${PHYS}/gauss_tables.c)
 
-if(EXISTS ${SRC}/models/Implement/Implement_model.c)
-  add_fmu(Implement
-    XML sources/models/Implement/modelDescription.xml
-    MODEL_SOURCE sources/models/Implement/Implement_model.c
-    PHYSICS_SOURCES ${PHYS}/implement.c)
-endif()
+add_fmu(Implement
+  XML sources/models/Implement/modelDescription.xml
+  MODEL_SOURCE sources/models/Implement/Implement_model.c
+  PHYSICS_SOURCES ${PHYS}/implement.c)
 
 # (scripts/new_fmu.py adds a new FMU's add_fmu() call above this line)
 
@@ -346,19 +345,19 @@ if(TARGET bench_fmu_driver)
 endif()
 # The defaults check compiles the Tractor4WS XML's generated table and the model's mapping.
 if(TARGET test_defaults)
-  target_include_directories(test_defaults PRIVATE ${SRC}/fmi2 ${SRC}/models/common
+  target_include_directories(test_defaults PRIVATE ${FMU_DIR} ${SRC}/models/common
     ${SRC}/models/Tractor4WS ${CMAKE_CURRENT_BINARY_DIR}/generated/Tractor4WS)
   add_dependencies(test_defaults Tractor4WS)
 endif()
-# The FMI layer's own test compiles fmu_framework.c against a mock model.
-if(TARGET test_fmi_framework)
-  target_include_directories(test_fmi_framework PRIVATE ${FMI2_INCLUDE_DIR} ${SRC}/fmi2)
-  target_sources(test_fmi_framework PRIVATE ${FMU_CORE})
+# The FMI layer's own test compiles fmi2_layer.c against a mock model.
+if(TARGET test_fmi2_layer)
+  target_include_directories(test_fmi2_layer PRIVATE ${FMI2_INCLUDE_DIR} ${SRC}/fmi2 ${FMU_DIR})
+  target_sources(test_fmi2_layer PRIVATE ${FMU_CORE})
 endif()
 
-# The FMI 3 layer's own test compiles fmi3_framework.c against a mock model.
-if(TARGET test_fmi3_framework)
-  target_include_directories(test_fmi3_framework PRIVATE ${FMI3_INCLUDE_DIR} ${SRC}/fmi3
-                             ${SRC}/fmi2)
-  target_sources(test_fmi3_framework PRIVATE ${FMU_CORE})
+# The FMI 3 layer's own test compiles fmi3_layer.c against a mock model.
+if(TARGET test_fmi3_layer)
+  target_include_directories(test_fmi3_layer PRIVATE ${FMI3_INCLUDE_DIR} ${SRC}/fmi3
+                             ${FMU_DIR})
+  target_sources(test_fmi3_layer PRIVATE ${FMU_CORE})
 endif()

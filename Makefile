@@ -172,8 +172,8 @@ valgrind: all
 	  $(VALGRIND) $(BUILD)/fmi3/fmu3_stress_$$m fuzz $(BUILD)/fmi3/lib/$$m.so $(VALGRIND_CASES) \
 	    $(FUZZ_SEED) && \
 	  $(VALGRIND) $(BUILD)/fmi3/fmu3_stress_$$m threads $(BUILD)/fmi3/lib/$$m.so 2 20 || exit 1; done
-	$(VALGRIND) $(BUILD)/test_fmi_framework
-	$(VALGRIND) $(BUILD)/test_fmi3_framework
+	$(VALGRIND) $(BUILD)/test_fmi2_layer
+	$(VALGRIND) $(BUILD)/test_fmi3_layer
 
 # Mutation testing (docs/testing.md): every mutant of scripts/mutants.txt applied alone to a
 # scratch copy, built and run against the suite; prints the score and each survivor (about

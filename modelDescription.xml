@@ -7,7 +7,7 @@
   variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Tractor4WS" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="false" needsExecutionTool="false" canInterpolateInputs="false" providesDirectionalDerivative="false">
     <SourceFiles>
-      <File name="fmu_framework.c"/>
+      <File name="fmi2_layer.c"/>
       <File name="fmu_core.c"/>
       <File name="Tractor4WS_model.c"/>
       <File name="tractor.c"/>

@@ -4,7 +4,7 @@
 - ``built_fmu``: an FMU from where the ``any_fmu`` fixture takes them (build/ or T4WS_FMU_DIR);
 - ``FMI2_CS_API``: every function of the FMI 2.0 co-simulation API;
 - ``POLYNOMIAL``: a rising polynomial pressure-sinkage law;
-- the serialized FMU state (layout in sources/fmi2/fmu_core.c, the FMI 3 one the same with its
+- the serialized FMU state (layout in sources/fmu/fmu_core.c, the FMI 3 one the same with its
   own opening): ``fnv1a`` (its checksum), ``state_value_offset`` (where the values start),
   ``with_doubles`` (a state with some doubles replaced and the checksum recomputed: what anyone
   can make of a state without any forging skill);

@@ -109,7 +109,7 @@ def test_both_fmus_carry_their_binary_and_sources(fourth):
     with zipfile.ZipFile(build / f"{NAME}.fmu") as z:
         names = set(z.namelist())
         assert {"modelDescription.xml", f"binaries/linux64/{NAME}.so",
-                f"sources/{NAME}_model.c", "sources/fmu_framework.c",
+                f"sources/{NAME}_model.c", "sources/fmi2_layer.c",
                 "documentation/LICENSE.txt"} <= names, names
         assert f'modelIdentifier="{NAME}"' in z.read("modelDescription.xml").decode()
     with zipfile.ZipFile(build / "fmi3" / f"{NAME}.fmu") as z:

@@ -879,7 +879,7 @@ def test_fmu_manipulation_toolbox_check_does_catch_a_broken_fmu(rigid_wheel_fmu,
 # (declared type and range) and the model's own validation, whatever the state claims.
 
 def _value_offset(s: Slave, data: bytes) -> int:
-    """Byte offset of v[0] in a serialized state (layout in sources/fmi2/fmu_core.c)."""
+    """Byte offset of v[0] in a serialized state (layout in sources/fmu/fmu_core.c)."""
     return state_value_offset(data, identifier(s))
 
 

@@ -80,8 +80,8 @@ def test_fmi3_fmu_validates_with_fmpy(name):
     with zipfile.ZipFile(path) as z:
         names = set(z.namelist())
     assert f"binaries/x86_64-linux/{name}.so" in names
-    assert "sources/buildDescription.xml" in names and "sources/fmi3_framework.c" in names
-    assert "sources/fmu_framework.c" not in names   # one FMI layer per binary
+    assert "sources/buildDescription.xml" in names and "sources/fmi3_layer.c" in names
+    assert "sources/fmi2_layer.c" not in names   # one FMI layer per binary
     assert "sources/fmu_core.c" in names and "sources/fmu_core.h" in names   # and the core
 
 

@@ -1,5 +1,5 @@
 """Issue 11's guarantees on the FMI 3.0 FMUs (build/fmi3/, docs/fmi3.md), now that both FMI
-layers are thin APIs over one core (sources/fmi2/fmu_core.c):
+layers are thin APIs over one core (sources/fmu/fmu_core.c):
 
 - a serialized FMU state is untrusted input: a forged one (checksum recomputed, as anyone
   can) with a value outside its declared type or range, a combination the model's validation

@@ -92,7 +92,7 @@ def test_broken_xml_stops_the_generator(tmp_path, mutate, message):
 def test_packaging_refuses_sources_the_xml_does_not_list(tmp_path):
     binary = tmp_path / "RigidWheelSoil.so"
     binary.write_bytes(b"\0")
-    sources = [REPO_ROOT / "sources" / "fmi2" / "fmu_framework.c",
+    sources = [REPO_ROOT / "sources" / "fmi2" / "fmi2_layer.c",
                REPO_ROOT / "sources" / "models" / "RigidWheelSoil" / "RigidWheelSoil_model.c"]
     done = subprocess.run([sys.executable, str(PACKAGE), "--xml", str(XML), "--binary",
                            str(binary), "--out", str(tmp_path / "x.fmu"),

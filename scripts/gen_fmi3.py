@@ -8,7 +8,7 @@ XML reaches the FMI 3.0 FMU with the next build and the two versions cannot drif
     gen_fmi3.py modelDescription.xml --out-dir DIR
 writes DIR/<modelIdentifier>_fmi3.xml (the FMI 3.0 modelDescription) and
 DIR/fmi3_model_types.h (the FMI 3.0 type of each value reference, for the FMI 3
-layer sources/fmi3/fmi3_framework.c; the variable table itself is <modelIdentifier>_vars.h
+layer sources/fmi3/fmi3_layer.c; the variable table itself is <modelIdentifier>_vars.h
 from scripts/gen_vars.py, the same one the FMI 2.0 binary compiles).
 
 The mapping (docs/fmi3.md):
@@ -36,7 +36,7 @@ from xml.sax.saxutils import quoteattr
 
 from gen_vars import ModelDescriptionError, load_model_description  # beside this script
 
-# FMU type codes of the generated header (sources/fmi3/fmi3_framework.c)
+# FMU type codes of the generated header (sources/fmi3/fmi3_layer.c)
 FMI3_TYPE_CODE = {"Float64": "FMI3_T_FLOAT64", "Int32": "FMI3_T_INT32",
                   "Enumeration": "FMI3_T_ENUMERATION", "Boolean": "FMI3_T_BOOLEAN"}
 _FMI2_FLAG_3 = {"canHandleVariableCommunicationStepSize": "canHandleVariableCommunicationStepSize",

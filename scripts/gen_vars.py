@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Generate <modelIdentifier>_vars.h from an FMI 2.0 modelDescription.xml (stdlib only).
 
-The header gives the C side its variable table (see sources/fmi2/fmu_model.h):
+The header gives the C side its variable table (see sources/fmu/fmu_model.h):
 
     enum { VR_<name with non-identifier characters as '_'> = <vr>, ..., FMU_NVARS = <n> };
     #define FMU_GUID "..."            #define FMU_MODEL_IDENTIFIER "..."

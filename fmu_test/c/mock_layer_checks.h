@@ -1,5 +1,5 @@
 /* The checks of an FMI layer on the mock model (mock_model.h) that hold for FMI 2 and FMI 3
- * alike: run by test_fmi_framework.c and test_fmi3_framework.c through the calls each of them
+ * alike: run by test_fmi2_layer.c and test_fmi3_layer.c through the calls each of them
  * defines before including this file (statuses as ints, FMU_OK .. FMU_FATAL, the values both
  * FMI versions give them):
  *

@@ -1,5 +1,5 @@
-/* The mock model both FMI-layer tests compile their layer against (test_fmi_framework.c:
- * sources/fmi2/fmu_framework.c, test_fmi3_framework.c: sources/fmi3/fmi3_framework.c), with
+/* The mock model both FMI-layer tests compile their layer against (test_fmi2_layer.c:
+ * sources/fmi2/fmi2_layer.c, test_fmi3_layer.c: sources/fmi3/fmi3_layer.c), with
  * their harness: CHECK (c_test_util.h) with the logger's last message, the count of errors
  * logged. The checks
  * that apply to both layers are in mock_layer_checks.h.

@@ -262,7 +262,7 @@ static void op_do_step(Case *k)
     step_call(k, t, h);
 }
 
-/* What anyone can do to a serialized state (layout in sources/fmi2/fmu_core.c): replace one
+/* What anyone can do to a serialized state (layout in sources/fmu/fmu_core.c): replace one
  * value v[vr] with a random (often weird) one and recompute the FNV-1a checksum. The FMU must
  * check the values themselves (type, range, its validation), not trust the intact checksum. */
 static int forge_state(Case *k, unsigned char *buf, size_t n)

@@ -10,7 +10,7 @@
   variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="@NAME@" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="false" needsExecutionTool="false" canInterpolateInputs="false" providesDirectionalDerivative="false">
     <SourceFiles>
-      <File name="fmu_framework.c"/>
+      <File name="fmi2_layer.c"/>
       <File name="fmu_core.c"/>
       <File name="@NAME@_model.c"/>
     </SourceFiles>

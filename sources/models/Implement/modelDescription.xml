@@ -13,7 +13,7 @@
   variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Implement" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="false" needsExecutionTool="false" canInterpolateInputs="false" providesDirectionalDerivative="false">
     <SourceFiles>
-      <File name="fmu_framework.c"/>
+      <File name="fmi2_layer.c"/>
       <File name="fmu_core.c"/>
       <File name="Implement_model.c"/>
       <File name="implement.c"/>

@@ -3,7 +3,7 @@
  * Stateless soil-bin test rig: the outputs follow the inputs (normal load, slip, side slip
  * angle) through wheel_contact() and wheel_forces(); doStep only recomputes them. This file
  * maps the value array to the physics' structs and back; the FMI plumbing is
- * fmu_framework.c's.
+ * fmi2_layer.c's.
  */
 #include <math.h>
 

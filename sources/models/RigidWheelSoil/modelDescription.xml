@@ -26,7 +26,7 @@
     canSerializeFMUstate="true"
     providesDirectionalDerivative="false">
     <SourceFiles>
-      <File name="fmu_framework.c"/>
+      <File name="fmi2_layer.c"/>
       <File name="fmu_core.c"/>
       <File name="RigidWheelSoil_model.c"/>
       <File name="wheel_soil.c"/>

@@ -2,7 +2,7 @@
  *
  * This file only maps the value array of the XML (top-level modelDescription.xml, table
  * generated into Tractor4WS_vars.h) to the physics' structs (tractor.h) and back, and turns
- * the physics' status bits into log messages. The FMI plumbing is fmu_framework.c's; the
+ * the physics' status bits into log messages. The FMI plumbing is fmi2_layer.c's; the
  * equations are in sources/physics/.
  *
  * Data path: fmi2SetReal(steeringWheelAngle) -> v[] -> inputs_from() -> tractor_advance()

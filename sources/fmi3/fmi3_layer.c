@@ -1,10 +1,10 @@
 /* The FMI 3.0 co-simulation layer every FMU of the project shares (docs/fmi3.md): a thin API
- * layer over the version-independent core sources/fmi2/fmu_core.c, which the FMI 2.0 layer
- * (sources/fmi2/fmu_framework.c) shares too: one behaviour, one home. The core owns the
+ * layer over the version-independent core sources/fmu/fmu_core.c, which the FMI 2.0 layer
+ * (sources/fmi2/fmi2_layer.c) shares too: one behaviour, one home. The core owns the
  * instance data, the value checks and their messages, the FMU state (an untrusted state is
  * checked as a whole before it is accepted), the step driver (time taken from the master,
  * deferred cross-variable checks, outputs computed on demand from a copy) and logging; the
- * same model contract (sources/fmi2/fmu_model.h) and model files serve both versions. This
+ * same model contract (sources/fmu/fmu_model.h) and model files serve both versions. This
  * file owns what is FMI 3.0: the function signatures, the states each is legal in, the
  * master's logMessage callback, the FMI 3 types and the independent variable `time`.
  * An FMU binary links exactly one layer and the core.
@@ -33,7 +33,7 @@
 #include "fmi3Functions.h"
 #include "fmu_core.h"
 #include "fmi3_var_types.h"
-#ifndef FMI3_MODEL_TYPES_H   /* a test harness may give its own table (test_fmi3_framework.c) */
+#ifndef FMI3_MODEL_TYPES_H   /* a test harness may give its own table (test_fmi3_layer.c) */
 #include "fmi3_model_types.h"
 #endif
 

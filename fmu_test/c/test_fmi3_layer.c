@@ -1,4 +1,4 @@
-/* The FMI 3 layer (sources/fmi3/fmi3_framework.c) on the mock model of mock_model.h, for
+/* The FMI 3 layer (sources/fmi3/fmi3_layer.c) on the mock model of mock_model.h, for
  * the paths no FMU of the project reaches from outside: a model step that is discarded, fails,
  * or "succeeds" with a non-finite output, and variables no XML of ours has (a constant, a
  * calculated parameter, a local). The checks that hold for the FMI 2 layer too are in
@@ -20,7 +20,7 @@ static const unsigned char FMI3_VAR_TYPES[MOCK_NV - 1] = {
     FMI3_T_FLOAT64, FMI3_T_FLOAT64, FMI3_T_ENUMERATION, FMI3_T_BOOLEAN, FMI3_T_INT32
 };
 
-#include "fmi3_framework.c"
+#include "fmi3_layer.c"
 
 /* ---- the FMI 3 calls the shared checks use ---------------------------------------------- */
 
@@ -214,5 +214,5 @@ int main(void)
     test_step_outputs_from_a_start_time_of_2();
     test_variables_and_types();
     test_no_logger_no_crash();
-    return checks_summary("test_fmi3_framework");
+    return checks_summary("test_fmi3_layer");
 }

@@ -1,7 +1,7 @@
 /* The version-independent core of the project's FMI layers (fmu_core.c).
  *
- * One behaviour, one home: the FMI 2.0 layer (sources/fmi2/fmu_framework.c) and the FMI 3.0
- * layer (sources/fmi3/fmi3_framework.c) are thin API layers over this core, as the
+ * One behaviour, one home: the FMI 2.0 layer (sources/fmi2/fmi2_layer.c) and the FMI 3.0
+ * layer (sources/fmi3/fmi3_layer.c) are thin API layers over this core, as the
  * Reference-FMUs have one model core and one thin layer per FMI version. The core owns:
  * the instance data and its memory, logging, the state machine's states and masks, the
  * value table get/set with type and range checks and their messages, the deferred

@@ -1,7 +1,7 @@
 /* The version-independent core of the project's FMI layers: see fmu_core.h.
  *
- * Used by the FMI 2.0 layer (fmu_framework.c) and the FMI 3.0 layer
- * (sources/fmi3/fmi3_framework.c); every FMU binary of either version compiles this file
+ * Used by the FMI 2.0 layer (fmi2_layer.c) and the FMI 3.0 layer
+ * (sources/fmi3/fmi3_layer.c); every FMU binary of either version compiles this file
  * once with its model (FMU_MODEL) and one layer. One allocated instance struct, no globals:
  * any number of instances run side by side.
  *

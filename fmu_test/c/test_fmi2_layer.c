@@ -1,4 +1,4 @@
-/* The shared FMI 2 layer (sources/fmi2/fmu_framework.c) on the mock model of mock_model.h,
+/* The shared FMI 2 layer (sources/fmi2/fmi2_layer.c) on the mock model of mock_model.h,
  * for the paths no FMU of the project reaches: variables no XML of ours has (a constant, a
  * calculated parameter, a local, the independent variable), a model step that is discarded or
  * fails, and memory allocation failing at every single allocation. The checks that hold for
@@ -11,7 +11,7 @@
 #include "mock_model.h"
 
 /* The layer itself, compiled into this test against the mock model. */
-#include "fmu_framework.c"
+#include "fmi2_layer.c"
 
 /* ---- the FMI 2 calls the shared checks use ---------------------------------------------- */
 
@@ -188,5 +188,5 @@ int main(void)
     test_out_of_memory_everywhere();
     CHECK(live_blocks == 0);
     CHECK(bad_format == 0);
-    return checks_summary("test_fmi_framework");
+    return checks_summary("test_fmi2_layer");
 }

@@ -1,5 +1,5 @@
 /* The FMI 2.0 co-simulation layer every FMU of the project shares: a thin API layer over the
- * version-independent core fmu_core.c (which the FMI 3.0 layer sources/fmi3/fmi3_framework.c
+ * version-independent core fmu_core.c (which the FMI 3.0 layer sources/fmi3/fmi3_layer.c
  * shares too: one behaviour, one home).
  *
  * The model (FMU_MODEL, see fmu_model.h) contributes its variable table and equations; the

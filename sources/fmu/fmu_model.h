@@ -1,5 +1,5 @@
-/* What one model contributes to the shared FMI layers (fmu_core.c with fmu_framework.c for
- * FMI 2.0, sources/fmi3/fmi3_framework.c for FMI 3.0).
+/* What one model contributes to the shared FMI layers (fmu_core.c with fmi2_layer.c for
+ * FMI 2.0, sources/fmi3/fmi3_layer.c for FMI 3.0).
  *
  * Every FMU of the project is the shared layer plus one model file that defines
  * `const FmuModelDef FMU_MODEL`. The model's variable table is generated from its
