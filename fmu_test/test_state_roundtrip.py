@@ -2,7 +2,7 @@
 default: a start time of 0.5 s, a defined stop time of 1.5 s, a tolerance, a changed input
 after the last step (the dirty flag), non-default parameters, 20 steps taken.
 
-The serialized buffer is parsed by its documented layout (fmi2_layer.c: magic, version,
+The serialized buffer is parsed by its documented layout (sources/fmu/fmu_core.c: magic, version,
 size, identifier, GUID, nvars, model state size, instance state, dirty, stop time defined,
 time, start time, stop time, last successful time, values, model state, FNV-1a checksum)
 and compared field by field with what the test set; the restored instance must then behave
@@ -27,7 +27,7 @@ PARAMS = {"vehicle.treadFront": 1.28, "vehicle.treadRear": 0.98, "vehicle.rollSh
 
 
 def parse(buf: bytes, nvars: int) -> dict:
-    """The serialized FMU state by the layout documented in fmi2_layer.c."""
+    """The serialized FMU state by the layout documented in sources/fmu/fmu_core.c."""
     f, p = {}, 0
 
     def take(fmt):
