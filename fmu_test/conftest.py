@@ -19,8 +19,8 @@ REPO_ROOT = paths.REPO_ROOT
 
 def script_module(name: str):
     """A build or tool script of scripts/ (not part of the t4ws package) as a module, loaded
-    from its file and registered under its name, so that the scripts it imports by name
-    (gen_fmi3 imports gen_vars) are found once loaded too."""
+    from its file and registered under its name (the scripts read the XMLs through
+    t4ws.model_description, as the package and the tests do)."""
     import importlib.util
     import sys
     if name not in sys.modules:

@@ -21,7 +21,6 @@ import subprocess
 import sys
 import threading
 import time
-import xml.etree.ElementTree as ET
 import zipfile
 from ctypes import POINTER, byref, c_double, c_int, c_size_t, c_uint, c_void_p
 from pathlib import Path
@@ -35,6 +34,7 @@ from fmu_helpers import FMI2_CS_API, built_fmu, source_fmu, state_value_offset, 
 from fmu_slave import DISCARD, ERROR, OK, WARNING, Slave, status_of
 from t4ws import paths
 from t4ws.choices import variable_choices
+from t4ws.model_description import load_model_description
 
 DEG = math.pi / 180.0
 FMU_TEST = Path(__file__).resolve().parent
@@ -146,7 +146,7 @@ def test_capability_flags_are_set_and_true(any_fmu):
     assert cs.canSerializeFMUstate and not cs.canBeInstantiatedOnlyOncePerProcess
     assert not cs.providesDirectionalDerivative and not cs.canInterpolateInputs
     # the categories the shared layer logs in (fmi2SetDebugLogging knows exactly these)
-    assert [c.get("name") for c in ET.fromstring(xml).iter("Category")] == \
+    assert load_model_description(any_fmu)["log_categories"] == \
         ["logEvents", "logStatusWarning", "logStatusError", "logAll"]
 
 

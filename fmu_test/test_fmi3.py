@@ -21,7 +21,6 @@ import re
 import shutil
 import subprocess
 import sys
-import xml.etree.ElementTree as ET
 import zipfile
 from pathlib import Path
 
@@ -39,8 +38,8 @@ from fmu_helpers import source_fmu
 from fmu_slave import OK, WARNING, status_of
 from t4ws import paths, registry
 from t4ws.choices import variable_choices
+from t4ws.model_description import load_model_description, read_root
 
-script_module("gen_vars")
 gen_fmi3 = script_module("gen_fmi3")
 
 #: Each FMU's FMI 2.0 modelDescription.xml (the registry add_fmu() writes).
@@ -132,8 +131,7 @@ def test_shipped_fmi3_description_is_generated_from_the_fmi2_xml(name):
 def test_a_variable_added_to_the_fmi2_xml_reaches_the_fmi3_description(tmp_path):
     """What another engineer adds to an FMI 2.0 XML needs no FMI 3 edit."""
     src = FMI2_XML["RigidWheelSoil"].read_text(encoding="utf-8")
-    root = ET.fromstring(src)
-    new_vr = max(int(sv.get("valueReference")) for sv in root.iter("ScalarVariable")) + 1
+    new_vr = max(v.vr for v in load_model_description(FMI2_XML["RigidWheelSoil"])["variables"]) + 1
     added = (f'<ScalarVariable name="soil.newParameter" valueReference="{new_vr}" '
              'causality="parameter" variability="tunable" description="added later">'
              '<Real unit="m" start="0.25" min="0" max="1"/></ScalarVariable>\n'
@@ -145,7 +143,7 @@ def test_a_variable_added_to_the_fmi2_xml_reaches_the_fmi3_description(tmp_path)
                    encoding="utf-8")
     assert subprocess.run([sys.executable, str(REPO_ROOT / "scripts/gen_fmi3.py"), str(xml),
                            "--out-dir", str(tmp_path)]).returncode == 0
-    md3 = ET.parse(tmp_path / "RigidWheelSoil_fmi3.xml").getroot()
+    md3 = read_root(tmp_path / "RigidWheelSoil_fmi3.xml", fmi_version="3.0")
     by_name = {e.get("name"): e for e in md3.find("ModelVariables")}
     assert by_name["soil.newParameter"].tag == "Float64"
     assert by_name["soil.newParameter"].get("valueReference") == str(new_vr)

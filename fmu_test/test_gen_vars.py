@@ -11,6 +11,7 @@ import xml.etree.ElementTree as ET
 import pytest
 
 from conftest import REPO_ROOT
+from t4ws.model_description import load_model_description
 
 XML = REPO_ROOT / "sources" / "models" / "RigidWheelSoil" / "modelDescription.xml"
 GEN = REPO_ROOT / "scripts" / "gen_vars.py"
@@ -25,12 +26,12 @@ def run_gen(xml_path, out_dir):
 def test_header_mirrors_the_xml(tmp_path):
     assert run_gen(XML, tmp_path).returncode == 0
     header = (tmp_path / "RigidWheelSoil_vars.h").read_text()
-    root = ET.parse(XML).getroot()
-    for sv in root.iter("ScalarVariable"):
-        cname = "VR_" + sv.get("name").replace(".", "_")
-        assert re.search(rf"\b{cname} = {sv.get('valueReference')},", header), cname
-    assert f'#define FMU_GUID "{root.get("guid")}"' in header
-    assert f"FMU_NVARS = {len(list(root.iter('ScalarVariable')))}" in header
+    md = load_model_description(XML)
+    for v in md["variables"]:
+        cname = "VR_" + v.name.replace(".", "_")
+        assert re.search(rf"\b{cname} = {v.vr},", header), cname
+    assert f'#define FMU_GUID "{md["guid"]}"' in header
+    assert f"FMU_NVARS = {len(md['variables'])}" in header
     assert "#define SINKAGEMODEL_POLYNOMIAL 2" in header
 
 

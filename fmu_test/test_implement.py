@@ -7,12 +7,11 @@ force on the tractor is -D v/|v| (exactly D497 from draft.smoothingSpeed up, fad
 from __future__ import annotations
 
 import math
-import xml.etree.ElementTree as ET
-import zipfile
 
 import pytest
 
 from fmu_slave import ERROR, OK, WARNING, Slave
+from t4ws.model_description import load_model_description
 
 #: docs/variables.md, "The implement FMU": name -> causality (none may be renamed).
 INTERFACE = {
@@ -60,19 +59,17 @@ def force_at(slave, vx, vy):
 # ------------------------------------------------------------------------------ interface
 
 def test_interface_names_and_flags(implement_fmu):
-    with zipfile.ZipFile(implement_fmu) as z:
-        root = ET.fromstring(z.read("modelDescription.xml"))
-    variables = {sv.get("name"): sv for sv in root.iter("ScalarVariable")}
+    md = load_model_description(implement_fmu)
+    variables = md["by_name"]
     for name, causality in INTERFACE.items():
         assert name in variables, f"{name} missing"
-        assert variables[name].get("causality") == causality
-    for name, sv in variables.items():
-        real = sv.find("Real")
-        if real is not None and name != "draft.soilFactor":
-            assert real.get("unit"), f"{name} has no unit"
-    assert root.find("CoSimulation").get("modelIdentifier") == "Implement"
+        assert variables[name].causality == causality
+    for name, v in variables.items():
+        if v.kind == "Real" and name != "draft.soilFactor":
+            assert v.unit, f"{name} has no unit"
+    assert md["identifier"] == "Implement"
     for name, value in DEFAULTS.items():
-        assert float(variables[name].find("Real").get("start")) == value
+        assert variables[name].start == value
 
 
 # ------------------------------------------------------------------------------ D497 draft

@@ -4,17 +4,12 @@ from __future__ import annotations
 
 import subprocess
 import sys
-import xml.etree.ElementTree as ET
+from t4ws.model_description import fmu_xmls, load_model_description
 
 from conftest import REPO_ROOT
 
 GENERATOR = REPO_ROOT / "scripts" / "gen_readme_tables.py"
 VARIABLES_MD = REPO_ROOT / "docs" / "variables.md"
-
-
-def fmu_xmls():
-    return [REPO_ROOT / "modelDescription.xml",
-            *sorted(REPO_ROOT.glob("sources/models/*/modelDescription.xml"))]
 
 
 def test_variable_tables_match_the_xmls():
@@ -25,12 +20,12 @@ def test_variable_tables_match_the_xmls():
 
 def test_variables_md_has_a_table_for_every_fmu_xml():
     text = VARIABLES_MD.read_text(encoding="utf-8")
-    for xml in fmu_xmls():
-        root = ET.parse(xml).getroot()
-        ident = root.find("CoSimulation").get("modelIdentifier")
+    for xml in fmu_xmls(REPO_ROOT):
+        md = load_model_description(xml)
+        ident = md["identifier"]
         assert f"<!-- BEGIN VARS {ident} -->" in text, f"docs/variables.md lacks {ident}"
-        for sv in root.iter("ScalarVariable"):
-            assert f"| `{sv.get('name')}` |" in text, f"{ident}.{sv.get('name')} not listed"
+        for v in md["variables"]:
+            assert f"| `{v.name}` |" in text, f"{ident}.{v.name} not listed"
 
 
 def test_the_generator_rewrites_a_stale_table(tmp_path):

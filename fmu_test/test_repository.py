@@ -3,14 +3,14 @@ FMU's model description, a deterministic generationDateAndTime, a citation of th
 from __future__ import annotations
 
 import datetime
-import xml.etree.ElementTree as ET
 
 import yaml
 
+from t4ws.model_description import fmu_xmls, load_model_description
+
 from conftest import REPO_ROOT
 
-XMLS = [REPO_ROOT / "modelDescription.xml",
-        *sorted(REPO_ROOT.glob("sources/models/*/modelDescription.xml"))]
+XMLS = fmu_xmls(REPO_ROOT)
 
 
 def test_licence_is_bsd_2_clause():
@@ -22,7 +22,7 @@ def test_licence_is_bsd_2_clause():
 def test_every_model_description_carries_licence_copyright_and_date():
     assert len(XMLS) >= 3
     for xml in XMLS:
-        root = ET.parse(xml).getroot()
+        root = load_model_description(xml)["attributes"]
         name = xml.relative_to(REPO_ROOT)
         assert "BSD-2-Clause" in root.get("license", ""), name
         assert root.get("copyright", "").startswith("Copyright (c)"), name
@@ -34,8 +34,8 @@ def test_every_model_description_carries_licence_copyright_and_date():
 
 def test_built_fmus_carry_the_licence(any_fmu):
     import zipfile
+    root = load_model_description(any_fmu)["attributes"]
     with zipfile.ZipFile(any_fmu) as z:
-        root = ET.fromstring(z.read("modelDescription.xml"))
         licence = z.read("documentation/LICENSE.txt").decode()
     assert "BSD-2-Clause" in root.get("license", "")
     assert root.get("generationDateAndTime")

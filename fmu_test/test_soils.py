@@ -16,12 +16,12 @@
 from __future__ import annotations
 
 import math
-import xml.etree.ElementTree as ET
 
 import pytest
 
 from fmu_slave import OK, Slave
 from t4ws import paths, soils
+from t4ws.model_description import load_model_description
 from t4ws.simulate import steady_turn
 from t4ws.sweep import CaseError, run_case, run_sweep
 
@@ -40,14 +40,10 @@ KINDS = ("dry_sand", "sandy_loam", "clayey_soil", "heavy_clay", "snow")
 
 
 def _fmu_parameters(xml_path):
-    """name -> (type, min, max, start) of every parameter of a modelDescription.xml."""
-    out = {}
-    for sv in ET.parse(xml_path).getroot().iter("ScalarVariable"):
-        if sv.get("causality") != "parameter":
-            continue
-        t = next(iter(sv))
-        out[sv.get("name")] = (t.tag, t.get("min"), t.get("max"), t.get("start"))
-    return out
+    """name -> (type, min, max, start) of every parameter of a modelDescription.xml (an
+    unbounded side is infinite)."""
+    return {v.name: (v.kind, v.min, v.max, v.start)
+            for v in load_model_description(xml_path)["variables"] if v.causality == "parameter"}
 
 
 @pytest.fixture(scope="module")
@@ -83,8 +79,7 @@ def test_set_names_parameters_both_fmus_share_within_their_ranges(name, fmu_para
             assert var in params, f"{name}: {fmu} has no parameter {var}"
             kind, lo, hi, _ = params[var]
             assert kind == ("Integer" if isinstance(value, int) else "Real"), (name, fmu, var, kind)
-            assert lo is None or value >= float(lo), (name, fmu, var, value, lo)
-            assert hi is None or value <= float(hi), (name, fmu, var, value, hi)
+            assert lo <= value <= hi, (name, fmu, var, value, lo, hi)
 
 
 @pytest.mark.parametrize("name", SETS)
@@ -104,7 +99,7 @@ def test_default_set_is_both_fmus_default_soil(fmu_parameters):
     values = soils.load(soils.DEFAULT)
     for fmu, params in fmu_parameters.items():
         for var, value in values.items():
-            assert float(params[var][3]) == value, (fmu, var, params[var][3], value)
+            assert params[var][3] == value, (fmu, var, params[var][3], value)
 
 
 @pytest.mark.parametrize("name", SETS)

@@ -6,12 +6,12 @@ from __future__ import annotations
 import math
 import subprocess
 import sys
-import xml.etree.ElementTree as ET
 
 import pytest
 
 from conftest import REPO_ROOT
 from fmu_slave import OK, Slave
+from t4ws.model_description import fmu_xmls, load_model_description
 from t4ws.simulate import simulate_turn, steady_turn
 from t4ws.sweep import CaseError, check_cases, run_sweep
 
@@ -133,9 +133,9 @@ def test_sweep_rows_keep_the_warning_text_and_say_what_happened(tractor_fmu):
 
 
 def test_implement_depth_is_in_metres_and_gives_d497(implement_fmu):
-    root = ET.parse(REPO_ROOT / "sources/models/Implement/modelDescription.xml").getroot()
-    depth = next(sv for sv in root.iter("ScalarVariable") if sv.get("name") == "draft.depth")
-    assert depth.find("Real").get("unit") == "m" and float(depth.find("Real").get("start")) == 0.05
+    md = load_model_description(REPO_ROOT / "sources/models/Implement/modelDescription.xml")
+    depth = md["by_name"]["draft.depth"]
+    assert depth.unit == "m" and depth.start == 0.05
     s = Slave(implement_fmu, instance_name="depth")
     try:
         s.start(draft__depth=0.05)
@@ -149,17 +149,14 @@ def test_implement_depth_is_in_metres_and_gives_d497(implement_fmu):
 
 
 def _units(xml):
-    root = ET.parse(xml).getroot()
-    return {u.get("name") for u in root.iter("Unit")}, {
-        sv.get("name"): (next(iter(sv)).get("unit")) for sv in root.iter("ScalarVariable")}
+    md = load_model_description(xml)
+    return set(md["units"]), {v.name: v.unit or None for v in md["variables"]}
 
 
 def test_the_same_variable_has_the_same_unit_in_every_fmu():
-    xmls = [REPO_ROOT / "modelDescription.xml",
-            *sorted(REPO_ROOT.glob("sources/models/*/modelDescription.xml"))]
     seen: dict[str, tuple[str, str]] = {}
     all_units = set()
-    for xml in xmls:
+    for xml in fmu_xmls(REPO_ROOT):
         names, units = _units(xml)
         all_units |= names
         for name, unit in units.items():
@@ -181,12 +178,10 @@ def test_wheel_demo_csv_header_carries_units(tmp_path):
 def test_shared_variables_read_the_same_in_every_fmu():
     """A soil parameter is described alike in RigidWheelSoil and Tractor4WS, and every
     description of every FMU starts with a capital (one style)."""
-    xmls = [REPO_ROOT / "modelDescription.xml",
-            *sorted(REPO_ROOT.glob("sources/models/*/modelDescription.xml"))]
     described: dict[str, str] = {}
-    for xml in xmls:
-        for sv in ET.parse(xml).getroot().iter("ScalarVariable"):
-            name, desc = sv.get("name"), sv.get("description", "")
+    for xml in fmu_xmls(REPO_ROOT):
+        for v in load_model_description(xml)["variables"]:
+            name, desc = v.name, v.description
             assert desc[:1].isupper(), f"{xml.parent.name}: {name}: {desc!r}"
             if name.startswith("soil."):
                 assert described.setdefault(name, desc) == desc, name

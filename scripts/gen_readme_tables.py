@@ -7,9 +7,10 @@ and is generated from that FMU's XML (the top-level modelDescription.xml or
 sources/models/*/modelDescription.xml); a missing docs/variables.md is written whole, with
 one section per FMU. Any other Markdown file with such markers can be updated with --file.
 With --check nothing is written; the exit status is 1 if a file is out of date (the test
-suite runs that). Standard library only; run it directly (scripts/ is then on the path).
+suite runs that). Standard library and the t4ws package (its model_description module, which
+reads the XMLs) only: run it with the venv's Python.
 
-    python3 scripts/gen_readme_tables.py [--check] [--file docs/variables.md]
+    .venv/bin/python scripts/gen_readme_tables.py [--check] [--file docs/variables.md]
 """
 import argparse
 import math
@@ -17,7 +18,7 @@ import re
 import sys
 from pathlib import Path
 
-from gen_vars import load_model_description
+from t4ws.model_description import fmu_xmls, load_model_description
 
 REPO = Path(__file__).resolve().parents[1]
 VARIABLES_MD = REPO / "docs" / "variables.md"
@@ -43,10 +44,9 @@ MARKER = re.compile(r"(<!-- BEGIN VARS (\w+) -->\n)(.*?)(<!-- END VARS \2 -->)",
 def model_descriptions(repo=REPO):
     """modelIdentifier -> parsed XML, for every FMU XML of the repository."""
     found = {}
-    for xml in [repo / "modelDescription.xml", *sorted(repo.glob("sources/models/*/modelDescription.xml"))]:
-        if xml.is_file():
-            md = load_model_description(str(xml))
-            found[md["identifier"]] = (xml.relative_to(repo), md)
+    for xml in fmu_xmls(repo):
+        md = load_model_description(xml)
+        found[md["identifier"]] = (xml.relative_to(repo), md)
     return found
 
 

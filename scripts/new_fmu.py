@@ -2,7 +2,7 @@
 """Add a new FMU to the project from the template scripts/fmu_template/ (docs/development.md,
 "Adding an FMU").
 
-    python3 scripts/new_fmu.py <Name>
+    .venv/bin/python scripts/new_fmu.py <Name>
 
 writes sources/models/<Name>/ (modelDescription.xml with a fresh GUID, <Name>_model.c, a
 first-order lag to replace with the model, and test_inputs.toml, the values the tests drive

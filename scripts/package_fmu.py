@@ -16,7 +16,7 @@ import os
 import sys
 import zipfile
 
-from gen_vars import ModelDescriptionError, load_model_description
+from t4ws.model_description import ModelDescriptionError, load_model_description
 
 #: The repository's licence, shipped in every FMU as documentation/LICENSE.txt.
 LICENSE = os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, "LICENSE")

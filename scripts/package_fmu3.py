@@ -14,9 +14,10 @@ named after the modelIdentifier.
 import argparse
 import os
 import sys
-import xml.etree.ElementTree as ET
 import zipfile
 from xml.sax.saxutils import quoteattr
+
+from t4ws.model_description import ModelDescriptionError, read_root
 
 
 def build_description(identifier, c_files):
@@ -41,9 +42,12 @@ def main(argv=None):
     ap.add_argument("sources", nargs="+")
     args = ap.parse_args(argv)
 
-    root = ET.parse(args.xml).getroot()
-    cs = root.find("CoSimulation")
-    if root.get("fmiVersion") != "3.0" or cs is None:
+    try:
+        root = read_root(args.xml, fmi_version="3.0")
+    except ModelDescriptionError:
+        root = None
+    cs = root.find("CoSimulation") if root is not None else None
+    if cs is None:
         print(f"package_fmu3.py: error: {args.xml} is not an FMI 3.0 co-simulation "
               "modelDescription", file=sys.stderr)
         return 1

@@ -12,6 +12,13 @@ implement as one FMU; docs/systems.md). Command lines (``python -m t4ws --help``
 ``turn`` (the main job), ``wheel`` (wheel forces against slip), ``system``, ``sweep``,
 ``paper`` (the paper's sections 3.3-5).
 """
-from .simulate import simulate_turn, steady_state, steady_turn
-
 __all__ = ["simulate_turn", "steady_state", "steady_turn"]
+
+
+def __getattr__(name):
+    """``from t4ws import simulate_turn`` loads t4ws.simulate (numpy, fmpy) on first use only,
+    so that the build's generators import t4ws.model_description with the standard library."""
+    if name in __all__:
+        from . import simulate
+        return getattr(simulate, name)
+    raise AttributeError(f"module 't4ws' has no attribute {name!r}")
