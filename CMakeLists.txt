@@ -39,6 +39,8 @@ set(T4WS_SANITIZERS -fsanitize=address,undefined,float-cast-overflow
                     -fno-omit-frame-pointer)
 
 set(SRC ${CMAKE_CURRENT_SOURCE_DIR}/sources)
+# the module every generator below reads the XMLs with (the venv's t4ws package)
+set(MODEL_DESCRIPTION_PY ${CMAKE_CURRENT_SOURCE_DIR}/src/t4ws/model_description.py)
 set(PHYS ${SRC}/physics)
 set(FMI2_LAYER ${SRC}/fmi2/fmi2_layer.c)
 # the version-independent core both FMI layers are thin APIs over (sources/fmu/fmu_core.h),
@@ -96,7 +98,7 @@ function(add_fmu NAME)
     COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_dir}
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/gen_vars.py ${xml}
             --out-dir ${gen_dir}
-    DEPENDS ${xml} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/gen_vars.py
+    DEPENDS ${xml} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/gen_vars.py ${MODEL_DESCRIPTION_PY}
     COMMENT "Generating ${NAME}_vars.h from ${ARG_XML}"
     VERBATIM)
 
@@ -123,7 +125,7 @@ function(add_fmu NAME)
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/package_fmu.py
             --xml ${xml} ${binary_args} --out ${fmu} ${packaged}
     DEPENDS ${NAME} ${binary_deps} ${xml} ${packaged}
-            ${CMAKE_CURRENT_SOURCE_DIR}/scripts/package_fmu.py
+            ${CMAKE_CURRENT_SOURCE_DIR}/scripts/package_fmu.py ${MODEL_DESCRIPTION_PY}
     COMMENT "Packaging ${NAME}.fmu"
     VERBATIM)
   add_custom_target(${NAME}_fmu ALL DEPENDS ${fmu})
@@ -231,7 +233,7 @@ function(t4ws_add_fmu3 NAME)
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/gen_fmi3.py ${xml}
             --out-dir ${gen3_dir}
     DEPENDS ${xml} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/gen_fmi3.py
-            ${CMAKE_CURRENT_SOURCE_DIR}/scripts/gen_vars.py
+            ${CMAKE_CURRENT_SOURCE_DIR}/scripts/gen_vars.py ${MODEL_DESCRIPTION_PY}
     COMMENT "Generating the FMI 3.0 modelDescription of ${NAME} from ${ARG_XML}"
     VERBATIM)
 
@@ -280,7 +282,7 @@ function(t4ws_add_fmu3 NAME)
             --xml ${xml3} --binary $<TARGET_FILE:${lib}> --out ${fmu}
             ${FMI3_LAYER} ${model_sources} ${headers}
     DEPENDS ${lib} ${xml3} ${FMI3_LAYER} ${model_sources} ${headers}
-            ${CMAKE_CURRENT_SOURCE_DIR}/scripts/package_fmu3.py
+            ${CMAKE_CURRENT_SOURCE_DIR}/scripts/package_fmu3.py ${MODEL_DESCRIPTION_PY}
     COMMENT "Packaging fmi3/${NAME}.fmu"
     VERBATIM)
   add_custom_target(${NAME}_fmi3_fmu ALL DEPENDS ${fmu})
