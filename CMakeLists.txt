@@ -232,8 +232,7 @@ function(t4ws_add_fmu3 NAME)
     COMMAND ${CMAKE_COMMAND} -E make_directory ${gen3_dir}
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/gen_fmi3.py ${xml}
             --out-dir ${gen3_dir}
-    DEPENDS ${xml} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/gen_fmi3.py
-            ${CMAKE_CURRENT_SOURCE_DIR}/scripts/gen_vars.py ${MODEL_DESCRIPTION_PY}
+    DEPENDS ${xml} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/gen_fmi3.py ${MODEL_DESCRIPTION_PY}
     COMMENT "Generating the FMI 3.0 modelDescription of ${NAME} from ${ARG_XML}"
     VERBATIM)
 

@@ -8,13 +8,15 @@
   own opening): ``fnv1a`` (its checksum), ``state_value_offset`` (where the values start),
   ``with_doubles`` (a state with some doubles replaced and the checksum recomputed: what anyone
   can make of a state without any forging skill);
-- ``source_fmu``: an FMU with its binaries removed and rebuilt from its sources/ by fmpy.
+- ``source_fmu``: an FMU with its binaries removed and rebuilt from its sources/ by fmpy;
+- ``copy_repository``: a throwaway copy of the repository's git files, to change and build.
 """
 from __future__ import annotations
 
 import os
 import shutil
 import struct
+import subprocess
 from pathlib import Path
 from typing import Mapping
 
@@ -36,6 +38,20 @@ FMI2_CS_API = (
 
 #: A rising polynomial pressure-sinkage law p(Z) = 2e6 Z + 1e7 Z^2 [Pa].
 POLYNOMIAL = {"soil.sinkageModel": 2, "soil.poly1": 2e6, "soil.poly2": 1e7}
+
+
+def copy_repository(dst: Path) -> None:
+    """Copy the repository's git files (tracked and untracked but not ignored, as they are in
+    the working tree) into ``dst``: a tree to change and build without touching this one."""
+    if shutil.which("git") is None or not (paths.REPO_ROOT / ".git").exists():
+        raise RuntimeError("copying the repository needs git and a checkout")
+    files = subprocess.run(["git", "ls-files", "-z", "--cached", "--others", "--exclude-standard"],
+                           cwd=paths.REPO_ROOT, capture_output=True, check=True).stdout.split(b"\0")
+    for f in filter(None, files):
+        src = paths.REPO_ROOT / os.fsdecode(f)
+        if src.is_file():    # a file deleted in the working tree is not copied
+            (dst / src.relative_to(paths.REPO_ROOT)).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(src, dst / src.relative_to(paths.REPO_ROOT))
 
 
 def built_fmu(name: str) -> Path:

@@ -23,6 +23,7 @@ from pathlib import Path
 import pytest
 
 from conftest import REPO_ROOT
+from fmu_helpers import copy_repository
 
 NAME = "FourthFmu"    # unique as a -k expression: no test name contains it
 
@@ -38,18 +39,6 @@ def run(args, cwd, env=None, timeout=600):
     assert done.returncode == 0, (f"{' '.join(map(str, args))} failed ({done.returncode}):\n"
                                   f"{done.stdout[-4000:]}\n{done.stderr[-4000:]}")
     return done.stdout
-
-
-def copy_repository(dst: Path) -> None:
-    if shutil.which("git") is None or not (REPO_ROOT / ".git").exists():
-        pytest.fail("test_add_fmu copies the repository's git files: git and a checkout needed")
-    files = subprocess.run(["git", "ls-files", "-z", "--cached", "--others", "--exclude-standard"],
-                           cwd=REPO_ROOT, capture_output=True, check=True).stdout.split(b"\0")
-    for f in filter(None, files):
-        src = REPO_ROOT / os.fsdecode(f)
-        if src.is_file():    # a file deleted in the working tree is not copied
-            (dst / src.relative_to(REPO_ROOT)).parent.mkdir(parents=True, exist_ok=True)
-            shutil.copy2(src, dst / src.relative_to(REPO_ROOT))
 
 
 @pytest.fixture(scope="module")

@@ -47,8 +47,6 @@ from fmpy.fmi2 import fmi2Boolean, fmi2ValueReference
 from fmu_slave import OK, WARNING, Slave, status_of
 
 WHEELS = ind.WHEELS
-TIRE_Q = ("steerAngle", "sideSlipAngle", "slip", "normalLoad", "thrust", "rollingResistance",
-          "tractiveForce", "lateralForce", "sinkage", "entryAngle", "exitAngle", "torque")
 REL_EXACT = 1e-12
 REL_WHEEL = 1e-6
 REL_WR_SINKAGE = 2e-8

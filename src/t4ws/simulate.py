@@ -27,13 +27,14 @@ import numpy as np
 
 from . import paths
 from .choices import variable_choices
+from .model_description import load_model_description
 
-WHEELS = ("fl", "fr", "rl", "rr")
-
-#: Per-tire quantities copied into the steady-state summary (SI, FMU names).
-TIRE_QUANTITIES = ("steerAngle", "sideSlipAngle", "slip", "normalLoad", "thrust",
-                   "rollingResistance", "tractiveForce", "lateralForce", "sinkage",
-                   "entryAngle", "exitAngle", "torque")
+#: The per-tire outputs tire.<wheel>.<quantity> of Tractor4WS, as its modelDescription.xml
+#: (the repository's top level) declares them: the wheels and the quantities, which the
+#: steady-state summary copies (SI, FMU names).
+_TIRES = load_model_description(paths.REPO_ROOT / "modelDescription.xml")["output_families"]["tire"]
+WHEELS = tuple(_TIRES.members)
+TIRE_QUANTITIES = tuple(_TIRES.quantities)
 
 #: Status flags of the FMU (Boolean outputs).
 STATUS_FLAGS = ("status.wheelLiftOff", "status.slipSaturated", "status.equalTorqueFallback")

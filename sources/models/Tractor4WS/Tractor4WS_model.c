@@ -36,37 +36,36 @@ static void inputs_from(const double *v, TractorInputs *in)
     in->hitch_force_y = v[VR_hitch_forceY];
 }
 
-/* Value references of the twelve tire.<w>.* outputs, in TireOutputs order, per wheel. */
-static void tire_to(double *v, unsigned first, const TireOutputs *t)
+/* The tire.<w>.* outputs of one wheel, each at its own value reference by name (the
+ * generated FMU_TIRE_OUTPUTS table of Tractor4WS_vars.h): a quantity added to the XML takes
+ * new value references at its end and every other output keeps its own. */
+static void tire_to(double *v, const FmuTireOutputs *vr, const TireOutputs *t)
 {
-    v[first + 0] = t->steer_angle;
-    v[first + 1] = t->side_slip_angle;
-    v[first + 2] = t->slip;
-    v[first + 3] = t->normal_load;
-    v[first + 4] = t->thrust;
-    v[first + 5] = t->rolling_resistance;
-    v[first + 6] = t->tractive_force;
-    v[first + 7] = t->lateral_force;
-    v[first + 8] = t->sinkage;
-    v[first + 9] = t->entry_angle;
-    v[first + 10] = t->exit_angle;
-    v[first + 11] = t->torque;
+    v[vr->steerAngle] = t->steer_angle;
+    v[vr->sideSlipAngle] = t->side_slip_angle;
+    v[vr->slip] = t->slip;
+    v[vr->normalLoad] = t->normal_load;
+    v[vr->thrust] = t->thrust;
+    v[vr->rollingResistance] = t->rolling_resistance;
+    v[vr->tractiveForce] = t->tractive_force;
+    v[vr->lateralForce] = t->lateral_force;
+    v[vr->sinkage] = t->sinkage;
+    v[vr->entryAngle] = t->entry_angle;
+    v[vr->exitAngle] = t->exit_angle;
+    v[vr->torque] = t->torque;
 }
 
-/* The XML lists each wheel's outputs contiguously in the order of tire_to(); checked here at
- * compile time so that a reordered XML fails the build instead of mislabelling outputs. */
-typedef char tire_block_fl[(VR_tire_fl_torque - VR_tire_fl_steerAngle == 11
-                            && VR_tire_fl_slip == VR_tire_fl_steerAngle + 2
-                            && VR_tire_fl_sinkage == VR_tire_fl_steerAngle + 8) ? 1 : -1];
-typedef char tire_block_fr[(VR_tire_fr_torque - VR_tire_fr_steerAngle == 11
-                            && VR_tire_fr_normalLoad == VR_tire_fr_steerAngle + 3) ? 1 : -1];
-typedef char tire_block_rl[(VR_tire_rl_torque - VR_tire_rl_steerAngle == 11
-                            && VR_tire_rl_lateralForce == VR_tire_rl_steerAngle + 7) ? 1 : -1];
-typedef char tire_block_rr[(VR_tire_rr_torque - VR_tire_rr_steerAngle == 11
-                            && VR_tire_rr_exitAngle == VR_tire_rr_steerAngle + 10) ? 1 : -1];
+/* The XML's wheels tire.fl, fr, rl, rr are the physics' TIRE_FL ... TIRE_RR (tractor.h),
+ * checked at compile time so that a reordered XML fails the build instead of mislabelling. */
+typedef char tire_wheels_match[((int)FMU_TIRE_MEMBERS == (int)TIRE_COUNT
+                                && (int)FMU_TIRE_FL == (int)TIRE_FL
+                                && (int)FMU_TIRE_FR == (int)TIRE_FR
+                                && (int)FMU_TIRE_RL == (int)TIRE_RL
+                                && (int)FMU_TIRE_RR == (int)TIRE_RR) ? 1 : -1];
 
 static void outputs_to(double *v, const TractorOutputs *o)
 {
+    int k;
     v[VR_speed] = o->speed;
     v[VR_sideSlipAngle] = o->side_slip_angle;
     v[VR_yawRate] = o->yaw_rate;
@@ -82,10 +81,8 @@ static void outputs_to(double *v, const TractorOutputs *o)
     v[VR_pto_y] = o->pto_y;
     v[VR_hitch_velocityX] = o->hitch_velocity_x;
     v[VR_hitch_velocityY] = o->hitch_velocity_y;
-    tire_to(v, VR_tire_fl_steerAngle, &o->tire[TIRE_FL]);
-    tire_to(v, VR_tire_fr_steerAngle, &o->tire[TIRE_FR]);
-    tire_to(v, VR_tire_rl_steerAngle, &o->tire[TIRE_RL]);
-    tire_to(v, VR_tire_rr_steerAngle, &o->tire[TIRE_RR]);
+    for (k = 0; k < TIRE_COUNT; k++)
+        tire_to(v, &FMU_TIRE_OUTPUTS[k], &o->tire[k]);
     v[VR_derivative_speed] = o->speed_dot;
     v[VR_derivative_sideSlipAngle] = o->side_slip_angle_dot;
     v[VR_derivative_yawRate] = o->yaw_rate_dot;
