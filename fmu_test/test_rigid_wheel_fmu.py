@@ -11,7 +11,6 @@ from __future__ import annotations
 import csv
 import math
 import zipfile
-import xml.etree.ElementTree as ET
 
 import numpy as np
 import pytest
@@ -19,6 +18,7 @@ from fmpy import read_model_description, simulate_fmu
 
 from fmu_slave import ERROR, OK, WARNING, Slave
 from t4ws.choices import type_items
+from t4ws.model_description import read_root
 
 OUTPUTS = ["sinkage", "entryAngle", "exitAngle", "transitionAngle", "thrust",
            "rollingResistance", "tractiveForce", "lateralForce", "torque"]
@@ -42,9 +42,7 @@ def test_interface_is_the_one_of_interface_md(rigid_wheel_fmu):
                if v.name.startswith("soil."))
     # a named choice as an Integer (libcosim ignores FMI Enumerations), items in the XML
     assert by_name["soil.sinkageModel"].type == "Integer"
-    with zipfile.ZipFile(rigid_wheel_fmu) as z:
-        xml = z.read("modelDescription.xml").decode()
-    assert type_items(ET.fromstring(xml))["SinkageModel"] == {"bekker": 1, "polynomial": 2}
+    assert type_items(read_root(rigid_wheel_fmu))["SinkageModel"] == {"bekker": 1, "polynomial": 2}
     angle = by_name["sideSlipAngle"].declaredType
     assert (angle.unit, angle.displayUnit) == ("rad", "deg")
 
