@@ -1,9 +1,10 @@
 """The FMUs' FMI 2.0 modelDescription.xml, read and checked in one place (standard library
 only).
 
-Every reader of the project's XML goes through this module: the build's generators
+The project's own code reads its XMLs through this module: the build's generators
 (scripts/gen_vars.py, gen_fmi3.py, gen_readme_tables.py, package_fmu.py, package_fmu3.py),
-the package (t4ws.choices, t4ws.simulate) and the tests.
+the package (t4ws.choices, t4ws.simulate) and the tests (which also load the built FMUs with
+fmpy's read_model_description, as a master does).
 
     md = load_model_description("modelDescription.xml")   # or a built .fmu
     md["variables"]            # Variable objects sorted by value reference
