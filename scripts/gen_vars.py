@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Generate <modelIdentifier>_vars.h from an FMI 2.0 modelDescription.xml (stdlib only).
+"""Generate <modelIdentifier>_vars.h from an FMI 2.0 modelDescription.xml (standard library
+and t4ws.model_description only).
 
 The header gives the C side its variable table (see sources/fmu/fmu_model.h):
 
