@@ -11,13 +11,14 @@ module.
 - a generic master's run, the same on every FMU and either version: ``open_slave``,
   ``real_inputs``, ``real_vrs``, ``input_value``, ``start``, ``run``, ``non_finite_outputs``,
   ``produce_state_file``;
-- the serialized FMU state (layout in sources/fmi2/fmu_core.c, one per FMI version with its
+- the serialized FMU state (layout in sources/fmu/fmu_core.c, one per FMI version with its
   own opening): ``fnv1a`` (its checksum), ``state_value_offset`` (where the values start),
   ``with_doubles`` (a state with some doubles replaced and the checksum recomputed: what anyone
   can make of a state without any forging skill), ``state_bytes``, ``forge``,
   ``refused_state``;
 - ``refused``: an fmpy call refused with fmiError and a logged reason;
-- ``source_fmu``: an FMU with its binaries removed and rebuilt from its sources/ by fmpy.
+- ``source_fmu``: an FMU with its binaries removed and rebuilt from its sources/ by fmpy;
+- ``copy_repository``: a throwaway copy of the repository's git files, to change and build.
 """
 from __future__ import annotations
 
@@ -25,6 +26,7 @@ import math
 import os
 import shutil
 import struct
+import subprocess
 from pathlib import Path
 from typing import Mapping
 
@@ -238,6 +240,20 @@ def produce_state_file(fmu: str, out_dir: str, version: int = 2) -> None:
     Path(out_dir, "expected.bin").write_bytes(run(s, seed=3, steps=6, t0=0.2))
     s.free_state(state)
     s.free()
+
+
+def copy_repository(dst: Path) -> None:
+    """Copy the repository's git files (tracked and untracked but not ignored, as they are in
+    the working tree) into ``dst``: a tree to change and build without touching this one."""
+    if shutil.which("git") is None or not (paths.REPO_ROOT / ".git").exists():
+        raise RuntimeError("copying the repository needs git and a checkout")
+    files = subprocess.run(["git", "ls-files", "-z", "--cached", "--others", "--exclude-standard"],
+                           cwd=paths.REPO_ROOT, capture_output=True, check=True).stdout.split(b"\0")
+    for f in filter(None, files):
+        src = paths.REPO_ROOT / os.fsdecode(f)
+        if src.is_file():    # a file deleted in the working tree is not copied
+            (dst / src.relative_to(paths.REPO_ROOT)).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(src, dst / src.relative_to(paths.REPO_ROOT))
 
 
 # ---- the serialized FMU state -----------------------------------------------------------------

@@ -34,7 +34,6 @@ import subprocess
 import sys
 import threading
 import time
-import xml.etree.ElementTree as ET
 import zipfile
 from ctypes import POINTER, byref, c_double, c_int, c_size_t, c_uint, c_void_p
 from pathlib import Path
@@ -53,6 +52,7 @@ from fmu_helpers import (ALL_FMUS, FMI2_CS_API, POLYNOMIAL, REGISTRY_DIR, REPO_R
 from fmu_slave import DISCARD, ERROR, OK, SLAVES, WARNING, status_of
 from t4ws import registry
 from t4ws.choices import variable_choices
+from t4ws.model_description import load_model_description, read_root
 
 FMU_TEST = Path(__file__).resolve().parent
 
@@ -75,7 +75,7 @@ def slave(fmu, fmu_dir, fmi_version):
 # ---- the FMU: description, capability flags, exports, sources ----------------------------------
 
 #: The FMI layer each version's binary is made of, and the other one, which it must not ship.
-LAYER = {2: ("fmu_framework.c", "fmi3_framework.c"), 3: ("fmi3_framework.c", "fmu_framework.c")}
+LAYER = {2: ("fmi2_layer.c", "fmi3_layer.c"), 3: ("fmi3_layer.c", "fmi2_layer.c")}
 
 
 def test_fmpy_validation_is_clean_and_the_fmu_ships_one_fmi_layer(fmu, fmi_version):
@@ -110,7 +110,7 @@ def test_capability_flags_are_set_and_true(fmu, fmi_version):
     assert not cs.canBeInstantiatedOnlyOncePerProcess
     assert not cs.providesDirectionalDerivative and not cs.canInterpolateInputs
     # the categories the shared layer logs in (fmi2SetDebugLogging knows exactly these)
-    assert [c.get("name") for c in ET.fromstring(xml).iter("Category")] == \
+    assert load_model_description(any_fmu)["log_categories"] == \
         ["logEvents", "logStatusWarning", "logStatusError", "logAll"]
 
 
@@ -194,7 +194,6 @@ def test_fmi3_variables_are_the_fmi2_ones(any_fmu, fmi_version):
 
 @pytest.mark.fmi(3)
 def test_shipped_fmi3_description_is_generated_from_the_fmi2_xml(any_fmu, fmi_version):
-    script_module("gen_vars")
     text, _, _ = script_module("gen_fmi3").convert(str(FMI2_XML[any_fmu.stem]))
     with zipfile.ZipFile(built_fmu(any_fmu.stem, fmi_version)) as z:
         assert z.read("modelDescription.xml").decode("utf-8") == text
@@ -204,8 +203,7 @@ def test_shipped_fmi3_description_is_generated_from_the_fmi2_xml(any_fmu, fmi_ve
 def test_a_variable_added_to_the_fmi2_xml_reaches_the_fmi3_description(fmi_version, tmp_path):
     """What another engineer adds to an FMI 2.0 XML needs no FMI 3 edit."""
     src = FMI2_XML["RigidWheelSoil"].read_text(encoding="utf-8")
-    root = ET.fromstring(src)
-    new_vr = max(int(sv.get("valueReference")) for sv in root.iter("ScalarVariable")) + 1
+    new_vr = max(v.vr for v in load_model_description(FMI2_XML["RigidWheelSoil"])["variables"]) + 1
     added = (f'<ScalarVariable name="soil.newParameter" valueReference="{new_vr}" '
              'causality="parameter" variability="tunable" description="added later">'
              '<Real unit="m" start="0.25" min="0" max="1"/></ScalarVariable>\n'
@@ -217,7 +215,7 @@ def test_a_variable_added_to_the_fmi2_xml_reaches_the_fmi3_description(fmi_versi
                    encoding="utf-8")
     assert subprocess.run([sys.executable, str(REPO_ROOT / "scripts/gen_fmi3.py"), str(xml),
                            "--out-dir", str(tmp_path)]).returncode == 0
-    md3 = ET.parse(tmp_path / "RigidWheelSoil_fmi3.xml").getroot()
+    md3 = read_root(tmp_path / "RigidWheelSoil_fmi3.xml", fmi_version="3.0")
     by_name = {e.get("name"): e for e in md3.find("ModelVariables")}
     assert by_name["soil.newParameter"].tag == "Float64"
     assert by_name["soil.newParameter"].get("valueReference") == str(new_vr)
