@@ -47,18 +47,21 @@ static void bench_wheel(void)
     static double W[NCASE], slip[NCASE], alpha[NCASE], th_near[NCASE];
     WheelGeom g = {0.55, 0.28};
     SoilParams s;
+    WheelOptions o;
+    WheelSoil w = {&g, &s, &o};
     WheelForces f;
     double best, t0, dt, acc;
     int k, rep, passes = 50;
 
     soil_default(&s);
+    wheel_options_default(&o);
     for (k = 0; k < NCASE; ++k) {
         WheelContact near;
         W[k] = uniform(&rng, 500.0, 15000.0);
         slip[k] = uniform(&rng, -0.5, 0.9);
         alpha[k] = uniform(&rng, -20.0, 20.0) * DEG;
-        wheel_contact(&g, &s, W[k], NULL, &cont[k]);
-        wheel_contact(&g, &s, W[k] * 1.01, NULL, &near);
+        wheel_contact(&w, W[k], NULL, &cont[k]);
+        wheel_contact(&w, W[k] * 1.01, NULL, &near);
         th_near[k] = near.theta1;
     }
 
@@ -78,14 +81,14 @@ static void bench_wheel(void)
 
     printf("one wheel (r 0.55 m, b 0.28 m, reference soil; W 0.5-15 kN, i -0.5..0.9, "
            "alpha +-20 deg):\n");
-    TIME({ WheelContact c; wheel_contact(&g, &s, W[k], NULL, &c); acc += c.Z; })
+    TIME({ WheelContact c; wheel_contact(&w, W[k], NULL, &c); acc += c.Z; })
     report("wheel_contact", "wheel_contact (sinkage solve, cold)", best, 0.0);
     TIME({ WheelContact c; WheelNumerics warm; warm.nodes = 0; warm.theta1_guess = th_near[k];
-           wheel_contact(&g, &s, W[k], &warm, &c); acc += c.Z; })
+           wheel_contact(&w, W[k], &warm, &c); acc += c.Z; })
     report("wheel_contact_warm", "wheel_contact (warm, load 1 % off)", best, 0.0);
-    TIME({ wheel_forces(&g, &s, &cont[k], slip[k], alpha[k], NULL, &f); acc += f.F; })
+    TIME({ wheel_forces(&w, &cont[k], slip[k], alpha[k], NULL, &f); acc += f.F; })
     report("wheel_forces", "wheel_forces (H, R, F, S, T)", best, 0.0);
-    TIME({ WheelTangential t; wheel_tangential(&g, &s, &cont[k], slip[k], NULL, &t); acc += t.H; })
+    TIME({ WheelTangential t; wheel_tangential(&w, &cont[k], slip[k], NULL, &t); acc += t.H; })
     report("wheel_thrust", "wheel_tangential (H, R, T: the fast path)", best, 0.0);
 #undef TIME
 }
@@ -139,6 +142,7 @@ static void bench_solve(void)
             calls = 0;
             for (a = 0; a < 2; ++a) {
                 WheelGeom g;
+                WheelSoil w = {&g, &p.soil, &p.wheel};
                 g.r = a == 0 ? p.front_radius : p.rear_radius;
                 g.b = a == 0 ? p.front_width : p.rear_width;
                 DiffWarmStart warm;   /* mode 2: carried from solve to solve */
@@ -150,15 +154,20 @@ static void bench_solve(void)
                     WheelContact cl, cr;
                     AxleSlips sl;
                     double guess = mode == 0 ? NAN : (mode == 1 ? ax[a][k - 1].slip_l : c->slip_l);
-                    wheel_contact(&g, &p.soil, c->W[0], NULL, &cl);
-                    wheel_contact(&g, &p.soil, c->W[1], NULL, &cr);
+                    AxleProblem pr;
+                    wheel_contact(&w, c->W[0], NULL, &cl);
+                    wheel_contact(&w, c->W[1], NULL, &cr);
+                    pr.wheel = w;
+                    pr.cl = &cl;
+                    pr.cr = &cr;
+                    pr.vf_l = c->vf[0];
+                    pr.vf_r = c->vf[1];
+                    pr.vc_axle = c->vc;
+                    pr.rule = DIFF_EQUAL_THRUST;
                     if (mode == 2)
-                        driveline_axle_slips(&g, &p.soil, &cl, &cr, c->vf[0], c->vf[1],
-                                             c->vc, DIFF_EQUAL_THRUST, NULL, &warm, &sl);
+                        driveline_axle_slips(&pr, NULL, &warm, &sl);
                     else
-                        driveline_axle_slips(&g, &p.soil, &cl, &cr, c->vf[0], c->vf[1],
-                                             c->vc, DIFF_EQUAL_THRUST, NULL,
-                                             &(DiffWarmStart){guess, 0.0, 0}, &sl);
+                        driveline_axle_slips(&pr, NULL, &(DiffWarmStart){guess, 0.0, 0}, &sl);
                     acc += sl.i_l;
                     calls += sl.evals;
                 }
@@ -174,12 +183,13 @@ static void bench_solve(void)
                 double t0 = now_s(), dt, acc = 0.0;
                 for (a = 0; a < 2; ++a) {
                     WheelGeom g;
+                    WheelSoil w = {&g, &p.soil, &p.wheel};
                     g.r = a == 0 ? p.front_radius : p.rear_radius;
                     g.b = a == 0 ? p.front_width : p.rear_width;
                     for (k = 1; k < NSTEP; ++k) {
                         WheelContact cl, cr;
-                        wheel_contact(&g, &p.soil, ax[a][k].W[0], NULL, &cl);
-                        wheel_contact(&g, &p.soil, ax[a][k].W[1], NULL, &cr);
+                        wheel_contact(&w, ax[a][k].W[0], NULL, &cl);
+                        wheel_contact(&w, ax[a][k].W[1], NULL, &cr);
                         acc += cl.Z + cr.Z;
                     }
                 }

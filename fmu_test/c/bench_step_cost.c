@@ -29,14 +29,14 @@ int main(int argc, char **argv)
     if (strcmp(variant, "default") != 0) {
 #ifndef BENCH_OLD_API
         if (strcmp(variant, "paperLaw") == 0) {
-            p.soil.slip_law = SLIP_LAW_PAPER;
+            p.wheel.slip_law = SLIP_LAW_PAPER;
         } else if (strcmp(variant, "wongReece") == 0) {
-            p.soil.stress_model = STRESS_WONG_REECE;
+            p.wheel.stress_model = STRESS_WONG_REECE;
         } else if (strcmp(variant, "lyasko") == 0) {
-            p.soil.slip_sinkage = SLIP_SINKAGE_LYASKO;
+            p.wheel.slip_sinkage = SLIP_SINKAGE_LYASKO;
         } else if (strcmp(variant, "wongReeceLyasko") == 0) {
-            p.soil.stress_model = STRESS_WONG_REECE;
-            p.soil.slip_sinkage = SLIP_SINKAGE_LYASKO;
+            p.wheel.stress_model = STRESS_WONG_REECE;
+            p.wheel.slip_sinkage = SLIP_SINKAGE_LYASKO;
         } else
 #endif
         {

@@ -50,6 +50,7 @@ int main(int argc, char **argv)
     static double W[NCASE], slip[NCASE], alpha[NCASE];
     WheelGeom g = {0.55, 0.28};
     SoilParams s, sp;
+    WheelOptions o;
     WheelForces f;
     double maxdev = 0.0;
     int nodes = argc > 1 ? atoi(argv[1]) : 0;
@@ -57,11 +58,12 @@ int main(int argc, char **argv)
 
     soil_default(&s);
     soil_polynomial(&sp);
+    wheel_options_default(&o);
     for (k = 0; k < NCASE; ++k) {
         W[k] = uniform(&rng, 500.0, 15000.0);
         slip[k] = uniform(&rng, -0.5, 0.9);
         alpha[k] = uniform(&rng, -20.0, 20.0) * 3.14159265358979323846 / 180.0;
-        wheel_contact(&g, &s, W[k], NULL, &cont[k]);
+        wheel_contact(&(WheelSoil){&g, &s, &o}, W[k], NULL, &cont[k]);
     }
     if (nodes > 0)
         printf("wheel-soil benchmark, %d calls each, %d nodes per segment\n", NCALL, nodes);
@@ -69,32 +71,32 @@ int main(int argc, char **argv)
         printf("wheel-soil benchmark, %d calls each, default nodes per segment\n", NCALL);
 
     TIME_LOOP("wheel_forces", NCALL, {
-        wheel_forces(&g, &s, &cont[m], slip[m], alpha[m], &(WheelNumerics){nodes, NAN}, &f);
+        wheel_forces(&(WheelSoil){&g, &s, &o}, &cont[m], slip[m], alpha[m], &(WheelNumerics){nodes, NAN}, &f);
         acc_ += f.F;
     });
     TIME_LOOP("wheel_forces (alpha = 0)", NCALL, {
-        wheel_forces(&g, &s, &cont[m], slip[m], 0.0, &(WheelNumerics){nodes, NAN}, &f);
+        wheel_forces(&(WheelSoil){&g, &s, &o}, &cont[m], slip[m], 0.0, &(WheelNumerics){nodes, NAN}, &f);
         acc_ += f.F;
     });
     TIME_LOOP("wheel_tangential (H, R, T)", NCALL, {
         WheelTangential t;
-        wheel_tangential(&g, &s, &cont[m], slip[m], NULL, &t);
+        wheel_tangential(&(WheelSoil){&g, &s, &o}, &cont[m], slip[m], NULL, &t);
         acc_ += t.H;
     });
     TIME_LOOP("wheel_contact (Bekker)", NCALL, {
         WheelContact c;
-        wheel_contact(&g, &s, W[m], NULL, &c);
+        wheel_contact(&(WheelSoil){&g, &s, &o}, W[m], NULL, &c);
         acc_ += c.Z;
     });
     TIME_LOOP("wheel_contact (polynomial)", NCALL, {
         WheelContact c;
-        wheel_contact(&g, &sp, W[m], NULL, &c);
+        wheel_contact(&(WheelSoil){&g, &sp, &o}, W[m], NULL, &c);
         acc_ += c.Z;
     });
     TIME_LOOP("contact+forces (polynomial)", NCALL, {
         WheelContact c;
-        wheel_contact(&g, &sp, W[m], NULL, &c);
-        wheel_forces(&g, &sp, &c, slip[m], alpha[m], &(WheelNumerics){nodes, NAN}, &f);
+        wheel_contact(&(WheelSoil){&g, &sp, &o}, W[m], NULL, &c);
+        wheel_forces(&(WheelSoil){&g, &sp, &o}, &c, slip[m], alpha[m], &(WheelNumerics){nodes, NAN}, &f);
         acc_ += f.F;
     });
 
@@ -108,11 +110,11 @@ int main(int argc, char **argv)
             const SoilParams *ss = pass ? &sp : &s;
             const WheelContact *cc = &cont[k];
             if (pass) {
-                wheel_contact(&g, &sp, W[k], NULL, &cp);
+                wheel_contact(&(WheelSoil){&g, &sp, &o}, W[k], NULL, &cp);
                 cc = &cp;
             }
-            wheel_forces(&g, ss, cc, slip[k], alpha[k], &(WheelNumerics){nodes, NAN}, &f);
-            wheel_forces(&g, ss, cc, slip[k], alpha[k], &(WheelNumerics){64, NAN}, &f64);
+            wheel_forces(&(WheelSoil){&g, ss, &o}, cc, slip[k], alpha[k], &(WheelNumerics){nodes, NAN}, &f);
+            wheel_forces(&(WheelSoil){&g, ss, &o}, cc, slip[k], alpha[k], &(WheelNumerics){64, NAN}, &f64);
             a[0] = &f.H; a[1] = &f.R; a[2] = &f.F; a[3] = &f.S; a[4] = &f.T;
             b[0] = &f64.H; b[1] = &f64.R; b[2] = &f64.F; b[3] = &f64.S; b[4] = &f64.T;
             for (q = 0; q < 5; ++q) {

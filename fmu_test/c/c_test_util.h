@@ -98,13 +98,23 @@ static inline void soil_polynomial(SoilParams *s)
 }
 
 #ifdef WHEEL_SOIL_H
+/* The default wheel.* options (wheel_options_default), for the tests that keep them. */
+static inline const WheelOptions *wheel_defaults(void)
+{
+    static WheelOptions o;
+    wheel_options_default(&o);
+    return &o;
+}
+
+/* One wheel on its soil, for a wheel_soil.h call: WS(&g, &s, &o) (a compound literal). */
+#define WS(g, s, o) (&(WheelSoil){ (g), (s), (o) })
+
 /* The tangential part of the wheel law at slip i (wheel_soil.h's fast path: H, R, T), for
  * the tests of the wheel and the tractor physics. */
-static inline WheelTangential tangential_at(const WheelGeom *g, const SoilParams *s,
-                                            const WheelContact *c, double i)
+static inline WheelTangential tangential_at(const WheelSoil *w, const WheelContact *c, double i)
 {
     WheelTangential t;
-    wheel_tangential(g, s, c, i, NULL, &t);
+    wheel_tangential(w, c, i, NULL, &t);
     return t;
 }
 #endif

@@ -18,6 +18,10 @@
 
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)
+/* One axle's equal-thrust problem for driveline_axle_slips: the wheel on its soil *w, the
+ * contacts, the wheel-centre velocities and the axle speed. */
+#define AXLE(w, cl, cr, vf_l, vf_r, vc) \
+    (&(AxleProblem){ *(w), (cl), (cr), (vf_l), (vf_r), (vc), DIFF_EQUAL_THRUST })
 
 
 static int close_to(double got, double want, double rel, double abs_tol)
@@ -472,49 +476,52 @@ static void scheme_and_differential(void)
 static void fallback_checks(void)
 {
     SoilParams s;
+    WheelOptions o;
     WheelGeom g = { 0.55, 0.28 };
+    WheelSoil w = { &g, &s, &o };
     WheelContact cl, cr;
     AxleSlips a;
     double vf_l = 2.0, vf_r = 1.95, vc = 1.0, tl, tr;
     int st;
     soil_default(&s);
-    wheel_contact(&g, &s, 5000.0, NULL, &cl);
-    wheel_contact(&g, &s, 2000.0, NULL, &cr);
+    wheel_options_default(&o);
+    wheel_contact(&w, 5000.0, NULL, &cl);
+    wheel_contact(&w, 2000.0, NULL, &cr);
     /* the continuous slip law (default): H keeps falling with i < 0, so even this pushed axle
      * has a true equal-thrust root */
-    st = driveline_axle_slips(&g, &s, &cl, &cr, vf_l, vf_r, vc, DIFF_EQUAL_THRUST, NULL, NULL,
+    st = driveline_axle_slips(AXLE(&w, &cl, &cr, vf_l, vf_r, vc), NULL, NULL,
                               &a);
-    tl = tangential_at(&g, &s, &cl, a.i_l).H;
-    tr = tangential_at(&g, &s, &cr, a.i_r).H;
+    tl = tangential_at(&w, &cl, a.i_l).H;
+    tr = tangential_at(&w, &cr, a.i_r).H;
     printf("     pushed axle, continuous slip law: status 0x%x i_l %.6g i_r %.6g H_l - H_r %.3g N\n",
            (unsigned)st, a.i_l, a.i_r, tl - tr);
     check(!(st & PHYS_FALLBACK) && fabs(tl - tr) < 1e-6 * 2000.0,
           "differential, continuous slip law: pushed wheel has an equal-thrust root [N]", tl - tr, 0.0);
     /* the paper's law: H stops depending on slip once theta0 reaches theta1, no root */
-    s.slip_law = SLIP_LAW_PAPER;
-    st = driveline_axle_slips(&g, &s, &cl, &cr, vf_l, vf_r, vc, DIFF_EQUAL_THRUST, NULL, NULL,
+    o.slip_law = SLIP_LAW_PAPER;
+    st = driveline_axle_slips(AXLE(&w, &cl, &cr, vf_l, vf_r, vc), NULL, NULL,
                               &a);
     printf("     pushed axle: status 0x%x rule %d i_l %.6g i_r %.6g evals %d\n", (unsigned)st, a.rule, a.i_l, a.i_r, a.evals);
     check_true((st & PHYS_FALLBACK) && a.rule == DIFF_EQUAL_TORQUE,
                "differential: pushed wheel, no equal-thrust root -> equal-torque fallback");
-    tl = tangential_at(&g, &s, &cl, a.i_l).T;
-    tr = tangential_at(&g, &s, &cr, a.i_r).T;
+    tl = tangential_at(&w, &cl, a.i_l).T;
+    tr = tangential_at(&w, &cr, a.i_r).T;
     check(fabs(tl - tr) < 1e-4, "differential fallback: T_l = T_r [N m]", tl - tr, 0.0);
     check(close_to(a.vc_l + a.vc_r, 2.0 * vc, 1e-14, 0.0), "differential fallback: V_c,l + V_c,r = 2 V_c", a.vc_l + a.vc_r, 2.0 * vc);
-    st = driveline_axle_slips(&g, &s, &cl, &cr, vf_l, vf_r, vc, DIFF_EQUAL_THRUST, NULL,
+    st = driveline_axle_slips(AXLE(&w, &cl, &cr, vf_l, vf_r, vc), NULL,
                               &(DiffWarmStart){a.i_l, 0.0, 1}, &a);
     check_true((st & PHYS_FALLBACK) != 0, "differential fallback again with the hint (ends checked first)");
     printf("     with hint: evals %d\n", a.evals);
 
-    st = driveline_axle_slips(&g, &s, &cl, &cr, 1.0, 0.9, vc, DIFF_EQUAL_THRUST, NULL, NULL, &a);
-    tl = tangential_at(&g, &s, &cl, a.i_l).H;
-    tr = tangential_at(&g, &s, &cr, a.i_r).H;
+    st = driveline_axle_slips(AXLE(&w, &cl, &cr, 1.0, 0.9, vc), NULL, NULL, &a);
+    tl = tangential_at(&w, &cl, a.i_l).H;
+    tr = tangential_at(&w, &cr, a.i_r).H;
     check(st == PHYS_OK && fabs(tl - tr) < 1e-4, "differential: ordinary case solves H_l = H_r [N]", tl - tr, 0.0);
     printf("     ordinary axle, cold start: evals %d\n", a.evals);
-    st = driveline_axle_slips(&g, &s, &cl, &cr, 1.0, 0.9, vc, DIFF_EQUAL_THRUST, NULL,
+    st = driveline_axle_slips(AXLE(&w, &cl, &cr, 1.0, 0.9, vc), NULL,
                               &(DiffWarmStart){a.i_l + 1e-4, 0.0, 0}, &a);
     printf("     ordinary axle, warm start 1e-4 off: evals %d\n", a.evals);
-    st = driveline_axle_slips(&g, &s, &cl, &cr, 1.0, 0.9, 0.0, DIFF_EQUAL_THRUST, NULL, NULL, &a);
+    st = driveline_axle_slips(AXLE(&w, &cl, &cr, 1.0, 0.9, 0.0), NULL, NULL, &a);
     check_true((st & PHYS_NOT_DRIVEN) && a.i_l == WS_SLIP_MIN, "differential: axle not turning -> locked wheels");
 }
 
@@ -526,23 +533,26 @@ static void fallback_checks(void)
 static void jump_roots(void)
 {
     SoilParams s;
+    WheelOptions o;
     WheelGeom g = { 0.40, 0.20 };
+    WheelSoil w = { &g, &s, &o };
     WheelContact cl, cr;
     AxleSlips a;
     int k, taken_at_jump = 0, fallbacks = 0;
     double worst = 0.0;
     soil_default(&s);
     s.K = 0.003;
-    s.slip_law = SLIP_LAW_PAPER;   /* the law with the jump; the default one is continuous */
-    wheel_contact(&g, &s, 5300.0, NULL, &cl);
-    wheel_contact(&g, &s, 4300.0, NULL, &cr);
+    wheel_options_default(&o);
+    o.slip_law = SLIP_LAW_PAPER;   /* the law with the jump; the default one is continuous */
+    wheel_contact(&w, 5300.0, NULL, &cl);
+    wheel_contact(&w, 4300.0, NULL, &cr);
     for (k = 0; k <= 400; ++k) {
         double vc = 0.99 + 0.06 * k / 400.0, hl, hr;
-        int st = driveline_axle_slips(&g, &s, &cl, &cr, 1.0, 1.04, vc, DIFF_EQUAL_THRUST, NULL,
+        int st = driveline_axle_slips(AXLE(&w, &cl, &cr, 1.0, 1.04, vc), NULL,
                                       NULL, &a);
         if (st & PHYS_FALLBACK) { ++fallbacks; continue; }
-        hl = tangential_at(&g, &s, &cl, a.i_l).H;
-        hr = tangential_at(&g, &s, &cr, a.i_r).H;
+        hl = tangential_at(&w, &cl, a.i_l).H;
+        hr = tangential_at(&w, &cr, a.i_r).H;
         if (fabs(hl - hr) > 1e-6 * 0.5 * (cl.W + cr.W)) ++taken_at_jump;
         if (fabs(hl - hr) > worst) worst = fabs(hl - hr);
     }
@@ -754,7 +764,7 @@ static void cache_follows_wheel_options(void)
     tractor_configure(&st, &p);
     tractor_init(&st, &in, &o1);
     tractor_advance(&st, &in, 1.0, p.step_size, &o1);
-    p.soil.slip_law = SLIP_LAW_PAPER;
+    p.wheel.slip_law = SLIP_LAW_PAPER;
     tractor_configure(&st, &p);
     tractor_outputs(&st, &in, &o2);
     {
@@ -766,7 +776,7 @@ static void cache_follows_wheel_options(void)
           "slipLaw changed at the same state: force x from the new law",
           o2.force_x, o3.force_x);
     check_true(o2.force_x != o1.force_x, "slipLaw changed: the force x differs from the old law's");
-    p.soil.slip_law = 3;   /* not a law: refused, not computed with the last good set */
+    p.wheel.slip_law = 3;   /* not a law: refused, not computed with the last good set */
     check_true(tractor_configure(&st, &p) != NULL
                && (tractor_outputs(&st, &in, &o2) & PHYS_BAD_PARAMS) != 0,
                "slipLaw = 3 set between two calls is refused (PHYS_BAD_PARAMS)");

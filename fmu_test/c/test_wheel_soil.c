@@ -21,11 +21,11 @@
 #define DEG (PI / 180.0)
 
 /* The contact for load W, then the forces at (i, alpha): the two operations in a row. */
-static int contact_and_forces(const WheelGeom *g, const SoilParams *s, double W, double i,
-                              double alpha, WheelContact *c, WheelForces *f)
+static int contact_and_forces(const WheelSoil *w, double W, double i, double alpha,
+                              WheelContact *c, WheelForces *f)
 {
-    wheel_contact(g, s, W, NULL, c);
-    return wheel_forces(g, s, c, i, alpha, NULL, f);
+    wheel_contact(w, W, NULL, c);
+    return wheel_forces(w, c, i, alpha, NULL, f);
 }
 
 static int all_finite(const WheelContact *c, const WheelForces *f)
@@ -67,6 +67,7 @@ static void test_reference(const char *path)
         char *p = line, *end;
         WheelGeom g;
         SoilParams s;
+        WheelOptions o;
         WheelContact c;
         WheelForces f;
         int n = 0, row_ok = 1;
@@ -80,8 +81,9 @@ static void test_reference(const char *path)
         if (n < NCOL) continue;
         g.r = v[0]; g.b = v[1];
         soil_default(&s);
-        s.slip_law = SLIP_LAW_PAPER;   /* the reference used the paper's eqs. (7)-(10) */
-        contact_and_forces(&g, &s, v[2], v[3], v[4] * DEG, &c, &f);
+        wheel_options_default(&o);
+        o.slip_law = SLIP_LAW_PAPER;   /* the reference used the paper's eqs. (7)-(10) */
+        contact_and_forces(WS(&g, &s, &o), v[2], v[3], v[4] * DEG, &c, &f);
         got[0] = c.Z; got[1] = c.theta1; got[2] = c.theta2; got[3] = f.H; got[4] = f.R;
         got[5] = f.F; got[6] = f.S; got[7] = f.T;
         for (k = 0; k < 8; ++k) {
@@ -133,14 +135,15 @@ static double ind_tau(const SoilParams *s, double sig, double j)
     return j < 0.0 ? -m : m;
 }
 
-static void ind_integrand(const WheelGeom *g, const SoilParams *s, const WheelContact *c,
-                          double i, double alpha, double a, double th0, double th, double *v)
+static void ind_integrand(const WheelSoil *w, const WheelContact *c, double i, double alpha,
+                          double a, double th0, double th, double *v)
 {
-    double r = g->r, t1 = c->theta1, t2 = c->theta2;
+    const SoilParams *s = w->soil;
+    double r = w->geom->r, t1 = c->theta1, t2 = c->theta2;
     double sig = a * (th - t1) * (th - t2);
     double j, tau, jl, taul;
     int front;
-    if (i >= 0.0 || s->slip_law == SLIP_LAW_CONTINUOUS) {   /* eq. (6) */
+    if (i >= 0.0 || w->options->slip_law == SLIP_LAW_CONTINUOUS) {   /* eq. (6) */
         j = r * ((t1 - th) - (1.0 - i) * (sin(t1) - sin(th)));
         front = 1;
     } else if (th >= th0) {
@@ -161,16 +164,17 @@ static void ind_integrand(const WheelGeom *g, const SoilParams *s, const WheelCo
     v[4] = r * tau;                                               /* T / (r b) */
 }
 
-static Independent independent(const WheelGeom *g, const SoilParams *s, const WheelContact *c,
-                               double i, double alpha, double a, double th0)
+static Independent independent(const WheelSoil *w, const WheelContact *c, double i,
+                               double alpha, double a, double th0)
 {
+    const WheelGeom *g = w->geom;
     double cuts[4];
     int ncut = 0, p, k, q;
     double sum[5] = {0, 0, 0, 0, 0};
     Independent out;
     cuts[ncut++] = c->theta2;
     cuts[ncut++] = 0.0;
-    if (i < 0.0 && s->slip_law == SLIP_LAW_PAPER && th0 > 0.0 && th0 < c->theta1)
+    if (i < 0.0 && w->options->slip_law == SLIP_LAW_PAPER && th0 > 0.0 && th0 < c->theta1)
         cuts[ncut++] = th0;
     cuts[ncut++] = c->theta1;
     for (p = 0; p + 1 < ncut; ++p) {
@@ -182,7 +186,7 @@ static Independent independent(const WheelGeom *g, const SoilParams *s, const Wh
             /* keep each piece on its own side of a kink */
             if (k == 0) th = lo + 1e-15 * (hi - lo);
             if (k == N) th = hi - 1e-15 * (hi - lo);
-            ind_integrand(g, s, c, i, alpha, a, th0, th, v);
+            ind_integrand(w, c, i, alpha, a, th0, th, v);
             for (q = 0; q < 5; ++q) sum[q] += wgt * h / 3.0 * v[q];
         }
     }
@@ -207,14 +211,14 @@ static double ind_theta0(const SoilParams *s, double i, double th1)
 
 /* The independent evaluation with its own `a`: every integral is affine in a, so W(a) from
  * two Simpson evaluations (a = 0 and a = 1) gives a = (W - W(0)) / (W(1) - W(0)). */
-static Independent independent_own_a(const WheelGeom *g, const SoilParams *s,
-                                     const WheelContact *c, double i, double alpha, double *a)
+static Independent independent_own_a(const WheelSoil *w, const WheelContact *c, double i,
+                                     double alpha, double *a)
 {
-    double th0 = ind_theta0(s, i, c->theta1);
-    Independent x0 = independent(g, s, c, i, alpha, 0.0, th0);
-    Independent x1 = independent(g, s, c, i, alpha, 1.0, th0);
+    double th0 = ind_theta0(w->soil, i, c->theta1);
+    Independent x0 = independent(w, c, i, alpha, 0.0, th0);
+    Independent x1 = independent(w, c, i, alpha, 1.0, th0);
     *a = (c->W - x0.W) / (x1.W - x0.W);
-    return independent(g, s, c, i, alpha, *a, th0);
+    return independent(w, c, i, alpha, *a, th0);
 }
 
 static void test_load_balance(void)
@@ -225,26 +229,28 @@ static void test_load_balance(void)
     int ig;
     char what[160];
     SoilParams s;
+    WheelOptions o;
     int law;
     soil_default(&s);
+    wheel_options_default(&o);
     slip_grid(sl, &ns);
     printf("\n== 2. W from the stress integrals = input load (1e-6 relative), both slip laws\n");
     for (law = SLIP_LAW_CONTINUOUS; law <= SLIP_LAW_PAPER; ++law)
     for (ig = 0; ig < 2; ++ig)
         for (il = 0; il < NLOADS; ++il) {
             WheelContact c;
-            s.slip_law = law;
-            wheel_contact(&geoms[ig], &s, loads[il], NULL, &c);
+            o.slip_law = law;
+            wheel_contact(WS(&geoms[ig], &s, &o), loads[il], NULL, &c);
             for (is = 0; is < ns; ++is)
                 for (ia = -20; ia <= 20; ia += 5) {
                     WheelForces f;
-                    wheel_forces(&geoms[ig], &s, &c, sl[is], ia * DEG, NULL, &f);
+                    wheel_forces(WS(&geoms[ig], &s, &o), &c, sl[is], ia * DEG, NULL, &f);
                     ++count;
                     if ((is + ia / 5 + il) % 3 == 0) {   /* a third of the grid, independently */
                         double a_ind;
-                        (void)independent_own_a(&geoms[ig], &s, &c, sl[is], ia * DEG, &a_ind);
+                        (void)independent_own_a(WS(&geoms[ig], &s, &o), &c, sl[is], ia * DEG, &a_ind);
                         maxdev = fmax(maxdev, fabs(f.a - a_ind) / fabs(a_ind));
-                        Independent x = independent(&geoms[ig], &s, &c, sl[is], ia * DEG, f.a,
+                        Independent x = independent(WS(&geoms[ig], &s, &o), &c, sl[is], ia * DEG, f.a,
                                                     f.theta0);
                         maxW = fmax(maxW, fabs(x.W - loads[il]) / loads[il]);
                         maxF = fmax(maxF, rel_dev(f.H, x.H, 1e-3));
@@ -270,19 +276,19 @@ static void test_load_balance(void)
 /* 3. Default rule against 64 nodes per segment                                       */
 /* ---------------------------------------------------------------------------------- */
 
-static double compare_rules(const WheelGeom *g, const SoilParams *s, int nodes, int *count)
+static double compare_rules(const WheelSoil *w, int nodes, int *count)
 {
     double sl[64], maxdev = 0.0;
     int ns, il, is, ia;
     slip_grid(sl, &ns);
     for (il = 0; il < NLOADS; ++il) {
         WheelContact c;
-        wheel_contact(g, s, loads[il], NULL, &c);
+        wheel_contact(w, loads[il], NULL, &c);
         for (is = 0; is < ns; ++is)
             for (ia = -20; ia <= 20; ia += 5) {
                 WheelForces f, f64;
-                wheel_forces(g, s, &c, sl[is], ia * DEG, &(WheelNumerics){nodes, NAN}, &f);
-                wheel_forces(g, s, &c, sl[is], ia * DEG, &(WheelNumerics){64, NAN}, &f64);
+                wheel_forces(w, &c, sl[is], ia * DEG, &(WheelNumerics){nodes, NAN}, &f);
+                wheel_forces(w, &c, sl[is], ia * DEG, &(WheelNumerics){64, NAN}, &f64);
                 maxdev = fmax(maxdev, rel_dev(f.H, f64.H, 1e-3));
                 maxdev = fmax(maxdev, rel_dev(f.R, f64.R, 1e-3));
                 maxdev = fmax(maxdev, rel_dev(f.F, f64.F, 1e-3));
@@ -310,22 +316,22 @@ static void test_quadrature(void)
     sk3.K = 0.003;   /* the paper's measured 0.3 cm (section 3.3), which it rejected */
     for (n = 4; n <= 24; n += 2) {
         int cnt = 0;
-        double dr = compare_rules(&rear, &s, n, &cnt);
-        double df = compare_rules(&front, &s, n, &cnt);
-        double dk = compare_rules(&rear, &sk, n, &cnt);
-        double dk3 = compare_rules(&rear, &sk3, n, &cnt);
+        double dr = compare_rules(WS(&rear, &s, wheel_defaults()), n, &cnt);
+        double df = compare_rules(WS(&front, &s, wheel_defaults()), n, &cnt);
+        double dk = compare_rules(WS(&rear, &sk, wheel_defaults()), n, &cnt);
+        double dk3 = compare_rules(WS(&rear, &sk3, wheel_defaults()), n, &cnt);
         printf("  info: %2d nodes/segment: max rel dev rear %.3g, front %.3g, rear K=1 cm %.3g,"
                " rear K=3 mm %.3g\n", n, dr, df, dk, dk3);
     }
-    d = compare_rules(&rear, &s, 0, &count);
+    d = compare_rules(WS(&rear, &s, wheel_defaults()), 0, &count);
     snprintf(what, sizeof what, "default rule, rear wheel, default soil (%d cases)", count);
     check(d <= 1e-4, what, d, 0.0);
     count = 0;
-    d = compare_rules(&front, &s, 0, &count);
+    d = compare_rules(WS(&front, &s, wheel_defaults()), 0, &count);
     snprintf(what, sizeof what, "default rule, front wheel, default soil (%d cases)", count);
     check(d <= 1e-4, what, d, 0.0);
     count = 0;
-    d = compare_rules(&rear, &sp, 0, &count);
+    d = compare_rules(WS(&rear, &sp, wheel_defaults()), 0, &count);
     snprintf(what, sizeof what, "default rule, rear wheel, polynomial p(Z) (%d cases)", count);
     check(d <= 1e-4, what, d, 0.0);
 }
@@ -338,6 +344,7 @@ static void test_physics(void)
 {
     WheelGeom g = {0.55, 0.28};
     SoilParams s;
+    WheelOptions o;
     WheelContact c;
     WheelForces f;
     double prev, worst, Rmax = -1e300, i;
@@ -345,13 +352,14 @@ static void test_physics(void)
 
     printf("\n== 4. physics (the paper's slip law: its own construction at i < 0 is checked)\n");
     soil_default(&s);
-    s.slip_law = SLIP_LAW_PAPER;
-    wheel_contact(&g, &s, 5000.0, NULL, &c);
+    wheel_options_default(&o);
+    o.slip_law = SLIP_LAW_PAPER;
+    wheel_contact(WS(&g, &s, &o), 5000.0, NULL, &c);
 
     /* thrust rises with slip on each side of i = 0 (the paper's formulas jump at i = 0) */
     worst = 1e300; prev = -1e300;
     for (i = 0.0; i <= 1.0 + 1e-12; i += 0.005) {
-        double H = tangential_at(&g, &s, &c, i).H;
+        double H = tangential_at(WS(&g, &s, &o), &c, i).H;
         worst = fmin(worst, H - prev);
         prev = H;
     }
@@ -370,7 +378,7 @@ static void test_physics(void)
         prev = -1e300;
         for (k = -1000; k < 0; ++k) {
             double si = k * 0.001;
-            wheel_forces(&g, &s, &c, si, 0.0, NULL, &f);
+            wheel_forces(WS(&g, &s, &o), &c, si, 0.0, NULL, &f);
             if (f.theta0 >= c.theta1) k_sat = k;
             if (k >= -200) {
                 if (!(f.H > prev)) rising = 0;
@@ -389,7 +397,7 @@ static void test_physics(void)
         check(t_rising, "T(i) strictly rising on [-1, 0)", Tprev, 0.0);
     }
     {
-        double Hm = tangential_at(&g, &s, &c, -1e-9).H, H0 = tangential_at(&g, &s, &c, 0.0).H;
+        double Hm = tangential_at(WS(&g, &s, &o), &c, -1e-9).H, H0 = tangential_at(WS(&g, &s, &o), &c, 0.0).H;
         printf("  info: H(0-) = %.6g N, H(0) = %.6g N (the paper's formulas jump at i = 0)\n",
                Hm, H0);
         check(H0 > Hm, "H jumps up at i = 0 (i >= 0 formula above the i < 0 one)", H0, Hm);
@@ -400,9 +408,9 @@ static void test_physics(void)
     worst = 0.0;
     for (k = -50; k <= 90; k += 7) {
         double a_ind;
-        Independent x = independent_own_a(&g, &s, &c, k / 100.0, 0.0, &a_ind);
-        worst = fmax(worst, rel_dev(tangential_at(&g, &s, &c, k / 100.0).H, x.H, 1e-3));
-        worst = fmax(worst, rel_dev(tangential_at(&g, &s, &c, k / 100.0).T, x.T, 1e-3));
+        Independent x = independent_own_a(WS(&g, &s, &o), &c, k / 100.0, 0.0, &a_ind);
+        worst = fmax(worst, rel_dev(tangential_at(WS(&g, &s, &o), &c, k / 100.0).H, x.H, 1e-3));
+        worst = fmax(worst, rel_dev(tangential_at(WS(&g, &s, &o), &c, k / 100.0).T, x.T, 1e-3));
     }
     check(worst < 1e-5, "wheel_tangential H / T vs the independent H / T (Simpson)", worst,
           0.0);
@@ -412,12 +420,12 @@ static void test_physics(void)
     {
         int s_ok = 1, s0_ok = 1, th_ok = 1, th_rng = 1;
         for (il = 0; il < NLOADS; ++il) {
-            wheel_contact(&g, &s, loads[il], NULL, &c);
+            wheel_contact(WS(&g, &s, &o), loads[il], NULL, &c);
             for (k = -100; k <= 100; k += 2) {
                 int ia;
                 for (ia = -30; ia <= 30; ia += 3) {
                     double al = ia * DEG, si = k / 100.0;
-                    wheel_forces(&g, &s, &c, si, al, NULL, &f);
+                    wheel_forces(WS(&g, &s, &o), &c, si, al, NULL, &f);
                     Rmax = fmax(Rmax, f.R);
                     if (ia == 0 && f.S != 0.0) s0_ok = 0;
                     if (ia != 0 && si < 1.0 && !(f.S * al < 0.0)) s_ok = 0;
@@ -435,8 +443,8 @@ static void test_physics(void)
     {
         WheelContact c1;
         double t0;
-        wheel_contact(&g, &s, 5000.0, NULL, &c1);
-        wheel_forces(&g, &s, &c1, -0.1, 0.0, NULL, &f);
+        wheel_contact(WS(&g, &s, &o), 5000.0, NULL, &c1);
+        wheel_forces(WS(&g, &s, &o), &c1, -0.1, 0.0, NULL, &f);
         /* eq. (7) itself: tan(45 deg - phi/2) = (cos theta0 - 1/(1-i)) / sin theta0 */
         t0 = f.theta0;
         check(fabs(tan(PI / 4 - s.phi / 2) - (cos(t0) - 1.0 / 1.1) / sin(t0)) < 1e-12,
@@ -447,7 +455,7 @@ static void test_physics(void)
     ok = 1;
     prev = 0.0;
     for (k = 1; k <= 200; ++k) {
-        wheel_contact(&g, &s, 100.0 * k, NULL, &c);
+        wheel_contact(WS(&g, &s, &o), 100.0 * k, NULL, &c);
         if (!(c.Z > prev)) ok = 0;
         prev = c.Z;
     }
@@ -457,13 +465,13 @@ static void test_physics(void)
     for (k = 1; k <= 40; ++k) {
         SoilParams s2 = s;
         s2.kphi = 1e5 * k;
-        wheel_contact(&g, &s2, 5000.0, NULL, &c);
+        wheel_contact(WS(&g, &s2, &o), 5000.0, NULL, &c);
         if (!(c.Z < prev)) ok = 0;
         prev = c.Z;
     }
     check(ok, "Z falls with kphi (1e5 .. 4e6)", prev, 0.0);
     /* eq. (23) holds at the solution */
-    wheel_contact(&g, &s, 5000.0, NULL, &c);
+    wheel_contact(WS(&g, &s, &o), 5000.0, NULL, &c);
     {
         double p = soil_pressure(&s, g.b, c.Z);
         double q = 5000.0 / (2.0 * s.aw * g.b * g.r * acos((g.r - c.Z) / g.r));
@@ -480,12 +488,12 @@ static void test_physics(void)
         sq.sinkage_model = SINKAGE_POLYNOMIAL;
         for (m = 0; m < 7; ++m) sq.poly[m] = 0.0;
         sq.poly[1] = s.kc / g.b + s.kphi;
-        wheel_contact(&g, &sb, 5000.0, NULL, &cb);
-        wheel_contact(&g, &sq, 5000.0, NULL, &cq);
+        wheel_contact(WS(&g, &sb, &o), 5000.0, NULL, &cb);
+        wheel_contact(WS(&g, &sq, &o), 5000.0, NULL, &cq);
         check(fabs(cb.Z - cq.Z) < 1e-12 * cb.Z, "polynomial p = k Z gives Bekker n = 1 sinkage",
               cq.Z, cb.Z);
         soil_polynomial(&sq);
-        wheel_contact(&g, &sq, 5000.0, NULL, &cq);
+        wheel_contact(WS(&g, &sq, &o), 5000.0, NULL, &cq);
         check(cq.status == PHYS_OK && fabs(cq.Z - c.Z) < 0.05 * c.Z,
               "6th-order fit of Bekker: sinkage close to Bekker's, status OK", cq.Z, c.Z);
     }
@@ -543,7 +551,7 @@ static int run_case(int which, double v, WheelContact *c, WheelForces *f)
     case P_POLY6: s.poly[6] = v; break;
     default: break;
     }
-    return contact_and_forces(&g, &s, W, i, alpha, c, f);
+    return contact_and_forces(WS(&g, &s, wheel_defaults()), W, i, alpha, c, f);
 }
 
 static double g_r_rear(void) { return 0.55; }
@@ -626,7 +634,7 @@ static void test_robustness(void)
         check(st == PHYS_INVALID && forces_are_zero(&f), "r < 0: PHYS_INVALID", st, PHYS_INVALID);
         st = run_case(P_B, 0.0, &c, &f);
         check(st == PHYS_INVALID && forces_are_zero(&f), "b = 0: PHYS_INVALID", st, PHYS_INVALID);
-        st = contact_and_forces(NULL, NULL, 5000.0, 0.1, 0.0, &c, &f);
+        st = contact_and_forces(WS(NULL, NULL, NULL), 5000.0, 0.1, 0.0, &c, &f);
         check(st == PHYS_INVALID && all_finite(&c, &f), "NULL geometry/soil: PHYS_INVALID", st,
               PHYS_INVALID);
     }
@@ -661,7 +669,7 @@ static void test_robustness(void)
                 for (m = 0; m < 7; ++m)
                     s.poly[m] = (n % 2) ? rng_bits_double() : rng_uniform(-1e6, 1e8);
             }
-            st = contact_and_forces(&g, &s, W, i, alpha, &c, &f);
+            st = contact_and_forces(WS(&g, &s, wheel_defaults()), W, i, alpha, &c, &f);
             if (!all_finite(&c, &f) || st != f.status || !(f.R <= 0.0 || (st & ~PHYS_SLIP_SATURATED & ~PHYS_ALPHA_CLAMPED))) {
                 if (!all_finite(&c, &f) || st != f.status) {
                     ++bad;
@@ -671,7 +679,7 @@ static void test_robustness(void)
                 }
             }
             {
-                double H = tangential_at(&g, &s, &c, i).H, T = tangential_at(&g, &s, &c, i).T;
+                double H = tangential_at(WS(&g, &s, wheel_defaults()), &c, i).H, T = tangential_at(WS(&g, &s, wheel_defaults()), &c, i).T;
                 if (!isfinite(H) || !isfinite(T)) ++bad;
             }
         }
@@ -737,16 +745,18 @@ static double continuity_scan(int law, int stress, int verbose)
             for (ia = 0; ia < 3; ++ia)
                 for (pass = 0; pass < 2; ++pass) {   /* [-0.5, 0.9] by 1e-3; +-1e-5 by 1e-7 */
                     SoilParams s = soils[is].s;
+                    WheelOptions o;
                     WheelContact c;
                     int n = pass ? NF : NC;
                     double W = 1000.0 * loads_kN[il];
-                    s.slip_law = law;
-                    s.stress_model = stress;
-                    wheel_contact(&g, &s, W, NULL, &c);
+                    wheel_options_default(&o);
+                    o.slip_law = law;
+                    o.stress_model = stress;
+                    wheel_contact(WS(&g, &s, &o), W, NULL, &c);
                     for (k = 0; k < n; ++k) {
                         WheelForces f;
                         double i = pass ? -1e-5 + 1e-7 * k : -0.5 + 1e-3 * k;
-                        wheel_forces(&g, &s, &c, i, alphas[ia], NULL, &f);
+                        wheel_forces(WS(&g, &s, &o), &c, i, alphas[ia], NULL, &f);
                         scan[0][k] = f.H; scan[1][k] = f.F; scan[2][k] = f.T / g.r;
                         scan[3][k] = f.S;
                     }
@@ -796,25 +806,27 @@ static void test_wong_reece(void)
         for (il = 1; il <= 4; ++il)
             for (k = -6; k <= 18; ++k) {
                 SoilParams s = soils[is].s;
+                WheelOptions o;
                 WheelContact c, c64;
                 WheelForces f, f64, fl;
                 double W = 2000.0 * il, i = 0.05 * k;
-                s.stress_model = STRESS_WONG_REECE;
-                wheel_contact(&g, &s, W, NULL, &c);
-                wheel_forces(&g, &s, &c, i, 0.1, NULL, &f);
+                wheel_options_default(&o);
+                o.stress_model = STRESS_WONG_REECE;
+                wheel_contact(WS(&g, &s, &o), W, NULL, &c);
+                wheel_forces(WS(&g, &s, &o), &c, i, 0.1, NULL, &f);
                 if (f.status & PHYS_SINKAGE_LIMIT) { ++lim; continue; }
                 /* the entry angle solves r b [int sigma cos + int tau sin] = W: factor a = 1 */
                 worst_a = fmax(worst_a, fabs(f.a - 1.0));
-                wheel_contact(&g, &s, W, &(WheelNumerics){64, NAN}, &c64);
-                wheel_forces(&g, &s, &c64, i, 0.1, &(WheelNumerics){64, NAN}, &f64);
+                wheel_contact(WS(&g, &s, &o), W, &(WheelNumerics){64, NAN}, &c64);
+                wheel_forces(WS(&g, &s, &o), &c64, i, 0.1, &(WheelNumerics){64, NAN}, &f64);
                 worst_rule = fmax(worst_rule, rel_dev(f.Z, f64.Z, 0.0));
                 worst_rule = fmax(worst_rule, rel_dev(f.H, f64.H, 1e-3 * W));
                 worst_rule = fmax(worst_rule, rel_dev(f.F, f64.F, 1e-3 * W));
                 worst_rule = fmax(worst_rule, rel_dev(f.S, f64.S, 1e-3 * W));
                 worst_rule = fmax(worst_rule, rel_dev(f.T, f64.T, 1e-3 * W * g.r));
                 /* Lyasko 2010: Z = Z0 (1 + i)/(1 - 0.5 i) for i > 0, load still carried */
-                s.slip_sinkage = SLIP_SINKAGE_LYASKO;
-                wheel_forces(&g, &s, &c, i, 0.1, NULL, &fl);
+                o.slip_sinkage = SLIP_SINKAGE_LYASKO;
+                wheel_forces(WS(&g, &s, &o), &c, i, 0.1, NULL, &fl);
                 if (!(fl.status & PHYS_SINKAGE_LIMIT)) {
                     double want = c.Z * (i > 0.0 ? (1.0 + i) / (1.0 - 0.5 * i) : 1.0);
                     worst_ly = fmax(worst_ly, fabs(fl.Z - want) / want);
@@ -847,6 +859,7 @@ static void test_one_soil_rule(void)
     printf("\n== 8. one soil-validity rule: the wheel's guard = soil_check's O(1) part\n");
     for (k = 0; k < NCASE; ++k) {
         SoilParams s, good;
+        WheelOptions o;
         WheelContact c, cg;
         WheelForces f;
         WheelTangential t;
@@ -854,12 +867,13 @@ static void test_one_soil_rule(void)
         int refused, refused_t;
         soil_default(&s);
         soil_default(&good);
+        wheel_options_default(&o);
         switch (k) {
         case N_ZERO: s.n = 0.0; break;
         case N_NEG: s.n = -0.5; break;
         case K_NEG: s.kc = -2.0 * s.kphi * g.b; break;
-        case C_SUM: s.c1 = 0.6; s.c2 = 0.6; break;
-        case C1_NEG: s.c1 = -0.1; break;
+        case C_SUM: o.c1 = 0.6; o.c2 = 0.6; break;
+        case C1_NEG: o.c1 = -0.1; break;
         case PHI_90: s.phi = 90.0 * DEG; break;
         case POLY_FALLS:
             s.sinkage_model = SINKAGE_POLYNOMIAL;
@@ -869,11 +883,13 @@ static void test_one_soil_rule(void)
         default: break;
         }
         full = soil_check(&s, g.b, g.r);
+        if (!full) full = wheel_options_check(&o);
         fast = soil_check_params(&s, g.b);
-        refused = (contact_and_forces(&g, &s, 5000.0, 0.1, 0.05, &c, &f) & PHYS_INVALID) != 0;
+        if (!fast) fast = wheel_options_check(&o);
+        refused = (contact_and_forces(WS(&g, &s, &o), 5000.0, 0.1, 0.05, &c, &f) & PHYS_INVALID) != 0;
         /* the tangential pass guards its soil too (a contact of a good soil, then this one) */
-        wheel_contact(&g, &good, 5000.0, NULL, &cg);
-        refused_t = (wheel_tangential(&g, &s, &cg, 0.1, NULL, &t) & PHYS_INVALID) != 0;
+        wheel_contact(WS(&g, &good, wheel_defaults()), 5000.0, NULL, &cg);
+        refused_t = (wheel_tangential(WS(&g, &s, &o), &cg, 0.1, NULL, &t) & PHYS_INVALID) != 0;
         printf("     %-34s soil_check: %.44s; wheel: %s\n", names[k], full ? full : "ok",
                refused ? "refused" : "accepted");
         if (refused != (fast != NULL) || refused_t != refused) agree = 0;

@@ -32,8 +32,7 @@ void driveline_axle_speeds(double v_n, double lead_ratio, double r_front, double
 }
 
 typedef struct DiffCtx {
-    const WheelGeom *g;
-    const SoilParams *s;
+    const WheelSoil *w;
     const WheelContact *cl, *cr;
     double vf_l, vf_r;   /* wheel-centre velocities along the wheel planes [m/s] */
     double two_vc;       /* 2 V_c,axle [m/s] */
@@ -44,6 +43,8 @@ typedef struct DiffCtx {
     double u_tol;        /* bracket tolerance on u */
     double bound;        /* root acceptance bound of the thrust rule [N] (DL_ROOT_TOL_W) */
     double lo, hi;       /* the legal domain of u */
+    int rule;            /* the rule asked for: DIFF_EQUAL_THRUST or DIFF_EQUAL_TORQUE */
+    double slope;        /* the residual's slope in u for the next secant step (<= 0: none) */
     WheelTangential last[2];   /* left and right wheel at the last trial */
     double sign_last[2];       /* their mirror signs (wheel_law_any_direction) */
     double u_last, f_last;     /* u and residual of the last trial (u_last NaN: none) */
@@ -77,16 +78,15 @@ static double slip_right(const DiffCtx *c, double u)
  * wheel, so t is the law at WS_SLIP_MIN and *sign = -1: the caller's thrust, rolling resistance
  * and torque are -t->H, -t->R, -t->T (the lateral force keeps its sign; tractor.c).
  * Returns the PHYS_* bits (PHYS_SLIP_SATURATED when mirrored). */
-static int wheel_law_any_direction(const WheelGeom *g, const SoilParams *s,
-                                   const WheelContact *c, double i, WheelTangential *t,
-                                   double *sign)
+static int wheel_law_any_direction(const WheelSoil *w, const WheelContact *c, double i,
+                                   WheelTangential *t, double *sign)
 {
     if (i > WS_SLIP_MAX) {
         *sign = -1.0;
-        return wheel_tangential(g, s, c, WS_SLIP_MIN, NULL, t) | PHYS_SLIP_SATURATED;
+        return wheel_tangential(w, c, WS_SLIP_MIN, NULL, t) | PHYS_SLIP_SATURATED;
     }
     *sign = 1.0;
-    return wheel_tangential(g, s, c, clamp_slip(i), NULL, t);
+    return wheel_tangential(w, c, clamp_slip(i), NULL, t);
 }
 
 /* The differential's residual, left minus right: thrust (the paper's rule, eq. (26) with
@@ -96,8 +96,8 @@ static double diff_residual(double u, void *vctx)
     DiffCtx *c = (DiffCtx *)vctx;
     double xl, xr;
     c->evals += 2;
-    wheel_law_any_direction(c->g, c->s, c->cl, slip_left(c, u), &c->last[0], &c->sign_last[0]);
-    wheel_law_any_direction(c->g, c->s, c->cr, slip_right(c, u), &c->last[1], &c->sign_last[1]);
+    wheel_law_any_direction(c->w, c->cl, slip_left(c, u), &c->last[0], &c->sign_last[0]);
+    wheel_law_any_direction(c->w, c->cr, slip_right(c, u), &c->last[1], &c->sign_last[1]);
     if (c->torque) {
         xl = c->sign_last[0] * c->last[0].T;
         xr = c->sign_last[1] * c->last[1].T;
@@ -126,12 +126,14 @@ static int same_sign(double a, double b)
     return (a > 0.0) == (b > 0.0);
 }
 
-/* Root of the rising residual on [lo, hi], starting at u0: step away from u0 towards the
- * root by d, 8 d, 64 d, ... until the sign changes (or a domain end is reached), then
- * Brent on the last bracket. Returns 0 with the root in *u, or 1 when the residual keeps
- * its sign up to the end it points to (no root; *u is that end, where |residual| is least). */
-static int solve_rising(DiffCtx *c, double lo, double hi, double u0, double d, double *u)
+/* Root of the rising residual on the legal domain [c->lo, c->hi], starting at u0: step away
+ * from u0 towards the root by d, 8 d, 64 d, ... until the sign changes (or a domain end is
+ * reached), then Brent on the last bracket. Returns 0 with the root in *u, or 1 when the
+ * residual keeps its sign up to the end it points to (no root; *u is that end, where
+ * |residual| is least). */
+static int solve_rising(DiffCtx *c, double u0, double d, double *u)
 {
+    double lo = c->lo, hi = c->hi;
     double f0 = diff_residual(u0, c), a = u0, fa = f0;
     double dir = f0 > 0.0 ? -1.0 : 1.0;
 
@@ -155,15 +157,15 @@ static int solve_rising(DiffCtx *c, double lo, double hi, double u0, double d, d
 
 /* Root of the rising residual near a warm start u0, by safeguarded secant steps (docs/model.md
  * section 5 asks for a bracketing finder because H jumps at i = 0: the bracketing is kept).
- * The first step uses the slope the last solve left (*slope > 0), else a probe at u0 +- d;
+ * The first step uses the slope the last solve left (c->slope > 0), else a probe at u0 +- d;
  * then secant steps through the last two points. A point with a residual below the tolerance
  * is the root. Once the sign has changed, Brent takes the bracket (it closes on a jump as well);
  * a step that would leave the domain, a slope that is not positive, or DL_SECANT_STEPS steps
- * without a sign change hand over to solve_rising from the last point. On return *slope is the
- * latest secant slope (the next solve's first step). Returns as solve_rising. */
-static int solve_secant(DiffCtx *c, double lo, double hi, double u0, double d, double *slope,
-                        double *u)
+ * without a sign change hand over to solve_rising from the last point. On return c->slope is
+ * the latest secant slope (the next solve's first step). Returns as solve_rising. */
+static int solve_secant(DiffCtx *c, double u0, double d, double *u)
 {
+    double lo = c->lo, hi = c->hi, *slope = &c->slope;
     double x0 = u0, f0 = diff_residual(u0, c), s = *slope, ftol;
     int k;
 
@@ -195,7 +197,7 @@ static int solve_secant(DiffCtx *c, double lo, double hi, double u0, double d, d
         f0 = f1;
     }
     if (isfinite(s) && s > 0.0) *slope = s;
-    return solve_rising(c, lo, hi, x0, d, u);
+    return solve_rising(c, x0, d, u);
 }
 
 /* Does the residual change sign on [lo, hi] at all? Two evaluations at the ends. */
@@ -217,14 +219,14 @@ static double slip_of_locked_wheel(double vf, int *against)
 /* The solve's data for one call: the wheels, the velocities (NaN/Inf taken as 0), the numerics
  * and, for the root acceptance of driveline.h (DL_ROOT_TOL_W), the bound on |H_l - H_r| [N]
  * (the torque rule's is this times the radius, [N m]). */
-static void diff_setup(DiffCtx *c, const WheelGeom *g, const SoilParams *s,
-                       const WheelContact *cl, const WheelContact *cr, double vf_l, double vf_r,
-                       double vc_axle, double tol)
+static void diff_setup(DiffCtx *c, const AxleProblem *ax, double tol)
 {
-    c->g = g; c->s = s; c->cl = cl; c->cr = cr;
-    c->vf_l = isfinite(vf_l) ? vf_l : 0.0;
-    c->vf_r = isfinite(vf_r) ? vf_r : 0.0;
-    c->two_vc = 2.0 * vc_axle;
+    const WheelContact *cl = ax->cl, *cr = ax->cr;
+    c->w = &ax->wheel; c->cl = cl; c->cr = cr;
+    c->vf_l = isfinite(ax->vf_l) ? ax->vf_l : 0.0;
+    c->vf_r = isfinite(ax->vf_r) ? ax->vf_r : 0.0;
+    c->two_vc = 2.0 * ax->vc_axle;
+    c->rule = ax->rule == DIFF_EQUAL_TORQUE ? DIFF_EQUAL_TORQUE : DIFF_EQUAL_THRUST;
     c->torque = 0;
     c->evals = 0;
     c->scale = 0.0;
@@ -303,8 +305,7 @@ static double start_point(const DiffCtx *c, double i_l_guess, double *d)
  * the last solve needed the fallback, at the domain ends first. Root acceptance (true_root):
  * a sign change across a jump of H is refused. Returns PHYS_FALLBACK (with PHYS_DIFF_JUMP when
  * a jump was refused) when there is no root: the caller solves by equal torque. */
-static int solve_equal_thrust(DiffCtx *c, double u0, double d, int prefer_torque, double *slope,
-                              double *u)
+static int solve_equal_thrust(DiffCtx *c, double u0, double d, int prefer_torque, double *u)
 {
     int none;
     if (prefer_torque) {
@@ -312,7 +313,7 @@ static int solve_equal_thrust(DiffCtx *c, double u0, double d, int prefer_torque
         none = !has_root(c, c->lo, c->hi, &flo, &fhi);
         if (!none) root_brent(diff_residual, c, c->lo, c->hi, flo, fhi, c->u_tol, DL_MAXIT, u);
     } else {
-        none = solve_secant(c, c->lo, c->hi, u0, d, slope, u);
+        none = solve_secant(c, u0, d, u);
     }
     if (none) return PHYS_FALLBACK;
     if (!true_root(c, *u, c->bound)) return PHYS_FALLBACK | PHYS_DIFF_JUMP;   /* a jump of H */
@@ -321,30 +322,30 @@ static int solve_equal_thrust(DiffCtx *c, double u0, double d, int prefer_torque
 
 /* Solve by equal torque T_l = T_r (asked for, or the fallback). No root: the domain end with
  * the smaller torque difference; a jump of T that fails the root acceptance is kept. */
-static int solve_equal_torque(DiffCtx *c, double u0, double d, double *slope, double *u)
+static int solve_equal_torque(DiffCtx *c, double u0, double d, double *u)
 {
     c->torque = 1;
-    if (solve_secant(c, c->lo, c->hi, u0, d, slope, u))
+    if (solve_secant(c, u0, d, u))
         return PHYS_NO_DIFF_ROOT | PHYS_SLIP_SATURATED;
-    if (!true_root(c, *u, c->bound * c->g->r)) return PHYS_NO_DIFF_ROOT | PHYS_DIFF_JUMP;
+    if (!true_root(c, *u, c->bound * c->w->geom->r)) return PHYS_NO_DIFF_ROOT | PHYS_DIFF_JUMP;
     return PHYS_OK;
 }
 
-/* Solve on the legal domain by the asked rule (out->rule), with the thrust rule's fallback;
- * fills out->rule (the rule used) and out->residual. */
-static int solve_on_domain(DiffCtx *c, int rule, const DiffWarmStart *w, double u0, double d,
-                           double *slope, double *u, AxleSlips *out)
+/* Solve on the legal domain by the asked rule (out->rule = c->rule), with the thrust rule's
+ * fallback; fills out->rule (the rule used) and out->residual. */
+static int solve_on_domain(DiffCtx *c, const DiffWarmStart *w, double u0, double d, double *u,
+                           AxleSlips *out)
 {
     int status = PHYS_OK;
     u0 = fmin(fmax(u0, c->lo), c->hi);
     if (out->rule == DIFF_EQUAL_THRUST) {
-        status |= solve_equal_thrust(c, u0, d, w->prefer_torque, slope, u);
+        status |= solve_equal_thrust(c, u0, d, w->prefer_torque, u);
         if (status & PHYS_FALLBACK) out->rule = DIFF_EQUAL_TORQUE;
     }
     if (out->rule == DIFF_EQUAL_TORQUE) {
         /* the slope carried over is the torque residual's only if the last solve used it */
-        if (!(w->prefer_torque || rule == DIFF_EQUAL_TORQUE)) *slope = 0.0;
-        status |= solve_equal_torque(c, u0, d, slope, u);
+        if (!(w->prefer_torque || c->rule == DIFF_EQUAL_TORQUE)) c->slope = 0.0;
+        status |= solve_equal_torque(c, u0, d, u);
     }
     out->residual = c->u_last == *u ? c->f_last : diff_residual(*u, c);
     return status;
@@ -374,41 +375,40 @@ static int axle_result(const DiffCtx *c, double u, int status, AxleSlips *out)
 }
 
 /* Domain, start point, solve and result of a driven, asymmetric axle. */
-static int axle_solve(DiffCtx *c, int rule, DiffWarmStart *w, AxleSlips *out)
+static int axle_solve(DiffCtx *c, DiffWarmStart *w, AxleSlips *out)
 {
-    double d, u, slope = w->slope;
+    double d, u;
     double u0 = start_point(c, w->i_l, &d);
     int status;
+    c->slope = w->slope;
     if (legal_domain(c)) {
-        status = solve_on_domain(c, rule, w, u0, d, &slope, &u, out);
+        status = solve_on_domain(c, w, u0, d, &u, out);
     } else {
         u = fmin(fmax(u0, DL_U_EDGE), 1.0 - DL_U_EDGE);
         status = PHYS_SLIP_SATURATED;
     }
-    w->slope = slope;
+    w->slope = c->slope;
     return axle_result(c, u, status, out);
 }
 
-int driveline_axle_slips(const WheelGeom *g, const SoilParams *s,
-                         const WheelContact *cl, const WheelContact *cr,
-                         double vf_l, double vf_r, double vc_axle, int rule,
-                         const DiffNumerics *num, DiffWarmStart *warm, AxleSlips *out)
+int driveline_axle_slips(const AxleProblem *ax, const DiffNumerics *num, DiffWarmStart *warm,
+                         AxleSlips *out)
 {
     DiffCtx c;
     DiffWarmStart cold = {NAN, 0.0, 0};
     DiffWarmStart *w = warm ? warm : &cold;
+    double vc_axle = ax->vc_axle;
     int status;
 
-    diff_setup(&c, g, s, cl, cr, vf_l, vf_r, vc_axle,
-               num && num->tol > 0.0 ? num->tol : DL_DEFAULT_TOL);
+    diff_setup(&c, ax, num && num->tol > 0.0 ? num->tol : DL_DEFAULT_TOL);
     out->have_tangential = 0;
     out->against[0] = out->against[1] = 0;
     out->residual = 0.0;
-    out->rule = rule == DIFF_EQUAL_TORQUE ? DIFF_EQUAL_TORQUE : DIFF_EQUAL_THRUST;
+    out->rule = c.rule;
 
     if (!(vc_axle > DL_VC_MIN)) status = axle_not_driven(&c, out);
     else if (axle_is_symmetric(&c)) status = axle_symmetric(&c, vc_axle, out);
-    else status = axle_solve(&c, rule, w, out);
+    else status = axle_solve(&c, w, out);
     out->status = status;
     w->i_l = out->i_l;
     w->prefer_torque = (status & PHYS_FALLBACK) != 0;

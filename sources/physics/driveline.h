@@ -83,21 +83,29 @@ typedef struct DiffNumerics {
     double tol;          /* relative tolerance (<= 0 or NaN: DL_DEFAULT_TOL) */
 } DiffNumerics;
 
-/* Solves one axle's open differential (eqs. (26)-(30)) for wheels of geometry g on soil s,
- * left and right contacts cl, cr (computed once per load with wheel_contact), wheel-centre
- * velocities along the wheel planes vf_l, vf_r (eq. (24)) and axle circumferential speed
- * vc_axle. rule: DIFF_EQUAL_THRUST (the paper; falls back to equal torque when no thrust root
- * exists, PHYS_FALLBACK) or DIFF_EQUAL_TORQUE. num: the tolerance (NULL: DL_DEFAULT_TOL).
- * warm: the last solve's slip, residual slope and rule, updated for the next solve (NULL: a
- * cold start, nothing kept); what the tractor passes. From a warm start the solve takes secant
- * steps with the last slope and brackets (Brent) once the residual changes sign.
+/* One axle's differential problem: the wheels of the axle on the soil (both sides have the
+ * same tire), the left and right contacts cl, cr (computed once per load with wheel_contact),
+ * the wheel-centre velocities along the wheel planes vf_l, vf_r (eq. (24)), the axle
+ * circumferential speed vc_axle (eq. (25)) and the rule: DIFF_EQUAL_THRUST (the paper; falls
+ * back to equal torque when no thrust root exists, PHYS_FALLBACK) or DIFF_EQUAL_TORQUE. */
+typedef struct AxleProblem {
+    WheelSoil wheel;
+    const WheelContact *cl, *cr;
+    double vf_l, vf_r;    /* [m/s] */
+    double vc_axle;       /* [m/s] */
+    int rule;
+} AxleProblem;
+
+/* Solves one axle's open differential (eqs. (26)-(30)) for the problem ax. num: the
+ * tolerance (NULL: DL_DEFAULT_TOL). warm: the last solve's slip, residual slope and rule,
+ * updated for the next solve (NULL: a cold start, nothing kept); what the tractor passes.
+ * From a warm start the solve takes secant steps with the last slope and brackets (Brent)
+ * once the residual changes sign.
  * The steps, in the order of docs/vehicle_motion.md section 1: an axle that does not turn
  * (not driven), both sides alike (symmetric: u = 1/2), the legal domain of u, the start point,
  * the solve by the rule with its root acceptance (DL_ROOT_TOL_W).
  * Always fills *out with finite values; returns the PHYS_* bits. */
-int driveline_axle_slips(const WheelGeom *g, const SoilParams *s,
-                         const WheelContact *cl, const WheelContact *cr,
-                         double vf_l, double vf_r, double vc_axle, int rule,
-                         const DiffNumerics *num, DiffWarmStart *warm, AxleSlips *out);
+int driveline_axle_slips(const AxleProblem *ax, const DiffNumerics *num, DiffWarmStart *warm,
+                         AxleSlips *out);
 
 #endif

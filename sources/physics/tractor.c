@@ -3,6 +3,7 @@
  * (section 8). See tractor.h for the conventions and the API. */
 #include "tractor.h"
 #include "numerics.h"
+#include "param_rules.h"
 
 #include <math.h>
 #include <stddef.h>
@@ -42,6 +43,7 @@ void tractor_default(TractorParams *p)
     p->phase_change_angle = 200.0 * TR_DEG;
     p->steering_lock = 450.0 * TR_DEG;
     soil_default(&p->soil);
+    wheel_options_default(&p->wheel);
     p->step_size = 0.01;
     p->scheme = TRACTOR_SCHEME_PAPER;
     p->quadrature_nodes = 0;
@@ -51,48 +53,65 @@ void tractor_default(TractorParams *p)
 /* A size, mass or ratio that must be positive. Denormal and tiny values pass "> 0" but
  * overflow the equations of motion, so the floor is 1e-6 in SI units (1 mm is 1e-3). */
 #define TR_POSITIVE_MIN 1e-6
-static int positive(double x) { return isfinite(x) && x >= TR_POSITIVE_MIN; }
+#define TR_RULE(field, kind, lo, hi, open, why) \
+    { offsetof(TractorParams, field), kind, lo, hi, open, why }
+#define TR_POSITIVE(field, name) \
+    TR_RULE(field, RULE_REAL, TR_POSITIVE_MIN, HUGE_VAL, 0, \
+            name " must be positive (>= 1e-6 in SI units)")
+#define TR_FINITE(field, name) \
+    TR_RULE(field, RULE_REAL, -HUGE_VAL, HUGE_VAL, 0, name " must be finite")
+
+/* The rules of the vehicle, hitch, tires, driveline and steering, in the XML's order. */
+static const ParamRule VEHICLE_RULES[] = {
+    TR_RULE(steering_mode, RULE_INT, STEER_TWO_WHEEL, STEER_FOUR_WHEEL, 0,
+            "steeringMode must be twoWheel (1) or fourWheel (2)"),
+    TR_POSITIVE(mass, "vehicle.mass"),
+    TR_POSITIVE(yaw_inertia, "vehicle.yawInertia"),
+    TR_POSITIVE(wheelbase, "vehicle.wheelbase"),
+    TR_RULE(cg_ratio, RULE_REAL, 0.0, 1.0, RULE_LO_OPEN | RULE_HI_OPEN,
+            "vehicle.cgRatio must lie in (0, 1)"),
+    TR_RULE(cg_height, RULE_REAL, 0.0, HUGE_VAL, 0, "vehicle.cgHeight must be >= 0"),
+    TR_POSITIVE(tread_front, "vehicle.treadFront"),
+    TR_POSITIVE(tread_rear, "vehicle.treadRear"),
+    TR_RULE(roll_share_front, RULE_REAL, 0.0, 1.0, 0,
+            "vehicle.rollShareFront must lie in [0, 1]"),
+    TR_FINITE(pto_offset, "vehicle.ptoOffset"),
+    TR_FINITE(hitch_offset, "hitch.offset"),
+    TR_RULE(hitch_height, RULE_REAL, 0.0, HUGE_VAL, 0, "hitch.height must be >= 0"),
+    TR_POSITIVE(front_radius, "tire.front.radius"),
+    TR_POSITIVE(front_width, "tire.front.width"),
+    TR_POSITIVE(rear_radius, "tire.rear.radius"),
+    TR_POSITIVE(rear_width, "tire.rear.width"),
+    TR_POSITIVE(lead_ratio, "driveline.leadRatio"),
+    TR_RULE(differential, RULE_INT, DIFF_EQUAL_THRUST, DIFF_EQUAL_TORQUE, 0,
+            "driveline.differential must be equalThrust (1) or equalTorque (2)"),
+    TR_POSITIVE(steering_ratio, "steering.ratio"),
+    TR_FINITE(rear_gain, "steering.rearGain"),
+    TR_POSITIVE(phase_change_angle, "steering.phaseChangeAngle"),
+    TR_POSITIVE(steering_lock, "steering.lock"),
+};
+
+/* The rules of the solver, checked after the soil. */
+static const ParamRule SOLVER_RULES[] = {
+    TR_POSITIVE(step_size, "solver.stepSize"),
+    TR_RULE(scheme, RULE_INT, TRACTOR_SCHEME_PAPER, TRACTOR_SCHEME_CONSISTENT, 0,
+            "solver.scheme must be paper (1) or consistent (2)"),
+};
+
+#define TR_COUNT(rules) (sizeof rules / sizeof rules[0])
 
 const char *tractor_validate(const TractorParams *p)
 {
-    const SoilParams *s = &p->soil;
-    const char *why;
-    if (p->steering_mode != STEER_TWO_WHEEL && p->steering_mode != STEER_FOUR_WHEEL)
-        return "steeringMode must be twoWheel (1) or fourWheel (2)";
-    if (!positive(p->mass)) return "vehicle.mass must be positive (>= 1e-6 in SI units)";
-    if (!positive(p->yaw_inertia)) return "vehicle.yawInertia must be positive (>= 1e-6 in SI units)";
-    if (!positive(p->wheelbase)) return "vehicle.wheelbase must be positive (>= 1e-6 in SI units)";
-    if (!(isfinite(p->cg_ratio) && p->cg_ratio > 0.0 && p->cg_ratio < 1.0))
-        return "vehicle.cgRatio must lie in (0, 1)";
-    if (!(isfinite(p->cg_height) && p->cg_height >= 0.0)) return "vehicle.cgHeight must be >= 0";
-    if (!positive(p->tread_front)) return "vehicle.treadFront must be positive (>= 1e-6 in SI units)";
-    if (!positive(p->tread_rear)) return "vehicle.treadRear must be positive (>= 1e-6 in SI units)";
-    if (!(isfinite(p->roll_share_front) && p->roll_share_front >= 0.0
-          && p->roll_share_front <= 1.0))
-        return "vehicle.rollShareFront must lie in [0, 1]";
-    if (!isfinite(p->pto_offset)) return "vehicle.ptoOffset must be finite";
-    if (!isfinite(p->hitch_offset)) return "hitch.offset must be finite";
-    if (!(isfinite(p->hitch_height) && p->hitch_height >= 0.0)) return "hitch.height must be >= 0";
-    if (!positive(p->front_radius)) return "tire.front.radius must be positive (>= 1e-6 in SI units)";
-    if (!positive(p->front_width)) return "tire.front.width must be positive (>= 1e-6 in SI units)";
-    if (!positive(p->rear_radius)) return "tire.rear.radius must be positive (>= 1e-6 in SI units)";
-    if (!positive(p->rear_width)) return "tire.rear.width must be positive (>= 1e-6 in SI units)";
-    if (!positive(p->lead_ratio)) return "driveline.leadRatio must be positive (>= 1e-6 in SI units)";
-    if (p->differential != DIFF_EQUAL_THRUST && p->differential != DIFF_EQUAL_TORQUE)
-        return "driveline.differential must be equalThrust (1) or equalTorque (2)";
-    if (!positive(p->steering_ratio)) return "steering.ratio must be positive (>= 1e-6 in SI units)";
-    if (!isfinite(p->rear_gain)) return "steering.rearGain must be finite";
-    if (!positive(p->phase_change_angle)) return "steering.phaseChangeAngle must be positive (>= 1e-6 in SI units)";
-    if (!positive(p->steering_lock)) return "steering.lock must be positive (>= 1e-6 in SI units)";
+    const char *why = param_rules_check(p, VEHICLE_RULES, TR_COUNT(VEHICLE_RULES));
+    if (why) return why;
     /* the soil must carry both tire sizes (one set of rules, shared with RigidWheelSoil) */
-    why = soil_check(s, p->front_width, p->front_radius);
+    why = soil_check(&p->soil, p->front_width, p->front_radius);
     if (why) return why;
-    why = soil_check(s, p->rear_width, p->rear_radius);
+    why = soil_check(&p->soil, p->rear_width, p->rear_radius);
     if (why) return why;
-    if (!positive(p->step_size)) return "solver.stepSize must be positive (>= 1e-6 in SI units)";
-    if (p->scheme != TRACTOR_SCHEME_PAPER && p->scheme != TRACTOR_SCHEME_CONSISTENT)
-        return "solver.scheme must be paper (1) or consistent (2)";
-    return NULL;
+    why = wheel_options_check(&p->wheel);
+    if (why) return why;
+    return param_rules_check(p, SOLVER_RULES, TR_COUNT(SOLVER_RULES));
 }
 
 /* ------------------------------------------------------------------------------------------
@@ -100,6 +119,22 @@ const char *tractor_validate(const TractorParams *p)
  */
 
 typedef TractorGeometry Geometry;
+
+/* What every force evaluation of one call reads: the configuration, the call's (sanitized)
+ * inputs and their steer angles (section 4). */
+typedef struct EvalCtx {
+    const TractorParams *p;
+    const Geometry *g;
+    const TractorInputs *in;
+    const SteerAngles *sa;
+} EvalCtx;
+
+/* The motion one evaluation is at: (V, beta, omega), and the accelerations (ax, ay) of the
+ * load transfer (section 7). */
+typedef struct Motion {
+    double V, beta, omega;
+    double ax, ay;
+} Motion;
 
 /* The configuration's derived data (tractor_configure): section 1's wheel positions, the
  * tire sizes, section 4's steering set-up. */
@@ -199,20 +234,30 @@ static int normal_loads(const TractorParams *p, const Geometry *g, const Tractor
  * One force evaluation at (V, beta, omega)
  */
 
+/* What one evaluation knows of each wheel before its forces. */
+typedef struct WheelWork {
+    double W;                    /* normal load (section 7) [N] */
+    double delta;                /* steer angle (section 4) [rad] */
+    double cd, sd;               /* cos and sin of delta */
+    double alpha, alpha_law, vf; /* eq. (24): side slip angle, the wheel law's, V_f */
+    WheelContact contact;        /* eqs. (22)-(23) */
+} WheelWork;
+
 /* Kinematics of one wheel, eq. (24) and section 3: wheel-centre velocity
  * v = (V cos(beta) - omega y, V sin(beta) + omega x); V_f and V_l its components along and
  * across (to the left of) the wheel plane (c, s: cos and sin of the steer angle delta); alpha = atan2(v_y, v_x) + delta, taken in
  * (-pi, pi] as atan2(V_l, V_f). Below TRACTOR_V_MIN the direction of a (nearly) resting
  * wheel is meaningless, so alpha fades out linearly with the wheel speed. */
-static void wheel_kinematics(double V, double beta, double omega, double x, double y,
-                             double c, double s, double *alpha, double *alpha_law, double *vf)
+static void wheel_kinematics(const Motion *mo, double x, double y, WheelWork *wk)
 {
+    double V = mo->V, beta = mo->beta, omega = mo->omega, c = wk->cd, s = wk->sd;
+    double *alpha = &wk->alpha, *alpha_law = &wk->alpha_law;
     double vx = V * cos(beta) - omega * y;
     double vy = V * sin(beta) + omega * x;
     double v_long = vx * c - vy * s;      /* |v| cos(alpha) */
     double v_lat = vx * s + vy * c;       /* |v| sin(alpha), eq. (11) */
     double speed = hypot(vx, vy);
-    *vf = v_long;
+    wk->vf = v_long;
     *alpha = atan2(v_lat, v_long);
     /* the side slip angle of the forward-travelling mirror image (docs/vehicle_motion.md,
      * "Any direction"): the wheel law's alpha, in [-90, 90] deg */
@@ -251,41 +296,43 @@ static void guess_to_state(const SlipGuess *g, TractorState *st)
     for (k = 0; k < TIRE_COUNT; ++k) st->theta1_guess[k] = g->theta1[k];
 }
 
-/* What one evaluation knows of each wheel before its forces. */
-typedef struct WheelWork {
-    double W;                    /* normal load (section 7) [N] */
-    double cd, sd;               /* cos and sin of the steer angle delta */
-    double alpha, alpha_law, vf; /* eq. (24): side slip angle, the wheel law's, V_f */
-    WheelContact contact;        /* eqs. (22)-(23) */
-} WheelWork;
-
 /* Step 1, kinematics: each wheel's velocity along and across its plane, eq. (24). */
-static void eval_kinematics(const Geometry *g, const SteerAngles *sa, double V, double beta,
-                            double omega, WheelWork wk[TIRE_COUNT])
+static void eval_kinematics(const EvalCtx *x, const Motion *mo, WheelWork wk[TIRE_COUNT])
 {
     int w;
     for (w = 0; w < TIRE_COUNT; ++w) {
-        wk[w].cd = cos(sa->delta[w]);
-        wk[w].sd = sin(sa->delta[w]);
-        wheel_kinematics(V, beta, omega, g->x[w], g->y[w], wk[w].cd, wk[w].sd, &wk[w].alpha,
-                         &wk[w].alpha_law, &wk[w].vf);
+        wk[w].delta = x->sa->delta[w];
+        wk[w].cd = cos(wk[w].delta);
+        wk[w].sd = sin(wk[w].delta);
+        wheel_kinematics(mo, x->g->x[w], x->g->y[w], &wk[w]);
     }
+}
+
+/* Tire a (0 front, 1 rear) of the configuration on its soil, for the wheel_soil.h calls. */
+static WheelSoil wheel_on_soil(const EvalCtx *x, int a)
+{
+    WheelSoil ws;
+    ws.geom = &x->g->wheel[a];
+    ws.soil = &x->p->soil;
+    ws.options = &x->p->wheel;
+    return ws;
 }
 
 /* Step 2, loads: the normal loads (section 7) and each wheel's contact patch for its load,
  * eqs. (22)-(23), warm-started from the entry angle of the last evaluation. */
-static unsigned eval_loads(const TractorParams *p, const Geometry *g, const TractorInputs *in,
-                           double ax, double ay, SlipGuess *guess, WheelWork wk[TIRE_COUNT])
+static unsigned eval_loads(const EvalCtx *x, const Motion *mo, SlipGuess *guess,
+                           WheelWork wk[TIRE_COUNT])
 {
     double W[TIRE_COUNT];
-    unsigned status = normal_loads(p, g, in, ax, ay, W) ? PHYS_WHEEL_LIFTED : 0u;
+    unsigned status = normal_loads(x->p, x->g, x->in, mo->ax, mo->ay, W) ? PHYS_WHEEL_LIFTED : 0u;
     int w;
     for (w = 0; w < TIRE_COUNT; ++w) {
         WheelNumerics num;
-        num.nodes = p->quadrature_nodes;
+        WheelSoil ws = wheel_on_soil(x, w / 2);
+        num.nodes = x->p->quadrature_nodes;
         num.theta1_guess = guess->theta1[w];
         wk[w].W = W[w];
-        wheel_contact(&g->wheel[w / 2], &p->soil, W[w], &num, &wk[w].contact);
+        wheel_contact(&ws, W[w], &num, &wk[w].contact);
         guess->theta1[w] = wk[w].contact.theta1;
     }
     return status;
@@ -296,16 +343,23 @@ static unsigned eval_loads(const TractorParams *p, const Geometry *g, const Trac
  * direction"): the axle is solved as its mirror image x -> -x, which turns forward; slips are
  * the same, thrust, rolling resistance and torque change sign, the lateral force keeps it.
  * The rear axle's PHYS_FALLBACK is reported as PHYS_FALLBACK_REAR (status.h). */
-static unsigned eval_axle(const TractorParams *p, const Geometry *g, int a, double vc_axle,
-                          const WheelWork wk[TIRE_COUNT], DiffWarmStart *warm, AxleSlips *slips)
+static unsigned eval_axle(const EvalCtx *x, int a, double vc_axle, const WheelWork wk[TIRE_COUNT],
+                          DiffWarmStart *warm, AxleSlips *slips)
 {
     double sign = vc_axle < 0.0 ? -1.0 : 1.0;
     const WheelWork *l = &wk[2 * a], *r = &wk[2 * a + 1];
     DiffNumerics num;
+    AxleProblem ax;
     int ds;
-    num.tol = p->slip_tolerance;
-    ds = driveline_axle_slips(&g->wheel[a], &p->soil, &l->contact, &r->contact, sign * l->vf,
-                              sign * r->vf, sign * vc_axle, p->differential, &num, warm, slips);
+    num.tol = x->p->slip_tolerance;
+    ax.wheel = wheel_on_soil(x, a);
+    ax.cl = &l->contact;
+    ax.cr = &r->contact;
+    ax.vf_l = sign * l->vf;
+    ax.vf_r = sign * r->vf;
+    ax.vc_axle = sign * vc_axle;
+    ax.rule = x->p->differential;
+    ds = driveline_axle_slips(&ax, &num, warm, slips);
     if (a == 1 && (ds & PHYS_FALLBACK)) ds = (ds & ~PHYS_FALLBACK) | PHYS_FALLBACK_REAR;
     return (unsigned)ds;
 }
@@ -313,9 +367,8 @@ static unsigned eval_axle(const TractorParams *p, const Geometry *g, int a, doub
 /* Step 4, the wheel forces of wheel side k (0 left, 1 right) of a solved axle: from the solve's
  * last trial when its slip is the solution (the fast path of wheel_soil.h: only the lateral
  * pass is new), else a full wheel_forces. axle_sign: the axle's mirror (step 3). */
-static unsigned eval_tire(const TractorParams *p, const WheelGeom *wg, double delta,
-                          const WheelWork *wk, const AxleSlips *slips, int k, double axle_sign,
-                          TireOutputs *t)
+static unsigned eval_tire(const WheelSoil *ws, const WheelWork *wk, const AxleSlips *slips, int k,
+                          double axle_sign, TireOutputs *t)
 {
     WheelForces f;
     double slip = k == 0 ? slips->i_l : slips->i_r;
@@ -323,16 +376,16 @@ static unsigned eval_tire(const TractorParams *p, const WheelGeom *wg, double de
     /* the wheel law's frame: the axle's mirror, and the wheel's own when it travels against
      * its rotation (driveline.c); m = +-1 maps H, R, F, T back */
     double m = slips->against[k] ? -axle_sign : axle_sign;
-    int ws;
+    int st;
     if (slips->have_tangential && tg->i == slip)   /* the solve's last trial */
-        ws = wheel_forces_finish(wg, &p->soil, &wk->contact, tg, wk->alpha_law, &f);
+        st = wheel_forces_finish(ws, &wk->contact, tg, wk->alpha_law, &f);
     else
-        ws = wheel_forces(wg, &p->soil, &wk->contact, slip, wk->alpha_law, NULL, &f);
-    if ((ws & PHYS_WHEEL_LIFTED) || !(wk->W > 0.0)) {
-        ws |= PHYS_WHEEL_LIFTED;
+        st = wheel_forces(ws, &wk->contact, slip, wk->alpha_law, NULL, &f);
+    if ((st & PHYS_WHEEL_LIFTED) || !(wk->W > 0.0)) {
+        st |= PHYS_WHEEL_LIFTED;
         f.H = f.R = f.F = f.S = f.T = 0.0;
     }
-    t->steer_angle = delta;
+    t->steer_angle = wk->delta;
     t->side_slip_angle = wk->alpha;
     t->slip = slip;
     t->normal_load = wk->W > 0.0 ? wk->W : 0.0;
@@ -347,15 +400,17 @@ static unsigned eval_tire(const TractorParams *p, const WheelGeom *wg, double de
     t->torque = m * f.T;
     t->long_velocity = wk->vf;
     t->circ_speed = axle_sign * (k == 0 ? slips->vc_l : slips->vc_r);
-    t->status = ws;
-    return (unsigned)ws;
+    t->status = st;
+    return (unsigned)st;
 }
 
 /* Step 5, the sums of eqs. (1)-(3): the implement's force at the hitch (section 7) and each
  * wheel's force in vehicle axes with its yaw moment, in wheel order. */
-static void eval_sums(const TractorParams *p, const Geometry *g, const TractorInputs *in,
-                      const WheelWork wk[TIRE_COUNT], TractorEval *e)
+static void eval_sums(const EvalCtx *x, const WheelWork wk[TIRE_COUNT], TractorEval *e)
 {
+    const TractorParams *p = x->p;
+    const Geometry *g = x->g;
+    const TractorInputs *in = x->in;
     int w;
     e->force_x = in->hitch_force_x;
     e->force_y = in->hitch_force_y;
@@ -372,31 +427,30 @@ static void eval_sums(const TractorParams *p, const Geometry *g, const TractorIn
 
 /* One force evaluation at (V, beta, omega) with the loads of the accelerations (ax, ay): the
  * steps of tractor.h's tractor_step, item 1. */
-static unsigned evaluate(const TractorParams *p, const Geometry *g, const TractorInputs *in,
-                         const SteerAngles *sa, double V, double beta, double omega,
-                         double ax, double ay, SlipGuess *guess, TractorEval *e)
+static unsigned evaluate(const EvalCtx *x, const Motion *mo, SlipGuess *guess, TractorEval *e)
 {
+    const TractorParams *p = x->p;
     WheelWork wk[TIRE_COUNT];
     AxleSpeeds axle;
     unsigned status;
     int a, k;
 
-    eval_kinematics(g, sa, V, beta, omega, wk);
-    status = eval_loads(p, g, in, ax, ay, guess, wk);
-    driveline_axle_speeds(in->nominal_speed, p->lead_ratio, p->front_radius, p->rear_radius,
+    eval_kinematics(x, mo, wk);
+    status = eval_loads(x, mo, guess, wk);
+    driveline_axle_speeds(x->in->nominal_speed, p->lead_ratio, p->front_radius, p->rear_radius,
                           &axle);   /* eq. (25) */
     e->evals = 0;
     for (a = 0; a < 2; ++a) {
         double vc_axle = a == 0 ? axle.vc_front : axle.vc_rear;
         double axle_sign = vc_axle < 0.0 ? -1.0 : 1.0;
+        WheelSoil ws = wheel_on_soil(x, a);
         AxleSlips slips;
-        status |= eval_axle(p, g, a, vc_axle, wk, &guess->axle[a], &slips);
+        status |= eval_axle(x, a, vc_axle, wk, &guess->axle[a], &slips);
         e->evals += slips.evals;
         for (k = 0; k < 2; ++k)
-            status |= eval_tire(p, &g->wheel[a], sa->delta[2 * a + k], &wk[2 * a + k], &slips, k,
-                                axle_sign, &e->tire[2 * a + k]);
+            status |= eval_tire(&ws, &wk[2 * a + k], &slips, k, axle_sign, &e->tire[2 * a + k]);
     }
-    eval_sums(p, g, in, wk, e);
+    eval_sums(x, wk, e);
     e->status = status;
     return status;
 }
@@ -407,10 +461,12 @@ static unsigned evaluate(const TractorParams *p, const Geometry *g, const Tracto
  * axles do not turn (v_n = 0) is held at rest there by its locked wheels (the slip-based tire
  * model has no static friction, and would otherwise let a resting tractor creep or spin in
  * place). */
-static unsigned derivatives(const TractorParams *p, double V, double beta, double omega,
-                            double Fx, double Fy, double Mz, int not_driven, double d[3])
+static unsigned derivatives(const TractorParams *p, const double y[3], const TractorEval *e,
+                            int not_driven, double d[3])
 {
     unsigned status = 0;
+    double V = y[0], beta = y[1], omega = y[2];
+    double Fx = e->force_x, Fy = e->force_y, Mz = e->moment_z;
     double m = p->mass, cb = cos(beta), sb = sin(beta);
     d[0] = (Fx * cb + Fy * sb) / m;
     d[2] = Mz / p->yaw_inertia;
@@ -437,21 +493,21 @@ static void cache_key(const TractorState *st, const TractorInputs *in, double ki
 }
 
 /* The evaluation at the current state (from the cache when it still holds). */
-static const TractorEval *current_eval(const TractorParams *p, const Geometry *g,
-                                       const TractorInputs *in, const SteerAngles *sa,
-                                       TractorState *st, int *evals)
+static const TractorEval *current_eval(const EvalCtx *x, TractorState *st, int *evals)
 {
     double ki[4], ks[5];
     SlipGuess guess;
+    Motion mo;
     int k, hit = st->cache_valid;
 
-    cache_key(st, in, ki, ks);
+    cache_key(st, x->in, ki, ks);
     for (k = 0; hit && k < 4; ++k) hit = ki[k] == st->cache_key_inputs[k];
     for (k = 0; hit && k < 5; ++k) hit = ks[k] == st->cache_key_state[k];
     if (hit) return &st->cache;
 
     guess_from_state(st, &guess);
-    evaluate(p, g, in, sa, st->V, st->beta, st->omega, st->ax, st->ay, &guess, &st->cache);
+    mo.V = st->V; mo.beta = st->beta; mo.omega = st->omega; mo.ax = st->ax; mo.ay = st->ay;
+    evaluate(x, &mo, &guess, &st->cache);
     guess_to_state(&guess, st);
     *evals += st->cache.evals;
     memcpy(st->cache_key_inputs, ki, sizeof ki);
@@ -464,6 +520,7 @@ static void fill_outputs(const TractorParams *p, const TractorState *st, const T
                          int not_driven, TractorOutputs *out)
 {
     double V = st->V, beta = st->beta, omega = st->omega, d[3];
+    double y[3];
     int w;
 
     out->speed = V;
@@ -491,8 +548,8 @@ static void fill_outputs(const TractorParams *p, const TractorState *st, const T
     /* eq. (24) at the hitch point (-l_h, 0) */
     out->hitch_velocity_x = V * cos(beta);
     out->hitch_velocity_y = V * sin(beta) - omega * p->hitch_offset;
-    derivatives(p, V, beta, omega, e->force_x, e->force_y, e->moment_z,
-                not_driven, d);
+    y[0] = V; y[1] = beta; y[2] = omega;
+    derivatives(p, y, e, not_driven, d);
     out->speed_dot = d[0];
     out->side_slip_angle_dot = d[1];
     out->yaw_rate_dot = d[2];
@@ -564,6 +621,7 @@ unsigned tractor_init(TractorState *st, const TractorInputs *in, TractorOutputs 
     const TractorParams *p = &st->params;
     const Geometry *g = &st->geometry;
     SteerAngles sa;
+    EvalCtx x;
     double gamma_f, gamma_r;
     unsigned status;
     int evals = 0;
@@ -587,7 +645,8 @@ unsigned tractor_init(TractorState *st, const TractorInputs *in, TractorOutputs 
     st->X = st->Y = st->psi = 0.0;   /* section 5.4: start at the origin, heading 0 */
     st->ax = st->ay = 0.0;           /* no previous step: static loads */
 
-    e = current_eval(p, g, &u, &sa, st, &evals);
+    x.p = p; x.g = g; x.in = &u; x.sa = &sa;
+    e = current_eval(&x, st, &evals);
     status |= e->status;
     if (fabs(st->V) < TRACTOR_V_MIN) status |= PHYS_LOW_SPEED;
     if (out) fill_outputs(p, st, e, u.nominal_speed == 0.0, out);
@@ -596,10 +655,7 @@ unsigned tractor_init(TractorState *st, const TractorInputs *in, TractorOutputs 
 
 /* Right-hand side for rk_gill_step: y = (V, beta, omega, X, Y, psi). */
 typedef struct StepCtx {
-    const TractorParams *p;
-    const Geometry *g;
-    const TractorInputs *in;
-    const SteerAngles *sa;
+    const EvalCtx *x;
     const TractorEval *e0;      /* the evaluation at the step start */
     double ax, ay;              /* load transfer held through the step */
     SlipGuess guess;
@@ -617,14 +673,14 @@ static void step_rhs(double t, const double *y, double *dy, void *vctx)
     (void)t;
     if (c->consistent && c->calls > 0) {
         /* "consistent" scheme: slips, side slip angles and forces at every stage */
-        c->status |= evaluate(c->p, c->g, c->in, c->sa, y[0], y[1], y[2], c->ax, c->ay,
-                              &c->guess, &stage);
+        Motion mo;
+        mo.V = y[0]; mo.beta = y[1]; mo.omega = y[2]; mo.ax = c->ax; mo.ay = c->ay;
+        c->status |= evaluate(c->x, &mo, &c->guess, &stage);
         c->evals += stage.evals;
         e = &stage;
     }
     c->calls++;
-    c->status |= derivatives(c->p, y[0], y[1], y[2], e->force_x, e->force_y, e->moment_z,
-                             c->in->nominal_speed == 0.0, dy);
+    c->status |= derivatives(c->x->p, y, e, c->x->in->nominal_speed == 0.0, dy);
     /* path in ground axes (section 5.4) */
     dy[3] = y[0] * cos(y[5] + y[1]);
     dy[4] = y[0] * sin(y[5] + y[1]);
@@ -651,8 +707,7 @@ static void rate_update(const TractorParams *p, const TractorInputs *in, Tractor
     double ki[4];
     int k, same;
     y[0] = st->V; y[1] = st->beta; y[2] = st->omega;
-    derivatives(p, y[0], y[1], y[2], e0->force_x, e0->force_y, e0->moment_z,
-                in->nominal_speed == 0.0, f);
+    derivatives(p, y, e0, in->nominal_speed == 0.0, f);
     ki[0] = in->steering_wheel_angle; ki[1] = in->nominal_speed;
     ki[2] = in->hitch_force_x; ki[3] = in->hitch_force_y;
     same = st->rate_valid;
@@ -681,17 +736,18 @@ static long substeps(const TractorParams *p, const TractorState *st, double h)
     return n < TRACTOR_SUBSTEPS_MAX ? (long)n : TRACTOR_SUBSTEPS_MAX;
 }
 
-static unsigned step_core(const TractorParams *p, const Geometry *g, const TractorInputs *in,
-                          const SteerAngles *sa, TractorState *st, double h, int *evals)
+static unsigned step_core(const EvalCtx *x, TractorState *st, double h, int *evals)
 {
+    const TractorParams *p = x->p;
+    const TractorInputs *in = x->in;
     StepCtx c;
     double y[6];
     int k;
-    const TractorEval *e0 = current_eval(p, g, in, sa, st, evals);
+    const TractorEval *e0 = current_eval(x, st, evals);
 
     if (p->scheme == TRACTOR_SCHEME_PAPER) rate_update(p, in, st, e0);
 
-    c.p = p; c.g = g; c.in = in; c.sa = sa; c.e0 = e0;
+    c.x = x; c.e0 = e0;
     c.ax = st->ax; c.ay = st->ay;
     guess_from_state(st, &c.guess);
     c.consistent = p->scheme == TRACTOR_SCHEME_CONSISTENT;
@@ -727,14 +783,13 @@ static unsigned step_core(const TractorParams *p, const Geometry *g, const Tract
 
 /* One step h, split into substeps() equal sub-steps when the paper scheme's local rate asks
  * for it (docs/vehicle_motion.md, "Step stability"). */
-static unsigned stable_step(const TractorParams *p, const Geometry *g, const TractorInputs *in,
-                            const SteerAngles *sa, TractorState *st, double h, int *evals)
+static unsigned stable_step(const EvalCtx *x, TractorState *st, double h, int *evals)
 {
-    long n = substeps(p, st, h), k;
+    long n = substeps(x->p, st, h), k;
     unsigned status = 0;
-    if (n == 1) return step_core(p, g, in, sa, st, h, evals);
+    if (n == 1) return step_core(x, st, h, evals);
     for (k = 0; k < n; ++k) {
-        unsigned s = step_core(p, g, in, sa, st, h / (double)n, evals);
+        unsigned s = step_core(x, st, h / (double)n, evals);
         status |= s;
         if (s & PHYS_INVALID) break;
     }
@@ -750,16 +805,18 @@ static unsigned run(TractorState *st, const TractorInputs *in, double H, double 
     const TractorParams *p = &st->params;
     const Geometry *g = &st->geometry;
     SteerAngles sa;
+    EvalCtx x;
     unsigned status;
     int evals = 0;
 
     if (!st->configured) return refuse(st, out);
     status = sanitize_inputs(in, &u);
     status |= (unsigned)steering_angles(&g->steer, u.steering_wheel_angle, &sa);
+    x.p = p; x.g = g; x.in = &u; x.sa = &sa;
 
     if (H > 0.0 && isfinite(H)) {
         if (!split) {
-            status |= stable_step(p, g, &u, &sa, st, H, &evals);
+            status |= stable_step(&x, st, H, &evals);
         } else {
             long k;
             if (!(hmax > 0.0) || !isfinite(hmax)) hmax = p->step_size;
@@ -768,14 +825,14 @@ static unsigned run(TractorState *st, const TractorInputs *in, double H, double 
                  * tiny extra step when H is a multiple of hmax up to rounding */
                 double rem = H - (double)k * hmax;
                 int last = rem <= hmax * (1.0 + TR_STEP_REL_TOL);
-                unsigned s = stable_step(p, g, &u, &sa, st, last ? rem : hmax, &evals);
+                unsigned s = stable_step(&x, st, last ? rem : hmax, &evals);
                 status |= s;
                 if (last || (s & PHYS_INVALID)) break;
             }
         }
     }
     if (out) {
-        const TractorEval *e = current_eval(p, g, &u, &sa, st, &evals);
+        const TractorEval *e = current_eval(&x, st, &evals);
         status |= e->status;
         if (fabs(st->V) < TRACTOR_V_MIN) status |= PHYS_LOW_SPEED;
         fill_outputs(p, st, e, u.nominal_speed == 0.0, out);

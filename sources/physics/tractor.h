@@ -70,6 +70,7 @@ typedef struct TractorParams {
     double phase_change_angle;  /* steering.phaseChangeAngle theta_c [rad] */
     double steering_lock;       /* steering.lock [rad] */
     SoilParams soil;            /* soil.* */
+    WheelOptions wheel;         /* wheel.*: the wheel-soil law options */
     double step_size;           /* solver.stepSize [s]: largest step of tractor_advance */
     int scheme;                 /* solver.scheme: TRACTOR_SCHEME_PAPER, _CONSISTENT */
     /* numerics, not in the FMU interface (accuracy studies, scripts/bench.py): */

@@ -26,6 +26,7 @@
 
 #include <math.h>
 #include <stddef.h>
+#include <stdio.h>
 
 /* Default Gauss-Legendre nodes per segment: chosen from fmu_test/c/test_wheel_soil.c
  * (agreement with 64 nodes to 1e-4) and fmu_test/c/bench_wheel_soil.c (cost). */
@@ -52,11 +53,58 @@ static int geom_ok(const WheelGeom *g)
     return g && finite_positive(g->r) && finite_positive(g->b);
 }
 
-/* The per-call soil guard: the O(1) part of the one soil-validity rule (soil.h,
- * soil_check_params); the sampled part is the FMUs' validation, once per parameter set. */
-static int soil_ok(const SoilParams *s, double b)
+/* The per-call guard of the geometry, the soil and the options: the O(1) part of the one
+ * soil-validity rule (soil.h, soil_check_params) and wheel_options_check; the sampled part is
+ * the FMUs' validation, once per parameter set. */
+static int wheel_soil_ok(const WheelSoil *w)
 {
-    return soil_check_params(s, b) == NULL;
+    return w && geom_ok(w->geom) && soil_check_params(w->soil, w->geom->b) == NULL
+        && wheel_options_check(w->options) == NULL;
+}
+
+/* ------------------------------------------------------------------------------------ */
+/* The wheel.* options                                                                  */
+/* ------------------------------------------------------------------------------------ */
+
+void wheel_options_default(WheelOptions *o)
+{
+    if (!o) return;
+    o->slip_law = SLIP_LAW_CONTINUOUS;
+    o->stress_model = STRESS_PAPER;
+    o->c1 = 0.43;                                    /* Wong & Reece 1967 */
+    o->c2 = 0.32;
+    o->slip_sinkage = SLIP_SINKAGE_NONE;
+}
+
+const char *wheel_options_check(const WheelOptions *o)
+{
+    static const ParamRule rules[] = {
+        { offsetof(WheelOptions, slip_law), RULE_INT, SLIP_LAW_CONTINUOUS, SLIP_LAW_PAPER, 0,
+          "wheel.slipLaw must be continuous (1) or paper (2)" },
+        { offsetof(WheelOptions, stress_model), RULE_INT, STRESS_PAPER, STRESS_WONG_REECE, 0,
+          "wheel.stressModel must be paper (1) or wongReece (2)" },
+        { offsetof(WheelOptions, slip_sinkage), RULE_INT, SLIP_SINKAGE_NONE,
+          SLIP_SINKAGE_LYASKO, 0, "wheel.slipSinkage must be none (1) or lyasko (2)" },
+    };
+    const char *why;
+    if (!o) return "no wheel options";
+    why = param_rules_check(o, rules, sizeof rules / sizeof rules[0]);
+    if (why) return why;
+    if (!(o->c1 >= 0.0 && o->c2 >= 0.0 && o->c1 + o->c2 < 1.0))   /* false for NaN, Inf */
+        return "wheel.maxStressC1 and wheel.maxStressC2 [1] must be >= 0 with "
+               "wheel.maxStressC1 + wheel.maxStressC2 < 1 (theta_m below theta1 up to slip 1)";
+    return NULL;
+}
+
+char *wheel_options_describe(const WheelOptions *o, char *buf, size_t size)
+{
+    if (!buf || size == 0) return buf;
+    buf[0] = '\0';
+    if (o)
+        snprintf(buf, size, "wheel.slipLaw = %d, wheel.stressModel = %d, wheel.maxStressC1 = "
+                 "%g, wheel.maxStressC2 = %g, wheel.slipSinkage = %d", o->slip_law,
+                 o->stress_model, o->c1, o->c2, o->slip_sinkage);
+    return buf;
 }
 
 /* ------------------------------------------------------------------------------------ */
@@ -90,34 +138,41 @@ static double sinkage_residual(double th1, void *vctx)
     return soil_pressure(x->s, x->b, Z) * 2.0 * x->s->aw * x->b * x->r * th1 - x->W;
 }
 
-/* Where the bracketing of eq. (23) starts. Bekker: the small-angle root, Z ~ r theta1^2 / 2 in
- * W = (kc/b + kphi) Z^n 2 a_w b r theta1, a lower bound of the true theta1 (the exact Z is
- * smaller), so the bracket is usually [guess, 2 guess]. Otherwise a fixed small angle. */
-static double sinkage_start(const WheelGeom *g, const SoilParams *s, double W)
+/* Where the bracketing of eq. (23) starts. A power law p = k Z^n (SinkageLaw.power_law, e.g.
+ * Bekker's k = kc/b + kphi): the small-angle root, Z ~ r theta1^2 / 2 in
+ * W = k Z^n 2 a_w b r theta1, a lower bound of the true theta1 (the exact Z is smaller), so
+ * the bracket is usually [guess, 2 guess]. Otherwise a fixed small angle. */
+static double sinkage_start(const WheelSoil *w, double W)
 {
-    double k, t;
-    if (s->sinkage_model != SINKAGE_BEKKER) return theta1_start;
-    k = s->kc / g->b + s->kphi;
-    if (!(k > 0.0) || !(s->n >= 0.0)) return theta1_start;
-    t = pow(W / (2.0 * s->aw * g->b * g->r * k * pow(0.5 * g->r, s->n)), 1.0 / (2.0 * s->n + 1.0));
+    const WheelGeom *g = w->geom;
+    const SoilParams *s = w->soil;
+    const SinkageLaw *law = sinkage_law(s->sinkage_model);
+    double k, n, t;
+    if (!law->power_law) return theta1_start;
+    law->power_law(s, g->b, &k, &n);
+    if (!(k > 0.0) || !(n >= 0.0)) return theta1_start;
+    t = pow(W / (2.0 * s->aw * g->b * g->r * k * pow(0.5 * g->r, n)), 1.0 / (2.0 * n + 1.0));
     if (!(t > theta1_min)) return theta1_min;
     if (!(t < 0.5 * theta1_max)) return theta1_start;
     return t;
 }
 
-/* eq. (23) for Bekker's law by Newton's method, in the log form
+/* eq. (23) for a power law p = k Z^n (Bekker's, k = kc/b + kphi) by Newton's method, in the
+ * log form
  *     F(theta1) = 2 n ln sin(theta1/2) + ln theta1 + ln(k (2r)^n 2 a_w b r / W) = 0
- * (k = kc/b + kphi, from k Z^n 2 a_w b r theta1 = W with Z = 2 r sin^2(theta1/2)). F rises
+ * (from k Z^n 2 a_w b r theta1 = W with Z = 2 r sin^2(theta1/2)). F rises
  * and is concave on (0, pi), so after the first step every iterate lies left of the root and
  * climbs to it monotonically: from a warm start (the entry angle of the wheel's last contact)
  * two steps reach the last bits. Stops when the step is below 1e-9 theta1 (the error left is
  * then ~ step^2 / theta1, ~1e-18 theta1). Returns 0 (so the caller brackets) when n <= 0,
  * k <= 0, or an iterate leaves (theta1_min, theta1_max) (the sinkage limit). */
-static int sinkage_newton_bekker(const WheelGeom *g, const SoilParams *s, double W, double th,
-                                 double *root)
+static int sinkage_newton(const WheelSoil *w, double W, double th, double *root)
 {
-    double k = s->kc / g->b + s->kphi, n = s->n, C;
+    const WheelGeom *g = w->geom;
+    const SoilParams *s = w->soil;
+    double k, n, C;
     int it;
+    sinkage_law(s->sinkage_model)->power_law(s, g->b, &k, &n);
     if (!(k > 0.0) || !(n > 0.0) || !(th > theta1_min) || !(th < theta1_max)) return 0;
     C = log(k * pow(2.0 * g->r, n) * 2.0 * s->aw * g->b * g->r / W);
     if (!isfinite(C)) return 0;
@@ -150,9 +205,10 @@ static void contact_zero(double W, int status, WheelContact *c)
 }
 
 /* The contact from its entry angle (section 6.2), with what every force pass needs of it. */
-static void contact_set(const WheelGeom *g, const SoilParams *s, double W, double th1, int status,
-                        WheelContact *c)
+static void contact_set(const WheelSoil *w, double W, double th1, int status, WheelContact *c)
 {
+    const WheelGeom *g = w->geom;
+    const SoilParams *s = w->soil;
     c->W = W;
     c->theta1 = th1;
     c->theta2 = theta2_of_theta1(th1, s->aw);
@@ -192,14 +248,15 @@ static int sinkage_bracket(SinkageCtx *ctx, double lo, double *blo, double *bhi,
 
 /* eq. (23) for any p(Z) law, by bracketing and Brent: the entry angle, or theta1_max with
  * PHYS_SINKAGE_LIMIT when the soil cannot carry W before Z reaches r. */
-static int contact_bracketed(const WheelGeom *g, const SoilParams *s, double W, WheelContact *c)
+static int contact_bracketed(const WheelSoil *w, double W, WheelContact *c)
 {
+    const WheelGeom *g = w->geom;
     SinkageCtx ctx;
     double lo, hi, flo, fhi, th1;
     int status = PHYS_OK;
 
-    ctx.s = s; ctx.r = g->r; ctx.b = g->b; ctx.W = W;
-    if (!sinkage_bracket(&ctx, sinkage_start(g, s, W), &lo, &hi, &flo, &fhi)) {
+    ctx.s = w->soil; ctx.r = g->r; ctx.b = g->b; ctx.W = W;
+    if (!sinkage_bracket(&ctx, sinkage_start(w, W), &lo, &hi, &flo, &fhi)) {
         contact_zero(0.0, PHYS_INVALID, c);
         return c->status;
     }
@@ -212,7 +269,7 @@ static int contact_bracketed(const WheelGeom *g, const SoilParams *s, double W, 
     } else {
         root_brent(sinkage_residual, &ctx, lo, hi, flo, fhi, 1e-15 * lo, 200, &th1);
     }
-    contact_set(g, s, W, th1, status, c);
+    contact_set(w, W, th1, status, c);
     if (!(isfinite(c->Z) && isfinite(c->theta1) && c->theta1 > 0.0)) {
         contact_zero(0.0, PHYS_INVALID, c);   /* absurd geometry (overflow): finite zeros */
     }
@@ -220,15 +277,16 @@ static int contact_bracketed(const WheelGeom *g, const SoilParams *s, double W, 
 }
 
 /* The static contact of eqs. (22)-(23) (the paper's stress model): the guard, a lifted wheel,
- * Bekker's law by Newton (from the warm start theta1_guess), any other law by bracketing. */
-static int contact_static(const WheelGeom *g, const SoilParams *s, double W, int nodes,
-                          double theta1_guess, WheelContact *c)
+ * a power law (Bekker's) by Newton (from the warm start theta1_guess), any other law by
+ * bracketing. */
+static int contact_static(const WheelSoil *w, double W, int nodes, double theta1_guess,
+                          WheelContact *c)
 {
     double th1;
 
     if (!c) return PHYS_INVALID;
     c->nodes = nodes > 0 ? nodes : 0;
-    if (!geom_ok(g) || !soil_ok(s, g->b) || !isfinite(W)) {
+    if (!wheel_soil_ok(w) || !isfinite(W)) {
         contact_zero(0.0, PHYS_INVALID, c);
         return c->status;
     }
@@ -236,36 +294,34 @@ static int contact_static(const WheelGeom *g, const SoilParams *s, double W, int
         contact_zero(W, PHYS_WHEEL_LIFTED, c);
         return c->status;
     }
-    if (s->sinkage_model == SINKAGE_BEKKER
-        && sinkage_newton_bekker(g, s, W,
-                                 theta1_guess > 0.0 ? theta1_guess : sinkage_start(g, s, W),
-                                 &th1)) {
-        contact_set(g, s, W, th1, PHYS_OK, c);
+    if (sinkage_law(w->soil->sinkage_model)->power_law
+        && sinkage_newton(w, W, theta1_guess > 0.0 ? theta1_guess : sinkage_start(w, W), &th1)) {
+        contact_set(w, W, th1, PHYS_OK, c);
         return c->status;
     }
-    return contact_bracketed(g, s, W, c);
+    return contact_bracketed(w, W, c);
 }
 
-static double wong_reece_theta1(const WheelGeom *g, const SoilParams *s, const WheelContact *c,
-                                double i, int nodes, double th, int *status);
+static double wong_reece_theta1(const WheelSoil *w, const WheelContact *c, double i, int nodes,
+                                double th, int *status);
 
-int wheel_contact(const WheelGeom *g, const SoilParams *s, double W, const WheelNumerics *num,
-                  WheelContact *c)
+int wheel_contact(const WheelSoil *w, double W, const WheelNumerics *num, WheelContact *c)
 {
     int nodes = num ? num->nodes : 0;
-    int status = contact_static(g, s, W, nodes, num ? num->theta1_guess : NAN, c);
-    if (status & (PHYS_WHEEL_LIFTED | PHYS_INVALID) || s->stress_model != STRESS_WONG_REECE)
+    int status = contact_static(w, W, nodes, num ? num->theta1_guess : NAN, c);
+    if (status & (PHYS_WHEEL_LIFTED | PHYS_INVALID)
+        || w->options->stress_model != STRESS_WONG_REECE)
         return status;
     /* Wong & Reece 1967: the sinkage from vertical equilibrium at zero slip, from the static
      * entry angle of eq. (23) (a lower bound: the average pressure there is the law's at Z) */
     status &= ~PHYS_SINKAGE_LIMIT;
     {
-        double th1 = wong_reece_theta1(g, s, c, 0.0, nodes, c->theta1, &status);
+        double th1 = wong_reece_theta1(w, c, 0.0, nodes, c->theta1, &status);
         if (status & PHYS_INVALID) {
             contact_zero(0.0, status, c);
             return status;
         }
-        contact_set(g, s, W, th1, status, c);
+        contact_set(w, W, th1, status, c);
     }
     return c->status;
 }
@@ -446,6 +502,7 @@ typedef struct Kinematics {
     double thm;           /* Wong & Reece: angle of the maximum normal stress */
     double b;
     const SoilParams *s;
+    const SinkageLaw *law;   /* the law of s->sinkage_model (Wong & Reece's stresses) */
     int nseg;
     Segment seg[6];       /* the contact split at theta = 0, theta0, theta_m, j_t = 0 */
     GaussRule rule;
@@ -463,7 +520,7 @@ static double sigma_wong_reece(const Kinematics *k, double th)
     if (th < k->thm && k->thm > k->th2)
         t = k->th1 - (th - k->th2) * (k->th1 - k->thm) / (k->thm - k->th2);
     d = 2.0 * k->r * sin(0.5 * (k->th1 + t)) * sin(0.5 * (k->th1 - t));
-    return soil_pressure(k->s, k->b, d);
+    return k->law->pressure(k->s, k->b, d);
 }
 
 /* The normal stress per unit of its factor `a`: eq. (5)'s parabola P = (theta - theta1)(theta -
@@ -606,9 +663,12 @@ static int contact_ok(const WheelContact *c)
 /* The scalars of the contact at slip i (already clamped): eq. (6)'s q = 1 - i, the paper's
  * construction for i < 0 (eqs. (7)-(10): theta0, K') and Wong & Reece's theta_m.
  * tangential: the transition angle is to be computed (else k->th0 is th0_known). */
-static void kinematics_scalars(const WheelGeom *g, const SoilParams *s, const WheelContact *c,
-                               double i, int tangential, double th0_known, Kinematics *k)
+static void kinematics_scalars(const WheelSoil *w, const WheelContact *c, double i,
+                               int tangential, double th0_known, Kinematics *k)
 {
+    const WheelGeom *g = w->geom;
+    const SoilParams *s = w->soil;
+    const WheelOptions *o = w->options;
     k->r = g->r;
     k->inv_K = 1.0 / s->K;
     k->tanphi = c->tan_phi;
@@ -618,17 +678,18 @@ static void kinematics_scalars(const WheelGeom *g, const SoilParams *s, const Wh
     k->sth1 = c->sin_theta1;
     /* the paper's construction for i < 0 only under wheel.slipLaw = paper; the continuous law
      * keeps eq. (6)'s j for every slip (negative behind the point where it changes sign) */
-    k->negative_slip = i < 0.0 && s->slip_law == SLIP_LAW_PAPER;
+    k->negative_slip = i < 0.0 && o->slip_law == SLIP_LAW_PAPER;
     k->th0 = !k->negative_slip ? k->th1 : (tangential ? theta0(i, s->phi, k->th1) : th0_known);
     k->sth0 = k->negative_slip && tangential ? sin(k->th0) : k->sth1;
     k->kp = k->negative_slip && tangential ? k_prime(k->q, k->th0, k->th1) : 0.0;
-    k->wong_reece = s->stress_model == STRESS_WONG_REECE;
+    k->wong_reece = o->stress_model == STRESS_WONG_REECE;
     k->b = g->b;
     k->s = s;
+    k->law = sinkage_law(s->sinkage_model);
     k->thm = k->th1;
     if (k->wong_reece) {
         /* Wong & Reece 1967, (WR1): theta_m = (c1 + c2 i) theta1, kept in [theta2, theta1] */
-        k->thm = (s->c1 + s->c2 * i) * k->th1;
+        k->thm = (o->c1 + o->c2 * i) * k->th1;
         if (!(k->thm > k->th2)) k->thm = k->th2;
         if (k->thm > k->th1) k->thm = k->th1;
     }
@@ -685,41 +746,40 @@ static void contact_segments(Kinematics *k, double i, int tangential)
 /* Kinematics of the contact at slip i (already clamped), its segments and rule.
  * th0_known: the transition angle when already known (the lateral pass, from the tangential
  * one), else NaN; the lateral pass needs only the segments, not sin theta0 and K'. */
-static void kinematics(const WheelGeom *g, const SoilParams *s, const WheelContact *c, double i,
-                       int nodes, double th0_known, Kinematics *k)
+static void kinematics(const WheelSoil *w, const WheelContact *c, double i, int nodes,
+                       double th0_known, Kinematics *k)
 {
     int tangential = isnan(th0_known);
-    kinematics_scalars(g, s, c, i, tangential, th0_known, k);
+    kinematics_scalars(w, c, i, tangential, th0_known, k);
     contact_segments(k, i, tangential);
     if (nodes <= 0) nodes = c->nodes;
     k->rule = gauss_legendre(nodes > 0 ? nodes : WS_DEFAULT_NODES);
 }
 
 /* The tangential sums of one contact geometry cs at slip i (already clamped). */
-static void tangential_sums(const WheelGeom *g, const SoilParams *s, const WheelContact *cs,
-                            double i, int nodes, Kinematics *k, Sums *S)
+static void tangential_sums(const WheelSoil *w, const WheelContact *cs, double i, int nodes,
+                            Kinematics *k, Sums *S)
 {
     int n;
     Sums zero = {0.0, 0.0, 0.0, {0.0, 0.0}, {0.0, 0.0}, 0.0, 0.0, 0.0, 0.0};
     *S = zero;
-    kinematics(g, s, cs, i, nodes, NAN, k);
+    kinematics(w, cs, i, nodes, NAN, k);
     for (n = 0; n < k->nseg; ++n) integrate_tangential(k, &k->seg[n], S);
 }
 
 /* cs = c with the entry angle th1 (section 6.2: Z, theta2 = theta1 (1 - 2 a_w), eq. (22)) */
-static void contact_with_theta1(const WheelGeom *g, const SoilParams *s, const WheelContact *c,
-                                double th1, WheelContact *cs)
+static void contact_with_theta1(const WheelSoil *w, const WheelContact *c, double th1,
+                                WheelContact *cs)
 {
     *cs = *c;
     cs->theta1 = th1;
-    cs->theta2 = theta2_of_theta1(th1, s->aw);
-    cs->Z = sinkage_of_theta1(g->r, th1);
+    cs->theta2 = theta2_of_theta1(th1, w->soil->aw);
+    cs->Z = sinkage_of_theta1(w->geom->r, th1);
     cs->sin_theta1 = sin(th1);
 }
 
 typedef struct EquilibriumCtx {
-    const WheelGeom *g;
-    const SoilParams *s;
+    const WheelSoil *w;
     const WheelContact *c;
     double i;
     int nodes;
@@ -734,22 +794,22 @@ static double equilibrium_residual(double th1, void *vctx)
     WheelContact cs;
     Kinematics k;
     Sums S;
-    double rb = x->g->r * x->g->b;
-    contact_with_theta1(x->g, x->s, x->c, th1, &cs);
-    tangential_sums(x->g, x->s, &cs, x->i, x->nodes, &k, &S);
-    return rb * (S.Pcos + S.tsin_a) + rb * x->s->c * S.tsin_c - x->c->W;
+    double rb = x->w->geom->r * x->w->geom->b;
+    contact_with_theta1(x->w, x->c, th1, &cs);
+    tangential_sums(x->w, &cs, x->i, x->nodes, &k, &S);
+    return rb * (S.Pcos + S.tsin_a) + rb * x->w->soil->c * S.tsin_c - x->c->W;
 }
 
 /* The entry angle of Wong & Reece's vertical equilibrium at slip i, from the guess th (a
  * previous solution): bracket by factors of 1.25, then Brent to 1e-12 theta1. Sets
  * PHYS_SINKAGE_LIMIT (and returns theta1_max) when the soil cannot carry W before theta1_max. */
-static double wong_reece_theta1(const WheelGeom *g, const SoilParams *s, const WheelContact *c,
-                                double i, int nodes, double th, int *status)
+static double wong_reece_theta1(const WheelSoil *w, const WheelContact *c, double i, int nodes,
+                                double th, int *status)
 {
     EquilibriumCtx x;
     double lo, hi, flo, fhi, root = th;
     int it;
-    x.g = g; x.s = s; x.c = c; x.i = i; x.nodes = nodes;
+    x.w = w; x.c = c; x.i = i; x.nodes = nodes;
     if (!(th > theta1_min) || !(th < theta1_max)) th = theta1_start;
     lo = hi = th;
     flo = fhi = equilibrium_residual(th, &x);
@@ -781,12 +841,13 @@ static double lyasko_factor(double i)
 
 /* The contact at slip i: c itself (paper stresses, no slip sinkage), or the slip-sinkage
  * contact, or Wong & Reece's vertical equilibrium at i (from c, its zero-slip solution). */
-static int contact_at_slip(const WheelGeom *g, const SoilParams *s, const WheelContact *c,
-                           double i, int nodes, WheelContact *cs)
+static int contact_at_slip(const WheelSoil *w, const WheelContact *c, double i, int nodes,
+                           WheelContact *cs)
 {
+    const WheelGeom *g = w->geom;
     int status = 0;
     double th1;
-    if (s->slip_sinkage == SLIP_SINKAGE_LYASKO) {
+    if (w->options->slip_sinkage == SLIP_SINKAGE_LYASKO) {
         double Z = c->Z * lyasko_factor(i);
         double zmax = sinkage_of_theta1(g->r, theta1_max);
         if (Z >= zmax) {
@@ -795,21 +856,21 @@ static int contact_at_slip(const WheelGeom *g, const SoilParams *s, const WheelC
         } else {
             th1 = 2.0 * asin(sqrt(0.5 * Z / g->r));   /* section 6.2: Z = r (1 - cos theta1) */
         }
-    } else if (s->stress_model == STRESS_WONG_REECE && i != 0.0) {
-        th1 = wong_reece_theta1(g, s, c, i, nodes, c->theta1, &status);
+    } else if (w->options->stress_model == STRESS_WONG_REECE && i != 0.0) {
+        th1 = wong_reece_theta1(w, c, i, nodes, c->theta1, &status);
     } else {
         *cs = *c;
         return 0;
     }
-    contact_with_theta1(g, s, c, th1, cs);
+    contact_with_theta1(w, c, th1, cs);
     return status;
 }
 
 /* The guard of the tangential pass: a contact with no load or no valid result, an unusable
  * geometry, soil (soil.h, the O(1) rule) or contact, a non-finite slip. Returns 1 with *t
  * filled (zero forces) when there is nothing to integrate. */
-static int tangential_refused(const WheelGeom *g, const SoilParams *s, const WheelContact *c,
-                              double i, WheelTangential *t)
+static int tangential_refused(const WheelSoil *w, const WheelContact *c, double i,
+                              WheelTangential *t)
 {
     if (!c) { tangential_zero(i, PHYS_INVALID, t); return 1; }
     if (c->status & (PHYS_WHEEL_LIFTED | PHYS_INVALID)) {
@@ -817,7 +878,7 @@ static int tangential_refused(const WheelGeom *g, const SoilParams *s, const Whe
         t->Z = c->Z; t->theta1 = c->theta1; t->theta2 = c->theta2;
         return 1;
     }
-    if (!geom_ok(g) || !soil_ok(s, g->b) || !contact_ok(c) || !isfinite(i)) {
+    if (!wheel_soil_ok(w) || !contact_ok(c) || !isfinite(i)) {
         tangential_zero(i, c->status | PHYS_INVALID, t);
         return 1;
     }
@@ -826,10 +887,11 @@ static int tangential_refused(const WheelGeom *g, const SoilParams *s, const Whe
 
 /* The forces of the tangential pass from the sums S over the contact cs at slip i, for the
  * load W. */
-static void tangential_forces(const WheelGeom *g, const SoilParams *s, double W,
-                              const WheelContact *cs, const Kinematics *k, const Sums *S,
-                              WheelTangential *t)
+static void tangential_forces(const WheelSoil *w, double W, const WheelContact *cs,
+                              const Kinematics *k, const Sums *S, WheelTangential *t)
 {
+    const WheelGeom *g = w->geom;
+    const SoilParams *s = w->soil;
     /* eqs. (15)-(16): W = r b [int sigma cos + int tau sin] = a A + B */
     double rb = g->r * g->b;
     double A = rb * (S->Pcos + S->tsin_a);
@@ -854,7 +916,7 @@ static void tangential_forces(const WheelGeom *g, const SoilParams *s, double W,
     t->nodes = k->rule.n;
 }
 
-int wheel_tangential(const WheelGeom *g, const SoilParams *s, const WheelContact *c, double i,
+int wheel_tangential(const WheelSoil *w, const WheelContact *c, double i,
                      const WheelNumerics *num, WheelTangential *t)
 {
     int nodes = num ? num->nodes : 0;
@@ -864,15 +926,15 @@ int wheel_tangential(const WheelGeom *g, const SoilParams *s, const WheelContact
     int status;
 
     if (!t) return PHYS_INVALID;
-    if (tangential_refused(g, s, c, i, t)) return t->status;
+    if (tangential_refused(w, c, i, t)) return t->status;
     status = c->status;
     if (i > WS_SLIP_MAX) { i = WS_SLIP_MAX; status |= PHYS_SLIP_SATURATED; }
     if (i < WS_SLIP_MIN) { i = WS_SLIP_MIN; status |= PHYS_SLIP_SATURATED; }
 
-    status |= contact_at_slip(g, s, c, i, nodes, &cs);
+    status |= contact_at_slip(w, c, i, nodes, &cs);
     if (status & PHYS_INVALID) { tangential_zero(i, status, t); return t->status; }
-    tangential_sums(g, s, &cs, i, nodes, &k, &S);
-    tangential_forces(g, s, c->W, &cs, &k, &S, t);
+    tangential_sums(w, &cs, i, nodes, &k, &S);
+    tangential_forces(w, c->W, &cs, &k, &S, t);
     t->i = i;
     t->status = status;
     if (!(isfinite(t->a) && isfinite(t->W) && isfinite(t->H) && isfinite(t->R)
@@ -882,8 +944,8 @@ int wheel_tangential(const WheelGeom *g, const SoilParams *s, const WheelContact
     return t->status;
 }
 
-int wheel_forces_finish(const WheelGeom *g, const SoilParams *s, const WheelContact *c,
-                        const WheelTangential *t, double alpha, WheelForces *f)
+int wheel_forces_finish(const WheelSoil *w, const WheelContact *c, const WheelTangential *t,
+                        double alpha, WheelForces *f)
 {
     Kinematics k;
     double tl_c = 0.0, tl_a = 0.0, rb;
@@ -916,22 +978,22 @@ int wheel_forces_finish(const WheelGeom *g, const SoilParams *s, const WheelCont
     if (alpha != 0.0) {
         /* eq. (21): S = r b int tau_l, on the segments and rule of the tangential pass */
         WheelContact cs;
-        if (t->theta1 != c->theta1) contact_with_theta1(g, s, c, t->theta1, &cs);
+        if (t->theta1 != c->theta1) contact_with_theta1(w, c, t->theta1, &cs);
         else cs = *c;
-        kinematics(g, s, &cs, t->i, t->nodes, t->theta0, &k);
+        kinematics(w, &cs, t->i, t->nodes, t->theta0, &k);
         for (n = 0; n < k.nseg; ++n) integrate_lateral(&k, &k.seg[n], tan(alpha), &tl_c, &tl_a);
-        rb = g->r * g->b;
-        f->S = rb * (s->c * tl_c + t->a * tl_a);
+        rb = w->geom->r * w->geom->b;
+        f->S = rb * (w->soil->c * tl_c + t->a * tl_a);
         if (!isfinite(f->S)) forces_zero(status | PHYS_INVALID, f);
     }
     return f->status;
 }
 
-int wheel_forces(const WheelGeom *g, const SoilParams *s, const WheelContact *c,
-                 double i, double alpha, const WheelNumerics *num, WheelForces *f)
+int wheel_forces(const WheelSoil *w, const WheelContact *c, double i, double alpha,
+                 const WheelNumerics *num, WheelForces *f)
 {
     WheelTangential t;
     if (!f) return PHYS_INVALID;
-    wheel_tangential(g, s, c, i, num, &t);
-    return wheel_forces_finish(g, s, c, &t, alpha, f);
+    wheel_tangential(w, c, i, num, &t);
+    return wheel_forces_finish(w, c, &t, alpha, f);
 }

@@ -28,6 +28,44 @@ typedef struct WheelGeom {
     double b;   /* width [m] */
 } WheelGeom;
 
+/* The wheel-soil law options (the wheel.* variables; docs/wheel_soil_laws.md). */
+enum { SLIP_LAW_CONTINUOUS = 1,   /* eq. (6)'s shear displacement for every slip */
+       SLIP_LAW_PAPER = 2 };      /* eq. (6) for i >= 0, eqs. (7)-(10) for i < 0 */
+enum { STRESS_PAPER = 1,          /* parabola of eq. (5), static sinkage of eqs. (22)-(23) */
+       STRESS_WONG_REECE = 2 };   /* Wong & Reece 1967 stresses, sinkage from equilibrium */
+enum { SLIP_SINKAGE_NONE = 1, SLIP_SINKAGE_LYASKO = 2 };
+
+typedef struct WheelOptions {
+    int slip_law;        /* wheel.slipLaw: SLIP_LAW_CONTINUOUS (default) or SLIP_LAW_PAPER */
+    int stress_model;    /* wheel.stressModel: STRESS_PAPER (default) or STRESS_WONG_REECE */
+    double c1, c2;       /* wheel.maxStressC1, C2: Wong & Reece's angle of maximum stress
+                            theta_m = (c1 + c2 i) theta1 */
+    int slip_sinkage;    /* wheel.slipSinkage: SLIP_SINKAGE_NONE (default) or _LYASKO */
+} WheelOptions;
+
+/* The defaults of docs/variables.md: continuous slip law, paper stresses, no slip sinkage,
+ * c1 = 0.43, c2 = 0.32 (Wong & Reece 1967). */
+void wheel_options_default(WheelOptions *o);
+
+/* NULL when the options are usable, else the reason (a static string naming the wheel.*
+ * variable): known choices, 0 <= c1, 0 <= c2, c1 + c2 < 1 (theta_m below theta1 at every
+ * slip <= 1). Part of every wheel_soil.h call's guard, with soil_check_params (soil.h). */
+const char *wheel_options_check(const WheelOptions *o);
+
+/* The options as text for a message ("wheel.slipLaw = 1, ..."); writes at most size bytes,
+ * always terminated; returns buf. */
+char *wheel_options_describe(const WheelOptions *o, char *buf, size_t size);
+#define WHEEL_OPTIONS_DESCRIBE_SIZE 160   /* bytes that hold any options' text */
+
+/* One wheel on its soil: what every wheel_soil.h call reads besides the load, the slip and
+ * the contact. Three pointers, so a caller with one soil and two tire sizes (the tractor)
+ * builds it per call without copies. */
+typedef struct WheelSoil {
+    const WheelGeom *geom;        /* tire.* */
+    const SoilParams *soil;       /* soil.* */
+    const WheelOptions *options;  /* wheel.* */
+} WheelSoil;
+
 /* The contact patch for one normal load: depends on W, not on slip, so a slip solve computes
  * it once (eqs. (22)-(23) and the angles of section 6.2). Under wheel.stressModel = wongReece
  * it is the equilibrium contact at zero slip; under wongReece or wheel.slipSinkage the contact
@@ -74,14 +112,13 @@ typedef struct WheelNumerics {
 /* Operation 1, the contact: sinkage and angles for load W (eqs. (22)-(23)). Always fills *c
  * with finite values; the force functions integrate this contact with num->nodes nodes per
  * segment. Returns the PHYS_* bits (status.h; also in c->status). */
-int wheel_contact(const WheelGeom *g, const SoilParams *s, double W, const WheelNumerics *num,
-                  WheelContact *c);
+int wheel_contact(const WheelSoil *w, double W, const WheelNumerics *num, WheelContact *c);
 
 /* Operation 2, the forces: all of them for slip i and side slip angle alpha [rad] on a computed
  * contact. Always fills *f with finite values; returns the PHYS_* bits (also in f->status, with
  * c->status). It is wheel_tangential followed by wheel_forces_finish. */
-int wheel_forces(const WheelGeom *g, const SoilParams *s, const WheelContact *c,
-                 double i, double alpha, const WheelNumerics *num, WheelForces *f);
+int wheel_forces(const WheelSoil *w, const WheelContact *c, double i, double alpha,
+                 const WheelNumerics *num, WheelForces *f);
 
 /* The fast path: operation 2 in its two passes, for a caller that evaluates many slips and
  * needs the lateral force only at the last one. Used by the differential solve
@@ -89,8 +126,8 @@ int wheel_forces(const WheelGeom *g, const SoilParams *s, const WheelContact *c,
  * tangential parts of its last trial in AxleSlips) and by the tractor (tractor.c: the final
  * forces of each wheel are wheel_forces_finish on that last trial when its slip is the
  * solution, so a solve pays the lateral integral once, not per trial; docs/performance.md).
- * wheel_forces(g, s, c, i, alpha, num, f) is identical to wheel_tangential(g, s, c, i, num, &t)
- * then wheel_forces_finish(g, s, c, &t, alpha, f). */
+ * wheel_forces(w, c, i, alpha, num, f) is identical to wheel_tangential(w, c, i, num, &t)
+ * then wheel_forces_finish(w, c, &t, alpha, f). */
 
 /* The tangential part of a force evaluation: everything but the lateral force S (eqs. (15)-(20)
  * and the torque) for one slip on one contact. Read-only for callers; filled with finite
@@ -105,12 +142,12 @@ typedef struct WheelTangential {
 
 /* Fast path, first pass: the tangential part for slip i (num->nodes <= 0 or num NULL: the
  * contact's rule). Returns the PHYS_* bits. */
-int wheel_tangential(const WheelGeom *g, const SoilParams *s, const WheelContact *c, double i,
+int wheel_tangential(const WheelSoil *w, const WheelContact *c, double i,
                      const WheelNumerics *num, WheelTangential *t);
 
 /* Fast path, second pass: all forces from a tangential part t computed on the same contact c,
  * adding the lateral force at side slip alpha (eq. (21)). */
-int wheel_forces_finish(const WheelGeom *g, const SoilParams *s, const WheelContact *c,
-                        const WheelTangential *t, double alpha, WheelForces *f);
+int wheel_forces_finish(const WheelSoil *w, const WheelContact *c, const WheelTangential *t,
+                        double alpha, WheelForces *f);
 
 #endif

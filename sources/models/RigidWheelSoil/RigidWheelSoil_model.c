@@ -26,9 +26,11 @@ static FmuStatus validate(FmuContext *ctx, const double *v)
 {
     WheelGeom g;
     SoilParams s;
+    WheelOptions o;
     const char *why;
     wheel_geom_from(v, &g);
     soil_from_values(v, &s);
+    wheel_options_from_values(v, &o);
     if (!(g.r > 0.0)) {
         fmu_log(ctx, FMU_ERROR, "logStatusError", "tire.radius = %g m: must be > 0", g.r);
         return FMU_ERROR;
@@ -38,15 +40,12 @@ static FmuStatus validate(FmuContext *ctx, const double *v)
         return FMU_ERROR;
     }
     why = soil_check(&s, g.b, g.r);
+    if (!why) why = wheel_options_check(&o);
     if (why) {
-        fmu_log(ctx, FMU_ERROR, "logStatusError",
-                "%s (tire.radius = %g m, tire.width = %g m; soil: c = %g Pa, phi = %g deg, "
-                "K = %g m, soil.sinkageModel = %d, kc = %g, kphi = %g, n = %g, soil.poly0..6 = "
-                "%g %g %g %g %g %g %g, a_w = %g; wheel.slipLaw = %d, wheel.stressModel = %d, "
-                "wheel.maxStressC1 = %g, wheel.maxStressC2 = %g, wheel.slipSinkage = %d)",
-                why, g.r, g.b, s.c, s.phi * DEG_PER_RAD, s.K, s.sinkage_model, s.kc, s.kphi, s.n,
-                s.poly[0], s.poly[1], s.poly[2], s.poly[3], s.poly[4], s.poly[5], s.poly[6], s.aw,
-                s.slip_law, s.stress_model, s.c1, s.c2, s.slip_sinkage);
+        char soil[SOIL_DESCRIBE_SIZE], wheel[WHEEL_OPTIONS_DESCRIBE_SIZE];
+        fmu_log(ctx, FMU_ERROR, "logStatusError", "%s (tire.radius = %g m, tire.width = %g m; "
+                "%s; %s)", why, g.r, g.b, soil_describe(&s, soil, sizeof soil),
+                wheel_options_describe(&o, wheel, sizeof wheel));
         return FMU_ERROR;
     }
     return FMU_OK;
@@ -90,6 +89,8 @@ static FmuStatus compute_outputs(FmuContext *ctx, double *v)
 {
     WheelGeom g;
     SoilParams s;
+    WheelOptions o;
+    WheelSoil w;
     WheelContact c;
     WheelForces f;
     int bits;
@@ -98,8 +99,12 @@ static FmuStatus compute_outputs(FmuContext *ctx, double *v)
 
     wheel_geom_from(v, &g);
     soil_from_values(v, &s);
-    wheel_contact(&g, &s, v[VR_normalLoad], NULL, &c);
-    bits = wheel_forces(&g, &s, &c, v[VR_slip], v[VR_sideSlipAngle], NULL, &f);
+    wheel_options_from_values(v, &o);
+    w.geom = &g;
+    w.soil = &s;
+    w.options = &o;
+    wheel_contact(&w, v[VR_normalLoad], NULL, &c);
+    bits = wheel_forces(&w, &c, v[VR_slip], v[VR_sideSlipAngle], NULL, &f);
 
     /* the contact at this slip (the static one but under wongReece or slip sinkage) */
     v[VR_sinkage] = f.Z;

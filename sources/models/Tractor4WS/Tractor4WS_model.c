@@ -104,14 +104,12 @@ static FmuStatus validate(FmuContext *ctx, const double *v)
     params_from(v, &p);
     why = tractor_validate(&p);
     if (why && strncmp(why, "soil.", 5) == 0) {   /* the soil against both tire sizes */
-        const SoilParams *s = &p.soil;
+        char soil[SOIL_DESCRIBE_SIZE];
         fmu_log(ctx, FMU_ERROR, "logStatusError",
-                "inconsistent parameters: %s (soil.sinkageModel = %d, soil.kc = %g, "
-                "soil.kphi = %g, soil.n = %g, soil.poly0..6 = %g %g %g %g %g %g %g; "
-                "tire.front.radius = %g m, tire.front.width = %g m, tire.rear.radius = %g m, "
-                "tire.rear.width = %g m)", why, s->sinkage_model, s->kc, s->kphi, s->n,
-                s->poly[0], s->poly[1], s->poly[2], s->poly[3], s->poly[4], s->poly[5],
-                s->poly[6], p.front_radius, p.front_width, p.rear_radius, p.rear_width);
+                "inconsistent parameters: %s (%s; tire.front.radius = %g m, tire.front.width = "
+                "%g m, tire.rear.radius = %g m, tire.rear.width = %g m)", why,
+                soil_describe(&p.soil, soil, sizeof soil), p.front_radius, p.front_width,
+                p.rear_radius, p.rear_width);
         return FMU_ERROR;
     }
     if (why) {

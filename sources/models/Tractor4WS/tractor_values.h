@@ -36,6 +36,7 @@ static void params_from(const double *v, TractorParams *p)
     p->phase_change_angle = v[VR_steering_phaseChangeAngle];
     p->steering_lock = v[VR_steering_lock];
     soil_from_values(v, &p->soil);
+    wheel_options_from_values(v, &p->wheel);
     p->step_size = v[VR_solver_stepSize];
     p->scheme = fmu_int(v[VR_solver_scheme]);
 }

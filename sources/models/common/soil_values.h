@@ -1,6 +1,6 @@
 /* The soil.* variables and the wheel.* law options, which every FMU with soil declares under
- * the same names (docs/variables.md, docs/wheel_soil_laws.md), mapped to the physics' SoilParams in
- * one place.
+ * the same names (docs/variables.md, docs/wheel_soil_laws.md), mapped to the physics'
+ * SoilParams and WheelOptions in one place.
  *
  * Include after the FMU's generated <Model>_vars.h: the function compiles against that FMU's
  * own VR_soil_* value references, so each FMU gets its own copy of this one definition. */
@@ -8,6 +8,7 @@
 #define SOIL_VALUES_H
 
 #include "soil.h"
+#include "wheel_soil.h"
 
 static void soil_from_values(const double *v, SoilParams *s)
 {
@@ -22,12 +23,16 @@ static void soil_from_values(const double *v, SoilParams *s)
     /* soil.poly0 ... soil.poly6 are declared consecutively (checked at compile time) */
     for (k = 0; k < 7; k++) s->poly[k] = v[VR_soil_poly0 + k];
     s->aw = v[VR_soil_rutRecovery];
-    /* the wheel.* law options (every FMU with soil declares them too) */
-    s->slip_law = (int)v[VR_wheel_slipLaw];
-    s->stress_model = (int)v[VR_wheel_stressModel];
-    s->c1 = v[VR_wheel_maxStressC1];
-    s->c2 = v[VR_wheel_maxStressC2];
-    s->slip_sinkage = (int)v[VR_wheel_slipSinkage];
+}
+
+/* the wheel.* law options (every FMU with soil declares them too) */
+static void wheel_options_from_values(const double *v, WheelOptions *o)
+{
+    o->slip_law = (int)v[VR_wheel_slipLaw];
+    o->stress_model = (int)v[VR_wheel_stressModel];
+    o->c1 = v[VR_wheel_maxStressC1];
+    o->c2 = v[VR_wheel_maxStressC2];
+    o->slip_sinkage = (int)v[VR_wheel_slipSinkage];
 }
 
 typedef char soil_poly_block[(VR_soil_poly6 - VR_soil_poly0 == 6 && VR_soil_poly3 - VR_soil_poly0 == 3)
