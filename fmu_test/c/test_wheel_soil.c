@@ -842,11 +842,12 @@ static void test_wong_reece(void)
 }
 
 /* Issue 14: one soil-validity rule (soil.h). The wheel functions' per-call guard is the O(1)
- * part of soil_check (soil_check_params); only the sampled pressure check is the FMUs' alone.
- * Before, the guard had its own list, which let through what soil_check refuses: a Bekker
- * exponent n <= 0, kc / b + kphi <= 0, and maxStressC1/C2 out of range under the paper's
- * stress model. Each soil: the wheel (contact and tangential pass) refuses it with PHYS_INVALID
- * exactly when the O(1) part does, and a soil that soil_check accepts is never refused. */
+ * part of soil_check (soil_check_params) with wheel_options_check; only the sampled pressure
+ * check is the FMUs' alone. Before, the guard had its own list, which let through what
+ * soil_check refuses: a Bekker exponent n <= 0, kc / b + kphi <= 0, and maxStressC1/C2 out of
+ * range under the paper's stress model. Each soil (with its options): the wheel (contact and
+ * tangential pass) refuses it with PHYS_INVALID exactly when the O(1) part does, and a soil
+ * that soil_check and wheel_options_check accept is never refused. */
 static void test_one_soil_rule(void)
 {
     enum { DEFAULT, N_ZERO, N_NEG, K_NEG, C_SUM, C1_NEG, PHI_90, POLY_FALLS, NCASE };
@@ -903,6 +904,40 @@ static void test_one_soil_rule(void)
           accepted_refused, 0);
 }
 
+/* The table of the pressure-sinkage laws (soil.h, SINKAGE_LAWS): every entry complete and
+ * found by its id, named with its id in the reason for an unknown soil.sinkageModel (so a new
+ * entry cannot be left out of it), in its own reason for a p(Z) that does not rise and in
+ * soil_describe; soil_pressure is the entry's pressure. */
+static void test_law_table(void)
+{
+    size_t k;
+    int ok = 1;
+    SoilParams s;
+    char text[SOIL_DESCRIBE_SIZE];
+    printf("\n== 9. the table of the pressure-sinkage laws\n");
+    for (k = 0; k < SINKAGE_LAW_COUNT; ++k) {
+        const SinkageLaw *law = &SINKAGE_LAWS[k];
+        char want[64];
+        soil_polynomial(&s);   /* Bekker's parameters and a polynomial's */
+        s.sinkage_model = law->id;
+        snprintf(want, sizeof want, "%s (%d)", law->name, law->id);
+        soil_describe(&s, text, sizeof text);
+        printf("     %s\n", text);
+        if (!(law->pressure && law->check && law->describe && law->not_rising)) ok = 0;
+        if (sinkage_law(law->id) != law) ok = 0;
+        if (!strstr(SINKAGE_UNKNOWN, want) || !strstr(law->not_rising, want)) ok = 0;
+        if (!strstr(text, want)) ok = 0;
+        if (soil_pressure(&s, 0.28, 0.05) != law->pressure(&s, 0.28, 0.05)) ok = 0;
+    }
+    check(ok, "every law of SINKAGE_LAWS: complete, unique id, named in every message", ok, 1);
+    soil_default(&s);
+    s.sinkage_model = 0;
+    check(soil_check_params(&s, 0.28) == SINKAGE_UNKNOWN && soil_pressure(&s, 0.28, 0.05) == 0.0
+              && sinkage_law(0) == NULL,
+          "soil.sinkageModel = 0 (no law): refused with the list of the laws, p = 0",
+          s.sinkage_model, 0);
+}
+
 int main(int argc, char **argv)
 {
     const char *ref = argc > 1 ? argv[1] : "fmu_test/reference/wheel_reference.csv";
@@ -914,5 +949,6 @@ int main(int argc, char **argv)
     test_continuity();
     test_wong_reece();
     test_one_soil_rule();
+    test_law_table();
     return checks_summary("test_wheel_soil");
 }

@@ -1,5 +1,6 @@
 /* ASABE D497 drawn implement at the hitch; see implement.h for the equations. */
 #include "implement.h"
+#include "param_rules.h"
 
 #include <math.h>
 #include <stddef.h>
@@ -18,18 +19,25 @@ void implement_default(ImplementParams *p)
     p->engaged = 1;
 }
 
+/* The single-value rules, in order: finite coefficients, non-negative sizes, a positive
+ * smoothing speed. */
+#define IM_RULE(field, lo, open, why) \
+    { offsetof(ImplementParams, field), RULE_REAL, lo, HUGE_VAL, open, why }
+static const ParamRule IMPLEMENT_RULES[] = {
+    IM_RULE(A, -HUGE_VAL, 0, "draft.A, draft.B and draft.C must be finite"),
+    IM_RULE(B, -HUGE_VAL, 0, "draft.A, draft.B and draft.C must be finite"),
+    IM_RULE(C, -HUGE_VAL, 0, "draft.A, draft.B and draft.C must be finite"),
+    IM_RULE(soil_factor, 0.0, 0, "draft.soilFactor must be finite and >= 0"),
+    IM_RULE(width, 0.0, 0, "draft.width must be finite and >= 0"),
+    IM_RULE(depth, 0.0, 0, "draft.depth must be finite and >= 0"),
+    IM_RULE(smoothing_speed, 0.0, RULE_LO_OPEN, "draft.smoothingSpeed must be finite and > 0"),
+};
+
 const char *implement_check(const ImplementParams *p)
 {
-    if (!isfinite(p->A) || !isfinite(p->B) || !isfinite(p->C))
-        return "draft.A, draft.B and draft.C must be finite";
-    if (!isfinite(p->soil_factor) || p->soil_factor < 0.0)
-        return "draft.soilFactor must be finite and >= 0";
-    if (!isfinite(p->width) || p->width < 0.0)
-        return "draft.width must be finite and >= 0";
-    if (!isfinite(p->depth) || p->depth < 0.0)
-        return "draft.depth must be finite and >= 0";
-    if (!isfinite(p->smoothing_speed) || p->smoothing_speed <= 0.0)
-        return "draft.smoothingSpeed must be finite and > 0";
+    const char *why = param_rules_check(p, IMPLEMENT_RULES,
+                                        sizeof IMPLEMENT_RULES / sizeof IMPLEMENT_RULES[0]);
+    if (why) return why;
     /* A + B S + C S^2 >= 0 for all S >= 0: an implement resists motion, it never pushes. */
     if (p->A < 0.0)
         return "draft.A < 0: negative draft at standstill";
