@@ -54,26 +54,26 @@ int main(void)
     check(gauss_legendre(0).n == 1 && gauss_legendre(999).n == GL_MAX_NODES,
           "gauss_legendre clamps n to 1..64", gauss_legendre(999).n, GL_MAX_NODES);
 
-    rc = root_brent(cubic, NULL, 2.0, 3.0, cubic(2.0, NULL), cubic(3.0, NULL), 1e-14, 100, &x);
+    rc = root_brent(&(RootBracket){cubic, NULL, 2.0, 3.0, cubic(2.0, NULL), cubic(3.0, NULL)}, 1e-14, 100, &x);
     check(rc == 0 && fabs(x - 2.0945514815423265) < 1e-13, "brent x^3-2x-5 root", x, 2.0945514815423265);
 
     calls = 0;
-    rc = root_brent(counted_cos, NULL, 0.0, 1.0, 1.0, cos(1.0) - 1.0, 1e-12, 100, &x);
+    rc = root_brent(&(RootBracket){counted_cos, NULL, 0.0, 1.0, 1.0, cos(1.0) - 1.0}, 1e-12, 100, &x);
     check(rc == 0 && fabs(x - 0.73908513321516064) < 1e-12 && calls < 12,
           "brent cos(x)=x root in < 12 evaluations", x, 0.73908513321516064);
 
     {
         double jump = 0.123456789;
-        rc = root_brent(step_fn, &jump, -5.0, 5.0, -1.0, 2.0, 1e-12, 200, &x);
+        rc = root_brent(&(RootBracket){step_fn, &jump, -5.0, 5.0, -1.0, 2.0}, 1e-12, 200, &x);
         check(rc == 0 && fabs(x - jump) < 1e-11, "brent converges to the jump of a step", x, jump);
     }
-    rc = root_brent(jump_lin, NULL, 0.0, 2.0, -1.0, 3.0, 1e-12, 200, &x);
+    rc = root_brent(&(RootBracket){jump_lin, NULL, 0.0, 2.0, -1.0, 3.0}, 1e-12, 200, &x);
     check(rc == 0 && fabs(x - 0.3) < 1e-11, "brent converges to the jump of a discontinuous line", x, 0.3);
 
-    rc = root_brent(cubic, NULL, 3.0, 4.0, cubic(3.0, NULL), cubic(4.0, NULL), 1e-12, 100, &x);
+    rc = root_brent(&(RootBracket){cubic, NULL, 3.0, 4.0, cubic(3.0, NULL), cubic(4.0, NULL)}, 1e-12, 100, &x);
     check(rc == 1 && x == 3.0, "brent reports a non-straddling bracket", (double)rc, 1.0);
 
-    rc = root_brent(cubic, NULL, 2.0, 3.0, cubic(2.0, NULL), cubic(3.0, NULL), 1e-300, 3, &x);
+    rc = root_brent(&(RootBracket){cubic, NULL, 2.0, 3.0, cubic(2.0, NULL), cubic(3.0, NULL)}, 1e-300, 3, &x);
     check(rc == 2 && fabs(x - 2.0945514815423265) < 0.1, "brent reports maxit", (double)rc, 2.0);
 
     {

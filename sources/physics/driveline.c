@@ -146,7 +146,8 @@ static int solve_rising(DiffCtx *c, double u0, double d, double *u)
         if (b >= hi) { b = hi; at_end = 1; }
         fb = diff_residual(b, c);
         if (fb == 0.0 || !same_sign(fb, f0)) {
-            root_brent(diff_residual, c, a, b, fa, fb, c->u_tol, DL_MAXIT, u);
+            RootBracket br = {diff_residual, c, a, b, fa, fb};
+            root_brent(&br, c->u_tol, DL_MAXIT, u);
             return 0;   /* maxit (code 2) still leaves the best estimate in a tight bracket */
         }
         if (at_end || isnan(fb)) { *u = b; return 1; }
@@ -163,6 +164,19 @@ static int solve_rising(DiffCtx *c, double u0, double d, double *u)
  * a step that would leave the domain, a slope that is not positive, or DL_SECANT_STEPS steps
  * without a sign change hand over to solve_rising from the last point. On return c->slope is
  * the latest secant slope (the next solve's first step). Returns as solve_rising. */
+/* The next secant point from x0: along the slope s when it is usable, else a probe of d. */
+static double secant_next(double s, double x0, double f0, double d)
+{
+    if (isfinite(s) && s > 0.0) return x0 - f0 / s;
+    return x0 + (f0 > 0.0 ? -d : d);   /* no slope yet: probe towards the root */
+}
+
+/* The slope to carry over: s when it is a usable (finite, positive) slope, else the old one. */
+static double usable_slope(double s, double old)
+{
+    return isfinite(s) && s > 0.0 ? s : old;
+}
+
 static int solve_secant(DiffCtx *c, double u0, double d, double *u)
 {
     double lo = c->lo, hi = c->hi, *slope = &c->slope;
@@ -173,9 +187,7 @@ static int solve_secant(DiffCtx *c, double u0, double d, double *u)
     ftol = c->res_rel * c->scale;
     if (fabs(f0) <= ftol) { *u = u0; return 0; }
     for (k = 0; k < DL_SECANT_STEPS; ++k) {
-        double x1, f1;
-        if (isfinite(s) && s > 0.0) x1 = x0 - f0 / s;
-        else x1 = x0 + (f0 > 0.0 ? -d : d);   /* no slope yet: probe towards the root */
+        double x1 = secant_next(s, x0, f0, d), f1;
         if (!(x1 > lo && x1 < hi)) break;     /* leave the domain ends to solve_rising */
         f1 = diff_residual(x1, c);
         if (isnan(f1)) break;
@@ -188,15 +200,15 @@ static int solve_secant(DiffCtx *c, double u0, double d, double *u)
         if (x1 != x0) s = (f1 - f0) / (x1 - x0);
         if (!same_sign(f0, f1)) {
             *slope = s > 0.0 ? s : *slope;
-            if (x0 < x1) root_brent_ftol(diff_residual, c, x0, x1, f0, f1, c->u_tol, ftol,
-                                         DL_MAXIT, u);
-            else root_brent_ftol(diff_residual, c, x1, x0, f1, f0, c->u_tol, ftol, DL_MAXIT, u);
+            RootBracket br = x0 < x1 ? (RootBracket){diff_residual, c, x0, x1, f0, f1}
+                                     : (RootBracket){diff_residual, c, x1, x0, f1, f0};
+            root_brent_ftol(&br, c->u_tol, ftol, DL_MAXIT, u);
             return 0;
         }
         x0 = x1;
         f0 = f1;
     }
-    if (isfinite(s) && s > 0.0) *slope = s;
+    *slope = usable_slope(s, *slope);
     return solve_rising(c, x0, d, u);
 }
 
@@ -311,7 +323,8 @@ static int solve_equal_thrust(DiffCtx *c, double u0, double d, int prefer_torque
     if (prefer_torque) {
         double flo, fhi;
         none = !has_root(c, c->lo, c->hi, &flo, &fhi);
-        if (!none) root_brent(diff_residual, c, c->lo, c->hi, flo, fhi, c->u_tol, DL_MAXIT, u);
+        RootBracket br = {diff_residual, c, c->lo, c->hi, flo, fhi};
+        if (!none) root_brent(&br, c->u_tol, DL_MAXIT, u);
     } else {
         none = solve_secant(c, u0, d, u);
     }

@@ -50,10 +50,9 @@ GaussRule gauss_legendre(int n)
  * interpolation / secant steps, with bisection whenever they do not shrink the bracket fast
  * enough. The bracket [b, c] always straddles the sign change, so on a discontinuous
  * monotone f it closes on the jump. Signs are compared, never multiplied (no overflow). */
-int root_brent(RootFn f, void *ctx, double a, double b, double fa, double fb,
-               double xtol, int maxit, double *x)
+int root_brent(const RootBracket *br, double xtol, int maxit, double *x)
 {
-    return root_brent_ftol(f, ctx, a, b, fa, fb, xtol, 0.0, maxit, x);
+    return root_brent_ftol(br, xtol, 0.0, maxit, x);
 }
 
 /* The bracket as given: -1 when it straddles a sign change (the iteration starts), else the
@@ -74,13 +73,20 @@ static int brent_bracket(double a, double b, double fa, double fb, double *x)
     return -1;
 }
 
-/* One step of Brent's method from the best estimate b (a: the previous one, c: the other end
- * of the bracket, m = (c - b) / 2): inverse quadratic interpolation (a != c) or the secant,
- * accepted only if it falls well inside the bracket and the step is shrinking (comparisons
- * with NaN are false: bisection); else bisection. Updates the step d and the one before, e. */
-static void brent_step(double a, double b, double c, double fa, double fb, double fc, double m,
-                       double tol1, double *d, double *e)
+/* The iteration of Brent's method: the best estimate b, the previous one a, the other end of
+ * the bracket c, f at each, the step d and the one before, e. */
+typedef struct BrentState {
+    double a, b, c, fa, fb, fc, d, e;
+} BrentState;
+
+/* One step of Brent's method from the best estimate b (m = (c - b) / 2): inverse quadratic
+ * interpolation (a != c) or the secant, accepted only if it falls well inside the bracket and
+ * the step is shrinking (comparisons with NaN are false: bisection); else bisection. Updates
+ * the step d and the one before, e. */
+static void brent_step(BrentState *st, double m, double tol1)
 {
+    double a = st->a, b = st->b, c = st->c, fa = st->fa, fb = st->fb, fc = st->fc;
+    double *d = &st->d, *e = &st->e;
     if (fabs(*e) >= tol1 && fabs(fa) > fabs(fb)) {
         double p, q, r, s = fb / fa;
         if (a == c) {                      /* secant */
@@ -103,48 +109,48 @@ static void brent_step(double a, double b, double c, double fa, double fb, doubl
     *e = m;
 }
 
-int root_brent_ftol(RootFn f, void *ctx, double a, double b, double fa, double fb,
-                    double xtol, double ftol, int maxit, double *x)
+int root_brent_ftol(const RootBracket *br, double xtol, double ftol, int maxit, double *x)
 {
-    double c, fc, d, e;
-    int it, code = brent_bracket(a, b, fa, fb, x);
+    BrentState s;
+    int it, code = brent_bracket(br->a, br->b, br->fa, br->fb, x);
 
     if (code >= 0) return code;
     if (!(xtol > 0.0)) xtol = 0.0;
 
-    c = a; fc = fa;
-    d = b - a; e = d;
+    s.a = br->a; s.b = br->b; s.fa = br->fa; s.fb = br->fb;
+    s.c = s.a; s.fc = s.fa;
+    s.d = s.b - s.a; s.e = s.d;
     for (it = 0; it < maxit; ++it) {
         double tol1, m;
-        if ((fb > 0.0) == (fc > 0.0)) {        /* keep the sign change inside [b, c] */
-            c = a; fc = fa;
-            d = b - a; e = d;
+        if ((s.fb > 0.0) == (s.fc > 0.0)) {    /* keep the sign change inside [b, c] */
+            s.c = s.a; s.fc = s.fa;
+            s.d = s.b - s.a; s.e = s.d;
         }
-        if (fabs(fc) < fabs(fb)) {             /* b is the best estimate */
-            a = b; b = c; c = a;
-            fa = fb; fb = fc; fc = fa;
+        if (fabs(s.fc) < fabs(s.fb)) {         /* b is the best estimate */
+            s.a = s.b; s.b = s.c; s.c = s.a;
+            s.fa = s.fb; s.fb = s.fc; s.fc = s.fa;
         }
-        tol1 = 2.0 * DBL_EPSILON * fabs(b) + 0.5 * xtol;
-        m = 0.5 * (c - b);
-        if (fabs(m) <= tol1 || fb == 0.0) {
-            *x = b;
+        tol1 = 2.0 * DBL_EPSILON * fabs(s.b) + 0.5 * xtol;
+        m = 0.5 * (s.c - s.b);
+        if (fabs(m) <= tol1 || s.fb == 0.0) {
+            *x = s.b;
             return 0;
         }
-        brent_step(a, b, c, fa, fb, fc, m, tol1, &d, &e);
-        a = b; fa = fb;
-        if (fabs(d) > tol1) b += d;
-        else b += (m > 0.0) ? tol1 : -tol1;
-        fb = f(b, ctx);
-        if (isnan(fb)) {                       /* f failed: give back the last good point */
-            *x = a;
+        brent_step(&s, m, tol1);
+        s.a = s.b; s.fa = s.fb;
+        if (fabs(s.d) > tol1) s.b += s.d;
+        else s.b += (m > 0.0) ? tol1 : -tol1;
+        s.fb = br->f(s.b, br->ctx);
+        if (isnan(s.fb)) {                     /* f failed: give back the last good point */
+            *x = s.a;
             return 2;
         }
-        if (fabs(fb) <= ftol) {                /* small enough residual: done */
-            *x = b;
+        if (fabs(s.fb) <= ftol) {              /* small enough residual: done */
+            *x = s.b;
             return 0;
         }
     }
-    *x = b;
+    *x = s.b;
     return 2;
 }
 

@@ -21,13 +21,19 @@ GaussRule gauss_legendre(int n);
  * Tolerance: |x - root| <= xtol (absolute). Works on discontinuous monotone f as well:
  * it converges to the jump. */
 typedef double (*RootFn)(double x, void *ctx);
-int root_brent(RootFn f, void *ctx, double a, double b, double fa, double fb,
-               double xtol, int maxit, double *x);
+
+/* The problem: f with its context ctx, and the bracket [a, b] with fa = f(a), fb = f(b). */
+typedef struct RootBracket {
+    RootFn f;
+    void *ctx;
+    double a, b, fa, fb;
+} RootBracket;
+
+int root_brent(const RootBracket *br, double xtol, int maxit, double *x);
 
 /* The same, also stopping as soon as a point with |f| <= ftol has been evaluated (ftol <= 0:
  * only the bracket tolerance, i.e. root_brent). */
-int root_brent_ftol(RootFn f, void *ctx, double a, double b, double fa, double fb,
-                    double xtol, double ftol, int maxit, double *x);
+int root_brent_ftol(const RootBracket *br, double xtol, double ftol, int maxit, double *x);
 
 /* Kernels for the wheel-soil quadrature loop, inlined so that the loop makes no calls. Not
  * replacements for libm in general: each covers the range the loop needs, to within a few ulp

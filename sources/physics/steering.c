@@ -26,21 +26,51 @@ double steering_rear_mean(const SteeringParams *p, double theta_sw, double delta
     return delta_f * p->rear_gain * (1.0 - fabs(theta_sw) / p->theta_c);
 }
 
+/* A set-up the angles can be computed for: positive ratio, theta_c, lock and wheelbase,
+ * finite treads and gains. */
+static int steering_usable(const SteeringParams *p, double L)
+{
+    return p->ratio > 0.0 && p->theta_c > 0.0 && p->lock > 0.0 && L > 0.0 && isfinite(L)
+        && isfinite(p->tf) && isfinite(p->tr) && isfinite(p->rear_gain) && isfinite(p->ratio)
+        && isfinite(p->theta_c);
+}
+
+/* Ackermann about the common centre (assumption 7). With D = tan(delta_f) - tan(delta_r)
+ * the centre is y_c = -L / D, x_c = l_f + y_c tan(delta_f) (the paper's eq. (37) with
+ * gamma = -delta); for a wheel at (x, y) tan(delta) = (x - x_c)/(y - y_c), which for a
+ * front wheel (x = l_f) is L tan(delta_f) / (L + y D) and for a rear wheel (x = -l_r)
+ * L tan(delta_r) / (L + y D). D = 0 (parallel axle lines, straight ahead included)
+ * needs no special case: every wheel then takes the common angle. */
+static void ackermann(const SteeringParams *p, double L, SteerAngles *out)
+{
+    double tan_f = tan(out->delta_f), tan_r = tan(out->delta_r), D = tan_f - tan_r, den;
+    double y[4];
+    int w;
+    y[STEER_FL] = 0.5 * p->tf;
+    y[STEER_FR] = -0.5 * p->tf;
+    y[STEER_RL] = 0.5 * p->tr;
+    y[STEER_RR] = -0.5 * p->tr;
+    for (w = 0; w < 4; ++w) {
+        if (D == 0.0) {   /* exactly parallel: skip the atan(tan()) round trip */
+            out->delta[w] = w < 2 ? out->delta_f : out->delta_r;
+            continue;
+        }
+        den = L + y[w] * D;
+        out->delta[w] = axle_line_angle(L * (w < 2 ? tan_f : tan_r), den);
+    }
+}
+
 int steering_angles(const SteeringParams *p, double theta_sw, SteerAngles *out)
 {
     int status = PHYS_OK, clamped = 0;
-    double lf = p->lf, lr = p->lr, L = lf + lr;
-    double tan_f, tan_r, D, den;
-    double y[4];
+    double L = p->lf + p->lr;
     int w;
 
     if (!isfinite(theta_sw)) {
         theta_sw = 0.0;
         status |= PHYS_BAD_INPUT;
     }
-    if (!(p->ratio > 0.0) || !(p->theta_c > 0.0) || !(p->lock > 0.0) || !(L > 0.0)
-        || !isfinite(L) || !isfinite(p->tf) || !isfinite(p->tr) || !isfinite(p->rear_gain)
-        || !isfinite(p->ratio) || !isfinite(p->theta_c)) {
+    if (!steering_usable(p, L)) {
         /* unusable geometry: report straight ahead rather than garbage */
         out->theta_sw = theta_sw;
         out->delta_f = out->delta_r = 0.0;
@@ -62,27 +92,7 @@ int steering_angles(const SteeringParams *p, double theta_sw, SteerAngles *out)
                              &clamped);
     if (clamped) status |= PHYS_STEER_CLAMPED;
 
-    /* Ackermann about the common centre (assumption 7). With D = tan(delta_f) - tan(delta_r)
-     * the centre is y_c = -L / D, x_c = l_f + y_c tan(delta_f) (the paper's eq. (37) with
-     * gamma = -delta); for a wheel at (x, y) tan(delta) = (x - x_c)/(y - y_c), which for a
-     * front wheel (x = l_f) is L tan(delta_f) / (L + y D) and for a rear wheel (x = -l_r)
-     * L tan(delta_r) / (L + y D). D = 0 (parallel axle lines, straight ahead included)
-     * needs no special case: every wheel then takes the common angle. */
-    tan_f = tan(out->delta_f);
-    tan_r = tan(out->delta_r);
-    D = tan_f - tan_r;
-    y[STEER_FL] = 0.5 * p->tf;
-    y[STEER_FR] = -0.5 * p->tf;
-    y[STEER_RL] = 0.5 * p->tr;
-    y[STEER_RR] = -0.5 * p->tr;
-    for (w = 0; w < 4; ++w) {
-        if (D == 0.0) {   /* exactly parallel: skip the atan(tan()) round trip */
-            out->delta[w] = w < 2 ? out->delta_f : out->delta_r;
-            continue;
-        }
-        den = L + y[w] * D;
-        out->delta[w] = axle_line_angle(L * (w < 2 ? tan_f : tan_r), den);
-    }
+    ackermann(p, L, out);
     out->status = status;
     return status;
 }

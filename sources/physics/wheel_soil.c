@@ -14,9 +14,10 @@
  * each trial and the second once. The exp and sin/cos are the inlined kernels of numerics.h:
  * the node loops make no calls.
  *
- * The integrands have kinks at theta = 0 (H and R split the normal stress there) and at
- * theta = theta0 (j1 / j2 switch), so the contact is split into up to three segments
- * [theta2, 0], [0, theta0], [theta0, theta1], each with a fixed Gauss-Legendre rule.
+ * The integrands have kinks at theta = 0 (H and R split the normal stress there), at
+ * theta = theta0 (j1 / j2 switch), at Wong & Reece's theta_m and, under the continuous slip
+ * law at i < 0, where j_t changes sign, so the contact is split there into up to six segments
+ * (contact_segments), each with a fixed Gauss-Legendre rule.
  *
  * The paper's j1 and j2 are spelt j_1 and j_2 here: POSIX <math.h> declares Bessel functions
  * j1() and y1(), which would clash when the FMU is built in gnu99 / POSIX mode.
@@ -267,7 +268,8 @@ static int contact_bracketed(const WheelSoil *w, double W, WheelContact *c)
     } else if (flo >= 0.0) {
         th1 = lo;   /* a load below what theta1_min resolves */
     } else {
-        root_brent(sinkage_residual, &ctx, lo, hi, flo, fhi, 1e-15 * lo, 200, &th1);
+        RootBracket br = {sinkage_residual, &ctx, lo, hi, flo, fhi};
+        root_brent(&br, 1e-15 * lo, 200, &th1);
     }
     contact_set(w, W, th1, status, c);
     if (!(isfinite(c->Z) && isfinite(c->theta1) && c->theta1 > 0.0)) {
@@ -356,12 +358,6 @@ static double mobilisation_lateral(double jl, double inv_K)
     return -mobilisation(jl, inv_K);
 }
 
-/* eq. (6): tangential shear displacement at slip i >= 0 */
-static double j_t(double r, double q, double th, double sth, double th1, double sth1)
-{
-    return r * ((th1 - th) - q * (sth1 - sth));
-}
-
 /* eq. (7): transition angle, tan(45 deg - phi/2) = (cos theta0 - 1/(1 - i)) / sin theta0.
  * With psi = 45 deg - phi/2 = atan T: cos(theta0 + psi) = cos(psi) / (1 - i), i.e. the
  * closed form theta0 = acos(s / sqrt(1 + T^2)) - atan T; kept in [0, theta1]. */
@@ -386,17 +382,8 @@ static double k_prime(double q, double th0, double th1)
     return (q * slope - 1.0) / q;
 }
 
-/* eq. (8): shear displacement in the front region [theta0, theta1] at i < 0 */
-static double j_1(double r, double q, double kp, double th, double sth, double th1, double sth1)
-{
-    return r * ((th1 - th) * (1.0 + q * kp) - q * (sth1 - sth));
-}
-
-/* eq. (10): shear displacement in the rear region [theta2, theta0] at i < 0 */
-static double j_2(double r, double q, double th, double sth, double th0, double sth0)
-{
-    return r * ((th0 - th) - q * (sth0 - sth));
-}
+/* The shear displacements j_t, j_1, j_2 (eqs. (6), (8), (10)) are with the kinematics of
+ * the contact (Kinematics, below), whose r, q = 1 - i, theta1, theta0, K' they read. */
 
 /* eq. (6) at i < 0, the continuous slip law: where j_t changes sign on [theta2, theta1].
  * j_t / r = (theta1 - theta) - q (sin theta1 - sin theta) with q = 1 - i > 1 vanishes at theta1;
@@ -530,22 +517,46 @@ static inline double stress_shape(const Kinematics *k, double th)
     return k->wong_reece ? sigma_wong_reece(k, th) : sigma(1.0, th, k->th1, k->th2);
 }
 
+/* eq. (6): tangential shear displacement at slip i >= 0 (and for every slip under the
+ * continuous slip law), at theta with sin theta = sth */
+static double j_t(const Kinematics *k, double th, double sth)
+{
+    return k->r * ((k->th1 - th) - k->q * (k->sth1 - sth));
+}
+
+/* eq. (8): shear displacement in the front region [theta0, theta1] at i < 0 */
+static double j_1(const Kinematics *k, double th, double sth)
+{
+    return k->r * ((k->th1 - th) * (1.0 + k->q * k->kp) - k->q * (k->sth1 - sth));
+}
+
+/* eq. (10): shear displacement in the rear region [theta2, theta0] at i < 0 */
+static double j_2(const Kinematics *k, double th, double sth)
+{
+    return k->r * ((k->th0 - th) - k->q * (k->sth0 - sth));
+}
+
+/* One quadrature node: theta, its weight, sin theta and cos theta. */
+typedef struct Node {
+    double th, w, sth, cth;
+} Node;
+
 /* The tangential sums of the nodes of one segment (kept in registers while the loop runs). */
 typedef struct NodeSums {
     double Pcos, tsin_c, tsin_a, tcos_c, tcos_a, Psin, t_c, t_a;
 } NodeSums;
 
-/* One node of the tangential pass: theta, its weight and sin, cos. */
-static inline void tangential_node(const Kinematics *k, int region, double th, double w,
-                                   double sth, double cth, NodeSums *a)
+/* One node of the tangential pass. */
+static inline void tangential_node(const Kinematics *k, int region, const Node *nd, NodeSums *a)
 {
+    double th = nd->th, w = nd->w, sth = nd->sth, cth = nd->cth;
     double P = stress_shape(k, th), j, e, tc, ta;
     if (!k->negative_slip)
-        j = j_t(k->r, k->q, th, sth, k->th1, k->sth1);
+        j = j_t(k, th, sth);
     else if (region == REGION_FRONT)
-        j = j_1(k->r, k->q, k->kp, th, sth, k->th1, k->sth1);
+        j = j_1(k, th, sth);
     else
-        j = j_2(k->r, k->q, th, sth, k->th0, k->sth0);
+        j = j_2(k, th, sth);
     e = mobilisation(j, k->inv_K);
     tc = tau(1.0, 0.0, k->tanphi, e) * w;
     ta = tau(0.0, P, k->tanphi, e) * w;
@@ -573,18 +584,27 @@ static void integrate_tangential(const Kinematics *k, const Segment *seg, Sums *
         for (n = 0; n < N; ++n) {
             double th, w;
             graded_node(seg, &k->rule, n, &th, &w);
-            tangential_node(k, seg->region, th, w, sin(th), cos(th), &a);
+            Node nd;
+            nd.th = th; nd.w = w; nd.sth = sin(th); nd.cth = cos(th);
+            tangential_node(k, seg->region, &nd, &a);
         }
         N = 0;   /* no plain nodes */
     }
     sincos_short(m, &sm, &cm);   /* |m|, |y| <= theta1 / 2 <= 0.77 (contact_ok) */
     for (n = 0; n < N / 2; ++n) {
         double y = h * k->rule.x[n], w = h * k->rule.w[n], sy, cy;
+        Node up, down;
         sincos_short(y, &sy, &cy);
-        tangential_node(k, seg->region, m + y, w, sm * cy + cm * sy, cm * cy - sm * sy, &a);
-        tangential_node(k, seg->region, m - y, w, sm * cy - cm * sy, cm * cy + sm * sy, &a);
+        up.th = m + y; up.w = w; up.sth = sm * cy + cm * sy; up.cth = cm * cy - sm * sy;
+        down.th = m - y; down.w = w; down.sth = sm * cy - cm * sy; down.cth = cm * cy + sm * sy;
+        tangential_node(k, seg->region, &up, &a);
+        tangential_node(k, seg->region, &down, &a);
     }
-    if (N & 1) tangential_node(k, seg->region, m, h * k->rule.w[N / 2], sm, cm, &a);
+    if (N & 1) {
+        Node mid;
+        mid.th = m; mid.w = h * k->rule.w[N / 2]; mid.sth = sm; mid.cth = cm;
+        tangential_node(k, seg->region, &mid, &a);
+    }
     S->Pcos += a.Pcos;
     S->tsin_c += a.tsin_c;
     S->tsin_a += a.tsin_a;
@@ -827,7 +847,10 @@ static double wong_reece_theta1(const WheelSoil *w, const WheelContact *c, doubl
         flo = equilibrium_residual(lo, &x);
     }
     if (isnan(flo) || isnan(fhi)) { *status |= PHYS_INVALID; return th; }
-    root_brent(equilibrium_residual, &x, lo, hi, flo, fhi, 1e-12 * lo, 100, &root);
+    {
+        RootBracket br = {equilibrium_residual, &x, lo, hi, flo, fhi};
+        root_brent(&br, 1e-12 * lo, 100, &root);
+    }
     return root;
 }
 
