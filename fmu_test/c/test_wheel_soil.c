@@ -45,6 +45,22 @@ static double rel_dev(double got, double want, double floor_abs)
 /* 1. The reference table                                                             */
 /* ---------------------------------------------------------------------------------- */
 
+/* The numbers of one CSV row into v[0..n): the count read. */
+static int parse_row(const char *line, double *v, int n)
+{
+    const char *p = line;
+    char *end;
+    int k = 0;
+    while (k < n) {
+        v[k] = strtod(p, &end);
+        if (end == p) break;
+        ++k;
+        p = end;
+        if (*p == ',') ++p;
+    }
+    return k;
+}
+
 static void test_reference(const char *path)
 {
     enum { NCOL = 13 };
@@ -64,21 +80,13 @@ static void test_reference(const char *path)
     if (!fgets(line, sizeof line, fp)) line[0] = 0;   /* header */
     while (fgets(line, sizeof line, fp)) {
         double v[NCOL], got[8];
-        char *p = line, *end;
         WheelGeom g;
         SoilParams s;
         WheelOptions o;
         WheelContact c;
         WheelForces f;
-        int n = 0, row_ok = 1;
-        while (n < NCOL) {
-            v[n] = strtod(p, &end);
-            if (end == p) break;
-            ++n;
-            p = end;
-            if (*p == ',') ++p;
-        }
-        if (n < NCOL) continue;
+        int row_ok = 1;
+        if (parse_row(line, v, NCOL) < NCOL) continue;
         g.r = v[0]; g.b = v[1];
         soil_default(&s);
         wheel_options_default(&o);
@@ -340,20 +348,27 @@ static void test_quadrature(void)
 /* 4. Physics and robustness                                                          */
 /* ---------------------------------------------------------------------------------- */
 
-static void test_physics(void)
+/* The wheel of section 4: the rear tire on the default soil under the paper's slip law. */
+static void physics_setup(WheelGeom *g, SoilParams *s, WheelOptions *o)
 {
-    WheelGeom g = {0.55, 0.28};
+    g->r = 0.55;
+    g->b = 0.28;
+    soil_default(s);
+    wheel_options_default(o);
+    o->slip_law = SLIP_LAW_PAPER;
+}
+
+/* H and T against the slip at 5 kN, and the fast path against the independent integration. */
+static void physics_thrust(void)
+{
+    WheelGeom g;
     SoilParams s;
     WheelOptions o;
     WheelContact c;
     WheelForces f;
-    double prev, worst, Rmax = -1e300, i;
-    int k, ok, il;
-
-    printf("\n== 4. physics (the paper's slip law: its own construction at i < 0 is checked)\n");
-    soil_default(&s);
-    wheel_options_default(&o);
-    o.slip_law = SLIP_LAW_PAPER;
+    double prev, worst, i;
+    int k;
+    physics_setup(&g, &s, &o);
     wheel_contact(WS(&g, &s, &o), 5000.0, NULL, &c);
 
     /* thrust rises with slip on each side of i = 0 (the paper's formulas jump at i = 0) */
@@ -414,9 +429,20 @@ static void test_physics(void)
     }
     check(worst < 1e-5, "wheel_tangential H / T vs the independent H / T (Simpson)", worst,
           0.0);
+}
 
+/* The signs of R and S and the range of theta0 over loads, slips and side slips; eq. (7). */
+static void physics_signs(void)
+{
+    WheelGeom g;
+    SoilParams s;
+    WheelOptions o;
+    WheelContact c;
+    WheelForces f;
+    double Rmax = -1e300;
+    int k, il;
+    physics_setup(&g, &s, &o);
     /* R <= 0, S opposes alpha, S = 0 at alpha = 0, theta0 = theta1 for i >= 0 */
-    ok = 1;
     {
         int s_ok = 1, s0_ok = 1, th_ok = 1, th_rng = 1;
         for (il = 0; il < NLOADS; ++il) {
@@ -450,7 +476,18 @@ static void test_physics(void)
         check(fabs(tan(PI / 4 - s.phi / 2) - (cos(t0) - 1.0 / 1.1) / sin(t0)) < 1e-12,
               "theta0 at i = -0.1 satisfies eq. (7)", t0, 0.0);
     }
+}
 
+/* The sinkage: against load, kphi, eq. (23) and the polynomial law. */
+static void physics_sinkage(void)
+{
+    WheelGeom g;
+    SoilParams s;
+    WheelOptions o;
+    WheelContact c;
+    double prev;
+    int k, ok;
+    physics_setup(&g, &s, &o);
     /* sinkage rises with load and falls with kphi */
     ok = 1;
     prev = 0.0;
@@ -499,6 +536,14 @@ static void test_physics(void)
     }
 }
 
+static void test_physics(void)
+{
+    printf("\n== 4. physics (the paper's slip law: its own construction at i < 0 is checked)\n");
+    physics_thrust();
+    physics_signs();
+    physics_sinkage();
+}
+
 /* xorshift64: reproducible pseudo-random bit patterns (NaN, Inf, huge, tiny, subnormal) */
 static unsigned long long rng_state = 0x9E3779B97F4A7C15ULL;
 static unsigned long long rng_next(void)
@@ -530,27 +575,16 @@ static int run_case(int which, double v, WheelContact *c, WheelForces *f)
     WheelGeom g = {0.55, 0.28};
     SoilParams s;
     double W = 5000.0, i = 0.1, alpha = 5.0 * DEG;
+    double *field[P_COUNT];   /* in the order of the P_* names */
+    field[P_W] = &W; field[P_I] = &i; field[P_ALPHA] = &alpha; field[P_R] = &g.r;
+    field[P_B] = &g.b; field[P_C] = &s.c; field[P_PHI] = &s.phi; field[P_K] = &s.K;
+    field[P_KC] = &s.kc; field[P_KPHI] = &s.kphi; field[P_N] = &s.n; field[P_AW] = &s.aw;
+    field[P_POLY0] = &s.poly[0]; field[P_POLY6] = &s.poly[6];
     soil_default(&s);
     if (which >= P_POLY0) {
         soil_polynomial(&s);
     }
-    switch (which) {
-    case P_W: W = v; break;
-    case P_I: i = v; break;
-    case P_ALPHA: alpha = v; break;
-    case P_R: g.r = v; break;
-    case P_B: g.b = v; break;
-    case P_C: s.c = v; break;
-    case P_PHI: s.phi = v; break;
-    case P_K: s.K = v; break;
-    case P_KC: s.kc = v; break;
-    case P_KPHI: s.kphi = v; break;
-    case P_N: s.n = v; break;
-    case P_AW: s.aw = v; break;
-    case P_POLY0: s.poly[0] = v; break;
-    case P_POLY6: s.poly[6] = v; break;
-    default: break;
-    }
+    if (which >= 0 && which < P_COUNT) *field[which] = v;
     return contact_and_forces(WS(&g, &s, wheel_defaults()), W, i, alpha, c, f);
 }
 
@@ -562,7 +596,8 @@ static int forces_are_zero(const WheelForces *f)
         && f->W == 0.0;
 }
 
-static void test_robustness(void)
+/* Every input alone at every special value: finite outputs, NaN refused. */
+static void robustness_specials(void)
 {
     static const double specials[] = {NAN, INFINITY, -INFINITY, 0.0, -0.0, 1e-300, -1e-300,
                                       5e-324, -5e-324, 1e-12, 1e12, 1e300, -1e300,
@@ -574,7 +609,6 @@ static void test_robustness(void)
     WheelForces f;
     char what[200];
 
-    printf("\n== 4. robustness: every input NaN/Inf/huge/tiny, outputs finite\n");
     for (which = 0; which < P_COUNT; ++which)
         for (k = 0; k < nsp; ++k) {
             int st = run_case(which, specials[k], &c, &f);
@@ -593,7 +627,13 @@ static void test_robustness(void)
     snprintf(what, sizeof what, "finite outputs for %d single-special-value cases", n_cases);
     check(finite_ok, what, finite_ok, 1);
     check(nan_ok, "NaN in any input -> PHYS_INVALID, zero forces", nan_ok, 1);
+}
 
+/* The status bit of each limit the wheel law meets. */
+static void robustness_status_bits(void)
+{
+    WheelContact c;
+    WheelForces f;
     /* specific status bits */
     {
         int st;
@@ -617,6 +657,16 @@ static void test_robustness(void)
         st = run_case(P_ALPHA, -1e300, &c, &f);
         check(st == PHYS_ALPHA_CLAMPED && f.S > 0.0, "alpha = -1e300: PHYS_ALPHA_CLAMPED, S > 0", st,
               PHYS_ALPHA_CLAMPED);
+    }
+}
+
+/* ... and of each soil or geometry it refuses or accepts at the edge. */
+static void robustness_status_bits_soil(void)
+{
+    WheelContact c;
+    WheelForces f;
+    {
+        int st;
         st = run_case(P_PHI, 90.0 * DEG, &c, &f);
         check(st == PHYS_INVALID && forces_are_zero(&f), "phi = 90 deg: PHYS_INVALID", st,
               PHYS_INVALID);
@@ -638,7 +688,13 @@ static void test_robustness(void)
         check(st == PHYS_INVALID && all_finite(&c, &f), "NULL geometry/soil: PHYS_INVALID", st,
               PHYS_INVALID);
     }
+}
 
+/* Random bit patterns in every input at once, and random plausible-but-wide values. */
+static void robustness_fuzz(void)
+{
+    WheelContact c;
+    WheelForces f;
     /* random bit patterns in every input at once, and random plausible-but-wide values */
     {
         int n, bad = 0;
@@ -686,6 +742,15 @@ static void test_robustness(void)
         check(bad == 0, "200000 fuzz cases (random bits / wide ranges): all outputs finite", bad,
               0);
     }
+}
+
+static void test_robustness(void)
+{
+    printf("\n== 4. robustness: every input NaN/Inf/huge/tiny, outputs finite\n");
+    robustness_specials();
+    robustness_status_bits();
+    robustness_status_bits_soil();
+    robustness_fuzz();
 }
 
 /* ---------------------------------------------------------------------------------- */
@@ -848,9 +913,31 @@ static void test_wong_reece(void)
  * range under the paper's stress model. Each soil (with its options): the wheel (contact and
  * tangential pass) refuses it with PHYS_INVALID exactly when the O(1) part does, and a soil
  * that soil_check and wheel_options_check accept is never refused. */
+enum { DEFAULT, N_ZERO, N_NEG, K_NEG, C_SUM, C1_NEG, PHI_90, POLY_FALLS, NCASE };
+
+/* The soil and options of case k for a wheel of width b. */
+static void soil_rule_case(int k, double b, SoilParams *s, WheelOptions *o)
+{
+    soil_default(s);
+    wheel_options_default(o);
+    switch (k) {
+    case N_ZERO: s->n = 0.0; break;
+    case N_NEG: s->n = -0.5; break;
+    case K_NEG: s->kc = -2.0 * s->kphi * b; break;
+    case C_SUM: o->c1 = 0.6; o->c2 = 0.6; break;
+    case C1_NEG: o->c1 = -0.1; break;
+    case PHI_90: s->phi = 90.0 * DEG; break;
+    case POLY_FALLS:
+        s->sinkage_model = SINKAGE_POLYNOMIAL;
+        s->poly[1] = 4e6;    /* p = 4e6 Z - 8e6 Z^2: peak at Z = 0.25 m < r */
+        s->poly[2] = -8e6;
+        break;
+    default: break;
+    }
+}
+
 static void test_one_soil_rule(void)
 {
-    enum { DEFAULT, N_ZERO, N_NEG, K_NEG, C_SUM, C1_NEG, PHI_90, POLY_FALLS, NCASE };
     static const char *const names[NCASE] = {
         "default soil", "Bekker n = 0", "Bekker n = -0.5", "kc / b + kphi < 0",
         "paper stress, c1 + c2 = 1.2", "paper stress, c1 = -0.1", "phi = 90 deg",
@@ -866,23 +953,8 @@ static void test_one_soil_rule(void)
         WheelTangential t;
         const char *full, *fast;
         int refused, refused_t;
-        soil_default(&s);
         soil_default(&good);
-        wheel_options_default(&o);
-        switch (k) {
-        case N_ZERO: s.n = 0.0; break;
-        case N_NEG: s.n = -0.5; break;
-        case K_NEG: s.kc = -2.0 * s.kphi * g.b; break;
-        case C_SUM: o.c1 = 0.6; o.c2 = 0.6; break;
-        case C1_NEG: o.c1 = -0.1; break;
-        case PHI_90: s.phi = 90.0 * DEG; break;
-        case POLY_FALLS:
-            s.sinkage_model = SINKAGE_POLYNOMIAL;
-            s.poly[1] = 4e6;    /* p = 4e6 Z - 8e6 Z^2: peak at Z = 0.25 m < r */
-            s.poly[2] = -8e6;
-            break;
-        default: break;
-        }
+        soil_rule_case(k, g.b, &s, &o);
         full = soil_check(&s, g.b, g.r);
         if (!full) full = wheel_options_check(&o);
         fast = soil_check_params(&s, g.b);
