@@ -100,24 +100,17 @@ typedef struct AxleCase {
     double W[2], vf[2], vc, slip_l;
 } AxleCase;
 
-static void bench_solve(void)
+/* The axle states of the reference turn's first NSTEP steps, from the tractor itself. */
+static void record_axle_cases(const TractorParams *p, AxleCase ax[2][NSTEP])
 {
-    static AxleCase ax[2][NSTEP];
-    TractorParams p;
     TractorInputs in;
     TractorState st;
     TractorOutputs out;
-    int a, k, rep, mode;
-    const char *label[4] = {"cold (equal-slip start)", "warm (last step's slip only)",
-                            "warm (slip + residual slope, as tractor)",
-                            "warm, converged (same state)"};
-    const char *key[4] = {"solve_cold", "solve_warm_slip", "solve_warm", "solve_steady"};
-
-    tractor_default(&p);
+    int a, k;
     in.steering_wheel_angle = -250.0 * DEG;
     in.nominal_speed = 1.0;
     in.hitch_force_x = in.hitch_force_y = 0.0;
-    tractor_configure(&st, &p);
+    tractor_configure(&st, p);
     tractor_init(&st, &in, &out);
     for (k = 0; k < NSTEP; ++k) {
         for (a = 0; a < 2; ++a) {
@@ -126,79 +119,112 @@ static void bench_solve(void)
             c->W[1] = out.tire[2 * a + 1].normal_load;
             c->vf[0] = out.tire[2 * a].long_velocity;
             c->vf[1] = out.tire[2 * a + 1].long_velocity;
-            c->vc = a == 0 ? p.lead_ratio * in.nominal_speed : in.nominal_speed;
+            c->vc = a == 0 ? p->lead_ratio * in.nominal_speed : in.nominal_speed;
             c->slip_l = out.tire[2 * a].slip;
         }
         tractor_step(&st, &in, 0.01, &out);
     }
+}
 
+/* The tire of axle a of p on p's soil (its geometry in *g). */
+static WheelSoil axle_wheel(const TractorParams *p, int a, WheelGeom *g)
+{
+    WheelSoil w;
+    g->r = a == 0 ? p->front_radius : p->rear_radius;
+    g->b = a == 0 ? p->front_width : p->rear_width;
+    w.geom = g;
+    w.soil = &p->soil;
+    w.options = &p->wheel;
+    return w;
+}
+
+/* Best time [s] of all the solves of one mode (0 cold, 1 last slip, 2 carried warm start, 3
+ * converged), with their two contacts; *calls: the wheel_tangential calls of one run. */
+static double time_solves(const TractorParams *p, AxleCase ax[2][NSTEP], int mode, long *calls)
+{
+    double best = 1e300;
+    int rep, a, k;
+    for (rep = 0; rep < REPS; ++rep) {
+        double t0 = now_s(), dt, acc = 0.0;
+        *calls = 0;
+        for (a = 0; a < 2; ++a) {
+            WheelGeom g;
+            WheelSoil w = axle_wheel(p, a, &g);
+            DiffWarmStart warm;   /* mode 2: carried from solve to solve */
+            warm.i_l = ax[a][0].slip_l;
+            warm.slope = 0.0;
+            warm.prefer_torque = 0;
+            for (k = 1; k < NSTEP; ++k) {
+                const AxleCase *c = &ax[a][k];
+                WheelContact cl, cr;
+                AxleSlips sl;
+                double guess = mode == 0 ? NAN : (mode == 1 ? ax[a][k - 1].slip_l : c->slip_l);
+                AxleProblem pr;
+                wheel_contact(&w, c->W[0], NULL, &cl);
+                wheel_contact(&w, c->W[1], NULL, &cr);
+                pr.wheel = w;
+                pr.cl = &cl;
+                pr.cr = &cr;
+                pr.vf_l = c->vf[0];
+                pr.vf_r = c->vf[1];
+                pr.vc_axle = c->vc;
+                pr.rule = DIFF_EQUAL_THRUST;
+                if (mode == 2)
+                    driveline_axle_slips(&pr, NULL, &warm, &sl);
+                else
+                    driveline_axle_slips(&pr, NULL, &(DiffWarmStart){guess, 0.0, 0}, &sl);
+                acc += sl.i_l;
+                *calls += sl.evals;
+            }
+        }
+        dt = now_s() - t0;
+        sink = acc;
+        if (dt < best) best = dt;
+    }
+    return best;
+}
+
+/* Best time [s] of the two contacts per solve alone (taken out of the solves' time). */
+static double time_contacts(const TractorParams *p, AxleCase ax[2][NSTEP])
+{
+    double tc = 1e300;
+    int rep, a, k;
+    for (rep = 0; rep < REPS; ++rep) {
+        double t0 = now_s(), dt, acc = 0.0;
+        for (a = 0; a < 2; ++a) {
+            WheelGeom g;
+            WheelSoil w = axle_wheel(p, a, &g);
+            for (k = 1; k < NSTEP; ++k) {
+                WheelContact cl, cr;
+                wheel_contact(&w, ax[a][k].W[0], NULL, &cl);
+                wheel_contact(&w, ax[a][k].W[1], NULL, &cr);
+                acc += cl.Z + cr.Z;
+            }
+        }
+        dt = now_s() - t0;
+        sink = acc;
+        if (dt < tc) tc = dt;
+    }
+    return tc;
+}
+
+static void bench_solve(void)
+{
+    static AxleCase ax[2][NSTEP];
+    TractorParams p;
+    int mode;
+    const char *label[4] = {"cold (equal-slip start)", "warm (last step's slip only)",
+                            "warm (slip + residual slope, as tractor)",
+                            "warm, converged (same state)"};
+    const char *key[4] = {"solve_cold", "solve_warm_slip", "solve_warm", "solve_steady"};
+
+    tractor_default(&p);
+    record_axle_cases(&p, ax);
     printf("one differential slip solve (equal thrust), over the %d axle states of the "
            "reference turn:\n", 2 * NSTEP);
     for (mode = 0; mode < 4; ++mode) {
-        double best = 1e300;
         long calls = 0;
-        for (rep = 0; rep < REPS; ++rep) {
-            double t0 = now_s(), dt, acc = 0.0;
-            calls = 0;
-            for (a = 0; a < 2; ++a) {
-                WheelGeom g;
-                WheelSoil w = {&g, &p.soil, &p.wheel};
-                g.r = a == 0 ? p.front_radius : p.rear_radius;
-                g.b = a == 0 ? p.front_width : p.rear_width;
-                DiffWarmStart warm;   /* mode 2: carried from solve to solve */
-                warm.i_l = ax[a][0].slip_l;
-                warm.slope = 0.0;
-                warm.prefer_torque = 0;
-                for (k = 1; k < NSTEP; ++k) {
-                    const AxleCase *c = &ax[a][k];
-                    WheelContact cl, cr;
-                    AxleSlips sl;
-                    double guess = mode == 0 ? NAN : (mode == 1 ? ax[a][k - 1].slip_l : c->slip_l);
-                    AxleProblem pr;
-                    wheel_contact(&w, c->W[0], NULL, &cl);
-                    wheel_contact(&w, c->W[1], NULL, &cr);
-                    pr.wheel = w;
-                    pr.cl = &cl;
-                    pr.cr = &cr;
-                    pr.vf_l = c->vf[0];
-                    pr.vf_r = c->vf[1];
-                    pr.vc_axle = c->vc;
-                    pr.rule = DIFF_EQUAL_THRUST;
-                    if (mode == 2)
-                        driveline_axle_slips(&pr, NULL, &warm, &sl);
-                    else
-                        driveline_axle_slips(&pr, NULL, &(DiffWarmStart){guess, 0.0, 0}, &sl);
-                    acc += sl.i_l;
-                    calls += sl.evals;
-                }
-            }
-            dt = now_s() - t0;
-            sink = acc;
-            if (dt < best) best = dt;
-        }
-        /* the two contacts per solve are timed with it: take their cost out */
-        {
-            double tc = 1e300;
-            for (rep = 0; rep < REPS; ++rep) {
-                double t0 = now_s(), dt, acc = 0.0;
-                for (a = 0; a < 2; ++a) {
-                    WheelGeom g;
-                    WheelSoil w = {&g, &p.soil, &p.wheel};
-                    g.r = a == 0 ? p.front_radius : p.rear_radius;
-                    g.b = a == 0 ? p.front_width : p.rear_width;
-                    for (k = 1; k < NSTEP; ++k) {
-                        WheelContact cl, cr;
-                        wheel_contact(&w, ax[a][k].W[0], NULL, &cl);
-                        wheel_contact(&w, ax[a][k].W[1], NULL, &cr);
-                        acc += cl.Z + cr.Z;
-                    }
-                }
-                dt = now_s() - t0;
-                sink = acc;
-                if (dt < tc) tc = dt;
-            }
-            best -= tc;
-        }
+        double best = time_solves(&p, ax, mode, &calls) - time_contacts(&p, ax);
         report(key[mode], label[mode], 1e9 * best / (2.0 * (NSTEP - 1)),
                (double)calls / (2.0 * (NSTEP - 1)));
     }

@@ -44,15 +44,82 @@ static volatile double sink;
                1e9 * best / ((ncall) / REPS), 1e9 * sum / (ncall));                          \
     } while (0)
 
+static WheelContact cont[NCASE];
+static double W[NCASE], slip[NCASE], alpha[NCASE];
+
+/* ns per call of each entry point, on the default soil (w) and the polynomial one (wp). */
+static void bench_calls(const WheelSoil *w, const WheelSoil *wp, int nodes)
+{
+    WheelForces f;
+    int k;
+    TIME_LOOP("wheel_forces", NCALL, {
+        wheel_forces(w, &cont[m], slip[m], alpha[m], &(WheelNumerics){nodes, NAN}, &f);
+        acc_ += f.F;
+    });
+    TIME_LOOP("wheel_forces (alpha = 0)", NCALL, {
+        wheel_forces(w, &cont[m], slip[m], 0.0, &(WheelNumerics){nodes, NAN}, &f);
+        acc_ += f.F;
+    });
+    TIME_LOOP("wheel_tangential (H, R, T)", NCALL, {
+        WheelTangential t;
+        wheel_tangential(w, &cont[m], slip[m], NULL, &t);
+        acc_ += t.H;
+    });
+    TIME_LOOP("wheel_contact (Bekker)", NCALL, {
+        WheelContact c;
+        wheel_contact(w, W[m], NULL, &c);
+        acc_ += c.Z;
+    });
+    TIME_LOOP("wheel_contact (polynomial)", NCALL, {
+        WheelContact c;
+        wheel_contact(wp, W[m], NULL, &c);
+        acc_ += c.Z;
+    });
+    TIME_LOOP("contact+forces (polynomial)", NCALL, {
+        WheelContact c;
+        wheel_contact(wp, W[m], NULL, &c);
+        wheel_forces(wp, &c, slip[m], alpha[m], &(WheelNumerics){nodes, NAN}, &f);
+        acc_ += f.F;
+    });
+}
+
+/* The accuracy of the rule of `nodes` against 64 nodes per segment on the same inputs, both
+ * soils: the largest relative deviation of H, R, F, S, T (1e-3 N floor). */
+static double accuracy(const WheelSoil *w, const WheelSoil *wp, int nodes)
+{
+    double maxdev = 0.0;
+    int k;
+    for (k = 0; k < NCASE; ++k) {
+        WheelForces f, f64;
+        WheelContact cp;
+        const double *a[5], *b[5];
+        int q, pass;
+        for (pass = 0; pass < 2; ++pass) {
+            const WheelSoil *ws = pass ? wp : w;
+            const WheelContact *cc = &cont[k];
+            if (pass) {
+                wheel_contact(wp, W[k], NULL, &cp);
+                cc = &cp;
+            }
+            wheel_forces(ws, cc, slip[k], alpha[k], &(WheelNumerics){nodes, NAN}, &f);
+            wheel_forces(ws, cc, slip[k], alpha[k], &(WheelNumerics){64, NAN}, &f64);
+            a[0] = &f.H; a[1] = &f.R; a[2] = &f.F; a[3] = &f.S; a[4] = &f.T;
+            b[0] = &f64.H; b[1] = &f64.R; b[2] = &f64.F; b[3] = &f64.S; b[4] = &f64.T;
+            for (q = 0; q < 5; ++q) {
+                double d = fabs(*a[q] - *b[q]) / fmax(fabs(*b[q]), 1e-3);
+                if (d > maxdev) maxdev = d;
+            }
+        }
+    }
+    return maxdev;
+}
+
 int main(int argc, char **argv)
 {
-    static WheelContact cont[NCASE];
-    static double W[NCASE], slip[NCASE], alpha[NCASE];
     WheelGeom g = {0.55, 0.28};
     SoilParams s, sp;
     WheelOptions o;
-    WheelForces f;
-    double maxdev = 0.0;
+    WheelSoil w = {&g, &s, &o}, wp = {&g, &sp, &o};
     int nodes = argc > 1 ? atoi(argv[1]) : 0;
     int k;
 
@@ -63,67 +130,14 @@ int main(int argc, char **argv)
         W[k] = uniform(&rng, 500.0, 15000.0);
         slip[k] = uniform(&rng, -0.5, 0.9);
         alpha[k] = uniform(&rng, -20.0, 20.0) * 3.14159265358979323846 / 180.0;
-        wheel_contact(&(WheelSoil){&g, &s, &o}, W[k], NULL, &cont[k]);
+        wheel_contact(&w, W[k], NULL, &cont[k]);
     }
     if (nodes > 0)
         printf("wheel-soil benchmark, %d calls each, %d nodes per segment\n", NCALL, nodes);
     else
         printf("wheel-soil benchmark, %d calls each, default nodes per segment\n", NCALL);
-
-    TIME_LOOP("wheel_forces", NCALL, {
-        wheel_forces(&(WheelSoil){&g, &s, &o}, &cont[m], slip[m], alpha[m], &(WheelNumerics){nodes, NAN}, &f);
-        acc_ += f.F;
-    });
-    TIME_LOOP("wheel_forces (alpha = 0)", NCALL, {
-        wheel_forces(&(WheelSoil){&g, &s, &o}, &cont[m], slip[m], 0.0, &(WheelNumerics){nodes, NAN}, &f);
-        acc_ += f.F;
-    });
-    TIME_LOOP("wheel_tangential (H, R, T)", NCALL, {
-        WheelTangential t;
-        wheel_tangential(&(WheelSoil){&g, &s, &o}, &cont[m], slip[m], NULL, &t);
-        acc_ += t.H;
-    });
-    TIME_LOOP("wheel_contact (Bekker)", NCALL, {
-        WheelContact c;
-        wheel_contact(&(WheelSoil){&g, &s, &o}, W[m], NULL, &c);
-        acc_ += c.Z;
-    });
-    TIME_LOOP("wheel_contact (polynomial)", NCALL, {
-        WheelContact c;
-        wheel_contact(&(WheelSoil){&g, &sp, &o}, W[m], NULL, &c);
-        acc_ += c.Z;
-    });
-    TIME_LOOP("contact+forces (polynomial)", NCALL, {
-        WheelContact c;
-        wheel_contact(&(WheelSoil){&g, &sp, &o}, W[m], NULL, &c);
-        wheel_forces(&(WheelSoil){&g, &sp, &o}, &c, slip[m], alpha[m], &(WheelNumerics){nodes, NAN}, &f);
-        acc_ += f.F;
-    });
-
-    /* accuracy on the same inputs, both soils */
-    for (k = 0; k < NCASE; ++k) {
-        WheelForces f64;
-        WheelContact cp;
-        const double *a[5], *b[5];
-        int q, pass;
-        for (pass = 0; pass < 2; ++pass) {
-            const SoilParams *ss = pass ? &sp : &s;
-            const WheelContact *cc = &cont[k];
-            if (pass) {
-                wheel_contact(&(WheelSoil){&g, &sp, &o}, W[k], NULL, &cp);
-                cc = &cp;
-            }
-            wheel_forces(&(WheelSoil){&g, ss, &o}, cc, slip[k], alpha[k], &(WheelNumerics){nodes, NAN}, &f);
-            wheel_forces(&(WheelSoil){&g, ss, &o}, cc, slip[k], alpha[k], &(WheelNumerics){64, NAN}, &f64);
-            a[0] = &f.H; a[1] = &f.R; a[2] = &f.F; a[3] = &f.S; a[4] = &f.T;
-            b[0] = &f64.H; b[1] = &f64.R; b[2] = &f64.F; b[3] = &f64.S; b[4] = &f64.T;
-            for (q = 0; q < 5; ++q) {
-                double d = fabs(*a[q] - *b[q]) / fmax(fabs(*b[q]), 1e-3);
-                if (d > maxdev) maxdev = d;
-            }
-        }
-    }
+    bench_calls(&w, &wp, nodes);
     printf("  accuracy vs 64 nodes/segment: max rel dev %.3g (H, R, F, S, T; 1e-3 N floor)\n",
-           maxdev);
+           accuracy(&w, &wp, nodes));
     return 0;
 }

@@ -587,11 +587,12 @@ static void episode_logging(void)
     check_true(outputs_finite(&o), "4WS -450 deg 3 m/s (spin): outputs finite");
 }
 
-static void robustness(void)
+/* v_n = 0: at rest, braked to rest, driving off again. */
+static void robustness_standstill(void)
 {
     TractorParams p;
     TractorInputs in;
-    TractorState st, keep;
+    TractorState st;
     TractorOutputs o;
     unsigned s;
     int k;
@@ -613,7 +614,18 @@ static void robustness(void)
     for (k = 0; k < 300; ++k) s = tractor_step(&st, &in, 0.01, &o);
     check_true(outputs_finite(&o) && o.speed > 0.3, "drives off again from rest (v_n 0 -> 0.5 m/s)");
     printf("     after 3 s: V %.4g m/s, beta %.4g deg, omega %.4g deg/s, status 0x%x\n", o.speed, o.side_slip_angle / DEG, o.yaw_rate / DEG, s);
+}
 
+/* A pull beyond the soil, a steering wheel beyond the lock, NaN/Inf inputs. */
+static void robustness_extremes(void)
+{
+    TractorParams p;
+    TractorInputs in;
+    TractorState st;
+    TractorOutputs o;
+    unsigned s;
+
+    tractor_default(&p);
     in = inputs(-250.0, 1.0);
     in.hitch_force_x = -3.0e4;   /* far more than the soil can take: dragged backwards */
     s = simulate(&p, &in, 500, 0.01, &st, &o);
@@ -628,7 +640,19 @@ static void robustness(void)
     in.steering_wheel_angle = NAN; in.nominal_speed = INFINITY; in.hitch_force_y = NAN;
     s = simulate(&p, &in, 10, 0.01, &st, &o);
     check_true(outputs_finite(&o) && (s & PHYS_BAD_INPUT), "NaN/Inf inputs: PHYS_BAD_INPUT, finite");
+}
 
+/* Lift-off: flagged, and a lifted wheel carries nothing. */
+static void robustness_lift_off(void)
+{
+    TractorParams p;
+    TractorInputs in;
+    TractorState st;
+    TractorOutputs o;
+    unsigned s;
+    int k;
+
+    tractor_default(&p);
     in = inputs(-450.0, 3.0);
     p.cg_height = 6.0;
     s = simulate(&p, &in, 300, 0.01, &st, &o);
@@ -649,7 +673,18 @@ static void robustness(void)
         }
         check_true(lifted > 0 && zero, "huge cgHeight: a lifted wheel reports W = 0 and zero forces");
     }
-    p.cg_height = 0.7;
+}
+
+/* 30 m/s at full lock; parameters refused between two steps. */
+static void robustness_speed_and_params(void)
+{
+    TractorParams p;
+    TractorInputs in;
+    TractorState st, keep;
+    TractorOutputs o;
+    unsigned s;
+
+    tractor_default(&p);
     in = inputs(-450.0, 30.0);
     s = simulate(&p, &in, 300, 0.01, &st, &o);
     check_true(outputs_finite(&o), "30 m/s at full lock: finite");
@@ -663,6 +698,14 @@ static void robustness(void)
     s = tractor_step(&st, &in, 0.01, &o);
     check_true(s == PHYS_BAD_PARAMS && st.V == keep.V && st.X == keep.X && outputs_finite(&o),
                "invalid parameters: PHYS_BAD_PARAMS, state kept, outputs finite");
+}
+
+static void robustness(void)
+{
+    robustness_standstill();
+    robustness_extremes();
+    robustness_lift_off();
+    robustness_speed_and_params();
 }
 
 static void validation(void)
