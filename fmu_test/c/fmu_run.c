@@ -139,165 +139,299 @@ static fmi2Component current(int cur, int line)
     return inst[cur];
 }
 
+/* The script being run: the line (its number, command and arguments: a the first, b the rest
+ * of the line) and what the commands before it set. */
+typedef struct Script {
+    int ln, cur;
+    char *cmd, *a, *b;
+    char guid[256], resources[2048];
+} Script;
+
+/* A command: fills *st with the FMU's answer and returns 1 when that is to be printed (an "S"
+ * line), 0 for a command of the driver alone (or one that prints its own). */
+typedef int (*CommandFn)(Script *sc, fmi2Status *st);
+
+static int cmd_guid(Script *sc, fmi2Status *st)
+{
+    (void)st;
+    snprintf(sc->guid, sizeof sc->guid, "%s", sc->a);
+    return 0;
+}
+
+static int cmd_resources(Script *sc, fmi2Status *st)
+{
+    (void)st;
+    snprintf(sc->resources, sizeof sc->resources, "%s", sc->a);
+    return 0;
+}
+
+static int cmd_new(Script *sc, fmi2Status *st)
+{
+    int k = slot(sc->a, MAX_INST, sc->ln);
+    fmi2CallbackFunctions cb = {logger, calloc, free, NULL, NULL};
+    cb.componentEnvironment = &inst_id[k];
+    callbacks[k] = cb;
+    if (inst[k]) api.free_instance(inst[k]);
+    inst[k] = api.instantiate(sc->b ? sc->b : "fmu_run", fmi2CoSimulation, sc->guid,
+                              sc->resources[0] ? sc->resources : NULL, &callbacks[k],
+                              fmi2False, fmi2True);
+    inst_time[k] = 0.0;
+    *st = inst[k] ? fmi2OK : fmi2Error;
+    return 1;
+}
+
+static int cmd_use(Script *sc, fmi2Status *st)
+{
+    (void)st;
+    sc->cur = slot(sc->a, MAX_INST, sc->ln);
+    return 0;
+}
+
+static int cmd_setup(Script *sc, fmi2Status *st)
+{
+    inst_time[sc->cur] = double_of(sc->a);
+    *st = api.setup_experiment(current(sc->cur, sc->ln), fmi2False, 0.0, inst_time[sc->cur],
+                               fmi2False, 0.0);
+    return 1;
+}
+
+static int cmd_enter(Script *sc, fmi2Status *st)
+{
+    *st = api.enter_init(current(sc->cur, sc->ln));
+    return 1;
+}
+
+static int cmd_exit(Script *sc, fmi2Status *st)
+{
+    *st = api.exit_init(current(sc->cur, sc->ln));
+    return 1;
+}
+
+/* r, i, b, s: fmi2Set<Type> of one variable */
+static int cmd_set(Script *sc, fmi2Status *st)
+{
+    fmi2ValueReference vr = (fmi2ValueReference)strtoul(sc->a, NULL, 10);
+    fmi2Component c = current(sc->cur, sc->ln);
+    if (sc->cmd[0] == 'r') {
+        fmi2Real x = double_of(sc->b);
+        *st = api.set_real(c, &vr, 1, &x);
+    } else if (sc->cmd[0] == 'i') {
+        fmi2Integer x = atoi(sc->b);
+        *st = api.set_integer(c, &vr, 1, &x);
+    } else if (sc->cmd[0] == 'b') {
+        fmi2Boolean x = atoi(sc->b) ? fmi2True : fmi2False;
+        *st = api.set_boolean(c, &vr, 1, &x);
+    } else {
+        fmi2String x = sc->b;
+        *st = api.set_string(c, &vr, 1, &x);
+    }
+    return 1;
+}
+
+static int cmd_out(Script *sc, fmi2Status *st)
+{
+    char *t = sc->a;
+    (void)st;
+    n_out = 0;
+    while (t && n_out < MAX_OUT) {
+        out_vr[n_out++] = (fmi2ValueReference)strtoul(t, NULL, 10);
+        t = strtok(n_out == 1 ? sc->b : NULL, " ");
+    }
+    return 0;
+}
+
+static int cmd_get(Script *sc, fmi2Status *st)
+{
+    (void)st;
+    record(sc->cur);
+    return 0;
+}
+
+/* step, stepq: N steps of H, recorded after each (stepq: after the last) */
+static int cmd_step(Script *sc, fmi2Status *st)
+{
+    double h = double_of(sc->a);
+    long n = strtol(sc->b, NULL, 10), k;
+    fmi2Component c = current(sc->cur, sc->ln);
+    for (k = 0; k < n; k++) {
+        *st = api.do_step(c, inst_time[sc->cur], h, fmi2True);
+        if (*st != fmi2OK) {
+            printf("S %d %d step %ld\n", sc->ln, (int)*st, k);
+            if (*st > fmi2Warning) break;
+        }
+        inst_time[sc->cur] += h;
+        if (sc->cmd[4] == '\0' || k == n - 1) record(sc->cur);
+    }
+    return 0;
+}
+
+static int cmd_getstate(Script *sc, fmi2Status *st)
+{
+    int k = slot(sc->a, MAX_STATES, sc->ln);
+    if (states[k]) api.free_state(inst[state_owner[k]], &states[k]);
+    states[k] = NULL;
+    *st = api.get_state(current(sc->cur, sc->ln), &states[k]);
+    state_owner[k] = sc->cur;
+    state_time[k] = inst_time[sc->cur];
+    return 1;
+}
+
+static int cmd_setstate(Script *sc, fmi2Status *st)
+{
+    int k = slot(sc->a, MAX_STATES, sc->ln);
+    *st = api.set_state(current(sc->cur, sc->ln), states[k]);
+    if (*st <= fmi2Warning) inst_time[sc->cur] = state_time[k];
+    return 1;
+}
+
+static int cmd_freestate(Script *sc, fmi2Status *st)
+{
+    int k = slot(sc->a, MAX_STATES, sc->ln);
+    *st = api.free_state(inst[state_owner[k]], &states[k]);
+    states[k] = NULL;
+    return 1;
+}
+
+static int cmd_serialize(Script *sc, fmi2Status *st)
+{
+    int k = slot(sc->a, MAX_STATES, sc->ln);
+    size_t n = 0;
+    *st = api.serialized_size(current(sc->cur, sc->ln), states[k], &n);
+    if (*st <= fmi2Warning) {
+        free(buffers[k]);
+        buffers[k] = (fmi2Byte *)malloc(n ? n : 1);
+        buffer_size[k] = n;
+        buffer_time[k] = state_time[k];
+        *st = api.serialize(inst[sc->cur], states[k], buffers[k], n);
+        printf("Z %d %lu %016" PRIx64 "\n", k, (unsigned long)n, fnv1a(buffers[k], n));
+    }
+    return 1;
+}
+
+static int cmd_deserialize(Script *sc, fmi2Status *st)
+{
+    int k = slot(sc->a, MAX_STATES, sc->ln);
+    fmi2Component c = current(sc->cur, sc->ln);
+    if (states[k]) api.free_state(inst[state_owner[k]], &states[k]);
+    states[k] = NULL;
+    *st = api.deserialize(c, buffers[k], buffer_size[k], &states[k]);
+    state_owner[k] = sc->cur;
+    state_time[k] = buffer_time[k];
+    return 1;
+}
+
+/* buffer k from the file f (its whole content) */
+static fmi2Status load_buffer(int k, FILE *f)
+{
+    long n = (fseek(f, 0, SEEK_END) == 0) ? ftell(f) : -1;
+    if (!(n > 0 && fseek(f, 0, SEEK_SET) == 0)) return fmi2Error;
+    free(buffers[k]);
+    buffers[k] = (fmi2Byte *)malloc((size_t)n);
+    buffer_size[k] = (size_t)n;
+    return buffers[k] && fread(buffers[k], 1, (size_t)n, f) == (size_t)n ? fmi2OK : fmi2Error;
+}
+
+/* save, load: byte buffer K to / from a file */
+static int cmd_file(Script *sc, fmi2Status *st)
+{
+    int k = slot(sc->a, MAX_STATES, sc->ln);
+    FILE *f = fopen(sc->b, sc->cmd[0] == 's' ? "wb" : "rb");
+    *st = fmi2Error;
+    if (f && sc->cmd[0] == 's') {
+        if (fwrite(buffers[k], 1, buffer_size[k], f) == buffer_size[k]) *st = fmi2OK;
+    } else if (f) {
+        *st = load_buffer(k, f);
+    }
+    if (f) fclose(f);
+    return 1;
+}
+
+static int cmd_time(Script *sc, fmi2Status *st)
+{
+    (void)st;
+    inst_time[sc->cur] = double_of(sc->a);
+    return 0;
+}
+
+static int cmd_mark(Script *sc, fmi2Status *st)
+{
+    (void)st;
+    printf("M %s%s%s\n", sc->a ? sc->a : "", sc->b ? " " : "", sc->b ? sc->b : "");
+    return 0;
+}
+
+static int cmd_reset(Script *sc, fmi2Status *st)
+{
+    *st = api.reset(current(sc->cur, sc->ln));
+    return 1;
+}
+
+static int cmd_terminate(Script *sc, fmi2Status *st)
+{
+    *st = api.terminate(current(sc->cur, sc->ln));
+    return 1;
+}
+
+static int cmd_free(Script *sc, fmi2Status *st)
+{
+    int k;
+    (void)st;
+    for (k = 0; k < MAX_STATES; k++)
+        if (states[k] && state_owner[k] == sc->cur) {
+            api.free_state(inst[sc->cur], &states[k]);
+            states[k] = NULL;
+        }
+    api.free_instance(current(sc->cur, sc->ln));
+    inst[sc->cur] = NULL;
+    return 0;
+}
+
+/* The commands of the header comment, with the arguments each needs (1: a, 2: a and b). */
+static const struct { const char *name; int nargs; CommandFn fn; } COMMANDS[] = {
+    {"guid", 1, cmd_guid}, {"resources", 1, cmd_resources}, {"new", 1, cmd_new},
+    {"use", 1, cmd_use}, {"setup", 1, cmd_setup}, {"enter", 0, cmd_enter},
+    {"exit", 0, cmd_exit}, {"r", 2, cmd_set}, {"i", 2, cmd_set}, {"b", 2, cmd_set},
+    {"s", 2, cmd_set}, {"out", 0, cmd_out}, {"get", 0, cmd_get}, {"step", 2, cmd_step},
+    {"stepq", 2, cmd_step}, {"getstate", 1, cmd_getstate}, {"setstate", 1, cmd_setstate},
+    {"freestate", 1, cmd_freestate}, {"serialize", 1, cmd_serialize},
+    {"deserialize", 1, cmd_deserialize}, {"save", 2, cmd_file}, {"load", 2, cmd_file},
+    {"time", 1, cmd_time}, {"mark", 0, cmd_mark}, {"reset", 0, cmd_reset},
+    {"terminate", 0, cmd_terminate}, {"free", 0, cmd_free},
+};
+
+/* The command of the line with the arguments it needs, NULL when there is none. */
+static CommandFn command_of(const Script *sc)
+{
+    size_t k;
+    for (k = 0; k < sizeof COMMANDS / sizeof COMMANDS[0]; k++) {
+        if (strcmp(sc->cmd, COMMANDS[k].name)) continue;
+        if (COMMANDS[k].nargs >= 1 && !sc->a) return NULL;
+        if (COMMANDS[k].nargs >= 2 && !sc->b) return NULL;
+        return COMMANDS[k].fn;
+    }
+    return NULL;
+}
+
 static void run(FILE *script)
 {
     static char line[MAX_LINE];
-    char guid[256] = "", resources[2048] = "";
-    int cur = 0, ln = 0;
+    Script sc;
+    memset(&sc, 0, sizeof sc);
     while (fgets(line, sizeof line, script)) {
-        char *cmd, *a, *b;
         fmi2Status st = fmi2OK;
-        int has_status = 1;
-        ln++;
+        CommandFn fn;
+        sc.ln++;
         line[strcspn(line, "\r\n")] = '\0';
-        cmd = strtok(line, " ");
-        if (!cmd || cmd[0] == '#') continue;
-        a = strtok(NULL, " ");
-        b = strtok(NULL, "");
-        if (!strcmp(cmd, "guid") && a) {
-            snprintf(guid, sizeof guid, "%s", a);
-            has_status = 0;
-        } else if (!strcmp(cmd, "resources") && a) {
-            snprintf(resources, sizeof resources, "%s", a);
-            has_status = 0;
-        } else if (!strcmp(cmd, "new") && a) {
-            int k = slot(a, MAX_INST, ln);
-            fmi2CallbackFunctions cb = {logger, calloc, free, NULL, NULL};
-            cb.componentEnvironment = &inst_id[k];
-            callbacks[k] = cb;
-            if (inst[k]) api.free_instance(inst[k]);
-            inst[k] = api.instantiate(b ? b : "fmu_run", fmi2CoSimulation, guid,
-                                      resources[0] ? resources : NULL, &callbacks[k],
-                                      fmi2False, fmi2True);
-            inst_time[k] = 0.0;
-            st = inst[k] ? fmi2OK : fmi2Error;
-        } else if (!strcmp(cmd, "use") && a) {
-            cur = slot(a, MAX_INST, ln);
-            has_status = 0;
-        } else if (!strcmp(cmd, "setup") && a) {
-            inst_time[cur] = double_of(a);
-            st = api.setup_experiment(current(cur, ln), fmi2False, 0.0, inst_time[cur], fmi2False, 0.0);
-        } else if (!strcmp(cmd, "enter")) {
-            st = api.enter_init(current(cur, ln));
-        } else if (!strcmp(cmd, "exit")) {
-            st = api.exit_init(current(cur, ln));
-        } else if (cmd[1] == '\0' && strchr("ribs", cmd[0]) && a && b) {
-            fmi2ValueReference vr = (fmi2ValueReference)strtoul(a, NULL, 10);
-            fmi2Component c = current(cur, ln);
-            if (cmd[0] == 'r') {
-                fmi2Real x = double_of(b);
-                st = api.set_real(c, &vr, 1, &x);
-            } else if (cmd[0] == 'i') {
-                fmi2Integer x = atoi(b);
-                st = api.set_integer(c, &vr, 1, &x);
-            } else if (cmd[0] == 'b') {
-                fmi2Boolean x = atoi(b) ? fmi2True : fmi2False;
-                st = api.set_boolean(c, &vr, 1, &x);
-            } else {
-                fmi2String x = b;
-                st = api.set_string(c, &vr, 1, &x);
-            }
-        } else if (!strcmp(cmd, "out")) {
-            char *t = a;
-            n_out = 0;
-            while (t && n_out < MAX_OUT) {
-                out_vr[n_out++] = (fmi2ValueReference)strtoul(t, NULL, 10);
-                t = strtok(n_out == 1 ? b : NULL, " ");
-            }
-            has_status = 0;
-        } else if (!strcmp(cmd, "get")) {
-            record(cur);
-            has_status = 0;
-        } else if ((!strcmp(cmd, "step") || !strcmp(cmd, "stepq")) && a && b) {
-            double h = double_of(a);
-            long n = strtol(b, NULL, 10), k;
-            fmi2Component c = current(cur, ln);
-            for (k = 0; k < n; k++) {
-                st = api.do_step(c, inst_time[cur], h, fmi2True);
-                if (st != fmi2OK) {
-                    printf("S %d %d step %ld\n", ln, (int)st, k);
-                    if (st > fmi2Warning) break;
-                }
-                inst_time[cur] += h;
-                if (cmd[4] == '\0' || k == n - 1) record(cur);
-            }
-            has_status = 0;
-        } else if (!strcmp(cmd, "getstate") && a) {
-            int k = slot(a, MAX_STATES, ln);
-            if (states[k]) api.free_state(inst[state_owner[k]], &states[k]);
-            states[k] = NULL;
-            st = api.get_state(current(cur, ln), &states[k]);
-            state_owner[k] = cur;
-            state_time[k] = inst_time[cur];
-        } else if (!strcmp(cmd, "setstate") && a) {
-            int k = slot(a, MAX_STATES, ln);
-            st = api.set_state(current(cur, ln), states[k]);
-            if (st <= fmi2Warning) inst_time[cur] = state_time[k];
-        } else if (!strcmp(cmd, "freestate") && a) {
-            int k = slot(a, MAX_STATES, ln);
-            st = api.free_state(inst[state_owner[k]], &states[k]);
-            states[k] = NULL;
-        } else if (!strcmp(cmd, "serialize") && a) {
-            int k = slot(a, MAX_STATES, ln);
-            size_t n = 0;
-            st = api.serialized_size(current(cur, ln), states[k], &n);
-            if (st <= fmi2Warning) {
-                free(buffers[k]);
-                buffers[k] = (fmi2Byte *)malloc(n ? n : 1);
-                buffer_size[k] = n;
-                buffer_time[k] = state_time[k];
-                st = api.serialize(inst[cur], states[k], buffers[k], n);
-                printf("Z %d %lu %016" PRIx64 "\n", k, (unsigned long)n, fnv1a(buffers[k], n));
-            }
-        } else if (!strcmp(cmd, "deserialize") && a) {
-            int k = slot(a, MAX_STATES, ln);
-            fmi2Component c = current(cur, ln);
-            if (states[k]) api.free_state(inst[state_owner[k]], &states[k]);
-            states[k] = NULL;
-            st = api.deserialize(c, buffers[k], buffer_size[k], &states[k]);
-            state_owner[k] = cur;
-            state_time[k] = buffer_time[k];
-        } else if ((!strcmp(cmd, "save") || !strcmp(cmd, "load")) && a && b) {
-            int k = slot(a, MAX_STATES, ln);
-            FILE *f = fopen(b, cmd[0] == 's' ? "wb" : "rb");
-            st = fmi2Error;
-            if (f && cmd[0] == 's') {
-                if (fwrite(buffers[k], 1, buffer_size[k], f) == buffer_size[k]) st = fmi2OK;
-            } else if (f) {
-                long n = (fseek(f, 0, SEEK_END) == 0) ? ftell(f) : -1;
-                if (n > 0 && fseek(f, 0, SEEK_SET) == 0) {
-                    free(buffers[k]);
-                    buffers[k] = (fmi2Byte *)malloc((size_t)n);
-                    buffer_size[k] = (size_t)n;
-                    if (buffers[k] && fread(buffers[k], 1, (size_t)n, f) == (size_t)n) st = fmi2OK;
-                }
-            }
-            if (f) fclose(f);
-        } else if (!strcmp(cmd, "time") && a) {
-            inst_time[cur] = double_of(a);
-            has_status = 0;
-        } else if (!strcmp(cmd, "mark")) {
-            printf("M %s%s%s\n", a ? a : "", b ? " " : "", b ? b : "");
-            has_status = 0;
-        } else if (!strcmp(cmd, "reset")) {
-            st = api.reset(current(cur, ln));
-        } else if (!strcmp(cmd, "terminate")) {
-            st = api.terminate(current(cur, ln));
-        } else if (!strcmp(cmd, "free")) {
-            int k;
-            for (k = 0; k < MAX_STATES; k++)
-                if (states[k] && state_owner[k] == cur) {
-                    api.free_state(inst[cur], &states[k]);
-                    states[k] = NULL;
-                }
-            api.free_instance(current(cur, ln));
-            inst[cur] = NULL;
-            has_status = 0;
-        } else {
-            fprintf(stderr, "fmu_run: line %d: cannot read \"%s\"\n", ln, cmd);
+        sc.cmd = strtok(line, " ");
+        if (!sc.cmd || sc.cmd[0] == '#') continue;
+        sc.a = strtok(NULL, " ");
+        sc.b = strtok(NULL, "");
+        fn = command_of(&sc);
+        if (!fn) {
+            fprintf(stderr, "fmu_run: line %d: cannot read \"%s\"\n", sc.ln, sc.cmd);
             exit(2);
         }
-        if (has_status) printf("S %d %d\n", ln, (int)st);
+        if (fn(&sc, &st)) printf("S %d %d\n", sc.ln, (int)st);
     }
 }
 
