@@ -139,7 +139,8 @@ static WheelSoil axle_wheel(const TractorParams *p, int a, WheelGeom *g)
 }
 
 /* Best time [s] of all the solves of one mode (0 cold, 1 last slip, 2 carried warm start, 3
- * converged), with their two contacts; *calls: the wheel_tangential calls of one run. */
+ * converged), with their two contacts, or of the contacts alone (mode -1); *calls: the
+ * wheel_tangential calls of one run. */
 static double time_solves(const TractorParams *p, AxleCase ax[2][NSTEP], int mode, long *calls)
 {
     double best = 1e300;
@@ -162,6 +163,10 @@ static double time_solves(const TractorParams *p, AxleCase ax[2][NSTEP], int mod
                 AxleProblem pr;
                 wheel_contact(&w, c->W[0], NULL, &cl);
                 wheel_contact(&w, c->W[1], NULL, &cr);
+                if (mode < 0) {   /* the contacts alone */
+                    acc += cl.Z + cr.Z;
+                    continue;
+                }
                 pr.wheel = w;
                 pr.cl = &cl;
                 pr.cr = &cr;
@@ -184,30 +189,6 @@ static double time_solves(const TractorParams *p, AxleCase ax[2][NSTEP], int mod
     return best;
 }
 
-/* Best time [s] of the two contacts per solve alone (taken out of the solves' time). */
-static double time_contacts(const TractorParams *p, AxleCase ax[2][NSTEP])
-{
-    double tc = 1e300;
-    int rep, a, k;
-    for (rep = 0; rep < REPS; ++rep) {
-        double t0 = now_s(), dt, acc = 0.0;
-        for (a = 0; a < 2; ++a) {
-            WheelGeom g;
-            WheelSoil w = axle_wheel(p, a, &g);
-            for (k = 1; k < NSTEP; ++k) {
-                WheelContact cl, cr;
-                wheel_contact(&w, ax[a][k].W[0], NULL, &cl);
-                wheel_contact(&w, ax[a][k].W[1], NULL, &cr);
-                acc += cl.Z + cr.Z;
-            }
-        }
-        dt = now_s() - t0;
-        sink = acc;
-        if (dt < tc) tc = dt;
-    }
-    return tc;
-}
-
 static void bench_solve(void)
 {
     static AxleCase ax[2][NSTEP];
@@ -223,8 +204,8 @@ static void bench_solve(void)
     printf("one differential slip solve (equal thrust), over the %d axle states of the "
            "reference turn:\n", 2 * NSTEP);
     for (mode = 0; mode < 4; ++mode) {
-        long calls = 0;
-        double best = time_solves(&p, ax, mode, &calls) - time_contacts(&p, ax);
+        long calls = 0, contact_calls;
+        double best = time_solves(&p, ax, mode, &calls) - time_solves(&p, ax, -1, &contact_calls);
         report(key[mode], label[mode], 1e9 * best / (2.0 * (NSTEP - 1)),
                (double)calls / (2.0 * (NSTEP - 1)));
     }

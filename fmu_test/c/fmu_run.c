@@ -195,15 +195,14 @@ static int cmd_setup(Script *sc, fmi2Status *st)
     return 1;
 }
 
-static int cmd_enter(Script *sc, fmi2Status *st)
+/* enter, exit, reset, terminate: the one call of that name on the current instance */
+static int cmd_call(Script *sc, fmi2Status *st)
 {
-    *st = api.enter_init(current(sc->cur, sc->ln));
-    return 1;
-}
-
-static int cmd_exit(Script *sc, fmi2Status *st)
-{
-    *st = api.exit_init(current(sc->cur, sc->ln));
+    fmi2Component c = current(sc->cur, sc->ln);
+    fmi2Status (*call)(fmi2Component) = !strcmp(sc->cmd, "enter") ? api.enter_init
+                                        : !strcmp(sc->cmd, "exit") ? api.exit_init
+                                        : !strcmp(sc->cmd, "reset") ? api.reset : api.terminate;
+    *st = call(c);
     return 1;
 }
 
@@ -360,18 +359,6 @@ static int cmd_mark(Script *sc, fmi2Status *st)
     return 0;
 }
 
-static int cmd_reset(Script *sc, fmi2Status *st)
-{
-    *st = api.reset(current(sc->cur, sc->ln));
-    return 1;
-}
-
-static int cmd_terminate(Script *sc, fmi2Status *st)
-{
-    *st = api.terminate(current(sc->cur, sc->ln));
-    return 1;
-}
-
 static int cmd_free(Script *sc, fmi2Status *st)
 {
     int k;
@@ -389,14 +376,14 @@ static int cmd_free(Script *sc, fmi2Status *st)
 /* The commands of the header comment, with the arguments each needs (1: a, 2: a and b). */
 static const struct { const char *name; int nargs; CommandFn fn; } COMMANDS[] = {
     {"guid", 1, cmd_guid}, {"resources", 1, cmd_resources}, {"new", 1, cmd_new},
-    {"use", 1, cmd_use}, {"setup", 1, cmd_setup}, {"enter", 0, cmd_enter},
-    {"exit", 0, cmd_exit}, {"r", 2, cmd_set}, {"i", 2, cmd_set}, {"b", 2, cmd_set},
+    {"use", 1, cmd_use}, {"setup", 1, cmd_setup}, {"enter", 0, cmd_call},
+    {"exit", 0, cmd_call}, {"r", 2, cmd_set}, {"i", 2, cmd_set}, {"b", 2, cmd_set},
     {"s", 2, cmd_set}, {"out", 0, cmd_out}, {"get", 0, cmd_get}, {"step", 2, cmd_step},
     {"stepq", 2, cmd_step}, {"getstate", 1, cmd_getstate}, {"setstate", 1, cmd_setstate},
     {"freestate", 1, cmd_freestate}, {"serialize", 1, cmd_serialize},
     {"deserialize", 1, cmd_deserialize}, {"save", 2, cmd_file}, {"load", 2, cmd_file},
-    {"time", 1, cmd_time}, {"mark", 0, cmd_mark}, {"reset", 0, cmd_reset},
-    {"terminate", 0, cmd_terminate}, {"free", 0, cmd_free},
+    {"time", 1, cmd_time}, {"mark", 0, cmd_mark}, {"reset", 0, cmd_call},
+    {"terminate", 0, cmd_call}, {"free", 0, cmd_free},
 };
 
 /* The command of the line with the arguments it needs, NULL when there is none. */

@@ -587,8 +587,9 @@ static void episode_logging(void)
     check_true(outputs_finite(&o), "4WS -450 deg 3 m/s (spin): outputs finite");
 }
 
-/* v_n = 0: at rest, braked to rest, driving off again. */
-static void robustness_standstill(void)
+/* v_n = 0: at rest, braked to rest, driving off again; a pull beyond the soil, a steering
+ * wheel beyond the lock, NaN/Inf inputs. */
+static void robustness_inputs(void)
 {
     TractorParams p;
     TractorInputs in;
@@ -614,18 +615,7 @@ static void robustness_standstill(void)
     for (k = 0; k < 300; ++k) s = tractor_step(&st, &in, 0.01, &o);
     check_true(outputs_finite(&o) && o.speed > 0.3, "drives off again from rest (v_n 0 -> 0.5 m/s)");
     printf("     after 3 s: V %.4g m/s, beta %.4g deg, omega %.4g deg/s, status 0x%x\n", o.speed, o.side_slip_angle / DEG, o.yaw_rate / DEG, s);
-}
 
-/* A pull beyond the soil, a steering wheel beyond the lock, NaN/Inf inputs. */
-static void robustness_extremes(void)
-{
-    TractorParams p;
-    TractorInputs in;
-    TractorState st;
-    TractorOutputs o;
-    unsigned s;
-
-    tractor_default(&p);
     in = inputs(-250.0, 1.0);
     in.hitch_force_x = -3.0e4;   /* far more than the soil can take: dragged backwards */
     s = simulate(&p, &in, 500, 0.01, &st, &o);
@@ -642,12 +632,13 @@ static void robustness_extremes(void)
     check_true(outputs_finite(&o) && (s & PHYS_BAD_INPUT), "NaN/Inf inputs: PHYS_BAD_INPUT, finite");
 }
 
-/* Lift-off: flagged, and a lifted wheel carries nothing. */
-static void robustness_lift_off(void)
+/* Lift-off (flagged, and a lifted wheel carries nothing); 30 m/s at full lock; parameters
+ * refused between two steps. */
+static void robustness_parameters(void)
 {
     TractorParams p;
     TractorInputs in;
-    TractorState st;
+    TractorState st, keep;
     TractorOutputs o;
     unsigned s;
     int k;
@@ -673,18 +664,7 @@ static void robustness_lift_off(void)
         }
         check_true(lifted > 0 && zero, "huge cgHeight: a lifted wheel reports W = 0 and zero forces");
     }
-}
-
-/* 30 m/s at full lock; parameters refused between two steps. */
-static void robustness_speed_and_params(void)
-{
-    TractorParams p;
-    TractorInputs in;
-    TractorState st, keep;
-    TractorOutputs o;
-    unsigned s;
-
-    tractor_default(&p);
+    p.cg_height = 0.7;
     in = inputs(-450.0, 30.0);
     s = simulate(&p, &in, 300, 0.01, &st, &o);
     check_true(outputs_finite(&o), "30 m/s at full lock: finite");
@@ -702,10 +682,8 @@ static void robustness_speed_and_params(void)
 
 static void robustness(void)
 {
-    robustness_standstill();
-    robustness_extremes();
-    robustness_lift_off();
-    robustness_speed_and_params();
+    robustness_inputs();
+    robustness_parameters();
 }
 
 static void validation(void)
