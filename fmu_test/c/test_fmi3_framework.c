@@ -98,6 +98,8 @@ static void free_instance(void *c) { fmi3FreeInstance(c); }
 
 /* ---- FMI 3 only ------------------------------------------------------------------------- */
 
+static void test_step_fails(fmi3Instance c);
+
 /* From a start time of 2 s: the step's outputs on each branch, terminateSimulation only once
  * the model failed, and what the instance allows after a discarded or a failed step. */
 static void test_step_outputs_from_a_start_time_of_2(void)
@@ -123,7 +125,15 @@ static void test_step_outputs_from_a_start_time_of_2(void)
     CHECK(fmi3Reset(c) == fmi3OK);
     CHECK(enter_init(c) == fmi3OK);
     CHECK(exit_init(c) == fmi3OK);
+    test_step_fails(c);
+    fmi3FreeInstance(c);
+}
 
+/* ... then, on the same instance: failed steps, from the model and from a non-finite output. */
+static void test_step_fails(fmi3Instance c)
+{
+    StepOut o;
+    int before;
     /* failed: fmi3Error, terminateSimulation, the values from before the step, error state */
     CHECK(set_real(c, V_IN, -6.0) == fmi3OK);
     CHECK(get_real(c, V_OUT) == 2.0 * -6.0 + 1.0);
@@ -151,7 +161,6 @@ static void test_step_outputs_from_a_start_time_of_2(void)
     CHECK(strstr(last_message, "error state") != NULL);
     CHECK(get_real(c, V_OUT) == 2.0 * 1.0 + 1.0);   /* the last computed value, not inf (the
                                                      * set of in = 8 was never read back) */
-    fmi3FreeInstance(c);
 }
 
 static void test_variables_and_types(void)
