@@ -8,8 +8,9 @@
  * start-up and the initial transient's first second drop out. Variants: default (continuous
  * slip law, paper stresses), paperLaw (wheel.slipLaw = paper), wongReece
  * (wheel.stressModel = wongReece), lyasko (wheel.slipSinkage = lyasko), wongReeceLyasko.
- * Built without BENCH_OLD_API it needs the wheel.* options of soil.h and tractor_configure;
- * with it, only "default" and the API before issue 14 (for measuring a tree before them). */
+ * Built without BENCH_OLD_API it needs the wheel.* options (TractorParams.wheel) and
+ * tractor_configure; with it, only "default" and the API before issue 14 (for measuring a
+ * tree before them). */
 #include "tractor.h"
 
 #include <stdio.h>

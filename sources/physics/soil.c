@@ -103,14 +103,6 @@ const size_t SINKAGE_LAW_COUNT = sizeof SINKAGE_LAWS / sizeof SINKAGE_LAWS[0];
 
 const char SINKAGE_UNKNOWN[] = "soil.sinkageModel must be bekker (1) or polynomial (2)";
 
-const SinkageLaw *sinkage_law(int id)
-{
-    size_t k;
-    for (k = 0; k < SINKAGE_LAW_COUNT; ++k)
-        if (SINKAGE_LAWS[k].id == id) return &SINKAGE_LAWS[k];
-    return NULL;
-}
-
 double soil_pressure(const SoilParams *s, double b, double Z)
 {
     const SinkageLaw *law = s ? sinkage_law(s->sinkage_model) : NULL;

@@ -51,8 +51,18 @@ extern const size_t SINKAGE_LAW_COUNT;
  * them all, checked by fmu_test/c/test_wheel_soil.c) */
 extern const char SINKAGE_UNKNOWN[];
 
-/* The law of soil.sinkageModel = id, NULL when SINKAGE_LAWS has none. */
-const SinkageLaw *sinkage_law(int id);
+/* The law of soil.sinkageModel = id, NULL when SINKAGE_LAWS has none (inline: it is part of
+ * every wheel call's guard). */
+static inline const SinkageLaw *sinkage_law(int id)
+{
+    size_t k;
+    /* the entries are in id order from 1, so this is the first look (checked by the loop) */
+    if (id >= 1 && (size_t)id <= SINKAGE_LAW_COUNT && SINKAGE_LAWS[id - 1].id == id)
+        return &SINKAGE_LAWS[id - 1];
+    for (k = 0; k < SINKAGE_LAW_COUNT; ++k)
+        if (SINKAGE_LAWS[k].id == id) return &SINKAGE_LAWS[k];
+    return NULL;
+}
 
 /* The project's reference soil (docs/variables.md defaults). */
 void soil_default(SoilParams *s);

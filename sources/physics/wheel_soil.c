@@ -54,14 +54,6 @@ static int geom_ok(const WheelGeom *g)
     return g && finite_positive(g->r) && finite_positive(g->b);
 }
 
-/* The per-call guard of the geometry, the soil and the options: the O(1) part of the one
- * soil-validity rule (soil.h, soil_check_params) and wheel_options_check; the sampled part is
- * the FMUs' validation, once per parameter set. */
-static int wheel_soil_ok(const WheelSoil *w)
-{
-    return w && geom_ok(w->geom) && soil_check_params(w->soil, w->geom->b) == NULL
-        && wheel_options_check(w->options) == NULL;
-}
 
 /* ------------------------------------------------------------------------------------ */
 /* The wheel.* options                                                                  */
@@ -77,7 +69,8 @@ void wheel_options_default(WheelOptions *o)
     o->slip_sinkage = SLIP_SINKAGE_NONE;
 }
 
-const char *wheel_options_check(const WheelOptions *o)
+/* wheel_options_check, static so that the per-call guard (wheel_soil_ok) inlines it */
+static inline const char *options_check(const WheelOptions *o)
 {
     static const ParamRule rules[] = {
         { offsetof(WheelOptions, slip_law), RULE_INT, SLIP_LAW_CONTINUOUS, SLIP_LAW_PAPER, 0,
@@ -97,6 +90,11 @@ const char *wheel_options_check(const WheelOptions *o)
     return NULL;
 }
 
+const char *wheel_options_check(const WheelOptions *o)
+{
+    return options_check(o);
+}
+
 char *wheel_options_describe(const WheelOptions *o, char *buf, size_t size)
 {
     if (!buf || size == 0) return buf;
@@ -106,6 +104,15 @@ char *wheel_options_describe(const WheelOptions *o, char *buf, size_t size)
                  "%g, wheel.maxStressC2 = %g, wheel.slipSinkage = %d", o->slip_law,
                  o->stress_model, o->c1, o->c2, o->slip_sinkage);
     return buf;
+}
+
+/* The per-call guard of the geometry, the soil and the options: the O(1) part of the one
+ * soil-validity rule (soil.h, soil_check_params) and wheel_options_check; the sampled part is
+ * the FMUs' validation, once per parameter set. */
+static int wheel_soil_ok(const WheelSoil *w)
+{
+    return w && geom_ok(w->geom) && soil_check_params(w->soil, w->geom->b) == NULL
+        && options_check(w->options) == NULL;
 }
 
 /* ------------------------------------------------------------------------------------ */
@@ -489,7 +496,8 @@ typedef struct Kinematics {
     double thm;           /* Wong & Reece: angle of the maximum normal stress */
     double b;
     const SoilParams *s;
-    const SinkageLaw *law;   /* the law of s->sinkage_model (Wong & Reece's stresses) */
+    const SinkageLaw *law;   /* the law of s->sinkage_model (Wong & Reece's stresses; else
+                                NULL) */
     int nseg;
     Segment seg[6];       /* the contact split at theta = 0, theta0, theta_m, j_t = 0 */
     GaussRule rule;
@@ -705,7 +713,7 @@ static void kinematics_scalars(const WheelSoil *w, const WheelContact *c, double
     k->wong_reece = o->stress_model == STRESS_WONG_REECE;
     k->b = g->b;
     k->s = s;
-    k->law = sinkage_law(s->sinkage_model);
+    k->law = k->wong_reece ? sinkage_law(s->sinkage_model) : NULL;   /* its stresses only */
     k->thm = k->th1;
     if (k->wong_reece) {
         /* Wong & Reece 1967, (WR1): theta_m = (c1 + c2 i) theta1, kept in [theta2, theta1] */
