@@ -8,8 +8,9 @@
  * start-up and the initial transient's first second drop out. Variants: default (continuous
  * slip law, paper stresses), paperLaw (wheel.slipLaw = paper), wongReece
  * (wheel.stressModel = wongReece), lyasko (wheel.slipSinkage = lyasko), wongReeceLyasko.
- * Built without BENCH_OLD_API it needs the wheel.* options of soil.h and tractor_configure;
- * with it, only "default" and the API before issue 14 (for measuring a tree before them). */
+ * Built without BENCH_OLD_API it needs the wheel.* options (TractorParams.wheel) and
+ * tractor_configure; with it, only "default" and the API before issue 14 (for measuring a
+ * tree before them). */
 #include "tractor.h"
 
 #include <stdio.h>
@@ -29,14 +30,14 @@ int main(int argc, char **argv)
     if (strcmp(variant, "default") != 0) {
 #ifndef BENCH_OLD_API
         if (strcmp(variant, "paperLaw") == 0) {
-            p.soil.slip_law = SLIP_LAW_PAPER;
+            p.wheel.slip_law = SLIP_LAW_PAPER;
         } else if (strcmp(variant, "wongReece") == 0) {
-            p.soil.stress_model = STRESS_WONG_REECE;
+            p.wheel.stress_model = STRESS_WONG_REECE;
         } else if (strcmp(variant, "lyasko") == 0) {
-            p.soil.slip_sinkage = SLIP_SINKAGE_LYASKO;
+            p.wheel.slip_sinkage = SLIP_SINKAGE_LYASKO;
         } else if (strcmp(variant, "wongReeceLyasko") == 0) {
-            p.soil.stress_model = STRESS_WONG_REECE;
-            p.soil.slip_sinkage = SLIP_SINKAGE_LYASKO;
+            p.wheel.stress_model = STRESS_WONG_REECE;
+            p.wheel.slip_sinkage = SLIP_SINKAGE_LYASKO;
         } else
 #endif
         {

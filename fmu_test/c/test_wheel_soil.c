@@ -21,11 +21,11 @@
 #define DEG (PI / 180.0)
 
 /* The contact for load W, then the forces at (i, alpha): the two operations in a row. */
-static int contact_and_forces(const WheelGeom *g, const SoilParams *s, double W, double i,
-                              double alpha, WheelContact *c, WheelForces *f)
+static int contact_and_forces(const WheelSoil *w, double W, double i, double alpha,
+                              WheelContact *c, WheelForces *f)
 {
-    wheel_contact(g, s, W, NULL, c);
-    return wheel_forces(g, s, c, i, alpha, NULL, f);
+    wheel_contact(w, W, NULL, c);
+    return wheel_forces(w, c, i, alpha, NULL, f);
 }
 
 static int all_finite(const WheelContact *c, const WheelForces *f)
@@ -44,6 +44,22 @@ static double rel_dev(double got, double want, double floor_abs)
 /* ---------------------------------------------------------------------------------- */
 /* 1. The reference table                                                             */
 /* ---------------------------------------------------------------------------------- */
+
+/* The numbers of one CSV row into v[0..n): the count read. */
+static int parse_row(const char *line, double *v, int n)
+{
+    const char *p = line;
+    char *end;
+    int k = 0;
+    while (k < n) {
+        v[k] = strtod(p, &end);
+        if (end == p) break;
+        ++k;
+        p = end;
+        if (*p == ',') ++p;
+    }
+    return k;
+}
 
 static void test_reference(const char *path)
 {
@@ -64,24 +80,18 @@ static void test_reference(const char *path)
     if (!fgets(line, sizeof line, fp)) line[0] = 0;   /* header */
     while (fgets(line, sizeof line, fp)) {
         double v[NCOL], got[8];
-        char *p = line, *end;
         WheelGeom g;
         SoilParams s;
+        WheelOptions o;
         WheelContact c;
         WheelForces f;
-        int n = 0, row_ok = 1;
-        while (n < NCOL) {
-            v[n] = strtod(p, &end);
-            if (end == p) break;
-            ++n;
-            p = end;
-            if (*p == ',') ++p;
-        }
-        if (n < NCOL) continue;
+        int row_ok = 1;
+        if (parse_row(line, v, NCOL) < NCOL) continue;
         g.r = v[0]; g.b = v[1];
         soil_default(&s);
-        s.slip_law = SLIP_LAW_PAPER;   /* the reference used the paper's eqs. (7)-(10) */
-        contact_and_forces(&g, &s, v[2], v[3], v[4] * DEG, &c, &f);
+        wheel_options_default(&o);
+        o.slip_law = SLIP_LAW_PAPER;   /* the reference used the paper's eqs. (7)-(10) */
+        contact_and_forces(WS(&g, &s, &o), v[2], v[3], v[4] * DEG, &c, &f);
         got[0] = c.Z; got[1] = c.theta1; got[2] = c.theta2; got[3] = f.H; got[4] = f.R;
         got[5] = f.F; got[6] = f.S; got[7] = f.T;
         for (k = 0; k < 8; ++k) {
@@ -133,14 +143,15 @@ static double ind_tau(const SoilParams *s, double sig, double j)
     return j < 0.0 ? -m : m;
 }
 
-static void ind_integrand(const WheelGeom *g, const SoilParams *s, const WheelContact *c,
-                          double i, double alpha, double a, double th0, double th, double *v)
+static void ind_integrand(const WheelSoil *w, const WheelContact *c, double i, double alpha,
+                          double a, double th0, double th, double *v)
 {
-    double r = g->r, t1 = c->theta1, t2 = c->theta2;
+    const SoilParams *s = w->soil;
+    double r = w->geom->r, t1 = c->theta1, t2 = c->theta2;
     double sig = a * (th - t1) * (th - t2);
     double j, tau, jl, taul;
     int front;
-    if (i >= 0.0 || s->slip_law == SLIP_LAW_CONTINUOUS) {   /* eq. (6) */
+    if (i >= 0.0 || w->options->slip_law == SLIP_LAW_CONTINUOUS) {   /* eq. (6) */
         j = r * ((t1 - th) - (1.0 - i) * (sin(t1) - sin(th)));
         front = 1;
     } else if (th >= th0) {
@@ -161,16 +172,17 @@ static void ind_integrand(const WheelGeom *g, const SoilParams *s, const WheelCo
     v[4] = r * tau;                                               /* T / (r b) */
 }
 
-static Independent independent(const WheelGeom *g, const SoilParams *s, const WheelContact *c,
-                               double i, double alpha, double a, double th0)
+static Independent independent(const WheelSoil *w, const WheelContact *c, double i,
+                               double alpha, double a, double th0)
 {
+    const WheelGeom *g = w->geom;
     double cuts[4];
     int ncut = 0, p, k, q;
     double sum[5] = {0, 0, 0, 0, 0};
     Independent out;
     cuts[ncut++] = c->theta2;
     cuts[ncut++] = 0.0;
-    if (i < 0.0 && s->slip_law == SLIP_LAW_PAPER && th0 > 0.0 && th0 < c->theta1)
+    if (i < 0.0 && w->options->slip_law == SLIP_LAW_PAPER && th0 > 0.0 && th0 < c->theta1)
         cuts[ncut++] = th0;
     cuts[ncut++] = c->theta1;
     for (p = 0; p + 1 < ncut; ++p) {
@@ -182,7 +194,7 @@ static Independent independent(const WheelGeom *g, const SoilParams *s, const Wh
             /* keep each piece on its own side of a kink */
             if (k == 0) th = lo + 1e-15 * (hi - lo);
             if (k == N) th = hi - 1e-15 * (hi - lo);
-            ind_integrand(g, s, c, i, alpha, a, th0, th, v);
+            ind_integrand(w, c, i, alpha, a, th0, th, v);
             for (q = 0; q < 5; ++q) sum[q] += wgt * h / 3.0 * v[q];
         }
     }
@@ -207,14 +219,14 @@ static double ind_theta0(const SoilParams *s, double i, double th1)
 
 /* The independent evaluation with its own `a`: every integral is affine in a, so W(a) from
  * two Simpson evaluations (a = 0 and a = 1) gives a = (W - W(0)) / (W(1) - W(0)). */
-static Independent independent_own_a(const WheelGeom *g, const SoilParams *s,
-                                     const WheelContact *c, double i, double alpha, double *a)
+static Independent independent_own_a(const WheelSoil *w, const WheelContact *c, double i,
+                                     double alpha, double *a)
 {
-    double th0 = ind_theta0(s, i, c->theta1);
-    Independent x0 = independent(g, s, c, i, alpha, 0.0, th0);
-    Independent x1 = independent(g, s, c, i, alpha, 1.0, th0);
+    double th0 = ind_theta0(w->soil, i, c->theta1);
+    Independent x0 = independent(w, c, i, alpha, 0.0, th0);
+    Independent x1 = independent(w, c, i, alpha, 1.0, th0);
     *a = (c->W - x0.W) / (x1.W - x0.W);
-    return independent(g, s, c, i, alpha, *a, th0);
+    return independent(w, c, i, alpha, *a, th0);
 }
 
 static void test_load_balance(void)
@@ -225,26 +237,28 @@ static void test_load_balance(void)
     int ig;
     char what[160];
     SoilParams s;
+    WheelOptions o;
     int law;
     soil_default(&s);
+    wheel_options_default(&o);
     slip_grid(sl, &ns);
     printf("\n== 2. W from the stress integrals = input load (1e-6 relative), both slip laws\n");
     for (law = SLIP_LAW_CONTINUOUS; law <= SLIP_LAW_PAPER; ++law)
     for (ig = 0; ig < 2; ++ig)
         for (il = 0; il < NLOADS; ++il) {
             WheelContact c;
-            s.slip_law = law;
-            wheel_contact(&geoms[ig], &s, loads[il], NULL, &c);
+            o.slip_law = law;
+            wheel_contact(WS(&geoms[ig], &s, &o), loads[il], NULL, &c);
             for (is = 0; is < ns; ++is)
                 for (ia = -20; ia <= 20; ia += 5) {
                     WheelForces f;
-                    wheel_forces(&geoms[ig], &s, &c, sl[is], ia * DEG, NULL, &f);
+                    wheel_forces(WS(&geoms[ig], &s, &o), &c, sl[is], ia * DEG, NULL, &f);
                     ++count;
                     if ((is + ia / 5 + il) % 3 == 0) {   /* a third of the grid, independently */
                         double a_ind;
-                        (void)independent_own_a(&geoms[ig], &s, &c, sl[is], ia * DEG, &a_ind);
+                        (void)independent_own_a(WS(&geoms[ig], &s, &o), &c, sl[is], ia * DEG, &a_ind);
                         maxdev = fmax(maxdev, fabs(f.a - a_ind) / fabs(a_ind));
-                        Independent x = independent(&geoms[ig], &s, &c, sl[is], ia * DEG, f.a,
+                        Independent x = independent(WS(&geoms[ig], &s, &o), &c, sl[is], ia * DEG, f.a,
                                                     f.theta0);
                         maxW = fmax(maxW, fabs(x.W - loads[il]) / loads[il]);
                         maxF = fmax(maxF, rel_dev(f.H, x.H, 1e-3));
@@ -270,19 +284,19 @@ static void test_load_balance(void)
 /* 3. Default rule against 64 nodes per segment                                       */
 /* ---------------------------------------------------------------------------------- */
 
-static double compare_rules(const WheelGeom *g, const SoilParams *s, int nodes, int *count)
+static double compare_rules(const WheelSoil *w, int nodes, int *count)
 {
     double sl[64], maxdev = 0.0;
     int ns, il, is, ia;
     slip_grid(sl, &ns);
     for (il = 0; il < NLOADS; ++il) {
         WheelContact c;
-        wheel_contact(g, s, loads[il], NULL, &c);
+        wheel_contact(w, loads[il], NULL, &c);
         for (is = 0; is < ns; ++is)
             for (ia = -20; ia <= 20; ia += 5) {
                 WheelForces f, f64;
-                wheel_forces(g, s, &c, sl[is], ia * DEG, &(WheelNumerics){nodes, NAN}, &f);
-                wheel_forces(g, s, &c, sl[is], ia * DEG, &(WheelNumerics){64, NAN}, &f64);
+                wheel_forces(w, &c, sl[is], ia * DEG, &(WheelNumerics){nodes, NAN}, &f);
+                wheel_forces(w, &c, sl[is], ia * DEG, &(WheelNumerics){64, NAN}, &f64);
                 maxdev = fmax(maxdev, rel_dev(f.H, f64.H, 1e-3));
                 maxdev = fmax(maxdev, rel_dev(f.R, f64.R, 1e-3));
                 maxdev = fmax(maxdev, rel_dev(f.F, f64.F, 1e-3));
@@ -310,22 +324,22 @@ static void test_quadrature(void)
     sk3.K = 0.003;   /* the paper's measured 0.3 cm (section 3.3), which it rejected */
     for (n = 4; n <= 24; n += 2) {
         int cnt = 0;
-        double dr = compare_rules(&rear, &s, n, &cnt);
-        double df = compare_rules(&front, &s, n, &cnt);
-        double dk = compare_rules(&rear, &sk, n, &cnt);
-        double dk3 = compare_rules(&rear, &sk3, n, &cnt);
+        double dr = compare_rules(WS(&rear, &s, wheel_defaults()), n, &cnt);
+        double df = compare_rules(WS(&front, &s, wheel_defaults()), n, &cnt);
+        double dk = compare_rules(WS(&rear, &sk, wheel_defaults()), n, &cnt);
+        double dk3 = compare_rules(WS(&rear, &sk3, wheel_defaults()), n, &cnt);
         printf("  info: %2d nodes/segment: max rel dev rear %.3g, front %.3g, rear K=1 cm %.3g,"
                " rear K=3 mm %.3g\n", n, dr, df, dk, dk3);
     }
-    d = compare_rules(&rear, &s, 0, &count);
+    d = compare_rules(WS(&rear, &s, wheel_defaults()), 0, &count);
     snprintf(what, sizeof what, "default rule, rear wheel, default soil (%d cases)", count);
     check(d <= 1e-4, what, d, 0.0);
     count = 0;
-    d = compare_rules(&front, &s, 0, &count);
+    d = compare_rules(WS(&front, &s, wheel_defaults()), 0, &count);
     snprintf(what, sizeof what, "default rule, front wheel, default soil (%d cases)", count);
     check(d <= 1e-4, what, d, 0.0);
     count = 0;
-    d = compare_rules(&rear, &sp, 0, &count);
+    d = compare_rules(WS(&rear, &sp, wheel_defaults()), 0, &count);
     snprintf(what, sizeof what, "default rule, rear wheel, polynomial p(Z) (%d cases)", count);
     check(d <= 1e-4, what, d, 0.0);
 }
@@ -334,24 +348,33 @@ static void test_quadrature(void)
 /* 4. Physics and robustness                                                          */
 /* ---------------------------------------------------------------------------------- */
 
-static void test_physics(void)
+/* The wheel of section 4: the rear tire on the default soil under the paper's slip law. */
+static void physics_setup(WheelGeom *g, SoilParams *s, WheelOptions *o)
 {
-    WheelGeom g = {0.55, 0.28};
+    g->r = 0.55;
+    g->b = 0.28;
+    soil_default(s);
+    wheel_options_default(o);
+    o->slip_law = SLIP_LAW_PAPER;
+}
+
+/* H and T against the slip at 5 kN, and the fast path against the independent integration. */
+static void physics_thrust(void)
+{
+    WheelGeom g;
     SoilParams s;
+    WheelOptions o;
     WheelContact c;
     WheelForces f;
-    double prev, worst, Rmax = -1e300, i;
-    int k, ok, il;
-
-    printf("\n== 4. physics (the paper's slip law: its own construction at i < 0 is checked)\n");
-    soil_default(&s);
-    s.slip_law = SLIP_LAW_PAPER;
-    wheel_contact(&g, &s, 5000.0, NULL, &c);
+    double prev, worst, i;
+    int k;
+    physics_setup(&g, &s, &o);
+    wheel_contact(WS(&g, &s, &o), 5000.0, NULL, &c);
 
     /* thrust rises with slip on each side of i = 0 (the paper's formulas jump at i = 0) */
     worst = 1e300; prev = -1e300;
     for (i = 0.0; i <= 1.0 + 1e-12; i += 0.005) {
-        double H = tangential_at(&g, &s, &c, i).H;
+        double H = tangential_at(WS(&g, &s, &o), &c, i).H;
         worst = fmin(worst, H - prev);
         prev = H;
     }
@@ -370,7 +393,7 @@ static void test_physics(void)
         prev = -1e300;
         for (k = -1000; k < 0; ++k) {
             double si = k * 0.001;
-            wheel_forces(&g, &s, &c, si, 0.0, NULL, &f);
+            wheel_forces(WS(&g, &s, &o), &c, si, 0.0, NULL, &f);
             if (f.theta0 >= c.theta1) k_sat = k;
             if (k >= -200) {
                 if (!(f.H > prev)) rising = 0;
@@ -389,7 +412,7 @@ static void test_physics(void)
         check(t_rising, "T(i) strictly rising on [-1, 0)", Tprev, 0.0);
     }
     {
-        double Hm = tangential_at(&g, &s, &c, -1e-9).H, H0 = tangential_at(&g, &s, &c, 0.0).H;
+        double Hm = tangential_at(WS(&g, &s, &o), &c, -1e-9).H, H0 = tangential_at(WS(&g, &s, &o), &c, 0.0).H;
         printf("  info: H(0-) = %.6g N, H(0) = %.6g N (the paper's formulas jump at i = 0)\n",
                Hm, H0);
         check(H0 > Hm, "H jumps up at i = 0 (i >= 0 formula above the i < 0 one)", H0, Hm);
@@ -400,24 +423,35 @@ static void test_physics(void)
     worst = 0.0;
     for (k = -50; k <= 90; k += 7) {
         double a_ind;
-        Independent x = independent_own_a(&g, &s, &c, k / 100.0, 0.0, &a_ind);
-        worst = fmax(worst, rel_dev(tangential_at(&g, &s, &c, k / 100.0).H, x.H, 1e-3));
-        worst = fmax(worst, rel_dev(tangential_at(&g, &s, &c, k / 100.0).T, x.T, 1e-3));
+        Independent x = independent_own_a(WS(&g, &s, &o), &c, k / 100.0, 0.0, &a_ind);
+        worst = fmax(worst, rel_dev(tangential_at(WS(&g, &s, &o), &c, k / 100.0).H, x.H, 1e-3));
+        worst = fmax(worst, rel_dev(tangential_at(WS(&g, &s, &o), &c, k / 100.0).T, x.T, 1e-3));
     }
     check(worst < 1e-5, "wheel_tangential H / T vs the independent H / T (Simpson)", worst,
           0.0);
+}
 
+/* The signs of R and S and the range of theta0 over loads, slips and side slips; eq. (7). */
+static void physics_signs(void)
+{
+    WheelGeom g;
+    SoilParams s;
+    WheelOptions o;
+    WheelContact c;
+    WheelForces f;
+    double Rmax = -1e300;
+    int k, il;
+    physics_setup(&g, &s, &o);
     /* R <= 0, S opposes alpha, S = 0 at alpha = 0, theta0 = theta1 for i >= 0 */
-    ok = 1;
     {
         int s_ok = 1, s0_ok = 1, th_ok = 1, th_rng = 1;
         for (il = 0; il < NLOADS; ++il) {
-            wheel_contact(&g, &s, loads[il], NULL, &c);
+            wheel_contact(WS(&g, &s, &o), loads[il], NULL, &c);
             for (k = -100; k <= 100; k += 2) {
                 int ia;
                 for (ia = -30; ia <= 30; ia += 3) {
                     double al = ia * DEG, si = k / 100.0;
-                    wheel_forces(&g, &s, &c, si, al, NULL, &f);
+                    wheel_forces(WS(&g, &s, &o), &c, si, al, NULL, &f);
                     Rmax = fmax(Rmax, f.R);
                     if (ia == 0 && f.S != 0.0) s0_ok = 0;
                     if (ia != 0 && si < 1.0 && !(f.S * al < 0.0)) s_ok = 0;
@@ -435,19 +469,30 @@ static void test_physics(void)
     {
         WheelContact c1;
         double t0;
-        wheel_contact(&g, &s, 5000.0, NULL, &c1);
-        wheel_forces(&g, &s, &c1, -0.1, 0.0, NULL, &f);
+        wheel_contact(WS(&g, &s, &o), 5000.0, NULL, &c1);
+        wheel_forces(WS(&g, &s, &o), &c1, -0.1, 0.0, NULL, &f);
         /* eq. (7) itself: tan(45 deg - phi/2) = (cos theta0 - 1/(1-i)) / sin theta0 */
         t0 = f.theta0;
         check(fabs(tan(PI / 4 - s.phi / 2) - (cos(t0) - 1.0 / 1.1) / sin(t0)) < 1e-12,
               "theta0 at i = -0.1 satisfies eq. (7)", t0, 0.0);
     }
+}
 
+/* The sinkage: against load, kphi, eq. (23) and the polynomial law. */
+static void physics_sinkage(void)
+{
+    WheelGeom g;
+    SoilParams s;
+    WheelOptions o;
+    WheelContact c;
+    double prev;
+    int k, ok;
+    physics_setup(&g, &s, &o);
     /* sinkage rises with load and falls with kphi */
     ok = 1;
     prev = 0.0;
     for (k = 1; k <= 200; ++k) {
-        wheel_contact(&g, &s, 100.0 * k, NULL, &c);
+        wheel_contact(WS(&g, &s, &o), 100.0 * k, NULL, &c);
         if (!(c.Z > prev)) ok = 0;
         prev = c.Z;
     }
@@ -457,13 +502,13 @@ static void test_physics(void)
     for (k = 1; k <= 40; ++k) {
         SoilParams s2 = s;
         s2.kphi = 1e5 * k;
-        wheel_contact(&g, &s2, 5000.0, NULL, &c);
+        wheel_contact(WS(&g, &s2, &o), 5000.0, NULL, &c);
         if (!(c.Z < prev)) ok = 0;
         prev = c.Z;
     }
     check(ok, "Z falls with kphi (1e5 .. 4e6)", prev, 0.0);
     /* eq. (23) holds at the solution */
-    wheel_contact(&g, &s, 5000.0, NULL, &c);
+    wheel_contact(WS(&g, &s, &o), 5000.0, NULL, &c);
     {
         double p = soil_pressure(&s, g.b, c.Z);
         double q = 5000.0 / (2.0 * s.aw * g.b * g.r * acos((g.r - c.Z) / g.r));
@@ -480,15 +525,23 @@ static void test_physics(void)
         sq.sinkage_model = SINKAGE_POLYNOMIAL;
         for (m = 0; m < 7; ++m) sq.poly[m] = 0.0;
         sq.poly[1] = s.kc / g.b + s.kphi;
-        wheel_contact(&g, &sb, 5000.0, NULL, &cb);
-        wheel_contact(&g, &sq, 5000.0, NULL, &cq);
+        wheel_contact(WS(&g, &sb, &o), 5000.0, NULL, &cb);
+        wheel_contact(WS(&g, &sq, &o), 5000.0, NULL, &cq);
         check(fabs(cb.Z - cq.Z) < 1e-12 * cb.Z, "polynomial p = k Z gives Bekker n = 1 sinkage",
               cq.Z, cb.Z);
         soil_polynomial(&sq);
-        wheel_contact(&g, &sq, 5000.0, NULL, &cq);
+        wheel_contact(WS(&g, &sq, &o), 5000.0, NULL, &cq);
         check(cq.status == PHYS_OK && fabs(cq.Z - c.Z) < 0.05 * c.Z,
               "6th-order fit of Bekker: sinkage close to Bekker's, status OK", cq.Z, c.Z);
     }
+}
+
+static void test_physics(void)
+{
+    printf("\n== 4. physics (the paper's slip law: its own construction at i < 0 is checked)\n");
+    physics_thrust();
+    physics_signs();
+    physics_sinkage();
 }
 
 /* xorshift64: reproducible pseudo-random bit patterns (NaN, Inf, huge, tiny, subnormal) */
@@ -522,28 +575,17 @@ static int run_case(int which, double v, WheelContact *c, WheelForces *f)
     WheelGeom g = {0.55, 0.28};
     SoilParams s;
     double W = 5000.0, i = 0.1, alpha = 5.0 * DEG;
+    double *field[P_COUNT];   /* in the order of the P_* names */
+    field[P_W] = &W; field[P_I] = &i; field[P_ALPHA] = &alpha; field[P_R] = &g.r;
+    field[P_B] = &g.b; field[P_C] = &s.c; field[P_PHI] = &s.phi; field[P_K] = &s.K;
+    field[P_KC] = &s.kc; field[P_KPHI] = &s.kphi; field[P_N] = &s.n; field[P_AW] = &s.aw;
+    field[P_POLY0] = &s.poly[0]; field[P_POLY6] = &s.poly[6];
     soil_default(&s);
     if (which >= P_POLY0) {
         soil_polynomial(&s);
     }
-    switch (which) {
-    case P_W: W = v; break;
-    case P_I: i = v; break;
-    case P_ALPHA: alpha = v; break;
-    case P_R: g.r = v; break;
-    case P_B: g.b = v; break;
-    case P_C: s.c = v; break;
-    case P_PHI: s.phi = v; break;
-    case P_K: s.K = v; break;
-    case P_KC: s.kc = v; break;
-    case P_KPHI: s.kphi = v; break;
-    case P_N: s.n = v; break;
-    case P_AW: s.aw = v; break;
-    case P_POLY0: s.poly[0] = v; break;
-    case P_POLY6: s.poly[6] = v; break;
-    default: break;
-    }
-    return contact_and_forces(&g, &s, W, i, alpha, c, f);
+    if (which >= 0 && which < P_COUNT) *field[which] = v;
+    return contact_and_forces(WS(&g, &s, wheel_defaults()), W, i, alpha, c, f);
 }
 
 static double g_r_rear(void) { return 0.55; }
@@ -554,7 +596,8 @@ static int forces_are_zero(const WheelForces *f)
         && f->W == 0.0;
 }
 
-static void test_robustness(void)
+/* Every input alone at every special value: finite outputs, NaN refused. */
+static void robustness_specials(void)
 {
     static const double specials[] = {NAN, INFINITY, -INFINITY, 0.0, -0.0, 1e-300, -1e-300,
                                       5e-324, -5e-324, 1e-12, 1e12, 1e300, -1e300,
@@ -566,7 +609,6 @@ static void test_robustness(void)
     WheelForces f;
     char what[200];
 
-    printf("\n== 4. robustness: every input NaN/Inf/huge/tiny, outputs finite\n");
     for (which = 0; which < P_COUNT; ++which)
         for (k = 0; k < nsp; ++k) {
             int st = run_case(which, specials[k], &c, &f);
@@ -585,7 +627,13 @@ static void test_robustness(void)
     snprintf(what, sizeof what, "finite outputs for %d single-special-value cases", n_cases);
     check(finite_ok, what, finite_ok, 1);
     check(nan_ok, "NaN in any input -> PHYS_INVALID, zero forces", nan_ok, 1);
+}
 
+/* The status bit of each limit the wheel law meets. */
+static void robustness_status_bits(void)
+{
+    WheelContact c;
+    WheelForces f;
     /* specific status bits */
     {
         int st;
@@ -609,6 +657,16 @@ static void test_robustness(void)
         st = run_case(P_ALPHA, -1e300, &c, &f);
         check(st == PHYS_ALPHA_CLAMPED && f.S > 0.0, "alpha = -1e300: PHYS_ALPHA_CLAMPED, S > 0", st,
               PHYS_ALPHA_CLAMPED);
+    }
+}
+
+/* ... and of each soil or geometry it refuses or accepts at the edge. */
+static void robustness_status_bits_soil(void)
+{
+    WheelContact c;
+    WheelForces f;
+    {
+        int st;
         st = run_case(P_PHI, 90.0 * DEG, &c, &f);
         check(st == PHYS_INVALID && forces_are_zero(&f), "phi = 90 deg: PHYS_INVALID", st,
               PHYS_INVALID);
@@ -626,11 +684,17 @@ static void test_robustness(void)
         check(st == PHYS_INVALID && forces_are_zero(&f), "r < 0: PHYS_INVALID", st, PHYS_INVALID);
         st = run_case(P_B, 0.0, &c, &f);
         check(st == PHYS_INVALID && forces_are_zero(&f), "b = 0: PHYS_INVALID", st, PHYS_INVALID);
-        st = contact_and_forces(NULL, NULL, 5000.0, 0.1, 0.0, &c, &f);
+        st = contact_and_forces(WS(NULL, NULL, NULL), 5000.0, 0.1, 0.0, &c, &f);
         check(st == PHYS_INVALID && all_finite(&c, &f), "NULL geometry/soil: PHYS_INVALID", st,
               PHYS_INVALID);
     }
+}
 
+/* Random bit patterns in every input at once, and random plausible-but-wide values. */
+static void robustness_fuzz(void)
+{
+    WheelContact c;
+    WheelForces f;
     /* random bit patterns in every input at once, and random plausible-but-wide values */
     {
         int n, bad = 0;
@@ -661,7 +725,7 @@ static void test_robustness(void)
                 for (m = 0; m < 7; ++m)
                     s.poly[m] = (n % 2) ? rng_bits_double() : rng_uniform(-1e6, 1e8);
             }
-            st = contact_and_forces(&g, &s, W, i, alpha, &c, &f);
+            st = contact_and_forces(WS(&g, &s, wheel_defaults()), W, i, alpha, &c, &f);
             if (!all_finite(&c, &f) || st != f.status || !(f.R <= 0.0 || (st & ~PHYS_SLIP_SATURATED & ~PHYS_ALPHA_CLAMPED))) {
                 if (!all_finite(&c, &f) || st != f.status) {
                     ++bad;
@@ -671,13 +735,22 @@ static void test_robustness(void)
                 }
             }
             {
-                double H = tangential_at(&g, &s, &c, i).H, T = tangential_at(&g, &s, &c, i).T;
+                double H = tangential_at(WS(&g, &s, wheel_defaults()), &c, i).H, T = tangential_at(WS(&g, &s, wheel_defaults()), &c, i).T;
                 if (!isfinite(H) || !isfinite(T)) ++bad;
             }
         }
         check(bad == 0, "200000 fuzz cases (random bits / wide ranges): all outputs finite", bad,
               0);
     }
+}
+
+static void test_robustness(void)
+{
+    printf("\n== 4. robustness: every input NaN/Inf/huge/tiny, outputs finite\n");
+    robustness_specials();
+    robustness_status_bits();
+    robustness_status_bits_soil();
+    robustness_fuzz();
 }
 
 /* ---------------------------------------------------------------------------------- */
@@ -737,16 +810,18 @@ static double continuity_scan(int law, int stress, int verbose)
             for (ia = 0; ia < 3; ++ia)
                 for (pass = 0; pass < 2; ++pass) {   /* [-0.5, 0.9] by 1e-3; +-1e-5 by 1e-7 */
                     SoilParams s = soils[is].s;
+                    WheelOptions o;
                     WheelContact c;
                     int n = pass ? NF : NC;
                     double W = 1000.0 * loads_kN[il];
-                    s.slip_law = law;
-                    s.stress_model = stress;
-                    wheel_contact(&g, &s, W, NULL, &c);
+                    wheel_options_default(&o);
+                    o.slip_law = law;
+                    o.stress_model = stress;
+                    wheel_contact(WS(&g, &s, &o), W, NULL, &c);
                     for (k = 0; k < n; ++k) {
                         WheelForces f;
                         double i = pass ? -1e-5 + 1e-7 * k : -0.5 + 1e-3 * k;
-                        wheel_forces(&g, &s, &c, i, alphas[ia], NULL, &f);
+                        wheel_forces(WS(&g, &s, &o), &c, i, alphas[ia], NULL, &f);
                         scan[0][k] = f.H; scan[1][k] = f.F; scan[2][k] = f.T / g.r;
                         scan[3][k] = f.S;
                     }
@@ -796,25 +871,27 @@ static void test_wong_reece(void)
         for (il = 1; il <= 4; ++il)
             for (k = -6; k <= 18; ++k) {
                 SoilParams s = soils[is].s;
+                WheelOptions o;
                 WheelContact c, c64;
                 WheelForces f, f64, fl;
                 double W = 2000.0 * il, i = 0.05 * k;
-                s.stress_model = STRESS_WONG_REECE;
-                wheel_contact(&g, &s, W, NULL, &c);
-                wheel_forces(&g, &s, &c, i, 0.1, NULL, &f);
+                wheel_options_default(&o);
+                o.stress_model = STRESS_WONG_REECE;
+                wheel_contact(WS(&g, &s, &o), W, NULL, &c);
+                wheel_forces(WS(&g, &s, &o), &c, i, 0.1, NULL, &f);
                 if (f.status & PHYS_SINKAGE_LIMIT) { ++lim; continue; }
                 /* the entry angle solves r b [int sigma cos + int tau sin] = W: factor a = 1 */
                 worst_a = fmax(worst_a, fabs(f.a - 1.0));
-                wheel_contact(&g, &s, W, &(WheelNumerics){64, NAN}, &c64);
-                wheel_forces(&g, &s, &c64, i, 0.1, &(WheelNumerics){64, NAN}, &f64);
+                wheel_contact(WS(&g, &s, &o), W, &(WheelNumerics){64, NAN}, &c64);
+                wheel_forces(WS(&g, &s, &o), &c64, i, 0.1, &(WheelNumerics){64, NAN}, &f64);
                 worst_rule = fmax(worst_rule, rel_dev(f.Z, f64.Z, 0.0));
                 worst_rule = fmax(worst_rule, rel_dev(f.H, f64.H, 1e-3 * W));
                 worst_rule = fmax(worst_rule, rel_dev(f.F, f64.F, 1e-3 * W));
                 worst_rule = fmax(worst_rule, rel_dev(f.S, f64.S, 1e-3 * W));
                 worst_rule = fmax(worst_rule, rel_dev(f.T, f64.T, 1e-3 * W * g.r));
                 /* Lyasko 2010: Z = Z0 (1 + i)/(1 - 0.5 i) for i > 0, load still carried */
-                s.slip_sinkage = SLIP_SINKAGE_LYASKO;
-                wheel_forces(&g, &s, &c, i, 0.1, NULL, &fl);
+                o.slip_sinkage = SLIP_SINKAGE_LYASKO;
+                wheel_forces(WS(&g, &s, &o), &c, i, 0.1, NULL, &fl);
                 if (!(fl.status & PHYS_SINKAGE_LIMIT)) {
                     double want = c.Z * (i > 0.0 ? (1.0 + i) / (1.0 - 0.5 * i) : 1.0);
                     worst_ly = fmax(worst_ly, fabs(fl.Z - want) / want);
@@ -830,14 +907,37 @@ static void test_wong_reece(void)
 }
 
 /* Issue 14: one soil-validity rule (soil.h). The wheel functions' per-call guard is the O(1)
- * part of soil_check (soil_check_params); only the sampled pressure check is the FMUs' alone.
- * Before, the guard had its own list, which let through what soil_check refuses: a Bekker
- * exponent n <= 0, kc / b + kphi <= 0, and maxStressC1/C2 out of range under the paper's
- * stress model. Each soil: the wheel (contact and tangential pass) refuses it with PHYS_INVALID
- * exactly when the O(1) part does, and a soil that soil_check accepts is never refused. */
+ * part of soil_check (soil_check_params) with wheel_options_check; only the sampled pressure
+ * check is the FMUs' alone. Before, the guard had its own list, which let through what
+ * soil_check refuses: a Bekker exponent n <= 0, kc / b + kphi <= 0, and maxStressC1/C2 out of
+ * range under the paper's stress model. Each soil (with its options): the wheel (contact and
+ * tangential pass) refuses it with PHYS_INVALID exactly when the O(1) part does, and a soil
+ * that soil_check and wheel_options_check accept is never refused. */
+enum { DEFAULT, N_ZERO, N_NEG, K_NEG, C_SUM, C1_NEG, PHI_90, POLY_FALLS, NCASE };
+
+/* The soil and options of case k for a wheel of width b. */
+static void soil_rule_case(int k, double b, SoilParams *s, WheelOptions *o)
+{
+    soil_default(s);
+    wheel_options_default(o);
+    switch (k) {
+    case N_ZERO: s->n = 0.0; break;
+    case N_NEG: s->n = -0.5; break;
+    case K_NEG: s->kc = -2.0 * s->kphi * b; break;
+    case C_SUM: o->c1 = 0.6; o->c2 = 0.6; break;
+    case C1_NEG: o->c1 = -0.1; break;
+    case PHI_90: s->phi = 90.0 * DEG; break;
+    case POLY_FALLS:
+        s->sinkage_model = SINKAGE_POLYNOMIAL;
+        s->poly[1] = 4e6;    /* p = 4e6 Z - 8e6 Z^2: peak at Z = 0.25 m < r */
+        s->poly[2] = -8e6;
+        break;
+    default: break;
+    }
+}
+
 static void test_one_soil_rule(void)
 {
-    enum { DEFAULT, N_ZERO, N_NEG, K_NEG, C_SUM, C1_NEG, PHI_90, POLY_FALLS, NCASE };
     static const char *const names[NCASE] = {
         "default soil", "Bekker n = 0", "Bekker n = -0.5", "kc / b + kphi < 0",
         "paper stress, c1 + c2 = 1.2", "paper stress, c1 = -0.1", "phi = 90 deg",
@@ -847,33 +947,22 @@ static void test_one_soil_rule(void)
     printf("\n== 8. one soil-validity rule: the wheel's guard = soil_check's O(1) part\n");
     for (k = 0; k < NCASE; ++k) {
         SoilParams s, good;
+        WheelOptions o;
         WheelContact c, cg;
         WheelForces f;
         WheelTangential t;
         const char *full, *fast;
         int refused, refused_t;
-        soil_default(&s);
         soil_default(&good);
-        switch (k) {
-        case N_ZERO: s.n = 0.0; break;
-        case N_NEG: s.n = -0.5; break;
-        case K_NEG: s.kc = -2.0 * s.kphi * g.b; break;
-        case C_SUM: s.c1 = 0.6; s.c2 = 0.6; break;
-        case C1_NEG: s.c1 = -0.1; break;
-        case PHI_90: s.phi = 90.0 * DEG; break;
-        case POLY_FALLS:
-            s.sinkage_model = SINKAGE_POLYNOMIAL;
-            s.poly[1] = 4e6;    /* p = 4e6 Z - 8e6 Z^2: peak at Z = 0.25 m < r */
-            s.poly[2] = -8e6;
-            break;
-        default: break;
-        }
+        soil_rule_case(k, g.b, &s, &o);
         full = soil_check(&s, g.b, g.r);
+        if (!full) full = wheel_options_check(&o);
         fast = soil_check_params(&s, g.b);
-        refused = (contact_and_forces(&g, &s, 5000.0, 0.1, 0.05, &c, &f) & PHYS_INVALID) != 0;
+        if (!fast) fast = wheel_options_check(&o);
+        refused = (contact_and_forces(WS(&g, &s, &o), 5000.0, 0.1, 0.05, &c, &f) & PHYS_INVALID) != 0;
         /* the tangential pass guards its soil too (a contact of a good soil, then this one) */
-        wheel_contact(&g, &good, 5000.0, NULL, &cg);
-        refused_t = (wheel_tangential(&g, &s, &cg, 0.1, NULL, &t) & PHYS_INVALID) != 0;
+        wheel_contact(WS(&g, &good, wheel_defaults()), 5000.0, NULL, &cg);
+        refused_t = (wheel_tangential(WS(&g, &s, &o), &cg, 0.1, NULL, &t) & PHYS_INVALID) != 0;
         printf("     %-34s soil_check: %.44s; wheel: %s\n", names[k], full ? full : "ok",
                refused ? "refused" : "accepted");
         if (refused != (fast != NULL) || refused_t != refused) agree = 0;
@@ -887,6 +976,40 @@ static void test_one_soil_rule(void)
           accepted_refused, 0);
 }
 
+/* The table of the pressure-sinkage laws (soil.h, SINKAGE_LAWS): every entry complete and
+ * found by its id, named with its id in the reason for an unknown soil.sinkageModel (so a new
+ * entry cannot be left out of it), in its own reason for a p(Z) that does not rise and in
+ * soil_describe; soil_pressure is the entry's pressure. */
+static void test_law_table(void)
+{
+    size_t k;
+    int ok = 1;
+    SoilParams s;
+    char text[SOIL_DESCRIBE_SIZE];
+    printf("\n== 9. the table of the pressure-sinkage laws\n");
+    for (k = 0; k < SINKAGE_LAW_COUNT; ++k) {
+        const SinkageLaw *law = &SINKAGE_LAWS[k];
+        char want[64];
+        soil_polynomial(&s);   /* Bekker's parameters and a polynomial's */
+        s.sinkage_model = law->id;
+        snprintf(want, sizeof want, "%s (%d)", law->name, law->id);
+        soil_describe(&s, text, sizeof text);
+        printf("     %s\n", text);
+        if (!(law->pressure && law->check && law->describe && law->not_rising)) ok = 0;
+        if (sinkage_law(law->id) != law) ok = 0;
+        if (!strstr(SINKAGE_UNKNOWN, want) || !strstr(law->not_rising, want)) ok = 0;
+        if (!strstr(text, want)) ok = 0;
+        if (soil_pressure(&s, 0.28, 0.05) != law->pressure(&s, 0.28, 0.05)) ok = 0;
+    }
+    check(ok, "every law of SINKAGE_LAWS: complete, unique id, named in every message", ok, 1);
+    soil_default(&s);
+    s.sinkage_model = 0;
+    check(soil_check_params(&s, 0.28) == SINKAGE_UNKNOWN && soil_pressure(&s, 0.28, 0.05) == 0.0
+              && sinkage_law(0) == NULL,
+          "soil.sinkageModel = 0 (no law): refused with the list of the laws, p = 0",
+          s.sinkage_model, 0);
+}
+
 int main(int argc, char **argv)
 {
     const char *ref = argc > 1 ? argv[1] : "fmu_test/reference/wheel_reference.csv";
@@ -898,5 +1021,6 @@ int main(int argc, char **argv)
     test_continuity();
     test_wong_reece();
     test_one_soil_rule();
+    test_law_table();
     return checks_summary("test_wheel_soil");
 }
