@@ -116,7 +116,7 @@ sanitize: $(STAMP)
 # The FMUs of a build directory are the ones its registry lists (<build>/fmus.json, written by
 # add_fmu() in CMakeLists.txt at configure time): `$(call fmus_in,<build dir>)` at the start
 # of a recipe line sets $$fmus to their names (and stops the recipe if there is no registry).
-fmus_in = fmus=$$($(PY) -m t4ws.registry names $(1)) || exit 1;
+fmus_in = fmus=$$($(PY) -m t4ws.devtools.registry names $(1)) || exit 1;
 FUZZ_CASES    ?= 5000
 FUZZ_SEED     ?= 1
 SANITIZE_CASES ?= 2000

@@ -12,7 +12,8 @@ from pathlib import Path
 
 import pytest
 
-from t4ws import paths, registry
+from t4ws import paths
+from t4ws.devtools import registry
 
 REPO_ROOT = paths.REPO_ROOT
 
@@ -96,7 +97,7 @@ FMU_BUILD_DIR = (Path(os.environ[FMU_DIR_ENV]).resolve() if os.environ.get(FMU_D
                  else paths.BUILD_DIR)
 
 #: The build directory whose registry (fmus.json, written by add_fmu() in CMakeLists.txt; read
-#: by t4ws.registry) lists the FMUs: T4WS_FMU_DIR's if it has one, else build/.
+#: by t4ws.devtools.registry) lists the FMUs: T4WS_FMU_DIR's if it has one, else build/.
 REGISTRY_DIR = (FMU_BUILD_DIR if (FMU_BUILD_DIR / registry.REGISTRY).is_file()
                 else paths.BUILD_DIR)
 

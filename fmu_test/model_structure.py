@@ -200,7 +200,8 @@ def write_structure(xml_path: Path, m: dict) -> None:
 
 
 def main(argv):
-    from t4ws import paths, registry
+    from t4ws import paths
+    from t4ws.devtools import registry
     write = "--write" in argv
     rc = 0
     for ident in ALL_FMUS:

@@ -100,7 +100,7 @@ def test_the_registry_lists_it_for_the_makefile_and_the_tests(fourth):
     assert Path(e["model_dir"]) == repo / "sources" / "models" / NAME
     assert e["fmi_versions"] == ["2.0", "3.0"]
     # what the Makefile's fuzz, sanitize-test and valgrind loops run over
-    names = run([sys.executable, "-m", "t4ws.registry", "names", build], repo, env)
+    names = run([sys.executable, "-m", "t4ws.devtools.registry", "names", build], repo, env)
     assert names.split() == [x["name"] for x in entries]
 
 

@@ -14,7 +14,7 @@ import pytest
 from fmpy import read_model_description
 
 from conftest import ALL_FMUS, script_module
-from t4ws import platforms
+from t4ws.devtools import platforms
 
 cross_check = script_module("cross_check")
 

@@ -37,7 +37,8 @@ from fmpy.validation import validate_fmu
 from conftest import ALL_FMUS, REGISTRY_DIR, REPO_ROOT, fmu_inputs, script_module
 from fmu_helpers import source_fmu
 from fmu_slave import OK, WARNING, status_of
-from t4ws import paths, registry
+from t4ws import paths
+from t4ws.devtools import registry
 from t4ws.choices import variable_choices
 
 script_module("gen_vars")

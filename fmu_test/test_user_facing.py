@@ -87,7 +87,7 @@ def test_main_job_set_and_mode(tmp_path):
 
 
 def test_main_job_set_takes_an_angle_in_degrees():
-    from t4ws.report import parse_set
+    from t4ws.cli.report import parse_set
     got = parse_set(["steering.lock=400deg", "vehicle.mass=2100", "solver.scheme=consistent"])
     assert got == {"steering.lock": pytest.approx(math.radians(400.0)), "vehicle.mass": 2100.0,
                    "solver.scheme": "consistent"}

@@ -24,7 +24,8 @@ from fmpy import read_model_description
 
 from conftest import ALL_FMUS
 from fmu_helpers import FMI2_CS_API
-from t4ws import paths, platforms
+from t4ws import paths
+from t4ws.devtools import platforms
 
 #: what a DLL in the FMU may import: DLLs that every 64-bit Windows ships
 WINDOWS_SYSTEM_DLLS = {"kernel32.dll", "msvcrt.dll"}

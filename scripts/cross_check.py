@@ -32,8 +32,9 @@ from pathlib import Path
 import numpy as np
 
 try:
-    from t4ws import paths, platforms   # the project's package (installed in .venv)
-except ImportError:  # t4ws.paths needs fcntl (not on Windows); --import-only needs neither
+    from t4ws import paths   # the project's package (installed in .venv)
+    from t4ws.devtools import platforms
+except ImportError:  # no t4ws package installed; --import-only needs neither
     paths = platforms = None
 
 TOOL = "Tractor4WS"
@@ -98,7 +99,7 @@ def default_models(fmu_dir: Path) -> list[str]:
     """Every FMU of the build in fmu_dir (its registry fmus.json, written by add_fmu()); the
     models of CASES where there is no registry (or no t4ws package: --import-only)."""
     if paths is not None and (fmu_dir / "fmus.json").is_file():
-        from t4ws import registry
+        from t4ws.devtools import registry
         return list(registry.names(fmu_dir))
     return list(CASES)
 

@@ -5,9 +5,10 @@ script or test can start from a fresh checkout.
 """
 from __future__ import annotations
 
-import fcntl
 import os
 import subprocess
+import sys
+from contextlib import contextmanager
 from pathlib import Path
 
 #: The repository root (src/t4ws/paths.py -> two levels up from src/t4ws/; the package is
@@ -19,6 +20,10 @@ BUILD_DIR = REPO_ROOT / "build"
 
 #: Environment variable that points at another Tractor4WS FMU (e.g. a CI artefact).
 FMU_ENV = "TRACTOR4WS_FMU"
+
+#: What a first build costs, said before it starts (measured: `make fmus` from a fresh
+#: checkout, 2 cores; the venv is not part of it).
+BUILD_TIME = "about 2-4 minutes"
 
 
 def fmu_path(name: str = "Tractor4WS") -> Path:
@@ -42,19 +47,44 @@ def ensure_built(name: str = "Tractor4WS") -> Path:
 
 def ensure_made(path: Path) -> Path:
     """Return ``path`` (a file that ``make`` makes), running ``make fmus`` (or plain ``make``)
-    first if it is missing, under the build directory's lock."""
+    first if it is missing, under the build directory's lock. Says on stderr that it builds
+    and roughly how long that takes, before it starts."""
     if path.is_file():
         return path
     BUILD_DIR.mkdir(parents=True, exist_ok=True)
-    with open(BUILD_DIR / ".ensure_built.lock", "w") as lock:
-        fcntl.flock(lock, fcntl.LOCK_EX)
+    with _build_lock(BUILD_DIR / ".ensure_built.lock"):
         if path.is_file():  # another process built it while we waited
             return path
+        print(f"t4ws: {path.name} is not built yet: building the FMUs with `make fmus` in "
+              f"{REPO_ROOT} ({BUILD_TIME} the first time; later runs start at once)",
+              file=sys.stderr, flush=True)
         for target in (["fmus"], []):
             done = subprocess.run(["make", *target], cwd=REPO_ROOT,
                                   stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
             if done.returncode == 0 and path.is_file():
+                print(f"t4ws: built {path}", file=sys.stderr, flush=True)
                 return path
         raise FileNotFoundError(
             f"{path} is missing and `make fmus` / `make` in {REPO_ROOT} did not build it:\n"
             f"{done.stdout[-3000:]}")
+
+
+@contextmanager
+def _build_lock(path: Path):
+    """An exclusive lock on ``path`` among processes: fcntl on POSIX, msvcrt on Windows, none
+    where neither exists (the library itself never needs fcntl: only a build does)."""
+    with open(path, "a+") as handle:
+        try:
+            import fcntl
+        except ImportError:
+            fcntl = None
+        if fcntl is not None:
+            fcntl.flock(handle, fcntl.LOCK_EX)
+        else:
+            try:
+                import msvcrt
+                handle.seek(0)
+                msvcrt.locking(handle.fileno(), msvcrt.LK_LOCK, 1)
+            except (ImportError, OSError):
+                pass
+        yield handle

@@ -42,21 +42,30 @@ STATUS_FLAGS = ("status.wheelLiftOff", "status.slipSaturated", "status.equalTorq
 #: dV/dt in m/s^2, dbeta/dt in rad/s, domega/dt in rad/s^2.
 DEFAULT_TOL = {"speed": 1e-3, "sideSlipAngle": 1e-3, "yawRate": 1e-3}
 
+#: Every spelling of the two steering modes, the same in the Python API, the command lines'
+#: --mode and --set steeringMode=... (compared without case): the FMU's item names, the
+#: paper's 4WS / 2WS, the FMU's integer values 2 / 1.
+MODE_SPELLINGS = {"fourWheel": ("fourWheel", "4WS", "4", "2"), "twoWheel": ("twoWheel", "2WS", "1")}
 _MODE_ALIASES = {"fourwheel": "fourWheel", "4ws": "fourWheel", "4": "fourWheel",
-                 "twowheel": "twoWheel", "2ws": "twoWheel", "2": "twoWheel"}
+                 "twowheel": "twoWheel", "2ws": "twoWheel"}
+_MODE_VALUES = {1: "twoWheel", 2: "fourWheel"}
 
 
 def normalize_mode(mode: Any) -> str:
-    """'fourWheel' / 'twoWheel' from any of fourWheel, 4WS, 2, twoWheel, 2WS, 1 ..."""
-    if isinstance(mode, (int, np.integer)):
-        return {1: "twoWheel", 2: "fourWheel"}[int(mode)]
-    key = str(mode).strip().lower()
-    if key == "1":
-        return "twoWheel"
-    try:
-        return _MODE_ALIASES[key]
-    except KeyError:
-        raise ValueError(f"unknown steering mode {mode!r}: use 'fourWheel' or 'twoWheel'") from None
+    """'fourWheel' / 'twoWheel' from any of fourWheel, 4WS, 4ws, 2 (the FMU's value),
+    twoWheel, 2WS, 1; ValueError for anything else (2.5, 3, "both")."""
+    if isinstance(mode, (bool, np.bool_)):
+        mode = str(mode)
+    if isinstance(mode, (int, float, np.integer, np.floating)):
+        if float(mode) in _MODE_VALUES:
+            return _MODE_VALUES[int(mode)]
+    else:
+        key = str(mode).strip().lower()
+        if key in ("1", "2"):
+            return _MODE_VALUES[int(key)]
+        if key in _MODE_ALIASES:
+            return _MODE_ALIASES[key]
+    raise ValueError(f"unknown steering mode {mode!r}: use fourWheel (4WS, 2) or twoWheel (2WS, 1)")
 
 
 # --------------------------------------------------------------------------- FMU cache
@@ -75,14 +84,52 @@ class LoadedFMU:
         return [v.name for v in self.model_description.modelVariables if v.causality == "output"]
 
     def enum_value(self, name: str, value: Any) -> int:
-        """A named choice given as its item name ('twoWheel') or integer (see t4ws.choices)."""
-        if isinstance(value, str) and not value.strip().lstrip("-").isdigit():
-            items = self.choices.get(name, {})
+        """A named choice given as its item name ('twoWheel', without regard to case) or its
+        integer (see t4ws.choices); steeringMode also as 4WS / 2WS. ValueError for a number
+        that is not a whole number (2.9 is not run as 2) or a name that is no item."""
+        items = self.choices.get(name, {})
+        if name == "steeringMode":
+            return items.get(normalize_mode(value), {"twoWheel": 1, "fourWheel": 2}[normalize_mode(value)])
+        if isinstance(value, str) and not _INTEGER.match(value.strip()):
             if value in items:
                 return items[value]
+            folded = {k.lower(): v for k, v in items.items()}
+            if value.strip().lower() in folded:
+                return folded[value.strip().lower()]
             raise ValueError(f"{name}: no choice {value!r} "
                              f"(choices: {', '.join(items) or 'none'})")
-        return int(value)
+        return strict_int(name, value, items)
+
+
+_INTEGER = re.compile(r"^[-+]?\d+$")
+
+
+def strict_int(name: str, value: Any, items: Mapping[str, int] | None = None) -> int:
+    """``value`` as an Integer: a whole number (2, 2.0, "2"); ValueError for 2.9, NaN, "x"."""
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        x = math.nan
+    if isinstance(value, bool) or not math.isfinite(x) or x != int(x):
+        allowed = (f"one of {', '.join(f'{k} = {v}' for k, v in items.items())}" if items
+                   else "a whole number")
+        raise ValueError(f"{name} = {value!r} is not allowed: an Integer takes {allowed}")
+    return int(x)
+
+
+_TRUE_WORDS, _FALSE_WORDS = ("true", "1", "yes", "on"), ("false", "0", "no", "off")
+
+
+def strict_bool(name: str, value: Any) -> bool:
+    """``value`` as a Boolean: True/False, 1/0, "true"/"false" (no other strings: bool("false")
+    would be True)."""
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    if isinstance(value, (int, float, np.integer, np.floating)) and float(value) in (0.0, 1.0):
+        return bool(value)
+    if isinstance(value, str) and value.strip().lower() in _TRUE_WORDS + _FALSE_WORDS:
+        return value.strip().lower() in _TRUE_WORDS
+    raise ValueError(f"{name} = {value!r} is no Boolean (true or false)")
 
 
 _cache: dict[tuple, LoadedFMU] = {}
@@ -200,81 +247,126 @@ def _unit_of(loaded: "LoadedFMU", var) -> str:
     return unit or ""
 
 
+def _declared(var, key: str):
+    """The variable's declared ``min`` / ``max``, its own or its declared type's (None: none)."""
+    value = getattr(var, key, None)
+    if value in (None, ""):
+        value = getattr(getattr(var, "declaredType", None), key, None)
+    return None if value in (None, "") else float(value)
+
+
+def _choice_problem(loaded: "LoadedFMU", name: str, value: Any) -> str | None:
+    try:
+        value = loaded.enum_value(name, value)
+    except ValueError as exc:
+        return str(exc)
+    items = loaded.choices.get(name)
+    if items and value not in items.values():
+        return f"{name} = {value} is no choice ({', '.join(f'{k} = {v}' for k, v in items.items())})"
+    return None
+
+
+def _range_problem(name: str, x: float, var, unit: str) -> str | None:
+    """The value against the declared min and max (both accepted themselves)."""
+    for key, word, outside in (("min", "below its minimum", x.__lt__), ("max", "above its maximum", x.__gt__)):
+        limit = _declared(var, key)
+        if limit is not None and outside(limit):
+            hint = (f" ({math.degrees(x):.6g} deg vs {math.degrees(limit):.6g} deg; values are in rad)"
+                    if unit == "rad" else "")
+            return f"{name} = {x:g} {unit} is {word} {limit:g} {unit}{hint}".replace("  ", " ")
+    return None
+
+
+def _value_problem(loaded: "LoadedFMU", name: str, value: Any) -> str | None:
+    """What is wrong with one value of a known parameter or input, or None."""
+    var = loaded.variables[name]
+    if var.causality not in ("parameter", "input"):
+        return f"{name} is an {var.causality}, not a parameter or input"
+    if name in loaded.choices or var.type == "Enumeration":
+        return _choice_problem(loaded, name, value)
+    unit = _unit_of(loaded, var)
+    try:
+        if var.type == "Boolean":
+            strict_bool(name, value)
+            return None
+        x = float(strict_int(name, value)) if var.type == "Integer" else float(value)
+    except ValueError as exc:
+        return str(exc) if var.type in ("Boolean", "Integer") else \
+            f"{name} = {value!r} is not a number ({unit or '1'})"
+    except TypeError:
+        return f"{name} = {value!r} is not a number ({unit or '1'})"
+    if not math.isfinite(x):
+        return f"{name} = {x:g} is not allowed: give a finite number ({unit or '1'})"
+    return _range_problem(name, x, var, unit)
+
+
 def check_parameters(loaded: "LoadedFMU", parameters: Mapping[str, Any] | None) -> list[str]:
     """What is wrong with ``parameters`` (FMU name -> value, SI), against the FMU's XML.
 
     Each problem is one line naming the variable, the value, the limit and the unit: an
-    unknown name (with the close matches), an output, a value that is no number or no
-    named choice, a value outside the declared min/max. An empty list: all good.
+    unknown name (with the close matches), an output, a value that is no number, not finite,
+    no whole number for an Integer, no Boolean or no named choice, a value outside the
+    declared min/max (the bounds themselves are inside). An empty list: all good.
     """
     problems = []
     for name, value in (parameters or {}).items():
-        var = loaded.variables.get(name)
-        if var is None:
+        if name not in loaded.variables:
             problems.append(f"{loaded.path.name} has no variable {name!r}"
                             f"{_close(name, loaded.variables)}")
             continue
-        if var.causality not in ("parameter", "input"):
-            problems.append(f"{name} is an {var.causality}, not a parameter or input")
-            continue
-        if name in loaded.choices or var.type == "Enumeration":
-            try:
-                value = loaded.enum_value(name, value)
-            except ValueError as exc:
-                problems.append(str(exc))
-                continue
-            if value not in loaded.choices.get(name, {value: value}).values():
-                problems.append(f"{name} = {value} is no choice "
-                                f"({', '.join(f'{k} = {v}' for k, v in loaded.choices[name].items())})")
-            continue
-        if var.type == "Boolean":
-            continue
-        try:
-            x = float(value)
-        except (TypeError, ValueError):
-            problems.append(f"{name} = {value!r} is not a number ({_unit_of(loaded, var) or '1'})")
-            continue
-        unit = _unit_of(loaded, var)
-        lo = getattr(var, "min", None)
-        hi = getattr(var, "max", None)
-        for limit, word in ((lo, "below its minimum"), (hi, "above its maximum")):
-            if limit is None or limit == "":
-                continue
-            limit = float(limit)
-            if (x < limit) if word.startswith("below") else (x > limit):
-                hint = ""
-                if unit == "rad":
-                    hint = (f" ({math.degrees(x):.6g} deg vs {math.degrees(limit):.6g} deg;"
-                            " values are in rad)")
-                problems.append(f"{name} = {x:g} {unit} is {word} {limit:g} {unit}{hint}")
+        problem = _value_problem(loaded, name, value)
+        if problem:
+            problems.append(problem)
     return problems
+
+
+def steering_mode(mode: Any, parameters: Mapping[str, Any] | None) -> str:
+    """The run's steering mode: ``mode``, or ``parameters["steeringMode"]`` when ``mode`` is
+    None (default fourWheel). Both given and different: ValueError (not a silent override)."""
+    given = (parameters or {}).get("steeringMode")
+    if given is not None:
+        given = normalize_mode(given)
+    if mode is None:
+        return given or "fourWheel"
+    mode = normalize_mode(mode)
+    if given is not None and given != mode:
+        raise ValueError(f"mode={mode!r} and parameters steeringMode={parameters['steeringMode']!r} "
+                         "disagree: give the steering mode once")
+    return mode
 
 
 def start_values_for(loaded: LoadedFMU, steering_wheel_deg: float, speed: float, mode: Any,
                      parameters: Mapping[str, Any] | None) -> dict[str, Any]:
     """The start values simulate_turn sets: inputs, steering mode and ``parameters``."""
     problems = check_parameters(loaded, parameters)
+    for name, x, unit in (("steering_wheel_deg", steering_wheel_deg, "deg"), ("speed", speed, "m/s")):
+        try:
+            if not math.isfinite(float(x)):
+                problems.append(f"{name} = {x!r} is not allowed: give a finite number ({unit})")
+        except (TypeError, ValueError):
+            problems.append(f"{name} = {x!r} is not a number ({unit})")
     if problems:
         raise ValueError("; ".join(problems))
+    mode = steering_mode(mode, parameters)
     values: dict[str, Any] = {
         "steeringWheelAngle": math.radians(float(steering_wheel_deg)),
         "nominalSpeed": float(speed),
-        "steeringMode": loaded.enum_value("steeringMode", normalize_mode(mode)),
     }
     for name, value in (parameters or {}).items():
         var = loaded.variables[name]
         if var.type == "Enumeration" or name in loaded.choices:
             values[name] = loaded.enum_value(name, value)
         elif var.type == "Integer":
-            values[name] = int(value)
+            values[name] = strict_int(name, value)
         elif var.type == "Boolean":
-            values[name] = bool(value)
+            values[name] = strict_bool(name, value)
         else:
             values[name] = float(value)
+    values["steeringMode"] = loaded.enum_value("steeringMode", mode)
     return values
 
 
-def simulate_turn(steering_wheel_deg: float = -250.0, speed: float = 1.0, mode: Any = "fourWheel",
+def simulate_turn(steering_wheel_deg: float = -250.0, speed: float = 1.0, mode: Any = None,
                   duration: float = 10.0, output_interval: float = 0.01,
                   parameters: Mapping[str, Any] | None = None, fmu_path=None,
                   outputs: Sequence[str] | None = None, log: list | None = None):
@@ -284,9 +376,11 @@ def simulate_turn(steering_wheel_deg: float = -250.0, speed: float = 1.0, mode: 
     ----------
     steering_wheel_deg : steering wheel angle theta_sw in degrees (< 0: left turn).
     speed : nominal (theoretical) forward speed v_n, m/s.
-    mode : "fourWheel" (4WS) or "twoWheel" (2WS); "4WS"/"2WS"/2/1 also accepted.
-    duration : simulated time, s.
-    output_interval : communication step and recording interval, s (the FMU splits it
+    mode : "fourWheel" (4WS) or "twoWheel" (2WS); any spelling of MODE_SPELLINGS, without
+        regard to case ("4ws", 2, "2WS", 1). None (the default): parameters' steeringMode,
+        else fourWheel; a mode that disagrees with parameters' steeringMode is a ValueError.
+    duration : simulated time, s (> 0).
+    output_interval : communication step and recording interval, s (> 0; the FMU splits it
         into internal steps of at most ``solver.stepSize``).
     parameters : FMU variable name -> value in SI (enumerations by item name or number),
         e.g. {"vehicle.cgRatio": 0.6, "driveline.differential": "equalTorque"}.
@@ -303,6 +397,9 @@ def simulate_turn(steering_wheel_deg: float = -250.0, speed: float = 1.0, mode: 
     """
     from fmpy import simulate_fmu
 
+    for name, x in (("duration", duration), ("output_interval", output_interval)):
+        if not (isinstance(x, (int, float, np.integer, np.floating)) and math.isfinite(x) and x > 0):
+            raise ValueError(f"{name} = {x!r} s is not allowed: give a finite time > 0 s")
     loaded = load_fmu(fmu_path)
     start_values = start_values_for(loaded, steering_wheel_deg, speed, mode, parameters)
     if outputs is None:
@@ -377,7 +474,8 @@ def steady_state(result, window: float = 1.0, tol: float | Mapping[str, float] |
     |dbeta/dt| and |domega/dt| are below ``tol`` (a number for all three, or a dict
     with keys "speed", "sideSlipAngle", "yawRate"; default DEFAULT_TOL) and no wheel
     lifted off and no slip sat at the edge of its legal range in that window.
-    ``reason`` is "ok" or what is wrong, several joined by "; ": "simulation error: ..."
+    ``reason`` is "ok" or what is wrong, several joined by "; ": "outputs not recorded: ..."
+    (naming the outputs of REQUIRED_OUTPUTS the result lacks), "simulation error: ..."
     (non-finite values), "input clamped: ..." and "steering at the lock" (from the FMU's
     messages in ``log``, the tuples simulate_turn collects), "never moved" (V below 1 mm/s
     throughout), "wheel lift-off", "slip saturated", "not settled".
@@ -387,68 +485,87 @@ def steady_state(result, window: float = 1.0, tol: float | Mapping[str, float] |
     values), flags wheelLiftOff / slipSaturated / equalTorqueFallback (any in the window),
     settled, max_dV, max_dbeta, max_domega (over the window), t_end, reached, reason.
     """
+    tols = _tolerances(tol)
+    fields = result.dtype.names
+    t = np.asarray(result["time"], dtype=float)
+    in_window = t >= t[-1] - window - 1e-9
+    out = _final_values(result)
+    maxima = {name: _max_derivative(result, name, in_window) for name in REQUIRED_OUTPUTS}
+    out.update(max_dV=maxima["speed"], max_dbeta=maxima["sideSlipAngle"],
+               max_domega=maxima["yawRate"])
+    for flag in STATUS_FLAGS:
+        out[flag.split(".", 1)[1]] = bool(np.any(result[flag][in_window])) if flag in fields else False
+    missing = [n for n in REQUIRED_OUTPUTS if n not in fields]
+    finite = not missing and all(math.isfinite(x) for x in (out["V"], out["beta"], out["omega"],
+                                                            *maxima.values()))
+    settled = finite and all(maxima[k] <= tols[k] for k in maxima)
+    out["settled"] = bool(settled)
+    run_problems = _run_problems(result, out, missing, finite, settled)
+    problems = (run_problems + log_problems(log) if not finite else
+                log_problems(log) + run_problems)
+    reason = "; ".join(problems) if problems else "ok"
+    out["reached"] = reason == "ok"
+    out["reason"] = reason
+    return out
+
+
+#: The outputs a steady state is judged on (their derivative.* beside them if recorded).
+REQUIRED_OUTPUTS = ("speed", "sideSlipAngle", "yawRate")
+
+
+def _tolerances(tol) -> dict[str, float]:
     tols = dict(DEFAULT_TOL)
     if isinstance(tol, Mapping):
         tols.update(tol)
     elif tol is not None:
         tols = {k: float(tol) for k in tols}
+    return tols
 
+
+def _final_values(result) -> dict[str, Any]:
+    """The final values steady_state returns (NaN for speed, beta, omega when not recorded)."""
     fields = result.dtype.names
-    t = np.asarray(result["time"], dtype=float)
-    last = t[-1]
-    in_window = t >= last - window - 1e-9
-    out: dict[str, Any] = {"t_end": float(last)}
 
     def final(name):
         return float(result[name][-1]) if name in fields else math.nan
 
     V, beta, omega = final("speed"), final("sideSlipAngle"), final("yawRate")
-    out.update(V=V, beta=beta, omega=omega, beta_deg=math.degrees(beta),
-               omega_deg_s=math.degrees(omega), radius=final("turningRadius"))
-    for name in ("turningCentre.x", "turningCentre.y", "position.x", "position.y",
-                 "heading", "pto.x", "pto.y"):
-        if name in fields:
-            out[name] = final(name)
-    for w in WHEELS:
-        for q in TIRE_QUANTITIES:
-            name = f"tire.{w}.{q}"
-            if name in fields:
-                out[name] = final(name)
-
-    maxima = {}
-    for name in ("speed", "sideSlipAngle", "yawRate"):
-        if name in fields:
-            d = _derivative(result, name)[in_window]
-            maxima[name] = float(np.max(np.abs(d))) if d.size else math.nan
-        else:
-            maxima[name] = math.nan
-    out.update(max_dV=maxima["speed"], max_dbeta=maxima["sideSlipAngle"],
-               max_domega=maxima["yawRate"])
-
-    for flag in STATUS_FLAGS:
-        key = flag.split(".", 1)[1]
-        out[key] = bool(np.any(result[flag][in_window])) if flag in fields else False
-
-    finite = all(math.isfinite(x) for x in (V, beta, omega, *maxima.values()))
-    settled = finite and all(maxima[k] <= tols[k] for k in maxima)
-    out["settled"] = bool(settled)
-    problems = log_problems(log)
-    speed = np.asarray(result["speed"], dtype=float) if "speed" in fields else None
-    if not finite:
-        problems.insert(0, "simulation error: non-finite values")
-    elif speed is not None and speed.size and np.nanmax(np.abs(speed)) < NEVER_MOVED_SPEED:
-        problems.append(f"never moved (V < {NEVER_MOVED_SPEED:g} m/s throughout)")
-    if finite:
-        if out["wheelLiftOff"]:
-            problems.append("wheel lift-off")
-        if out["slipSaturated"]:
-            problems.append("slip saturated")
-        if not settled:
-            problems.append("not settled")
-    reason = "; ".join(problems) if problems else "ok"
-    out["reached"] = reason == "ok"
-    out["reason"] = reason
+    out: dict[str, Any] = {"t_end": float(result["time"][-1]), "V": V, "beta": beta,
+                           "omega": omega, "beta_deg": math.degrees(beta),
+                           "omega_deg_s": math.degrees(omega), "radius": final("turningRadius")}
+    names = ["turningCentre.x", "turningCentre.y", "position.x", "position.y", "heading",
+             "pto.x", "pto.y", *(f"tire.{w}.{q}" for w in WHEELS for q in TIRE_QUANTITIES)]
+    out.update({name: final(name) for name in names if name in fields})
     return out
+
+
+def _max_derivative(result, name: str, in_window) -> float:
+    if name not in result.dtype.names:
+        return math.nan
+    d = _derivative(result, name)[in_window]
+    return float(np.max(np.abs(d))) if d.size else math.nan
+
+
+def _run_problems(result, out: Mapping[str, Any], missing: Sequence[str], finite: bool,
+                  settled: bool) -> list[str]:
+    """What the recorded values say is wrong with the run (steady_state's ``reason``)."""
+    if missing:
+        return [f"outputs not recorded: {', '.join(missing)} (steady_state needs "
+                f"{', '.join(REQUIRED_OUTPUTS)}; record them, e.g. simulate_turn(..., "
+                f"outputs=[..., {', '.join(repr(m) for m in missing)}])"]
+    if not finite:
+        return ["simulation error: non-finite values"]
+    problems = []
+    speed = np.asarray(result["speed"], dtype=float)
+    if speed.size and np.nanmax(np.abs(speed)) < NEVER_MOVED_SPEED:
+        problems.append(f"never moved (V < {NEVER_MOVED_SPEED:g} m/s throughout)")
+    if out["wheelLiftOff"]:
+        problems.append("wheel lift-off")
+    if out["slipSaturated"]:
+        problems.append("slip saturated")
+    if not settled:
+        problems.append("not settled")
+    return problems
 
 
 #: The outputs steady_turn records (all a steady-state summary needs).
@@ -461,14 +578,14 @@ def _summary_outputs(loaded: LoadedFMU) -> list[str]:
     return [n for n in wanted if n in loaded.variables]
 
 
-def steady_turn(steering_wheel_deg: float = -250.0, speed: float = 1.0, mode: Any = "fourWheel",
+def steady_turn(steering_wheel_deg: float = -250.0, speed: float = 1.0, mode: Any = None,
                 duration: float = 10.0, output_interval: float = 0.01,
                 parameters: Mapping[str, Any] | None = None, fmu_path=None,
                 window: float = 1.0, tol=None) -> dict[str, Any]:
     """simulate_turn + steady_state in one call that never raises.
 
     An exception from the FMU or fmpy becomes reached=False, reason="simulation
-    error: <message>" (with the FMU's last error-level log message if any).
+    error: <message>" (with the FMU's first error-level log message, the cause, if any).
     """
     log: list = []
     try:
@@ -480,7 +597,7 @@ def steady_turn(steering_wheel_deg: float = -250.0, speed: float = 1.0, mode: An
         errors = [m for (s, _, m) in log if s in ("ERROR", "FATAL")]
         detail = f"{type(exc).__name__}: {exc}".strip()
         if errors:
-            detail += f" ({errors[-1]})"
+            detail += f" ({errors[0]})"
         return {"reached": False, "reason": f"simulation error: {detail}", "settled": False}
     ss = steady_state(result, window=window, tol=tol, log=log)
     ss["warnings"] = sum(1 for (s, _, _) in log if s == "WARNING")

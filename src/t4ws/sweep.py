@@ -49,6 +49,11 @@ from .simulate import _close, check_parameters, load_fmu, normalize_mode, steady
 #: Case keys that are keywords of steady_turn (all other keys are FMU variables).
 RUN_KEYS = ("steering_wheel_deg", "speed", "mode", "duration", "output_interval", "window", "tol")
 
+#: The unit of each run key (a --set suffix converts to it) and whether it must be > 0.
+RUN_KEY_UNITS = {"steering_wheel_deg": "deg", "speed": "m/s", "duration": "s",
+                 "output_interval": "s", "window": "s"}
+POSITIVE_RUN_KEYS = ("duration", "output_interval", "window")
+
 #: Defaults of a case (those of steady_turn, but a shorter duration).
 CASE_DEFAULTS = {"steering_wheel_deg": -250.0, "speed": 1.0, "mode": "fourWheel",
                  "duration": 10.0, "output_interval": 0.01}
@@ -59,8 +64,14 @@ CASE_DEFAULTS = {"steering_wheel_deg": -250.0, "speed": 1.0, "mode": "fourWheel"
 def _expand(value: Any) -> list:
     """A grid axis: a list, a scalar, or {start, stop, step} (stop included)."""
     if isinstance(value, Mapping) and {"start", "stop"} <= set(value):
-        start, stop = float(value["start"]), float(value["stop"])
-        step = float(value.get("step", 1.0 if stop >= start else -1.0))
+        try:
+            start, stop = float(value["start"]), float(value["stop"])
+            step = float(value.get("step", 1.0 if stop >= start else -1.0))
+        except (TypeError, ValueError):
+            raise ValueError(f"grid axis {dict(value)}: start, stop and step must be numbers") from None
+        if not all(math.isfinite(x) for x in (start, stop, step)) or step == 0.0:
+            raise ValueError(f"grid axis {dict(value)}: start, stop and step must be finite and "
+                             "step non-zero")
         n = int(math.floor((stop - start) / step + 1e-9)) + 1
         return [round(start + k * step, 12) for k in range(max(n, 0))]
     if isinstance(value, (list, tuple)):
@@ -92,25 +103,49 @@ def load_cases(source: str | os.PathLike) -> list[dict]:
     cartesian product), ``fixed`` (added to every case) and ``cases`` (an explicit
     list, each merged over ``fixed``); or a plain mapping, read as a grid whose
     scalar values are fixed. An axis is a list, a scalar or {start, stop, step}.
+    A file that cannot be read as one of these is a ValueError naming the file (and the
+    line, for malformed YAML).
     """
     path = Path(source)
+    if not path.is_file():
+        raise ValueError(f"{path}: no such file")
     if path.suffix.lower() == ".csv":
         with open(path, newline="") as f:
-            return [{k: _number(v) for k, v in row.items() if v is not None and v.strip() != ""}
+            return [{k: _number(v) for k, v in row.items() if k and v is not None and v.strip() != ""}
                     for row in csv.DictReader(f)]
+    return _yaml_cases(path)
+
+
+def _yaml_cases(path: Path) -> list[dict]:
     import yaml
 
-    data = yaml.safe_load(path.read_text())
+    try:
+        data = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f"{path}:{mark.line + 1}" if mark is not None else str(path)
+        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+        raise ValueError(f"{where}: malformed YAML: {problem}") from None
+    except UnicodeDecodeError:
+        raise ValueError(f"{path}: not a text (YAML) file") from None
+    if data is None:
+        return []
     if isinstance(data, list):
+        bad = [k for k, c in enumerate(data, 1) if not isinstance(c, Mapping)]
+        if bad:
+            raise ValueError(f"{path}: case {bad[0]} is {data[bad[0] - 1]!r}, not a mapping of keys to values")
         return [dict(c) for c in data]
     if not isinstance(data, Mapping):
         raise ValueError(f"{path}: expected a list of cases or a mapping, got {type(data).__name__}")
-    if {"grid", "fixed", "cases"} & set(data):
-        fixed = dict(data.get("fixed") or {})
-        cases = grid_cases(data["grid"], fixed) if data.get("grid") else []
-        cases += [{**fixed, **c} for c in (data.get("cases") or [])]
-        return cases
-    return grid_cases(data)
+    try:
+        if {"grid", "fixed", "cases"} & set(data):
+            fixed = dict(data.get("fixed") or {})
+            cases = grid_cases(data["grid"], fixed) if data.get("grid") else []
+            cases += [{**fixed, **c} for c in (data.get("cases") or [])]
+            return cases
+        return grid_cases(data)
+    except (TypeError, ValueError, AttributeError) as exc:
+        raise ValueError(f"{path}: {exc}") from None
 
 
 #: Case key naming a soil set (t4ws.soils); not an FMU variable.
@@ -159,8 +194,11 @@ def split_case(case: Mapping[str, Any]) -> tuple[dict, dict]:
             run[key] = value
         else:
             params[key] = value
+    if "steeringMode" in params:       # the FMU's name for the mode: one of the two, or equal
+        from .simulate import steering_mode
+        run["mode"] = steering_mode(case.get("mode"), {"steeringMode": params.pop("steeringMode")})
     run["mode"] = normalize_mode(run["mode"])
-    for key in ("steering_wheel_deg", "speed", "duration", "output_interval", "window"):
+    for key in RUN_KEY_UNITS:
         if key in run:
             run[key] = float(run[key])
     return run, params
@@ -177,6 +215,20 @@ def case_inputs(case: Mapping[str, Any]) -> dict:
         row[SOIL_KEY] = name
     row.update(params)
     return row
+
+
+def run_key_problems(run: Mapping[str, Any]) -> list[str]:
+    """What is wrong with a case's run keys: NaN or infinite, a time that is not > 0."""
+    problems = []
+    for key, unit in RUN_KEY_UNITS.items():
+        x = run.get(key)
+        if x is None:
+            continue
+        if not math.isfinite(x):
+            problems.append(f"{key} = {x:g} is not allowed: give a finite number ({unit})")
+        elif key in POSITIVE_RUN_KEYS and x <= 0:
+            problems.append(f"{key} = {x:g} {unit} is not allowed: it must be > 0 {unit}")
+    return problems
 
 
 class CaseError(ValueError):
@@ -198,11 +250,11 @@ def check_cases(cases: Sequence[Mapping[str, Any]], fmu_path=None) -> None:
             if key not in known:
                 problems.append(f"unknown key {key!r}{_close(key, known)}")
         try:
-            _, params = split_case({k: v for k, v in case.items() if k in known})
+            run, params = split_case({k: v for k, v in case.items() if k in known})
         except Exception as exc:  # noqa: BLE001 - reported with the others
             problems.append(f"bad case: {exc}")
         else:
-            problems += check_parameters(loaded, params)
+            problems += run_key_problems(run) + check_parameters(loaded, params)
         for problem in problems:
             found.setdefault(problem, []).append(number)
     if found:
@@ -447,24 +499,34 @@ def write_table(rows: Sequence[Mapping[str, Any]], path: str | os.PathLike,
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     cols = table_columns(rows)
-    with open(path, "w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=cols, extrasaction="ignore")
-        writer.writeheader()
-        for row in rows:
-            writer.writerow({k: _csv_value(row.get(k)) for k in cols})
-    written = [path]
-    if parquet is not False:
-        try:
-            import pyarrow as pa
-            import pyarrow.parquet as pq
-        except ImportError:
-            if parquet:
-                raise
-        else:
-            columns = {c: [_parquet_value(r.get(c)) for r in rows] for c in cols}
-            pq.write_table(pa.table(columns), path.with_suffix(".parquet"))
-            written.append(path.with_suffix(".parquet"))
+    tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp{path.suffix}")
+    try:
+        with open(tmp, "w", newline="") as f:
+            writer = csv.DictWriter(f, fieldnames=cols, extrasaction="ignore")
+            writer.writeheader()
+            for row in rows:
+                writer.writerow({k: _csv_value(row.get(k)) for k in cols})
+        written = [path]
+        if parquet is not False:
+            written += _write_parquet(rows, cols, path.with_suffix(".parquet"), demanded=bool(parquet))
+        os.replace(tmp, path)       # the CSV appears only when every file was written
+    finally:
+        if tmp.exists():
+            tmp.unlink()
     return written
+
+
+def _write_parquet(rows, cols, path: Path, demanded: bool) -> list[Path]:
+    try:
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+    except ImportError:
+        if demanded:
+            raise
+        return []
+    columns = {c: [_parquet_value(r.get(c)) for r in rows] for c in cols}
+    pq.write_table(pa.table(columns), path)
+    return [path]
 
 
 def _csv_value(value: Any) -> Any:

@@ -1,5 +1,9 @@
-#!/usr/bin/env python3
 """System co-simulation: Tractor4WS pulls an Implement (ASABE D497 draft), with two masters.
+
+    from t4ws.system import CASES, run_fmpy, run_libcosim
+    r = run_fmpy(CASES["turn"])              # columns "tractor.speed", "implement.draft", ...
+
+The command line is t4ws-system (t4ws.cli.system):
 
     t4ws-system                              # all cases, both masters -> out/system/
     t4ws-system --cases straight turn --duration 8 --out out/system
@@ -29,12 +33,12 @@ Output: per case and master a CSV (``<case>_<master>.csv``, one column per
 """
 from __future__ import annotations
 
-import argparse
 import csv
 import dataclasses
+import functools
 import math
+import os
 import shutil
-import sys
 import tempfile
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
@@ -87,9 +91,13 @@ class SystemCase:
 
     @property
     def steps(self) -> int:
+        for name, x in (("duration", self.duration), ("step", self.step)):
+            if not (math.isfinite(x) and x > 0):
+                raise ValueError(f"{self.name}: {name} = {x:g} s is not allowed: give a finite time > 0 s")
         n = round(self.duration / self.step)
         if n < 1 or not math.isclose(n * self.step, self.duration, rel_tol=1e-9):
-            raise ValueError(f"duration {self.duration} s is not a whole number of steps of {self.step} s")
+            raise ValueError(f"{self.name}: duration {self.duration:g} s is not a whole number "
+                             f"of steps of {self.step:g} s")
         return n
 
     def start_values(self) -> dict[str, dict[str, Any]]:
@@ -217,7 +225,8 @@ def column_units(keys: Sequence[str], fmus: Mapping[str, Path] | None = None) ->
 
 def write_csv(result: Mapping[str, np.ndarray], path: Path,
               fmus: Mapping[str, Path] | None = None) -> Path:
-    """One column per ``<slave>.<variable>``, each header with its unit: "tractor.speed [m/s]"."""
+    """One column per ``<slave>.<variable>``, each header with its unit: "tractor.speed [m/s]";
+    the CSV conventions of every file the command lines write (README, "Outputs")."""
     from .units import with_unit
     path.parent.mkdir(parents=True, exist_ok=True)
     keys = list(result)
@@ -228,6 +237,20 @@ def write_csv(result: Mapping[str, np.ndarray], path: Path,
         for i in range(len(result["time"])):
             w.writerow([repr(float(result[k][i])) for k in keys])
     return path
+
+
+#: Line styles of the cases in order: a wide solid line first, then narrower dashed and
+#: dotted ones drawn over it, so that cases on the same path (straight, straight_raised)
+#: both stay visible.
+CASE_LINES = ((3.2, "-"), (1.6, (0, (5, 3))), (1.2, (0, (1, 2))))
+
+
+def _case_style(index: int, master: str, colour: str, n: int) -> dict:
+    if master != "fmpy":
+        return dict(color=colour, lw=0, marker="o^s"[index % 3], ms=3, zorder=4 + index,
+                    markevery=(index * max(1, n // 75), max(1, n // 25)))
+    lw, ls = CASE_LINES[index % len(CASE_LINES)]
+    return dict(color=colour, lw=lw, ls=ls, zorder=2 + index)
 
 
 def plot(results: Mapping[str, Mapping[str, Mapping[str, np.ndarray]]], path: Path) -> Path:
@@ -241,8 +264,7 @@ def plot(results: Mapping[str, Mapping[str, Mapping[str, np.ndarray]]], path: Pa
     for c, (case, by_master) in enumerate(results.items()):
         col = colours[c % len(colours)]
         for master, r in by_master.items():
-            style = dict(color=col, lw=1.8) if master == "fmpy" else \
-                dict(color=col, lw=0, marker="o", ms=3, markevery=max(1, len(r["time"]) // 25))
+            style = _case_style(c, master, col, len(r["time"]))
             label = f"{case} ({master})"
             t = r["time"]
             ax[0, 0].plot(r["tractor.position.x"], r["tractor.position.y"], label=label, **style)
@@ -252,7 +274,8 @@ def plot(results: Mapping[str, Mapping[str, Mapping[str, np.ndarray]]], path: Pa
                 ax[1, 1].plot(t, r["tractor.tire.rl.slip"], color=col, lw=1.8, label=f"{case} rear left")
                 ax[1, 1].plot(t, r["tractor.tire.fl.slip"], color=col, lw=1.0, ls="--",
                               label=f"{case} front left")
-    ax[0, 0].set(title="Path of the CG", xlabel="X [m]", ylabel="Y [m]")
+    ax[0, 0].set(title="Path of the CG (cases on the same path: wide, dashed, dotted)",
+                 xlabel="X [m]", ylabel="Y [m]")
     ax[0, 0].set_aspect("equal", adjustable="datalim")
     ax[0, 1].set(title="Drawbar pull (-hitch.forceX on the tractor)", xlabel="time [s]", ylabel="[N]")
     ax[1, 0].set(title="Speed V", xlabel="time [s]", ylabel="[m/s]")
@@ -263,32 +286,58 @@ def plot(results: Mapping[str, Mapping[str, Mapping[str, np.ndarray]]], path: Pa
     fig.suptitle("Tractor4WS + Implement (ASABE D497): fmpy master (lines) vs libcosim (markers)")
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=110, format="png")
     plt.close(fig)
     return path
 
 
 def run_cases(case_names: Sequence[str] = tuple(CASES), masters: Sequence[str] = ("fmpy", "libcosim"),
               out_dir: Path = OUT_DIR, duration: float | None = None, step: float | None = None,
-              make_plot: bool = True, fmus: Mapping[str, Path] | None = None) -> dict[str, Any]:
-    """Run the cases with the masters, write CSVs (and the PNG); returns results, max
-    differences per case and the written files."""
+              make_plot: bool = True, fmus: Mapping[str, Path] | None = None,
+              start: Mapping[str, Mapping[str, Any]] | None = None) -> dict[str, Any]:
+    """Run the cases with the masters, then write the CSVs (and the PNG), all or none: they
+    are written to temporary files and put in place only when every one was written. Returns
+    results, max differences per case and the written files. ``start``: slave -> extra start
+    values over every case's own ({"tractor": {"vehicle.mass": 2100.0}})."""
     runners = {"fmpy": run_fmpy, "libcosim": run_libcosim}
     results: dict[str, dict[str, dict[str, np.ndarray]]] = {}
     diffs: dict[str, dict[str, float]] = {}
-    files: list[Path] = []
     for name in case_names:
-        case = dataclasses.replace(CASES[name], **{k: v for k, v in
-                                                  (("duration", duration), ("step", step))
-                                                  if v is not None})
+        case = _case(name, duration, step, start or {})
+        case.steps                                    # a bad time grid: before anything runs
         results[name] = {m: runners[m](case, fmus) for m in masters}
-        for m, r in results[name].items():
-            files.append(write_csv(r, Path(out_dir) / f"{name}_{m}.csv", fmus))
         if "fmpy" in results[name] and "libcosim" in results[name]:
             diffs[name] = compare(results[name]["fmpy"], results[name]["libcosim"])
+    writers = [(Path(out_dir) / f"{name}_{m}.csv", functools.partial(write_csv, r, fmus=fmus))
+               for name, by_master in results.items() for m, r in by_master.items()]
     if make_plot:
-        files.append(plot(results, Path(out_dir) / "system_sim.png"))
-    return {"results": results, "diffs": diffs, "files": files}
+        writers.append((Path(out_dir) / "system_sim.png", functools.partial(plot, results)))
+    return {"results": results, "diffs": diffs, "files": _write_all(writers)}
+
+
+def _case(name: str, duration, step, start: Mapping[str, Mapping[str, Any]]) -> SystemCase:
+    case = CASES[name]
+    changes = {k: v for k, v in (("duration", duration), ("step", step)) if v is not None}
+    for slave in SLAVES:
+        if start.get(slave):
+            changes[slave] = {**getattr(case, slave), **start[slave]}
+    return dataclasses.replace(case, **changes)
+
+
+def _write_all(writers) -> list[Path]:
+    """Each (path, write(path)) to a temporary file beside path; all moved in place at the end,
+    none after an error."""
+    temps = [(p, p.with_name(f".{p.stem}.{os.getpid()}.tmp{p.suffix}")) for p, _ in writers]
+    try:
+        for (path, write), (_, tmp) in zip(writers, temps):
+            write(path=tmp)
+        for path, tmp in temps:
+            os.replace(tmp, path)
+    finally:
+        for _, tmp in temps:
+            if tmp.exists():
+                tmp.unlink()
+    return [p for p, _ in temps]
 
 
 def summary(result: Mapping[str, np.ndarray]) -> str:
@@ -297,33 +346,3 @@ def summary(result: Mapping[str, np.ndarray]) -> str:
             f"slip rl {last['tractor.tire.rl.slip']:.4f} fl {last['tractor.tire.fl.slip']:.4f}, "
             f"yaw rate {math.degrees(last['tractor.yawRate']):.2f} deg/s, "
             f"dV/dt {last['tractor.derivative.speed']:.2e} m/s2")
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--cases", nargs="+", choices=list(CASES), default=list(CASES))
-    ap.add_argument("--masters", nargs="+", choices=["fmpy", "libcosim"], default=["fmpy", "libcosim"])
-    ap.add_argument("--duration", type=float, default=None, help="simulated time per case [s]")
-    ap.add_argument("--step", type=float, default=None, help="communication step [s] (default 0.01)")
-    ap.add_argument("--out", type=Path, default=OUT_DIR, help="output directory (default out/system)")
-    ap.add_argument("--no-plot", action="store_true")
-    ap.add_argument("--tolerance", type=float, default=1e-9,
-                    help="largest |fmpy - libcosim| accepted (exit status 1 beyond it)")
-    args = ap.parse_args(argv)
-    run = run_cases(args.cases, args.masters, args.out, args.duration, args.step, not args.no_plot)
-    status = 0
-    for name, by_master in run["results"].items():
-        for m, r in by_master.items():
-            print(f"{name:16s} {m:9s} t = {r['time'][-1]:.2f} s: {summary(r)}")
-        if name in run["diffs"]:
-            worst = max(run["diffs"][name].items(), key=lambda kv: kv[1])
-            verdict = "ok" if worst[1] <= args.tolerance else "MISMATCH"
-            print(f"{name:16s} max |fmpy - libcosim| = {worst[1]:.3e} ({worst[0]}): {verdict}")
-            status |= worst[1] > args.tolerance
-    for f in run["files"]:
-        print(f"wrote {f}")
-    return int(status)
-
-
-if __name__ == "__main__":
-    sys.exit(main())

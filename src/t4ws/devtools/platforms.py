@@ -5,7 +5,7 @@ every result bit-exactly. It is built natively (``build/fmu_run``) and for Windo
 mingw-w64 cross build (``build/win64/fmu_run.exe``, run under Wine), so the linux64 and win64
 binaries of one packed FMU can run the same script and be compared value by value.
 
-    from t4ws import platforms
+    from t4ws.devtools import platforms
     bins = platforms.extract_binaries(fmu, tmp)           # {"linux64": .so, "win64": .dll}
     script = platforms.reference_turn(model_description)  # a Script
     linux = platforms.run(bins["linux64"], script)        # a Run
@@ -23,7 +23,7 @@ import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from . import paths
+from .. import paths
 
 WIN64_BUILD_DIR = paths.BUILD_DIR / "win64"
 NATIVE_DRIVER = paths.BUILD_DIR / "fmu_run"

@@ -2,11 +2,11 @@
 writes at configure time, and each FMU's test inputs (``test_inputs.toml`` in its model
 directory).
 
-Nothing else lists the FMUs: the Makefile asks ``python -m t4ws.registry names <build dir>``,
+Nothing else lists the FMUs: the Makefile asks ``python -m t4ws.devtools.registry names <build dir>``,
 fmu_test/conftest.py parametrizes every per-FMU test over :func:`names`.
 
-    python -m t4ws.registry names [build dir]     # the FMU names, one line, space-separated
-    python -m t4ws.registry show [build dir]      # the registry as JSON
+    python -m t4ws.devtools.registry names [build dir]     # the FMU names, one line, space-separated
+    python -m t4ws.devtools.registry show [build dir]      # the registry as JSON
 """
 from __future__ import annotations
 
@@ -79,7 +79,7 @@ def test_inputs(name: str, build_dir: Path | str | None = None) -> dict:
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     if not argv or argv[0] not in ("names", "show") or len(argv) > 2:
-        print("usage: python -m t4ws.registry names|show [build dir]", file=sys.stderr)
+        print("usage: python -m t4ws.devtools.registry names|show [build dir]", file=sys.stderr)
         return 2
     try:
         entries = load(argv[1] if len(argv) > 1 else None, configure=False)

@@ -1,36 +1,27 @@
-"""What the main job (t4ws.turn) tells the user besides its table: the parameters with their
-units, which runs are not the steady turn asked for and why, every FMU message with its time,
---set parsing and CSV headers with units."""
+"""What the main job (t4ws.cli.turn) tells the user besides its table: the parameters with
+their units, which runs are not the steady turn asked for and why, every FMU message with its
+time, --set values resolved against the FMU and CSV headers with units."""
 from __future__ import annotations
 
 import math
 from typing import Iterable, Mapping
 
-from .style import MODE_LABEL
+from ..style import MODE_LABEL
+from . import common
 
 
-def parse_set(items: Iterable[str] | None, prog: str = "t4ws-turn") -> dict:
-    """--set NAME=VALUE (repeatable): FMU parameters in SI, named choices by item name; an
-    angle may be given in degrees with the suffix deg (steering.lock=400deg -> 6.98 rad)."""
-    out = {}
-    for item in items or ():
-        name, sep, value = item.partition("=")
-        if not sep or not name.strip():
-            raise SystemExit(f"{prog}: error: --set expects NAME=VALUE, got {item!r}")
-        value = value.strip()
-        try:
-            if value.endswith("deg"):
-                out[name.strip()] = math.radians(float(value[:-3]))
-                continue
-            out[name.strip()] = float(value)
-        except ValueError:
-            out[name.strip()] = value
-    return out
+def parse_set(items: Iterable[str] | None, fmu_path=None) -> dict:
+    """--set NAME=VALUE items of a command that runs one case (t4ws.cli.common's grammar),
+    resolved against the FMU's variables: numbers in SI (a unit suffix converted, e.g.
+    steering.lock=400deg -> 6.98 rad), Booleans, named choices by item name."""
+    from ..simulate import load_fmu
+    raw = common.parse_set(items)
+    return common.single(common.resolve_parameters(raw, load_fmu(fmu_path).variables))
 
 
 def parameter_line(parameters: Mapping[str, object], fmu_path=None) -> str:
     """ "parameters: vehicle.mass = 2100 kg, steering.lock = 6.98132 rad (400 deg), ..." """
-    from .units import units_of
+    from ..units import units_of
     units = units_of(list(parameters), fmu_path)
     shown = []
     for k, v in parameters.items():
@@ -61,6 +52,6 @@ def print_messages(logs: Mapping[str, list]) -> None:
 
 def header_with_units(names: list[str], fmu_path=None) -> list[str]:
     """CSV header cells "yawRate [rad/s]" from the FMU's XML ("time": s, no unit: 1)."""
-    from .units import units_of, with_unit
+    from ..units import units_of, with_unit
     units = units_of(names, fmu_path)
     return [with_unit(n, units[n]) for n in names]

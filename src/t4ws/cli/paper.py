@@ -1,4 +1,3 @@
-#!/usr/bin/env python3
 """Reproduce the simulations of section 5 of Itoh, Oida & Yamazaki (1999) with Tractor4WS.
 
 Figures (PNG + CSV into --out, 2WS and 4WS side by side):
@@ -36,7 +35,6 @@ curves (a gap, and an x at the bottom of the axes where they would be).
 """
 from __future__ import annotations
 
-import argparse
 import math
 import os
 import sys
@@ -45,10 +43,11 @@ from pathlib import Path
 
 import numpy as np
 
-from . import paths
-from .simulate import full_circle_duration, simulate_turn, steady_turn
-from .style import MODE_COLOUR
-from .sweep import case_inputs, run_sweep, write_table
+from .. import paths
+from ..simulate import full_circle_duration, simulate_turn, steady_turn
+from ..style import MODE_COLOUR
+from ..sweep import CaseError, run_sweep, write_table
+from . import common
 
 MODES = ("twoWheel", "fourWheel")
 MODE_LABEL = {"twoWheel": "2WS", "fourWheel": "4WS"}
@@ -91,40 +90,32 @@ SUMMARY = ["figure", "mode", "steering_wheel_deg", "speed", "vehicle.cgRatio", "
            "max_domega", "equalTorqueFallback", "wheelLiftOff", "slipSaturated"]
 
 
+def _product(mode_values, outer, inner, make) -> list[dict]:
+    return [make(mode, o, i) for mode in mode_values for o in outer for i in inner]
+
+
+#: case set -> its cases (without the duration)
+_CASE_SETS = {
+    "fig11a": lambda: _product(MODES, SPEEDS_11A, ANGLES_11A,
+                               lambda m, v, a: dict(mode=m, speed=v, steering_wheel_deg=a)),
+    "fig11b": lambda: _product(MODES, ANGLES_11BC, SPEEDS_11B,
+                               lambda m, a, v: dict(mode=m, speed=v, steering_wheel_deg=a)),
+    "fig11c": lambda: _product(MODES, ANGLES_11BC, CG_RATIOS_11C,
+                               lambda m, a, cg: {"mode": m, "speed": SPEED_11C,
+                                                 "steering_wheel_deg": a, "vehicle.cgRatio": cg}),
+    "fig5": lambda: _product(["fourWheel"], CASES_5, SHEAR_MODULI_5,
+                             lambda m, av, k: {"mode": m, "speed": av[1], "steering_wheel_deg": av[0],
+                                               "soil.shearModulus": k}),
+    "grid6_10": lambda: _product(MODES, GEAR_SPEEDS, ANGLES_6_10,
+                                 lambda m, v, a: dict(mode=m, speed=v, steering_wheel_deg=float(a))),
+}
+
+
 def figure_cases(figure: str, duration: float) -> list[dict]:
-    """The steady-turn cases of one of fig11a, fig11b, fig11c."""
-    cases = []
-    if figure == "fig11a":
-        for mode in MODES:
-            for v in SPEEDS_11A:
-                for a in ANGLES_11A:
-                    cases.append(dict(mode=mode, speed=v, steering_wheel_deg=a))
-    elif figure == "fig11b":
-        for mode in MODES:
-            for a in ANGLES_11BC:
-                for v in SPEEDS_11B:
-                    cases.append(dict(mode=mode, speed=v, steering_wheel_deg=a))
-    elif figure == "fig11c":
-        for mode in MODES:
-            for a in ANGLES_11BC:
-                for cg in CG_RATIOS_11C:
-                    cases.append({"mode": mode, "speed": SPEED_11C, "steering_wheel_deg": a,
-                                  "vehicle.cgRatio": cg})
-    elif figure == "fig5":
-        for angle, v in CASES_5:
-            for k in SHEAR_MODULI_5:
-                cases.append({"mode": "fourWheel", "speed": v, "steering_wheel_deg": angle,
-                              "soil.shearModulus": k})
-    elif figure == "grid6_10":           # the one sweep Figs. 6-10 share
-        for mode in MODES:
-            for v in GEAR_SPEEDS:
-                for a in ANGLES_6_10:
-                    cases.append(dict(mode=mode, speed=v, steering_wheel_deg=float(a)))
-    else:
+    """The steady-turn cases of one case set (fig11a-c, fig5, grid6_10)."""
+    if figure not in _CASE_SETS:
         raise ValueError(figure)
-    for c in cases:
-        c["duration"] = duration
-    return cases
+    return [{**c, "duration": duration} for c in _CASE_SETS[figure]()]
 
 
 #: Figures whose cases come from one sweep: figure -> name of its case set in figure_cases
@@ -483,7 +474,7 @@ def run_fig12(duration: float, fmu_path, out: Path) -> list[dict]:
     write_table(summary, out / "fig12.csv", parquet=False)
 
     fig, axes = plt.subplots(1, 2, figsize=(11, 5.6))
-    from .style import MODE_COLOUR, mark_start, mode_label
+    from ..style import MODE_COLOUR, mark_start, mode_label
     for ax, angle in zip(axes, ANGLES_12):
         for run in (r for r in runs if r["steering_wheel_deg"] == angle):
             m, c = run["mode"], MODE_COLOUR[run["mode"]]
@@ -510,64 +501,86 @@ def run_fig12(duration: float, fmu_path, out: Path) -> list[dict]:
 
 # --------------------------------------------------------------------------- main
 
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+def _arguments(argv):
+    parser = common.parser("t4ws-paper", __doc__)
     parser.add_argument("figures", nargs="*", default=["all"],
                         choices=FIGURES + ["all", "section5", "sections3-4"],
-                        help="figures to reproduce (default: all; section5 = fig11a-c and fig12, "
+                        help="figures to reproduce (section5 = fig11a-c and fig12, "
                              "sections3-4 = fig5-fig10)")
-    parser.add_argument("--out", default="out/paper", help="output directory (default: %(default)s)")
-    parser.add_argument("--workers", type=int, default=None, help="local worker processes (default: CPU count)")
+    parser.add_argument("--out", default="out/paper", help="output directory")
+    parser.add_argument("--workers", type=common.number_type(integer=True, positive=True), default=None,
+                        help="local worker processes (default: CPU count)")
     parser.add_argument("--scheduler", default=None, metavar="ADDRESS",
                         help="Dask scheduler address for the sweeps (default: local processes)")
-    parser.add_argument("--duration", type=float, default=20.0,
-                        help="simulated time of each steady turn, s (default: %(default)s)")
+    parser.add_argument("--duration", type=common.number_type("s", positive=True), default=20.0,
+                        help="simulated time of each steady turn, s (> 0)")
     parser.add_argument("--fmu", default=None, help="FMU (default: build/Tractor4WS.fmu, built if missing)")
-    args = parser.parse_args(argv)
+    return parser.parse_args(argv)
 
+
+def _write_figure(f: str, sel: list[dict], out: Path) -> str:
+    """The CSVs and the PNG of one swept figure; returns its markdown table."""
+    table = summary_rows(f, sel)
+    if f.startswith("fig11"):
+        write_table([{k: r[k] for k in SUMMARY} for r in table], out / f"{f}.csv", parquet=False)
+        plot_figure11(f, sel, out / f"{f}.png")
+        text = markdown_table(f, sel)
+    else:
+        write_table([{k: r.get(k) for k in tire_columns(f)} for r in table], out / f"{f}.csv",
+                    parquet=False)
+        {"fig5": lambda: plot_fig5(sel, out / "fig5.png"),
+         "fig10": lambda: plot_fig10(sel, out / "fig10.png")}.get(
+            f, lambda: plot_tire_figure(f, sel, out / f"{f}.png"))()
+        text = tire_table(f, sel)
+    write_table(table, out / f"{f}_full.csv", parquet=False)
+    return f"### {f}\n\n" + text
+
+
+def _print_figure(f: str, sel: list[dict], out: Path) -> None:
+    bad = [r for r in sel if not r.get("reached")]
+    print(f"{f}: {len(sel)} cases, {len(sel) - len(bad)} steady -> {out / (f + '.png')}")
+    for r in bad:
+        extra = "".join(f" {k} {r[k]:g}" for k in ("vehicle.cgRatio", "soil.shearModulus") if k in r)
+        print(f"   no steady state: {MODE_LABEL[r['mode']]} {r['steering_wheel_deg']:g} deg "
+              f"{r['speed']:g} m/s{extra}: {r['reason']}")
+
+
+def run_sweeps(figures: list[str], args, fmu: Path, out: Path) -> None:
+    """Every steady-turn case of the figures asked for, in one sweep (Figs. 6-10 share
+    theirs); then each figure's files."""
+    sweeps = list(dict.fromkeys(SWEEP_OF[f] for f in figures if f in SWEEP_OF))
+    if not sweeps:
+        return
+    cases, owner = [], []
+    for name in sweeps:
+        fc = figure_cases(name, args.duration)
+        cases += fc
+        owner += [name] * len(fc)
+    t0 = time.perf_counter()
+    try:
+        rows = run_sweep(cases, workers=args.workers, scheduler=args.scheduler, fmu_path=fmu)
+    except CaseError as exc:
+        raise common.UserError(str(exc)) from None
+    print(f"{len(cases)} steady turns in {time.perf_counter() - t0:.1f} s", file=sys.stderr)
+    tables = []
+    for f in (f for f in figures if f in SWEEP_OF):
+        sel = [r for r, o in zip(rows, owner) if o == SWEEP_OF[f]]
+        tables.append(_write_figure(f, sel, out))
+        _print_figure(f, sel, out)
+    (out / "tables.md").write_text("\n".join(tables))
+
+
+@common.command("t4ws-paper")
+def main(argv: list[str] | None = None) -> int:
+    args = _arguments(argv)
     groups = {"all": FIGURES, "section5": FIGURES[6:], "sections3-4": FIGURES[:6]}
     figures = list(dict.fromkeys(f for name in args.figures for f in groups.get(name, [name])))
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     fmu = Path(args.fmu).resolve() if args.fmu else paths.ensure_built()
-
-    # every steady-turn case of the figures asked for, in one sweep (Figs. 6-10 share theirs)
-    sweeps = list(dict.fromkeys(SWEEP_OF[f] for f in figures if f in SWEEP_OF))
-    if sweeps:
-        cases, owner = [], []
-        for name in sweeps:
-            fc = figure_cases(name, args.duration)
-            cases += fc
-            owner += [name] * len(fc)
-        t0 = time.perf_counter()
-        rows = run_sweep(cases, workers=args.workers, scheduler=args.scheduler, fmu_path=fmu)
-        print(f"{len(cases)} steady turns in {time.perf_counter() - t0:.1f} s", file=sys.stderr)
-        tables = []
-        for f in (f for f in figures if f in SWEEP_OF):
-            sel = [r for r, o in zip(rows, owner) if o == SWEEP_OF[f]]
-            table = summary_rows(f, sel)
-            if f.startswith("fig11"):
-                tables.append(f"### {f}\n\n" + markdown_table(f, sel))
-                write_table([{k: r[k] for k in SUMMARY} for r in table], out / f"{f}.csv", parquet=False)
-                plot_figure11(f, sel, out / f"{f}.png")
-            else:
-                tables.append(f"### {f}\n\n" + tire_table(f, sel))
-                write_table([{k: r.get(k) for k in tire_columns(f)} for r in table], out / f"{f}.csv",
-                            parquet=False)
-                if f == "fig5":
-                    plot_fig5(sel, out / "fig5.png")
-                elif f == "fig10":
-                    plot_fig10(sel, out / "fig10.png")
-                else:
-                    plot_tire_figure(f, sel, out / f"{f}.png")
-            write_table(table, out / f"{f}_full.csv", parquet=False)
-            bad = [r for r in sel if not r.get("reached")]
-            print(f"{f}: {len(sel)} cases, {len(sel) - len(bad)} steady -> {out / (f + '.png')}")
-            for r in bad:
-                extra = "".join(f" {k} {r[k]:g}" for k in ("vehicle.cgRatio", "soil.shearModulus") if k in r)
-                print(f"   no steady state: {MODE_LABEL[r['mode']]} {r['steering_wheel_deg']:g} deg "
-                      f"{r['speed']:g} m/s{extra}: {r['reason']}")
-        (out / "tables.md").write_text("\n".join(tables))
+    if not fmu.exists():
+        raise common.UserError(f"--fmu {args.fmu}: no such file")
+    run_sweeps(figures, args, fmu, out)
     if "fig12" in figures:
         summary = run_fig12(args.duration, fmu, out)
         print(f"fig12 -> {out / 'fig12.png'}")

@@ -1,0 +1,237 @@
+#!/usr/bin/env python3
+"""The main job: the reference turn of Tractor4WS and its 2WS twin.
+
+Simulates the FMU (build/Tractor4WS.fmu, built by `make`) through fmpy at a fixed
+steering wheel angle and nominal speed, 4WS and 2WS, prints the steady state side by
+side (V, beta, omega, turning radius, and each tire's load, slip and forces), and
+writes the time series of both runs as CSV and a plot of the paths of the CG and of
+the PTO shaft end.
+
+Every warning and error of the FMU is printed with its time. A run is "ok" only if it
+reached a steady state as asked: a run whose inputs were clamped, that hit the steering
+lock or never moved says so, in the header and in the table; the exit status is then 1.
+A mistake in the command line (a value out of range or not finite, an unknown name, a
+unit that does not fit, the FMU refusing the parameters, with its reason) is one line on
+stderr and exit status 2; the CSV and PNG are written together or not at all.
+
+    t4ws-turn                       # -250 deg, 1.0 m/s, 10 s, 4WS and 2WS
+    t4ws-turn --steering -450 --speed 2.0 --out out
+    t4ws-turn --mode 2WS --set vehicle.cgRatio=0.6 --set soil.cohesion=3kPa
+    t4ws-turn --steering -4.36rad --set steeringMode=4WS
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from ..simulate import WHEELS, simulate_turn, steady_state
+from . import common
+from .report import header_with_units, parameter_line, parse_set, print_messages, verdict_lines
+
+MODES = (("fourWheel", "4WS"), ("twoWheel", "2WS"))
+LABEL = dict(MODES)
+
+
+def summary_rows(states: dict[str, dict], results: dict[str, np.ndarray]):
+    """(label, unit, value per mode) rows of the steady-state table."""
+    def last(mode, name):
+        return float(results[mode][name][-1])
+
+    rows = [
+        ("speed V", "m/s", {m: last(m, "speed") for m in results}),
+        ("side slip angle beta", "deg", {m: math.degrees(last(m, "sideSlipAngle")) for m in results}),
+        ("yaw rate omega", "deg/s", {m: math.degrees(last(m, "yawRate")) for m in results}),
+        ("turning radius", "m", {m: last(m, "turningRadius") for m in results}),
+        ("turning centre x_c", "m", {m: last(m, "turningCentre.x") for m in results}),
+        ("turning centre y_c", "m", {m: last(m, "turningCentre.y") for m in results}),
+    ]
+    for w in WHEELS:
+        rows += [
+            (f"{w} steer angle", "deg", {m: math.degrees(last(m, f"tire.{w}.steerAngle")) for m in results}),
+            (f"{w} side slip angle", "deg", {m: math.degrees(last(m, f"tire.{w}.sideSlipAngle")) for m in results}),
+            (f"{w} normal load", "N", {m: last(m, f"tire.{w}.normalLoad") for m in results}),
+            (f"{w} slip", "1", {m: last(m, f"tire.{w}.slip") for m in results}),
+            (f"{w} tractive force", "N", {m: last(m, f"tire.{w}.tractiveForce") for m in results}),
+            (f"{w} lateral force", "N", {m: last(m, f"tire.{w}.lateralForce") for m in results}),
+        ]
+    rows.append(("steady state", "", {m: states[m]["reason"] for m in results}))
+    return rows
+
+
+def print_table(rows, steering: float, speed: float, duration: float, notes=()) -> None:
+    modes = [m for m, _ in MODES if m in rows[0][2]]
+    print(f"Tractor4WS steady turn: steering wheel {steering:g} deg, nominal speed {speed:g} m/s, "
+          f"state at t = {duration:g} s")
+    for note in notes:
+        print(note)
+    print(f"{'':28s} {'unit':>6s} " + " ".join(f"{LABEL[m]:>12s}" for m in modes))
+    for label, unit, vals in rows:
+        cells = []
+        for mode in modes:
+            v = vals[mode]
+            cells.append(f"{v:12.5g}" if isinstance(v, float) else f"{str(v):>12s}")
+        print(f"{label:28s} {unit:>6s} " + " ".join(cells))
+
+
+def write_csv(path: Path, results: dict[str, np.ndarray]) -> None:
+    """One row per (mode, time): every recorded output, SI units; each header cell carries
+    its unit in brackets, "yawRate [rad/s]" (the CSV conventions of docs/outputs.md)."""
+    names = [n for n in next(iter(results.values())).dtype.names]
+    header = header_with_units(names)
+    with path.open("w", newline="") as f:
+        f.write("steeringMode," + ",".join(header) + "\n")
+        for mode, _ in MODES:
+            if mode not in results:
+                continue
+            for row in results[mode]:
+                f.write(mode + "," + ",".join(repr(float(row[n])) for n in names) + "\n")
+
+
+#: Time markers on the paths: every this many seconds (the first at t = 0: "start").
+MARK_EVERY = 2.0
+
+
+def plot_paths(path: Path, results: dict[str, np.ndarray], steering: float, speed: float) -> None:
+    """The paths of the CG (solid) and of the PTO shaft end (dashed, drawn over the CG's, with
+    markers of their own so neither hides the other), a start and an end marker on each, and
+    time markers every MARK_EVERY s."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from ..style import MODE_COLOUR, mode_label
+
+    fig, ax = plt.subplots(figsize=(7, 7))
+    for k, (mode, _) in enumerate(MODES):
+        if mode not in results:
+            continue
+        r, label, colour = results[mode], mode_label(mode, steering), MODE_COLOUR[mode]
+        t = np.asarray(r["time"], dtype=float)
+        marks = _time_marks(t)
+        ax.plot(r["position.x"], r["position.y"], color=colour, lw=2.2, alpha=0.8,
+                label=f"{label}: CG", zorder=2 + k)
+        ax.plot(r["pto.x"], r["pto.y"], color=colour, lw=1.3, ls=(0, (4, 2)), marker="D",
+                ms=4, markevery=marks, mfc="white", label=f"{label}: PTO end", zorder=4 + k)
+        ax.plot(r["position.x"][marks], r["position.y"][marks], "o", color=colour, ms=4, zorder=6)
+        for x, y, name in ((r["position.x"][0], r["position.y"][0], "start"),
+                           (r["position.x"][-1], r["position.y"][-1], f"end {t[-1]:g} s")):
+            ax.plot([x], [y], "s" if name == "start" else "X", color="k", ms=7, zorder=8)
+        ax.annotate(f"{mode_label(mode)} end, t = {t[-1]:g} s", (r["position.x"][-1], r["position.y"][-1]),
+                    textcoords="offset points", xytext=(6, 6 - 14 * k), fontsize=8, color=colour)
+    ax.annotate("start", (0.0, 0.0), textcoords="offset points", xytext=(6, -12), fontsize=9)
+    ax.plot([], [], "o", color="0.3", ms=4, label=f"CG every {MARK_EVERY:g} s (PTO end: ◇)")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("X [m]")
+    ax.set_ylabel("Y [m]")
+    ax.set_title(f"Paths, steering wheel θsw = {steering:g}°, nominal speed {speed:g} m/s\n"
+                 "■ start, ✕ end", fontsize=10)
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120, format="png")
+    plt.close(fig)
+
+
+def _time_marks(t: np.ndarray) -> list[int]:
+    """Indices of the samples nearest to 0, MARK_EVERY, 2 MARK_EVERY, ... s."""
+    wanted = np.arange(0.0, t[-1] + 1e-9, MARK_EVERY)
+    return sorted({int(np.argmin(np.abs(t - w))) for w in wanted})
+
+
+def _arguments(argv) -> argparse.Namespace:
+    ap = common.parser("t4ws-turn", __doc__)
+    ap.add_argument("--steering", type=common.angle_deg, default=-250.0,
+                    help="steering wheel angle, deg (< 0: left); a suffix deg or rad says the unit "
+                         "(-250, -250deg, -4.36rad)")
+    ap.add_argument("--speed", type=common.number_type("m/s"), default=1.0,
+                    help="nominal forward speed, m/s (< 0: reverse gear)")
+    ap.add_argument("--duration", type=common.number_type("s", positive=True), default=10.0,
+                    help="simulated time, s (> 0)")
+    ap.add_argument("--interval", type=common.number_type("s", positive=True), default=0.01,
+                    help="output interval, s (> 0)")
+    ap.add_argument("--out", default="out", help="output directory")
+    ap.add_argument("--mode", default=None, metavar="MODE",
+                    help="steering mode(s) to run: both, or one of 4WS, fourWheel, 2 / 2WS, "
+                         "twoWheel, 1 (any case); default: both, or the one --set steeringMode= gives")
+    common.add_set_option(ap, "an FMU parameter, e.g. vehicle.mass=2100, steering.lock=400deg, "
+                              "driveline.differential=equalTorque")
+    ap.add_argument("--soil", metavar="NAME",
+                    help="a measured soil set of systems/soils (e.g. dry_sand; docs/systems.md) or "
+                         "the path of an .ssv file; --set values apply on top of it")
+    args = ap.parse_args(common.join_negative_values(argv, ("--steering", "--speed")))
+    if common.looks_like_radians(args.steering):
+        print(f"t4ws-turn: warning: --steering {args.steering:g} is read in degrees (nearly "
+              f"straight); if you meant {args.steering:g} rad, that is "
+              f"{math.degrees(args.steering):.1f} deg: give --steering {math.degrees(args.steering):.0f} "
+              f"or --steering {args.steering:g}rad", file=sys.stderr)
+    return args
+
+
+def _modes(args, parameters: dict) -> list[str]:
+    """The modes to run: --mode (both, or any spelling of one) and --set steeringMode agree."""
+    from ..simulate import normalize_mode
+    try:
+        asked = None if args.mode in (None, "both") else normalize_mode(args.mode)
+        given = normalize_mode(parameters.pop("steeringMode")) if "steeringMode" in parameters else None
+    except ValueError as exc:
+        raise common.UserError(f"nothing was run: {exc}") from None
+    if asked and given and asked != given:
+        raise common.UserError(f"nothing was run: --mode {args.mode} and --set steeringMode="
+                               f"{given} disagree: give the steering mode once")
+    one = asked or given
+    return [m for m, _ in MODES if one in (None, m)]
+
+
+def _parameters(args) -> dict:
+    from ..simulate import check_parameters, load_fmu
+    parameters = parse_set(args.set)
+    if args.soil:
+        from .. import soils
+        try:
+            parameters = {**soils.load(args.soil), **parameters}
+        except (KeyError, ValueError, OSError) as exc:
+            raise common.UserError(f"nothing was run: {exc.args[0] if exc.args else exc}") from None
+    problems = check_parameters(load_fmu(), parameters)
+    if problems:
+        raise common.UserError("\n  ".join(["nothing was run:", *problems]))
+    return parameters
+
+
+def _run(args, modes: list[str], parameters: dict):
+    results, states, logs = {}, {}, {}
+    for mode in modes:
+        logs[mode] = []
+        try:
+            results[mode] = simulate_turn(args.steering, speed=args.speed, mode=mode,
+                                          duration=args.duration, output_interval=args.interval,
+                                          parameters=parameters, log=logs[mode])
+        except Exception as exc:  # noqa: BLE001 - the FMU's refusal, with its reason
+            raise common.fmu_refusal(exc, logs[mode]) from None
+        states[mode] = steady_state(results[mode], log=logs[mode])
+    return results, states, logs
+
+
+@common.command("t4ws-turn")
+def main(argv=None) -> int:
+    args = _arguments(argv)
+    parameters = _parameters(args)
+    modes = _modes(args, parameters)
+    results, states, logs = _run(args, modes, parameters)
+    notes = ([parameter_line(parameters)] if parameters else []) + verdict_lines(states)
+    print_table(summary_rows(states, results), args.steering, args.speed, args.duration, notes)
+    print_messages(logs)
+    out = Path(args.out)
+    csv_path, png_path = out / "tractor_turn.csv", out / "tractor_turn_paths.png"
+    with common.all_or_nothing(csv_path, png_path) as (csv_tmp, png_tmp):
+        write_csv(csv_tmp, results)
+        plot_paths(png_tmp, results, args.steering, args.speed)
+    print(f"wrote {csv_path} and {png_path}")
+    return 0 if all(states[m]["reason"] == "ok" for m in modes) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
