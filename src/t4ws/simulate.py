@@ -177,10 +177,18 @@ def output_names(fmu_path=None) -> list[str]:
 
 # --------------------------------------------------------------------------- fmpy's logger
 
+#: The last messages fmpy's default logger printed, (status, category, message) as
+#: simulate_turn's log, so that a command line can quote an FMU's reason for an error.
+DEFAULT_LOG: list = []
+
+
 def _print_log(component, instance_name, status, category, message):
     labels = _LogCollector.LABELS
     label = labels[status] if 0 <= status < len(labels) else str(status)
-    print(f"[{label}] {(message or b'').decode('utf-8', 'replace')}")
+    text = (message or b'').decode('utf-8', 'replace')
+    del DEFAULT_LOG[:-99]
+    DEFAULT_LOG.append((label, (category or b"").decode("utf-8", "replace"), text))
+    print(f"[{label}] {text}")
 
 
 _fmpy_logger_keep: list = []

@@ -200,16 +200,38 @@ class System:
     step_size: float | None = None
 
 
-def _bindings(el: ET.Element, z: zipfile.ZipFile) -> list[soils.ParameterSet]:
+class SSPError(ValueError):
+    """An SSP archive that cannot be run as written: the message names the file and the
+    element (``run``, ``read_system``)."""
+
+
+def _member(z: zipfile.ZipFile, name: str, where: str) -> bytes:
+    try:
+        return z.read(name)
+    except KeyError:
+        raise SSPError(f"{where}: {name} is not in the archive") from None
+
+
+def _read_ssv(data: bytes, where: str) -> soils.ParameterSet:
+    try:
+        return soils.read_ssv(data)
+    except ET.ParseError as exc:
+        raise SSPError(f"{where}: not well-formed XML: {exc}") from None
+    except ValueError as exc:
+        raise SSPError(f"{where}: {str(exc).replace('<bytes>: ', '')}") from None
+
+
+def _bindings(el: ET.Element, z: zipfile.ZipFile, where: str) -> list[soils.ParameterSet]:
     out = []
     for b in el.findall(f"{{{SSD_NS}}}ParameterBindings/{{{SSD_NS}}}ParameterBinding"):
         if b.get("prefix"):
-            raise ValueError(f"parameter binding with a prefix ({b.get('prefix')!r}) is not supported")
+            raise SSPError(f"{where}: ParameterBinding with a prefix ({b.get('prefix')!r}) is not supported")
         if b.get("source"):
-            out.append(soils.read_ssv(z.read(b.get("source"))))
+            src = b.get("source")
+            out.append(_read_ssv(_member(z, src, f"{where}: ParameterBinding source"), f"{z.filename}!{src}"))
         inline = b.find(f"{{{SSD_NS}}}ParameterValues/{{{soils.SSV_NS}}}ParameterSet")
         if inline is not None:
-            out.append(soils.read_ssv(ET.tostring(inline)))
+            out.append(_read_ssv(ET.tostring(inline), f"{where}: inline ParameterSet"))
     return out
 
 
@@ -219,30 +241,86 @@ def _connectors(el: ET.Element) -> tuple[list[str], list[str]]:
             [c.get("name") for c in cs if c.get("kind") == "output"])
 
 
+def _ssd_root(path, z: zipfile.ZipFile) -> ET.Element:
+    where = f"{path}!SystemStructure.ssd"
+    try:
+        root = ET.fromstring(_member(z, "SystemStructure.ssd", str(path)))
+    except ET.ParseError as exc:
+        raise SSPError(f"{where}: not well-formed XML: {exc}") from None
+    if root.find(f"{{{SSD_NS}}}System") is None:
+        raise SSPError(f"{where}: no <ssd:System> element (root element {root.tag})")
+    return root
+
+
+def _components(sys_el: ET.Element, z: zipfile.ZipFile, where: str) -> dict[str, Component]:
+    elements = sys_el.find(f"{{{SSD_NS}}}Elements")
+    comps: dict[str, Component] = {}
+    for child in (elements if elements is not None else []):
+        name = child.get("name")
+        if child.tag != f"{{{SSD_NS}}}Component":
+            raise SSPError(f"{where}: element {child.tag} is not supported (FMU components only)")
+        if not name or not child.get("source"):
+            raise SSPError(f"{where}: Component {name!r} needs a name and a source")
+        if child.get("source") not in z.namelist():
+            raise SSPError(f"{where}: Component {name!r}: its source {child.get('source')} is not "
+                           "in the archive")
+        ins, outs = _connectors(child)
+        comps[name] = Component(name, child.get("source"), ins, outs,
+                                _bindings(child, z, f"{where}: Component {name!r}"))
+    if not comps:
+        raise SSPError(f"{where}: the System has no Component")
+    return comps
+
+
+def _connections(sys_el: ET.Element, comps: Mapping[str, Component], ins, outs, where: str):
+    conns = []
+    for c in sys_el.findall(f"{{{SSD_NS}}}Connections/{{{SSD_NS}}}Connection"):
+        conn = (c.get("startElement"), c.get("startConnector"), c.get("endElement"), c.get("endConnector"))
+        for element, connector, kind in ((conn[0], conn[1], "outputs"), (conn[2], conn[3], "inputs")):
+            known = (getattr(comps[element], kind) + getattr(comps[element], "inputs" if kind == "outputs" else "outputs")
+                     if element in comps else (ins + outs if element is None else None))
+            if known is None:
+                raise SSPError(f"{where}: Connection {conn}: no Component {element!r}")
+            if connector not in known:
+                raise SSPError(f"{where}: Connection {conn}: {element or 'the system'} has no "
+                               f"connector {connector!r}")
+        conns.append(conn)
+    return conns
+
+
+def _experiment(root: ET.Element, system: System, where: str) -> None:
+    de = root.find(f"{{{SSD_NS}}}DefaultExperiment")
+    if de is None:
+        return
+    try:
+        system.start_time = float(de.get("startTime", 0.0))
+        system.stop_time = float(de.get("stopTime")) if de.get("stopTime") else None
+        master_el = de.find(f".//{{{MASTER_NS}}}Master")
+        if master_el is not None and master_el.get("stepSize"):
+            system.step_size = float(master_el.get("stepSize"))
+    except ValueError as exc:
+        raise SSPError(f"{where}: DefaultExperiment: {exc}") from None
+
+
 def read_system(path: str | os.PathLike = SSP_PATH) -> System:
-    """Read the top-level system of an .ssp archive (FMU components only, one level)."""
-    with zipfile.ZipFile(path) as z:
-        root = ET.fromstring(z.read("SystemStructure.ssd"))
+    """Read the top-level system of an .ssp archive (FMU components only, one level).
+    SSPError, naming the file and the element, for an archive that cannot be run as written:
+    no zip, no or malformed SystemStructure.ssd, a component or binding whose source is not in
+    the archive, a connection to an unknown element or connector, a malformed .ssv."""
+    try:
+        z = zipfile.ZipFile(path)
+    except (zipfile.BadZipFile, OSError) as exc:
+        raise SSPError(f"{path}: not an SSP archive (a zip file): {exc}") from None
+    with z:
+        root = _ssd_root(path, z)
+        where = f"{path}!SystemStructure.ssd"
         sys_el = root.find(f"{{{SSD_NS}}}System")
-        elements = sys_el.find(f"{{{SSD_NS}}}Elements")
-        comps: dict[str, Component] = {}
-        for child in (elements if elements is not None else []):
-            if child.tag != f"{{{SSD_NS}}}Component":
-                raise ValueError(f"{path}: element {child.tag} is not supported (FMU components only)")
-            ins, outs = _connectors(child)
-            comps[child.get("name")] = Component(child.get("name"), child.get("source"), ins, outs,
-                                                 _bindings(child, z))
-        conns = [(c.get("startElement"), c.get("startConnector"), c.get("endElement"), c.get("endConnector"))
-                 for c in sys_el.findall(f"{{{SSD_NS}}}Connections/{{{SSD_NS}}}Connection")]
+        comps = _components(sys_el, z, where)
         ins, outs = _connectors(sys_el)
-        system = System(sys_el.get("name"), comps, conns, ins, outs, _bindings(sys_el, z))
-        de = root.find(f"{{{SSD_NS}}}DefaultExperiment")
-        if de is not None:
-            system.start_time = float(de.get("startTime", 0.0))
-            system.stop_time = float(de.get("stopTime")) if de.get("stopTime") else None
-            master = de.find(f".//{{{MASTER_NS}}}Master")
-            if master is not None and master.get("stepSize"):
-                system.step_size = float(master.get("stepSize"))
+        conns = _connections(sys_el, comps, ins, outs, where)
+        system = System(sys_el.get("name"), comps, conns, ins, outs,
+                        _bindings(sys_el, z, f"{where}: System"))
+        _experiment(root, system, where)
     return system
 
 
@@ -301,9 +379,10 @@ def run(path: str | os.PathLike = SSP_PATH, stop_time: float | None = None,
     """
     if order not in ORDERS:
         raise ValueError(f"order must be one of {', '.join(ORDERS)}, not {order!r}")
+    from .simulate import DEFAULT_LOG
+    DEFAULT_LOG.clear()
     system = read_system(path)
-    stop_time = float(stop_time if stop_time is not None else system.stop_time)
-    step = float(step if step is not None else system.step_size)
+    stop_time, step = _times(path, system, stop_time, step)
     values = start_values(system, start)
     links = [(s, n, e, k) for s, n, e, k in system.connections if s is not None and e is not None]
     sys_links = [(s, n, e, k) for s, n, e, k in system.connections if s is None and e is not None]
@@ -312,7 +391,7 @@ def run(path: str | os.PathLike = SSP_PATH, stop_time: float | None = None,
     try:
         _instantiate(path, system, record or {}, workdir, slaves)
         for c, sl in slaves.items():
-            sl.set(values[c])
+            _set(path, sl, values[c])
         if order == "master":
             rows = master.run_jacobi(slaves, links, system.start_time,
                                      _steps(stop_time, system.start_time, step), step, _row)
@@ -322,10 +401,55 @@ def run(path: str | os.PathLike = SSP_PATH, stop_time: float | None = None,
         else:
             rows = _run_as_fmpy_ssp(slaves, links, sys_links, values, system.start_time,
                                     stop_time, step)
+    except SSPError:
+        raise
+    except Exception as exc:  # noqa: BLE001 - an FMU that refused: its reason and the archive
+        raise _refusal(path, exc) from None
     finally:
         master.free(slaves)
         shutil.rmtree(workdir, ignore_errors=True)
     return master.columns(rows)
+
+
+def _times(path, system: System, stop_time, step) -> tuple[float, float]:
+    """stop time and step: given, else the SSD's; finite, the step > 0, a whole number of them."""
+    where = f"{path}!SystemStructure.ssd"
+    stop = stop_time if stop_time is not None else system.stop_time
+    h = step if step is not None else system.step_size
+    if stop is None:
+        raise SSPError(f"{where}: DefaultExperiment has no stopTime; give stop_time")
+    if h is None:
+        raise SSPError(f"{where}: DefaultExperiment has no master step size ({MASTER_NS} "
+                       "Master stepSize); give step")
+    stop, h = float(stop), float(h)
+    if not (math.isfinite(h) and h > 0):
+        raise SSPError(f"{where}: step = {h:g} s is not allowed: give a finite step > 0 s")
+    if not (math.isfinite(stop) and stop > system.start_time):
+        raise SSPError(f"{where}: stop time {stop:g} s is not allowed: give a finite time after the "
+                       f"start time {system.start_time:g} s")
+    try:
+        _steps(stop, system.start_time, h)
+    except ValueError as exc:
+        raise SSPError(f"{where}: {exc}") from None
+    return stop, h
+
+
+def _set(path, slave: "master.Slave", values: Mapping[str, Any]) -> None:
+    unknown = [n for n in values if n not in slave.vars]
+    if unknown:
+        raise SSPError(f"{path}: component {slave.name!r} has no variable(s) {', '.join(unknown)} "
+                       "(a parameter binding or start value)")
+    try:
+        slave.set(values)
+    except (TypeError, ValueError) as exc:
+        raise SSPError(f"{path}: component {slave.name!r}: a value of the wrong type: {exc}") from None
+
+
+def _refusal(path, exc: BaseException) -> SSPError:
+    from .simulate import DEFAULT_LOG
+    errors = [f"{m}" for s, _, m in DEFAULT_LOG if s in ("ERROR", "FATAL")]
+    reason = errors[0] if errors else f"{type(exc).__name__}: {exc}"
+    return SSPError(f"{path}: an FMU of the system refused the run: {reason}")
 
 
 def _instantiate(path, system: System, record: Mapping[str, Sequence[str]], workdir: str,
@@ -335,10 +459,18 @@ def _instantiate(path, system: System, record: Mapping[str, Sequence[str]], work
     and the ``record`` variables."""
     with zipfile.ZipFile(path) as z:
         for c, comp in system.components.items():
-            fmu = z.extract(comp.source, workdir)
+            try:
+                fmu = z.extract(comp.source, workdir)
+                non_real = _non_real(comp, z, workdir)
+            except Exception as exc:  # noqa: BLE001 - fmpy's many ways to refuse a file
+                raise SSPError(f"{path}: Component {c!r}: {comp.source} is not a readable FMU: "
+                               f"{type(exc).__name__}: {exc}") from None
             reads = sorted(set(comp.inputs + comp.outputs) | set(record.get(c, ())))
-            reads = [r for r in reads if r not in _non_real(comp, z, workdir)]
-            slaves[c] = master.Slave(c, fmu, reads)
+            unknown = [r for r in reads if r not in _variables(comp, workdir)]
+            if unknown:
+                raise SSPError(f"{path}: Component {c!r}: {comp.source} has no variable(s) "
+                               f"{', '.join(unknown)} (connectors or recorded variables)")
+            slaves[c] = master.Slave(c, fmu, [r for r in reads if r not in non_real])
 
 
 def _steps(stop_time: float, start_time: float, step: float) -> int:
@@ -398,6 +530,12 @@ def _run_as_fmpy_ssp(slaves: Mapping[str, master.Slave], links, sys_links, value
         t += step
     master.terminate(slaves)
     return rows
+
+
+def _variables(comp: Component, workdir: str) -> set[str]:
+    from fmpy import read_model_description
+    md = read_model_description(os.path.join(workdir, comp.source), validate=False)
+    return {v.name for v in md.modelVariables}
 
 
 def _non_real(comp: Component, z: zipfile.ZipFile, workdir: str) -> set[str]:

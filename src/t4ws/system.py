@@ -331,6 +331,9 @@ def _write_all(writers) -> list[Path]:
     try:
         for (path, write), (_, tmp) in zip(writers, temps):
             write(path=tmp)
+        blocked = [p for p, _ in temps if p.is_dir()]
+        if blocked:
+            raise IsADirectoryError(f"cannot write {blocked[0]}: it is a directory")
         for path, tmp in temps:
             os.replace(tmp, path)
     finally:

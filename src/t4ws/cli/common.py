@@ -203,22 +203,9 @@ def single(values: Mapping[str, list[Any]]) -> dict[str, Any]:
 
 # --------------------------------------------------------------------------- argv, help
 
-def join_negative_values(argv: Sequence[str], options: Iterable[str]) -> list[str]:
-    """``--steering -250deg`` -> ``--steering=-250deg``: argparse takes a value that starts
-    with "-" and is not a plain number for an option."""
-    options = set(options)
-    out, argv = [], list(argv)
-    k = 0
-    while k < len(argv):
-        arg = argv[k]
-        if arg in options and k + 1 < len(argv) and argv[k + 1].startswith("-") \
-                and split_number(argv[k + 1]) is not None:
-            out.append(f"{arg}={argv[k + 1]}")
-            k += 2
-            continue
-        out.append(arg)
-        k += 1
-    return out
+#: What argparse takes for a negative number rather than an option: also with a unit suffix
+#: ("--steering -250deg", "--alpha-deg -5 0"), which its own pattern refuses.
+NEGATIVE_VALUE = re.compile(r"^-(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?(?:[A-Za-z][A-Za-z/]*)?$")
 
 
 class HelpFormatter(argparse.RawDescriptionHelpFormatter, argparse.ArgumentDefaultsHelpFormatter):
@@ -226,8 +213,11 @@ class HelpFormatter(argparse.RawDescriptionHelpFormatter, argparse.ArgumentDefau
 
 
 def parser(prog: str, description: str, **kw) -> argparse.ArgumentParser:
-    return argparse.ArgumentParser(prog=prog, description=description,
-                                   formatter_class=HelpFormatter, **kw)
+    """An ArgumentParser that shows every default in --help and takes "-250deg" for a value."""
+    ap = argparse.ArgumentParser(prog=prog, description=description,
+                                 formatter_class=HelpFormatter, **kw)
+    ap._negative_number_matcher = NEGATIVE_VALUE      # argparse's own attribute (3.8-3.13)
+    return ap
 
 
 def add_set_option(ap: argparse.ArgumentParser, what: str, lists: bool = False) -> None:

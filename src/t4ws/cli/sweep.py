@@ -62,7 +62,7 @@ def _arguments(argv):
     parser.add_argument("--fmu", default=None, help="FMU to run (default: build/Tractor4WS.fmu, built if missing)")
     parser.add_argument("--no-progress", action="store_true", help="no progress line on stderr")
     parser.add_argument("--no-parquet", action="store_true", help="CSV only, even if pyarrow is installed")
-    args = parser.parse_args(common.join_negative_values(argv, ("--set",)))
+    args = parser.parse_args(argv)
     if not args.cases and not args.set:
         parser.error("give a cases file and/or --set axes")
     return args

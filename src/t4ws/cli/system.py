@@ -41,7 +41,11 @@ def start_values(items: Sequence[str]) -> dict[str, dict]:
             continue
         loaded = load_fmu(system.fmu_paths()[slave])
         out[slave] = common.single(common.resolve_parameters(raw_values, loaded.variables))
-        problems += [f"{slave}: {p}" for p in check_parameters(loaded, out[slave])]
+        found = check_parameters(loaded, out[slave])
+        problems += [f"{slave}: {p}" for p in found]
+        if not found:       # named choices as the FMU's integers
+            out[slave] = {k: loaded.enum_value(k, v) if k in loaded.choices else v
+                          for k, v in out[slave].items()}
     if problems:
         raise common.UserError("\n  ".join(["nothing was run:", *problems]))
     return out
@@ -67,14 +71,15 @@ def _arguments(argv):
 
 
 def _run(args, start):
+    from ..simulate import DEFAULT_LOG
+    DEFAULT_LOG.clear()
     try:
         return system.run_cases(args.cases, args.masters, args.out, args.duration, args.step,
                                 not args.no_plot, start=start)
     except (ValueError, OSError) as exc:
         raise common.UserError(f"nothing was written: {exc}") from None
-    except Exception as exc:  # noqa: BLE001 - an FMU's refusal (its message was logged above)
-        raise common.UserError(f"an FMU refused the run, nothing was written: "
-                               f"{type(exc).__name__}: {exc}") from None
+    except Exception as exc:  # noqa: BLE001 - an FMU's refusal, with its reason
+        raise common.UserError(f"nothing was written: {common.fmu_refusal(exc, DEFAULT_LOG)}") from None
 
 
 @common.command("t4ws-system")

@@ -162,7 +162,7 @@ def _arguments(argv) -> argparse.Namespace:
     ap.add_argument("--soil", metavar="NAME",
                     help="a measured soil set of systems/soils (e.g. dry_sand; docs/systems.md) or "
                          "the path of an .ssv file; --set values apply on top of it")
-    args = ap.parse_args(common.join_negative_values(argv, ("--steering", "--speed")))
+    args = ap.parse_args(argv)
     if common.looks_like_radians(args.steering):
         print(f"t4ws-turn: warning: --steering {args.steering:g} is read in degrees (nearly "
               f"straight); if you meant {args.steering:g} rad, that is "

@@ -28,8 +28,9 @@ def wheel_forces(slips, alphas_rad, load=5000.0, fmu=None, parameters=None):
     ``parameters``: start values of RigidWheelSoil (SI)."""
     from fmpy.fmi2 import FMU2Slave
 
-    from ..simulate import load_fmu
+    from ..simulate import keep_fmpy_logger_valid, load_fmu
     loaded = load_fmu(fmu or paths.ensure_built("RigidWheelSoil"))
+    keep_fmpy_logger_valid()          # the FMU's messages through t4ws's logger (DEFAULT_LOG)
     md = loaded.model_description
     vr = {v.name: v.valueReference for v in md.modelVariables}
     slave = FMU2Slave(guid=md.guid, unzipDirectory=loaded.unzipdir,
@@ -72,7 +73,7 @@ def _arguments(argv):
     ap.add_argument("--alpha-deg", type=common.angle_deg, nargs="+", default=[0.0, 5.0, 10.0],
                     help="side slip angles, deg")
     common.add_set_option(ap, "a RigidWheelSoil parameter, e.g. soil.cohesion=3kPa, wheel.radius=0.6")
-    return ap.parse_args(common.join_negative_values(argv, ("--alpha-deg",)))
+    return ap.parse_args(argv)
 
 
 def _parameters(items) -> dict:
@@ -134,11 +135,13 @@ def main(argv=None):
     args = _arguments(argv)
     parameters = _parameters(args.set)
     slips = np.round(np.concatenate([np.linspace(-0.5, 0.0, 11), np.linspace(0.02, 0.9, 45)]), 4)
+    from ..simulate import DEFAULT_LOG
+    DEFAULT_LOG.clear()
     try:
         rows = wheel_forces(slips, [math.radians(a) for a in args.alpha_deg], args.load,
                             parameters=parameters)
-    except Exception as exc:  # noqa: BLE001 - the FMU's refusal (its message was logged above)
-        raise common.fmu_refusal(exc, None) from None
+    except Exception as exc:  # noqa: BLE001 - the FMU's refusal, with its reason
+        raise common.fmu_refusal(exc, DEFAULT_LOG) from None
     print_table(rows, args.load, args.alpha_deg[0])
     out = Path(args.out)
     csv_path, png_path = out / "wheel_forces.csv", out / "wheel_forces.png"
