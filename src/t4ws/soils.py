@@ -66,10 +66,14 @@ def read_ssv(source: str | os.PathLike | bytes) -> ParameterSet:
     """Read an SSP 1.0 parameter-value file (a path, or its bytes) into a ParameterSet.
 
     Values are typed by their element: Real -> float, Integer -> int, Boolean -> bool
-    ('true'/'false'/'1'/'0', as xs:boolean), String/Enumeration -> str.
+    ('true'/'false'/'1'/'0', as xs:boolean), String/Enumeration -> str. A file that is not
+    well-formed or a value of the wrong type is a ValueError naming the file (and parameter).
     """
-    root = ET.fromstring(source) if isinstance(source, bytes) else ET.parse(source).getroot()
     where = "<bytes>" if isinstance(source, bytes) else str(source)
+    try:
+        root = ET.fromstring(source) if isinstance(source, bytes) else ET.parse(source).getroot()
+    except ET.ParseError as exc:
+        raise ValueError(f"{where}: not well-formed XML: {exc}") from None
     if root.tag != f"{{{SSV_NS}}}ParameterSet":
         raise ValueError(f"{where}: not an SSP parameter set (root element {root.tag})")
     ps = ParameterSet(root.get("name", ""), root.get("description", ""))
@@ -80,7 +84,13 @@ def read_ssv(source: str | os.PathLike | bytes) -> ParameterSet:
         if value is None:
             raise ValueError(f"{where}: parameter {name} has no value")
         kind = value.tag.split("}", 1)[1]
-        ps.values[name] = _typed(kind, value.get("value"), f"{where}: {name}")
+        try:
+            ps.values[name] = _typed(kind, value.get("value"), f"{where}: {name}")
+        except (TypeError, ValueError) as exc:
+            if str(exc).startswith(where):
+                raise
+            raise ValueError(f"{where}: parameter {name}: {kind} value {value.get('value')!r} "
+                             "is not one") from None
         if value.get("unit"):
             ps.units[name] = value.get("unit")
     for a in root.findall(f"{{{SSV_NS}}}Annotations/{{{SSC_NS}}}Annotation"):

@@ -215,8 +215,6 @@ def _member(z: zipfile.ZipFile, name: str, where: str) -> bytes:
 def _read_ssv(data: bytes, where: str) -> soils.ParameterSet:
     try:
         return soils.read_ssv(data)
-    except ET.ParseError as exc:
-        raise SSPError(f"{where}: not well-formed XML: {exc}") from None
     except ValueError as exc:
         raise SSPError(f"{where}: {str(exc).replace('<bytes>: ', '')}") from None
 
