@@ -169,7 +169,7 @@ def test_dask_local_cluster_gives_the_numbers_of_a_local_run(tractor_fmu):
 
 def _module(name):
     """`python -m t4ws.<name>`: the installed package's command line."""
-    return ["-m", f"t4ws.{name}"]
+    return ["-m", "t4ws", {"sweep_cli": "sweep", "reproduce_paper": "paper"}[name]]
 
 
 def test_sweep_cli_writes_one_row_per_case(tractor_fmu, tmp_path):

@@ -491,21 +491,23 @@ def table_columns(rows: Sequence[Mapping[str, Any]]) -> list[str]:
 
 
 def write_table(rows: Sequence[Mapping[str, Any]], path: str | os.PathLike,
-                parquet: bool | None = None) -> list[Path]:
-    """Write the rows as CSV at ``path`` (and ``.parquet`` beside it if pyarrow is available).
-
-    Returns the files written. ``parquet=True`` demands Parquet, False skips it.
-    """
+                parquet: bool | None = None, fmu_path=None) -> list[Path]:
+    """Write the rows as CSV at ``path`` (and ``.parquet`` beside it if pyarrow is available),
+    in the CSV conventions of t4ws.units (header cells with units, "V [m/s]"; the Parquet
+    columns keep the bare names). Returns the files written, which appear only when all were
+    written. ``parquet=True`` demands Parquet, False skips it. ``fmu_path``: the FMU whose
+    variables give the units of FMU columns (default: the built Tractor4WS)."""
+    from .units import CSV_FORMAT, table_header
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     cols = table_columns(rows)
     tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp{path.suffix}")
     try:
         with open(tmp, "w", newline="") as f:
-            writer = csv.DictWriter(f, fieldnames=cols, extrasaction="ignore")
-            writer.writeheader()
+            writer = csv.writer(f, **CSV_FORMAT)
+            writer.writerow(table_header(cols, fmu_path))
             for row in rows:
-                writer.writerow({k: _csv_value(row.get(k)) for k in cols})
+                writer.writerow([_csv_value(row.get(k)) for k in cols])
         written = [path]
         if parquet is not False:
             written += _write_parquet(rows, cols, path.with_suffix(".parquet"), demanded=bool(parquet))
@@ -530,11 +532,8 @@ def _write_parquet(rows, cols, path: Path, demanded: bool) -> list[Path]:
 
 
 def _csv_value(value: Any) -> Any:
-    if value is None:
-        return ""
-    if isinstance(value, float):
-        return repr(value)  # round-trips exactly
-    return value
+    from .units import csv_cell
+    return csv_cell(value)   # floats by repr: round-trips exactly
 
 
 def _parquet_value(value: Any) -> Any:
@@ -544,12 +543,16 @@ def _parquet_value(value: Any) -> Any:
 
 
 def read_table(path: str | os.PathLike) -> list[dict]:
-    """Read a table written by write_table back (numbers parsed, booleans as bool)."""
+    """Read a table written by write_table back (keys without their units, numbers parsed,
+    booleans as bool)."""
+    from .units import strip_unit
     with open(path, newline="") as f:
         rows = []
-        for row in csv.DictReader(f):
+        reader = csv.reader(f)
+        header = [strip_unit(c) for c in next(reader, [])]
+        for cells in reader:
             parsed = {}
-            for k, v in row.items():
+            for k, v in zip(header, cells):
                 if v == "":
                     parsed[k] = None
                 elif v in ("True", "False"):

@@ -227,12 +227,12 @@ def write_csv(result: Mapping[str, np.ndarray], path: Path,
               fmus: Mapping[str, Path] | None = None) -> Path:
     """One column per ``<slave>.<variable>``, each header with its unit: "tractor.speed [m/s]";
     the CSV conventions of every file the command lines write (README, "Outputs")."""
-    from .units import with_unit
+    from .units import CSV_FORMAT, with_unit
     path.parent.mkdir(parents=True, exist_ok=True)
     keys = list(result)
     units = column_units(keys, fmus)
     with open(path, "w", newline="") as f:
-        w = csv.writer(f)
+        w = csv.writer(f, **CSV_FORMAT)
         w.writerow([with_unit(k, units.get(k, "1")) for k in keys])
         for i in range(len(result["time"])):
             w.writerow([repr(float(result[k][i])) for k in keys])

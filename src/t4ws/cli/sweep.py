@@ -107,7 +107,8 @@ def main(argv: list[str] | None = None) -> int:
                          progress=False if args.no_progress else None, chunksize=args.chunksize)
     except CaseError as exc:
         raise common.UserError(str(exc)) from None
-    written = write_table(rows, args.out, parquet=False if args.no_parquet else None)
+    written = write_table(rows, args.out, parquet=False if args.no_parquet else None,
+                          fmu_path=args.fmu)
     _report(rows, time.perf_counter() - t0, args, written)
     return 0
 

@@ -22,6 +22,7 @@ stderr and exit status 2; the CSV and PNG are written together or not at all.
 from __future__ import annotations
 
 import argparse
+import csv
 import math
 import sys
 from pathlib import Path
@@ -80,15 +81,19 @@ def print_table(rows, steering: float, speed: float, duration: float, notes=()) 
 def write_csv(path: Path, results: dict[str, np.ndarray]) -> None:
     """One row per (mode, time): every recorded output, SI units; each header cell carries
     its unit in brackets, "yawRate [rad/s]" (the CSV conventions of docs/outputs.md)."""
+    from ..units import CSV_FORMAT, csv_cell
     names = [n for n in next(iter(results.values())).dtype.names]
     header = header_with_units(names)
+    flags = {n for n, h in zip(names, header) if h.endswith("[bool]")}
     with path.open("w", newline="") as f:
-        f.write("steeringMode," + ",".join(header) + "\n")
+        w = csv.writer(f, **CSV_FORMAT)
+        w.writerow(["steeringMode", *header])
         for mode, _ in MODES:
             if mode not in results:
                 continue
             for row in results[mode]:
-                f.write(mode + "," + ",".join(repr(float(row[n])) for n in names) + "\n")
+                w.writerow([mode, *(bool(row[n]) if n in flags else csv_cell(float(row[n]))
+                                    for n in names)])
 
 
 #: Time markers on the paths: every this many seconds (the first at t = 0: "start").

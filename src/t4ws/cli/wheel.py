@@ -87,11 +87,11 @@ def _parameters(items) -> dict:
 
 
 def write_csv(path: Path, rows) -> None:
-    from ..units import units_of, with_unit
+    from ..units import CSV_FORMAT, units_of, with_unit
     units = {"normalLoad_N": "N", "slip": "1", "sideSlipAngle_deg": "deg",
              **units_of(OUTPUTS, paths.ensure_built("RigidWheelSoil"))}
     with open(path, "w", newline="") as f:
-        w = csv.writer(f)
+        w = csv.writer(f, **CSV_FORMAT)
         w.writerow([with_unit(k.removesuffix("_N").removesuffix("_deg"), units[k]) for k in rows[0]])
         w.writerows([[repr(float(v)) for v in r.values()] for r in rows])
 
