@@ -209,7 +209,15 @@ NEGATIVE_VALUE = re.compile(r"^-(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?(?:[A-Za-z][
 
 
 class HelpFormatter(argparse.RawDescriptionHelpFormatter, argparse.ArgumentDefaultsHelpFormatter):
-    """The description as written, every option with its default."""
+    """The description as written, every option with its default (unless the help text says
+    it, or there is none: a flag, an option whose default is computed)."""
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        if "default" in text or action.default in (None, False, argparse.SUPPRESS) \
+                or action.default == []:
+            return text
+        return super()._get_help_string(action)
 
 
 def parser(prog: str, description: str, **kw) -> argparse.ArgumentParser:
