@@ -71,7 +71,7 @@ CASES_5 = [(-150.0, 0.41), (-150.0, 0.91), (-350.0, 0.41), (-350.0, 0.91), (-350
 #: Per-tire quantities of Figs. 6-9: figure -> [(quantity, axis label, scale to plot units)]
 TIRE_FIGURES = {
     "fig6": [("normalLoad", "normal load (kN)", 1e-3)],
-    "fig7": [("rollingResistance", "rolling resistance (kN)", 1e-3)],
+    "fig7": [("rollingResistance", "rolling resistance (kN; < 0: against the travel)", 1e-3)],
     "fig8": [("lateralForce", "lateral force (kN)", 1e-3),
              ("sideSlipAngle", "side slip angle of the tire (deg)", 180.0 / math.pi)],
     "fig9": [("thrust", "thrust (kN)", 1e-3), ("slip", "slip", 1.0)],

@@ -99,41 +99,51 @@ def write_csv(path: Path, results: dict[str, np.ndarray]) -> None:
 #: Time markers on the paths: every this many seconds (the first at t = 0: "start").
 MARK_EVERY = 2.0
 
+#: The PTO shaft end's colour per mode: a darker shade of the mode's, so that its dashed line
+#: stands out where it runs on the CG's (in 4WS the PTO end follows the CG closely).
+PTO_COLOUR = {"fourWheel": "navy", "twoWheel": "darkred"}
+
 
 def plot_paths(path: Path, results: dict[str, np.ndarray], steering: float, speed: float) -> None:
-    """The paths of the CG (solid) and of the PTO shaft end (dashed, drawn over the CG's, with
-    markers of their own so neither hides the other), a start and an end marker on each, and
-    time markers every MARK_EVERY s."""
+    """The paths of the CG (wide, light) and of the PTO shaft end (narrow, dashed, darker,
+    drawn on top, so neither hides the other where they coincide), a start (square) and an
+    end (cross) marker on every path, and time markers every MARK_EVERY s, labelled on the
+    first mode's CG path."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     from ..style import MODE_COLOUR, mode_label
 
-    fig, ax = plt.subplots(figsize=(7, 7))
-    for k, (mode, _) in enumerate(MODES):
-        if mode not in results:
-            continue
-        r, label, colour = results[mode], mode_label(mode, steering), MODE_COLOUR[mode]
+    fig, ax = plt.subplots(figsize=(7.5, 7.5))
+    for k, mode in enumerate(m for m, _ in MODES if m in results):
+        r, label = results[mode], mode_label(mode, steering)
         t = np.asarray(r["time"], dtype=float)
         marks = _time_marks(t)
-        ax.plot(r["position.x"], r["position.y"], color=colour, lw=2.2, alpha=0.8,
-                label=f"{label}: CG", zorder=2 + k)
-        ax.plot(r["pto.x"], r["pto.y"], color=colour, lw=1.3, ls=(0, (4, 2)), marker="D",
-                ms=4, markevery=marks, mfc="white", label=f"{label}: PTO end", zorder=4 + k)
-        ax.plot(r["position.x"][marks], r["position.y"][marks], "o", color=colour, ms=4, zorder=6)
-        for x, y, name in ((r["position.x"][0], r["position.y"][0], "start"),
-                           (r["position.x"][-1], r["position.y"][-1], f"end {t[-1]:g} s")):
-            ax.plot([x], [y], "s" if name == "start" else "X", color="k", ms=7, zorder=8)
-        ax.annotate(f"{mode_label(mode)} end, t = {t[-1]:g} s", (r["position.x"][-1], r["position.y"][-1]),
-                    textcoords="offset points", xytext=(6, 6 - 14 * k), fontsize=8, color=colour)
-    ax.annotate("start", (0.0, 0.0), textcoords="offset points", xytext=(6, -12), fontsize=9)
-    ax.plot([], [], "o", color="0.3", ms=4, label=f"CG every {MARK_EVERY:g} s (PTO end: ◇)")
+        paths_ = (("CG", r["position.x"], r["position.y"], dict(color=MODE_COLOUR[mode], lw=5,
+                                                               alpha=0.45, zorder=2)),
+                  ("PTO end", r["pto.x"], r["pto.y"], dict(color=PTO_COLOUR[mode], lw=1.4,
+                                                          ls=(0, (5, 2)), zorder=5)))
+        for what, x, y, style in paths_:
+            ax.plot(x, y, label=f"{label}: {what}", **style)
+            ax.plot(x[marks], y[marks], "o", color=style["color"], ms=4, zorder=6)
+            ax.plot([x[0]], [y[0]], "s", color="k", ms=6, zorder=8)
+            ax.plot([x[-1]], [y[-1]], "X", color=style["color"], mec="k", ms=9, zorder=8)
+        ax.annotate(f"{mode_label(mode)} end", (r["position.x"][-1], r["position.y"][-1]),
+                    textcoords="offset points", xytext=(-60 if k == 0 else 10, 8), fontsize=8,
+                    color=MODE_COLOUR[mode], zorder=9)
+        if k == 0:
+            for i in marks[1:]:
+                ax.annotate(f"{t[i]:g} s", (r["position.x"][i], r["position.y"][i]),
+                            textcoords="offset points", xytext=(-26, 2), fontsize=7, color="0.25")
+    ax.plot([], [], "s", color="k", ms=6, label="start (t = 0)")
+    ax.plot([], [], "X", color="0.5", mec="k", ms=9, label=f"end (t = {results[next(iter(results))]['time'][-1]:g} s)")
+    ax.plot([], [], "o", color="0.4", ms=4, label=f"every {MARK_EVERY:g} s")
     ax.set_aspect("equal", adjustable="datalim")
     ax.set_xlabel("X [m]")
     ax.set_ylabel("Y [m]")
-    ax.set_title(f"Paths, steering wheel θsw = {steering:g}°, nominal speed {speed:g} m/s\n"
-                 "■ start, ✕ end", fontsize=10)
+    ax.set_title(f"Paths of the CG and the PTO shaft end\nsteering wheel θsw = {steering:g}°, "
+                 f"nominal speed {speed:g} m/s", fontsize=10)
     ax.grid(True, alpha=0.3)
     ax.legend(loc="best", fontsize=8)
     fig.tight_layout()

@@ -107,6 +107,10 @@ def plot(path: Path, rows, load: float, alphas) -> None:
                        ("tractiveForce", "tractive force F = H + R")]:
         ax1.plot([r["slip"] for r in first], [r[key] for r in first], label=label)
     ax1.axhline(0.0, color="0.6", lw=0.8)
+    r_mid = first[len(first) // 2]
+    ax1.text(0.03, 0.96, f"R ≈ {r_mid['rollingResistance']:.0f} N is negative: the soil's\n"
+             "resistance to the rut pushes the wheel\nback, against its travel (F = H + R)",
+             transform=ax1.transAxes, va="top", fontsize=8, color="tab:orange")
     ax1.set(xlabel="slip i [-]", ylabel="force on the wheel, forward positive [N]",
             title=f"W = {load:g} N, alpha = {alphas[0]:g} deg")
     ax1.legend(fontsize=8)
