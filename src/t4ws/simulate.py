@@ -65,7 +65,8 @@ def normalize_mode(mode: Any) -> str:
             return _MODE_VALUES[int(key)]
         if key in _MODE_ALIASES:
             return _MODE_ALIASES[key]
-    raise ValueError(f"unknown steering mode {mode!r}: use fourWheel (4WS, 2) or twoWheel (2WS, 1)")
+    raise ValueError(f"steeringMode = {mode!r} is no steering mode: use fourWheel (4WS, 2) or "
+                     "twoWheel (2WS, 1)")
 
 
 # --------------------------------------------------------------------------- FMU cache
@@ -281,7 +282,8 @@ def _range_problem(name: str, x: float, var, unit: str) -> str | None:
         if limit is not None and outside(limit):
             hint = (f" ({math.degrees(x):.6g} deg vs {math.degrees(limit):.6g} deg; values are in rad)"
                     if unit == "rad" else "")
-            return f"{name} = {x:g} {unit} is {word} {limit:g} {unit}{hint}".replace("  ", " ")
+            text = f"{name} = {x:g} {unit} is {word} {limit:g} {unit}{hint}"
+            return text.replace("  ", " ").strip()
     return None
 
 
@@ -290,9 +292,10 @@ def _value_problem(loaded: "LoadedFMU", name: str, value: Any) -> str | None:
     var = loaded.variables[name]
     if var.causality not in ("parameter", "input"):
         return f"{name} is an {var.causality}, not a parameter or input"
-    if name in loaded.choices or var.type == "Enumeration":
-        return _choice_problem(loaded, name, value)
     unit = _unit_of(loaded, var)
+    if name in loaded.choices or var.type == "Enumeration":   # a named item and in the declared range
+        return _choice_problem(loaded, name, value) or \
+            _range_problem(name, float(loaded.enum_value(name, value)), var, unit)
     try:
         if var.type == "Boolean":
             strict_bool(name, value)
