@@ -116,11 +116,11 @@ def load_cases(source: str | os.PathLike) -> list[dict]:
     return _yaml_cases(path)
 
 
-def _yaml_cases(path: Path) -> list[dict]:
+def _read_yaml(path: Path) -> Any:
     import yaml
 
     try:
-        data = yaml.safe_load(path.read_text())
+        return yaml.safe_load(path.read_text())
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f"{path}:{mark.line + 1}" if mark is not None else str(path)
@@ -128,6 +128,10 @@ def _yaml_cases(path: Path) -> list[dict]:
         raise ValueError(f"{where}: malformed YAML: {problem}") from None
     except UnicodeDecodeError:
         raise ValueError(f"{path}: not a text (YAML) file") from None
+
+
+def _yaml_cases(path: Path) -> list[dict]:
+    data = _read_yaml(path)
     if data is None:
         return []
     if isinstance(data, list):
@@ -138,14 +142,17 @@ def _yaml_cases(path: Path) -> list[dict]:
     if not isinstance(data, Mapping):
         raise ValueError(f"{path}: expected a list of cases or a mapping, got {type(data).__name__}")
     try:
-        if {"grid", "fixed", "cases"} & set(data):
-            fixed = dict(data.get("fixed") or {})
-            cases = grid_cases(data["grid"], fixed) if data.get("grid") else []
-            cases += [{**fixed, **c} for c in (data.get("cases") or [])]
-            return cases
-        return grid_cases(data)
+        return _mapping_cases(data)
     except (TypeError, ValueError, AttributeError) as exc:
         raise ValueError(f"{path}: {exc}") from None
+
+
+def _mapping_cases(data: Mapping) -> list[dict]:
+    if not {"grid", "fixed", "cases"} & set(data):
+        return grid_cases(data)
+    fixed = dict(data.get("fixed") or {})
+    cases = grid_cases(data["grid"], fixed) if data.get("grid") else []
+    return cases + [{**fixed, **c} for c in (data.get("cases") or [])]
 
 
 #: Case key naming a soil set (t4ws.soils); not an FMU variable.

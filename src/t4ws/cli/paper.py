@@ -149,36 +149,38 @@ def _plot_series(ax, x, y, ok, label, style):
                 clip_on=False, transform=ax.get_xaxis_transform())
 
 
+#: Fig. 11 a-c: (x key, series key, series, x label, series label, title)
+FIG11_AXES = {
+    "fig11a": ("steering_wheel_deg", "speed", SPEEDS_11A, "steering wheel angle θsw (deg)",
+               lambda s: f"{s:g} m/s", "Fig. 11(a): effect of the steering wheel angle"),
+    "fig11b": ("speed", "steering_wheel_deg", ANGLES_11BC, "forward speed (m/s)",
+               lambda s: f"{s:g}°", "Fig. 11(b): effect of the forward speed"),
+    "fig11c": ("vehicle.cgRatio", "steering_wheel_deg", ANGLES_11BC, "location of the CG  l_f / L",
+               lambda s: f"{s:g}°", f"Fig. 11(c): effect of the CG location ({SPEED_11C:g} m/s)"),
+}
+
+
+def _fig11_series(axes, col: int, mode: str, rows, xkey, skey, series, slabel) -> None:
+    styles = ["o-", "s-", "^-", "D-"]
+    for k, s in enumerate(series):
+        sel = sorted((r for r in rows if r["mode"] == mode and r[skey] == s), key=lambda r: r[xkey])
+        x = np.array([r[xkey] for r in sel], dtype=float)
+        ok = np.array([bool(r.get("reached")) for r in sel])
+        _plot_series(axes[0, col], x, np.array([_num(r, "beta_deg") for r in sel]), ok, slabel(s),
+                     styles[k % 4])
+        _plot_series(axes[1, col], x, np.array([_num(r, "omega_deg_s") for r in sel]), ok, slabel(s),
+                     styles[k % 4])
+
+
 def plot_figure11(figure: str, rows: list[dict], path: Path) -> None:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    if figure == "fig11a":
-        xkey, skey, series = "steering_wheel_deg", "speed", SPEEDS_11A
-        xlabel, slabel = "steering wheel angle θsw (deg)", lambda s: f"{s:g} m/s"
-        title = "Fig. 11(a): effect of the steering wheel angle"
-    elif figure == "fig11b":
-        xkey, skey, series = "speed", "steering_wheel_deg", ANGLES_11BC
-        xlabel, slabel = "forward speed (m/s)", lambda s: f"{s:g}°"
-        title = "Fig. 11(b): effect of the forward speed"
-    else:
-        xkey, skey, series = "vehicle.cgRatio", "steering_wheel_deg", ANGLES_11BC
-        xlabel, slabel = "location of the CG  l_f / L", lambda s: f"{s:g}°"
-        title = f"Fig. 11(c): effect of the CG location ({SPEED_11C:g} m/s)"
-
+    xkey, skey, series, xlabel, slabel, title = FIG11_AXES[figure]
     fig, axes = plt.subplots(2, 2, figsize=(10, 7.5), sharex=True, sharey="row")
-    styles = ["o-", "s-", "^-", "D-"]
     for col, mode in enumerate(MODES):
-        for k, s in enumerate(series):
-            sel = [r for r in rows if r["mode"] == mode and r[skey] == s]
-            sel.sort(key=lambda r: r[xkey])
-            x = np.array([r[xkey] for r in sel], dtype=float)
-            ok = np.array([bool(r.get("reached")) for r in sel])
-            beta = np.array([_num(r, "beta_deg") for r in sel])
-            omega = np.array([_num(r, "omega_deg_s") for r in sel])
-            _plot_series(axes[0, col], x, beta, ok, slabel(s), styles[k % 4])
-            _plot_series(axes[1, col], x, omega, ok, slabel(s), styles[k % 4])
+        _fig11_series(axes, col, mode, rows, xkey, skey, series, slabel)
         axes[0, col].set_title(MODE_LABEL[mode])
         axes[1, col].set_xlabel(xlabel)
         for ax in axes[:, col]:
@@ -363,42 +365,49 @@ def tire_columns(figure: str) -> list[str]:
     return base + [f"tire.{w}.{q}" for w, _ in RIGHT_TIRES for q in qs] + ["reached", "reason"]
 
 
+def _cell(r, key, scale, fmt_):
+    if r is None:
+        return ""
+    if not r.get("reached"):
+        return f"— ({r['reason']})"
+    return fmt_.format(_num(r, key) * scale)
+
+
+def _fig5_table(rows: list[dict]) -> str:
+    lines = []
+    by = {(r["steering_wheel_deg"], r["speed"], r["soil.shearModulus"]): r for r in rows}
+    for w, wname in RIGHT_TIRES:
+        for q, label in (("normalLoad", "normal load"), ("thrust", "thrust")):
+            head = [f"{wname} {label} (kN) / K (cm)"] + [f"{a:g}° {v:g} m/s" for a, v in CASES_5]
+            lines += ["| " + " | ".join(head) + " |", "|" + "---:|" * len(head)]
+            for k in SHEAR_MODULI_5:
+                lines.append("| " + " | ".join([f"{100 * k:g}"] + [
+                    _cell(by.get((a, v, k)), f"tire.{w}.{q}", 1e-3, "{:.3f}") for a, v in CASES_5]) + " |")
+            lines.append("")
+    return "\n".join(lines)
+
+
+def _table_specs(figure: str) -> list[tuple]:
+    if figure == "fig10":
+        return [("radius", "turning radius of the CG (m)", 1.0, "{:.2f}", None)]
+    return [(q, label, scale, "{:.3f}" if scale != 1.0 or q != "slip" else "{:.4f}", w)
+            for w, _ in RIGHT_TIRES for q, label, scale in TIRE_FIGURES[figure]]
+
+
 def tire_table(figure: str, rows: list[dict]) -> str:
     """The numbers of one of Figs. 5-10 as markdown tables (unsettled: the reason)."""
-    def cell(r, key, scale, fmt_):
-        if r is None:
-            return ""
-        if not r.get("reached"):
-            return f"— ({r['reason']})"
-        return fmt_.format(_num(r, key) * scale)
-
-    lines = []
     if figure == "fig5":
-        cases = CASES_5
-        by = {(r["steering_wheel_deg"], r["speed"], r["soil.shearModulus"]): r for r in rows}
-        for w, wname in RIGHT_TIRES:
-            for q, label in (("normalLoad", "normal load"), ("thrust", "thrust")):
-                head = [f"{wname} {label} (kN) / K (cm)"] + [f"{a:g}° {v:g} m/s" for a, v in cases]
-                lines += ["| " + " | ".join(head) + " |", "|" + "---:|" * len(head)]
-                for k in SHEAR_MODULI_5:
-                    lines.append("| " + " | ".join([f"{100 * k:g}"] + [
-                        cell(by.get((a, v, k)), f"tire.{w}.{q}", 1e-3, "{:.3f}") for a, v in cases]) + " |")
-                lines.append("")
-        return "\n".join(lines)
+        return _fig5_table(rows)
+    lines = []
     by = {(r["mode"], r["speed"], r["steering_wheel_deg"]): r for r in rows}
-    if figure == "fig10":
-        specs = [("radius", "turning radius of the CG (m)", 1.0, "{:.2f}", None)]
-    else:
-        specs = [(q, label, scale, "{:.3f}" if scale != 1.0 or q != "slip" else "{:.4f}", w)
-                 for w, _ in RIGHT_TIRES for q, label, scale in TIRE_FIGURES[figure]]
-    for key, label, scale, fmt_, w in specs:
+    for key, label, scale, fmt_, w in _table_specs(figure):
         name = f"tire.{w}.{key}" if w else key
         title = f"{dict(RIGHT_TIRES)[w]} {label}" if w else label
         head = [f"{title} / θsw (deg)"] + [f"{MODE_LABEL[m]} {v:g} m/s" for m in MODES for v in GEAR_SPEEDS]
         lines += ["| " + " | ".join(head) + " |", "|" + "---:|" * len(head)]
         for a in (a for a in ANGLES_6_10 if a % 100 == 50):   # every 100 deg; all in the CSV
             lines.append("| " + " | ".join([f"{a:g}"] + [
-                cell(by.get((m, v, float(a))), name, scale, fmt_) for m in MODES for v in GEAR_SPEEDS]) + " |")
+                _cell(by.get((m, v, float(a))), name, scale, fmt_) for m in MODES for v in GEAR_SPEEDS]) + " |")
         lines.append("")
     return "\n".join(lines)
 
