@@ -168,7 +168,7 @@ def test_dask_local_cluster_gives_the_numbers_of_a_local_run(tractor_fmu):
 # --------------------------------------------------------------------------- the CLIs
 
 def _module(name):
-    """`python -m t4ws.<name>`: the installed package's command line."""
+    """`python -m t4ws <command>`: the installed package's command line (old module names)."""
     return ["-m", "t4ws", {"sweep_cli": "sweep", "reproduce_paper": "paper"}[name]]
 
 

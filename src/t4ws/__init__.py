@@ -8,9 +8,11 @@ Modules: ``paths`` (where the FMUs are, building them), ``simulate`` (one run),
 ``sweep`` (many runs, local processes or a Dask cluster), ``system`` (the tractor pulling
 an implement, fmpy and libcosim masters), ``soils`` (the soil sets of systems/soils),
 ``ssp`` (the tractor + implement SSP archive), ``container`` (the tractor with its
-implement as one FMU; docs/systems.md). Command lines (``python -m t4ws --help``):
-``turn`` (the main job), ``wheel`` (wheel forces against slip), ``system``, ``sweep``,
-``paper`` (the paper's sections 3.3-5).
+implement as one FMU; docs/systems.md). Command lines, in ``t4ws.cli`` (``python -m t4ws
+--help``): ``turn`` (the main job), ``wheel`` (wheel forces against slip), ``system``,
+``sweep``, ``paper`` (the paper's sections 3.3-5). Build and test tools (the FMU registry,
+the platforms' binaries) are in ``t4ws.devtools``, apart from the library. Nothing here
+needs POSIX (fcntl is imported only for a build's lock, where it exists).
 """
 from .simulate import simulate_turn, steady_state, steady_turn
 

@@ -412,8 +412,8 @@ def package_zip() -> bytes:
     buf = io.BytesIO()
     root = Path(__file__).resolve().parent
     with zipfile.ZipFile(buf, "w", zipfile.ZIP_DEFLATED) as z:
-        for py in sorted(root.glob("*.py")):
-            z.write(py, f"t4ws/{py.name}")
+        for py in sorted(root.rglob("*.py")):      # the library and its subpackages
+            z.write(py, f"t4ws/{py.relative_to(root).as_posix()}")
     return buf.getvalue()
 
 

@@ -317,6 +317,28 @@ def platform_check(md, seed: int = 1) -> Script:
 
 # ---- comparison ----------------------------------------------------------------------------
 
+def _peaks(run: Run, names: list[str]) -> dict[str, float]:
+    """Largest finite |value| of every output over the run."""
+    peak = {n: 0.0 for n in names}
+    for _, _, va in run.records:
+        if not isinstance(va, str):
+            for n, x in zip(names, va):
+                if math.isfinite(x):
+                    peak[n] = max(peak[n], abs(x))
+    return peak
+
+
+def _worse(w: list, x: float, y: float, peak: float) -> None:
+    """Fold one pair that is not bitwise equal into [relative, of peak, count]."""
+    d = abs(x - y)
+    w[2] += 1
+    if not math.isfinite(d):
+        w[0] = w[1] = math.inf
+        return
+    w[0] = max(w[0], d / max(abs(x), abs(y)))
+    w[1] = max(w[1], d / peak if peak > 0 else math.inf)
+
+
 def differences(a: Run, b: Run, names: list[str], scale: Run | None = None
                 ) -> dict[str, tuple[float, float, int]]:
     """Per output: (largest |x - y| / max(|x|, |y|), largest |x - y| / peak, number of values
@@ -324,24 +346,12 @@ def differences(a: Run, b: Run, names: list[str], scale: Run | None = None
     run ``scale``, e.g. the whole run that a is a segment of). The second
     measure is the one that makes sense for a residual that settles to ~0 (dV/dt at a steady
     state, the moment sum), whose last bits are all that is left of it."""
-    peak = {n: 0.0 for n in names}
-    for _, _, va in (scale or a).records:
-        if not isinstance(va, str):
-            for n, x in zip(names, va):
-                if math.isfinite(x):
-                    peak[n] = max(peak[n], abs(x))
+    peak = _peaks(scale or a, names)
     worst = {n: [0.0, 0.0, 0] for n in names}
     for (_, _, va), (_, _, vb) in zip(a.records, b.records):
         if isinstance(va, str) or isinstance(vb, str):
             continue
         for n, x, y in zip(names, va, vb):
             if bits(x) != bits(y):
-                d = abs(x - y)
-                w = worst[n]
-                w[2] += 1
-                if not math.isfinite(d):
-                    w[0] = w[1] = math.inf
-                    continue
-                w[0] = max(w[0], d / max(abs(x), abs(y)))
-                w[1] = max(w[1], d / peak[n] if peak[n] > 0 else math.inf)
+                _worse(worst[n], x, y, peak[n])
     return {n: tuple(w) for n, w in worst.items()}
