@@ -229,6 +229,43 @@ def _input_range(v):
     return max(lo, -1e4), min(hi, 1e4)
 
 
+def _fuzz_input(s: Script, rng: random.Random, inputs) -> None:
+    """A random input value: now and then NaN, infinite or beyond its range."""
+    v = rng.choice(inputs)
+    lo, hi = _input_range(v)
+    r = rng.random()
+    x = (float("nan") if r < 0.03 else float("inf") if r < 0.05 else
+         hi + abs(hi - lo) + 1.0 if r < 0.08 else rng.uniform(lo, hi))
+    s.real(v.valueReference, x)
+
+
+def _fuzz_op(s: Script, rng: random.Random, inputs, h_base: float, held: dict) -> None:
+    """One random operation of fuzz_state; ``held``: the instance in use and the state slots
+    and buffers that hold something."""
+    op = rng.random()
+    if op < 0.35 and inputs:
+        _fuzz_input(s, rng, inputs)
+    elif op < 0.7:
+        s.step(h_base * rng.choice((1, 1, 2, 5)), rng.randint(1, 5))
+    elif op < 0.78:
+        k = rng.randrange(3)
+        s.add("getstate", k)
+        held["state"].add(k)
+    elif op < 0.84 and held["state"]:
+        k = rng.choice(sorted(held["state"]))
+        s.add("serialize", k)
+        held["buffer"].add(k)
+    elif op < 0.88 and held["buffer"]:
+        k = rng.choice(sorted(held["buffer"]))
+        s.add("deserialize", k)
+        held["state"].add(k)
+    elif op < 0.96 and held["state"]:
+        s.add("setstate", rng.choice(sorted(held["state"])))
+    else:
+        held["cur"] = 1 - held["cur"]
+        s.add("use", held["cur"])
+
+
 def fuzz_state(md, seed: int, n_ops: int = 300) -> Script:
     """Random inputs (now and then NaN, infinite or out of range: refused), steps of random
     size, FMU states got, serialized, deserialized and set through either of two instances;
@@ -242,35 +279,9 @@ def fuzz_state(md, seed: int, n_ops: int = 300) -> Script:
     outs = [v.valueReference for v in real_outputs(md)]
     for inst in (0, 1):
         s.add("new", inst, f"fuzz{inst}").add("use", inst).add("out", *outs).init().add("get")
-    cur, have_state, have_buffer = 0, set(), set()
+    held = {"cur": 0, "state": set(), "buffer": set()}
     for _ in range(n_ops):
-        op = rng.random()
-        if op < 0.35 and inputs:
-            v = rng.choice(inputs)
-            lo, hi = _input_range(v)
-            r = rng.random()
-            x = (float("nan") if r < 0.03 else float("inf") if r < 0.05 else
-                 hi + abs(hi - lo) + 1.0 if r < 0.08 else rng.uniform(lo, hi))
-            s.real(v.valueReference, x)
-        elif op < 0.7:
-            s.step(h_base * rng.choice((1, 1, 2, 5)), rng.randint(1, 5))
-        elif op < 0.78:
-            k = rng.randrange(3)
-            s.add("getstate", k)
-            have_state.add(k)
-        elif op < 0.84 and have_state:
-            k = rng.choice(sorted(have_state))
-            s.add("serialize", k)
-            have_buffer.add(k)
-        elif op < 0.88 and have_buffer:
-            k = rng.choice(sorted(have_buffer))
-            s.add("deserialize", k)
-            have_state.add(k)
-        elif op < 0.96 and have_state:
-            s.add("setstate", rng.choice(sorted(have_state)))
-        else:
-            cur = 1 - cur
-            s.add("use", cur)
+        _fuzz_op(s, rng, inputs, h_base, held)
     # bitwise continuation, through instance 0
     s.add("use", 0).add("getstate", 5).add("serialize", 5)
     s.add("mark", "A").step(h_base, 50)
