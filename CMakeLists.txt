@@ -159,7 +159,7 @@ endfunction()
 # Per FMU: its name, its FMI 2.0 XML, its model directory (which holds test_inputs.toml, the
 # values the tests drive it with), its model source, the FMI versions and platforms built,
 # and the paths of what add_fmu() made. Read by src/t4ws/registry.py (the Makefile's FMU list:
-# `python -m t4ws.registry names build`; fmu_test/conftest.py's ALL_FMUS).
+# `python -m t4ws.devtools.registry names build`; fmu_test/conftest.py's ALL_FMUS).
 set_property(GLOBAL PROPERTY T4WS_FMU_NAMES "")
 set_property(GLOBAL PROPERTY T4WS_FMU_JSON "")
 set(T4WS_REGISTRY ${CMAKE_CURRENT_BINARY_DIR}/fmus.json)

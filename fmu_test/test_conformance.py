@@ -50,7 +50,7 @@ from fmu_helpers import (ALL_FMUS, FMI2_CS_API, POLYNOMIAL, REGISTRY_DIR, REPO_R
                          script_module, source_fmu, start, state_bytes, value_offset,
                          version_dir, with_doubles)
 from fmu_slave import DISCARD, ERROR, OK, SLAVES, WARNING, status_of
-from t4ws import registry
+from t4ws.devtools import registry
 from t4ws.choices import variable_choices
 from t4ws.model_description import load_model_description, read_root
 

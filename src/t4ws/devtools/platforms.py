@@ -5,7 +5,7 @@ every result bit-exactly. It is built natively (``build/fmu_run``) and for Windo
 mingw-w64 cross build (``build/win64/fmu_run.exe``, run under Wine), so the linux64 and win64
 binaries of one packed FMU can run the same script and be compared value by value.
 
-    from t4ws import platforms
+    from t4ws.devtools import platforms
     bins = platforms.extract_binaries(fmu, tmp)           # {"linux64": .so, "win64": .dll}
     script = platforms.reference_turn(model_description)  # a Script
     linux = platforms.run(bins["linux64"], script)        # a Run
@@ -23,7 +23,7 @@ import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from . import paths
+from .. import paths
 
 WIN64_BUILD_DIR = paths.BUILD_DIR / "win64"
 NATIVE_DRIVER = paths.BUILD_DIR / "fmu_run"
@@ -229,6 +229,43 @@ def _input_range(v):
     return max(lo, -1e4), min(hi, 1e4)
 
 
+def _fuzz_input(s: Script, rng: random.Random, inputs) -> None:
+    """A random input value: now and then NaN, infinite or beyond its range."""
+    v = rng.choice(inputs)
+    lo, hi = _input_range(v)
+    r = rng.random()
+    x = (float("nan") if r < 0.03 else float("inf") if r < 0.05 else
+         hi + abs(hi - lo) + 1.0 if r < 0.08 else rng.uniform(lo, hi))
+    s.real(v.valueReference, x)
+
+
+def _fuzz_op(s: Script, rng: random.Random, inputs, h_base: float, held: dict) -> None:
+    """One random operation of fuzz_state; ``held``: the instance in use and the state slots
+    and buffers that hold something."""
+    op = rng.random()
+    if op < 0.35 and inputs:
+        _fuzz_input(s, rng, inputs)
+    elif op < 0.7:
+        s.step(h_base * rng.choice((1, 1, 2, 5)), rng.randint(1, 5))
+    elif op < 0.78:
+        k = rng.randrange(3)
+        s.add("getstate", k)
+        held["state"].add(k)
+    elif op < 0.84 and held["state"]:
+        k = rng.choice(sorted(held["state"]))
+        s.add("serialize", k)
+        held["buffer"].add(k)
+    elif op < 0.88 and held["buffer"]:
+        k = rng.choice(sorted(held["buffer"]))
+        s.add("deserialize", k)
+        held["state"].add(k)
+    elif op < 0.96 and held["state"]:
+        s.add("setstate", rng.choice(sorted(held["state"])))
+    else:
+        held["cur"] = 1 - held["cur"]
+        s.add("use", held["cur"])
+
+
 def fuzz_state(md, seed: int, n_ops: int = 300) -> Script:
     """Random inputs (now and then NaN, infinite or out of range: refused), steps of random
     size, FMU states got, serialized, deserialized and set through either of two instances;
@@ -242,35 +279,9 @@ def fuzz_state(md, seed: int, n_ops: int = 300) -> Script:
     outs = [v.valueReference for v in real_outputs(md)]
     for inst in (0, 1):
         s.add("new", inst, f"fuzz{inst}").add("use", inst).add("out", *outs).init().add("get")
-    cur, have_state, have_buffer = 0, set(), set()
+    held = {"cur": 0, "state": set(), "buffer": set()}
     for _ in range(n_ops):
-        op = rng.random()
-        if op < 0.35 and inputs:
-            v = rng.choice(inputs)
-            lo, hi = _input_range(v)
-            r = rng.random()
-            x = (float("nan") if r < 0.03 else float("inf") if r < 0.05 else
-                 hi + abs(hi - lo) + 1.0 if r < 0.08 else rng.uniform(lo, hi))
-            s.real(v.valueReference, x)
-        elif op < 0.7:
-            s.step(h_base * rng.choice((1, 1, 2, 5)), rng.randint(1, 5))
-        elif op < 0.78:
-            k = rng.randrange(3)
-            s.add("getstate", k)
-            have_state.add(k)
-        elif op < 0.84 and have_state:
-            k = rng.choice(sorted(have_state))
-            s.add("serialize", k)
-            have_buffer.add(k)
-        elif op < 0.88 and have_buffer:
-            k = rng.choice(sorted(have_buffer))
-            s.add("deserialize", k)
-            have_state.add(k)
-        elif op < 0.96 and have_state:
-            s.add("setstate", rng.choice(sorted(have_state)))
-        else:
-            cur = 1 - cur
-            s.add("use", cur)
+        _fuzz_op(s, rng, inputs, h_base, held)
     # bitwise continuation, through instance 0
     s.add("use", 0).add("getstate", 5).add("serialize", 5)
     s.add("mark", "A").step(h_base, 50)
@@ -317,6 +328,28 @@ def platform_check(md, seed: int = 1) -> Script:
 
 # ---- comparison ----------------------------------------------------------------------------
 
+def _peaks(run: Run, names: list[str]) -> dict[str, float]:
+    """Largest finite |value| of every output over the run."""
+    peak = {n: 0.0 for n in names}
+    for _, _, va in run.records:
+        if not isinstance(va, str):
+            for n, x in zip(names, va):
+                if math.isfinite(x):
+                    peak[n] = max(peak[n], abs(x))
+    return peak
+
+
+def _worse(w: list, x: float, y: float, peak: float) -> None:
+    """Fold one pair that is not bitwise equal into [relative, of peak, count]."""
+    d = abs(x - y)
+    w[2] += 1
+    if not math.isfinite(d):
+        w[0] = w[1] = math.inf
+        return
+    w[0] = max(w[0], d / max(abs(x), abs(y)))
+    w[1] = max(w[1], d / peak if peak > 0 else math.inf)
+
+
 def differences(a: Run, b: Run, names: list[str], scale: Run | None = None
                 ) -> dict[str, tuple[float, float, int]]:
     """Per output: (largest |x - y| / max(|x|, |y|), largest |x - y| / peak, number of values
@@ -324,24 +357,12 @@ def differences(a: Run, b: Run, names: list[str], scale: Run | None = None
     run ``scale``, e.g. the whole run that a is a segment of). The second
     measure is the one that makes sense for a residual that settles to ~0 (dV/dt at a steady
     state, the moment sum), whose last bits are all that is left of it."""
-    peak = {n: 0.0 for n in names}
-    for _, _, va in (scale or a).records:
-        if not isinstance(va, str):
-            for n, x in zip(names, va):
-                if math.isfinite(x):
-                    peak[n] = max(peak[n], abs(x))
+    peak = _peaks(scale or a, names)
     worst = {n: [0.0, 0.0, 0] for n in names}
     for (_, _, va), (_, _, vb) in zip(a.records, b.records):
         if isinstance(va, str) or isinstance(vb, str):
             continue
         for n, x, y in zip(names, va, vb):
             if bits(x) != bits(y):
-                d = abs(x - y)
-                w = worst[n]
-                w[2] += 1
-                if not math.isfinite(d):
-                    w[0] = w[1] = math.inf
-                    continue
-                w[0] = max(w[0], d / max(abs(x), abs(y)))
-                w[1] = max(w[1], d / peak[n] if peak[n] > 0 else math.inf)
+                _worse(worst[n], x, y, peak[n])
     return {n: tuple(w) for n, w in worst.items()}
