@@ -36,7 +36,8 @@ const char *implement_check(const ImplementParams *p)
     if (p->C < 0.0)
         return "draft.C < 0: the draft turns negative at high speed";
     if (p->B < 0.0 && !(p->C > 0.0 && p->B * p->B <= 4.0 * p->A * p->C))
-        return "draft.B < 0 with A + B S + C S^2 < 0 at some speed S >= 0";
+        return "draft.B < 0 with A + B S + C S^2 < 0 at some speed S >= 0 (a negative "
+               "draft.B needs draft.C > 0 and draft.B^2 <= 4 draft.A draft.C)";
     return NULL;
 }
 

@@ -49,8 +49,9 @@ static FmuStatus implement_validate(FmuContext *ctx, const double *v)
     }
     if (why) {
         fmu_log(ctx, FMU_ERROR, "logStatusError",
-                "Implement: %s (draft.A %g, draft.B %g, draft.C %g, draft.soilFactor %g, "
-                "draft.width %g m, draft.depth %g m, draft.smoothingSpeed %g m/s)",
+                "Implement: %s (draft.A %.15g N/(m.cm), draft.B %.15g N/(m.cm.km/h), "
+                "draft.C %.15g N/(m.cm.(km/h)2), draft.soilFactor %.15g, draft.width %.15g m, "
+                "draft.depth %.15g m, draft.smoothingSpeed %.15g m/s)",
                 why, p.A, p.B, p.C, p.soil_factor, p.width, v[VR_draft_depth], p.smoothing_speed);
         return FMU_ERROR;
     }

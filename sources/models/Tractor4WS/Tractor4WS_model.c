@@ -114,6 +114,14 @@ static FmuStatus validate(FmuContext *ctx, const double *v)
                 s->poly[6], p.front_radius, p.front_width, p.rear_radius, p.rear_width);
         return FMU_ERROR;
     }
+    if (why && strncmp(why, "wheel.", 6) == 0) {   /* the wheel-soil law's options */
+        const SoilParams *s = &p.soil;
+        fmu_log(ctx, FMU_ERROR, "logStatusError",
+                "inconsistent parameters: %s (wheel.slipLaw = %d, wheel.stressModel = %d, "
+                "wheel.maxStressC1 = %.15g, wheel.maxStressC2 = %.15g, wheel.slipSinkage = %d)",
+                why, s->slip_law, s->stress_model, s->c1, s->c2, s->slip_sinkage);
+        return FMU_ERROR;
+    }
     if (why) {
         fmu_log(ctx, FMU_ERROR, "logStatusError", "inconsistent parameters: %s", why);
         return FMU_ERROR;
