@@ -10,7 +10,9 @@ each (docs/wheel_soil_laws.md):
 
 - *all backward*: theta1 <= acos(1/(1 - i)) (large braking slips): j_t < 0 over the whole
   contact; transitionAngle = theta1;
-- *sign change*: j_t changes sign inside the contact; transitionAngle is the front zero;
+- *sign change*: j_t changes sign inside the contact; transitionAngle is the front zero
+  (twice, on a long contact: a_w = 1, theta2 = -theta1, where the rear zero is a kink of
+  the shear stress the C splits its quadrature at);
 - *all forward*: theta1 > acos(1/(1 - i)) and no zero (small braking slips on a deep
   contact): the shear does not change sign; transitionAngle = theta1 (not 0).
 
@@ -37,6 +39,9 @@ from fmu_slave import WARNING, Slave
 R, B = 0.55, 0.28
 SOILS = {
     "continuous": {},
+    # a_w = 1 (its declared max): theta2 = -theta1, a contact long enough behind the bottom
+    # dead centre for j_t to change sign twice (once in front of -acos(1/(1 - i)), once behind)
+    "continuous-rut-recovery-1": {"soil.rutRecovery": 1.0},
     "paper-law": {"wheel.slipLaw": 2},
     "wong-reece": {"wheel.stressModel": 2},
     "wong-reece-paper-law": {"wheel.stressModel": 2, "wheel.slipLaw": 2},
@@ -74,7 +79,10 @@ def contact_kind(want: dict, i: float, soil: ind.Soil) -> str:
     th1, th2, q = want["theta1"], want["theta2"], 1.0 - i
     if soil.slip_law == 2:
         return "eq7-at-theta1" if want["theta0"] == th1 else "eq7-inside"
-    if ind._jt_zeros(th1, th2, q):
+    zeros = ind._jt_zeros(th1, th2, q)
+    if len(zeros) > 1:
+        return "two-sign-changes"
+    if zeros:
         return "sign-change"
     return "all-backward" if th1 <= math.acos(1.0 / q) else "all-forward"
 
@@ -121,7 +129,8 @@ def test_every_output_at_braking_slips_is_the_independent_wheel_law(rigid_wheel_
     finally:
         s.free()
     assert n == len(loads) * len(slips) * len(ALPHAS) * len(OUT)
-    assert kinds >= KINDS[sp.slip_law], f"{soil}: the grid misses {KINDS[sp.slip_law] - kinds}"
+    need = KINDS[sp.slip_law] | ({"two-sign-changes"} if sp.aw == 1.0 else set())
+    assert kinds >= need, f"{soil}: the grid misses {need - kinds}"
     assert not bad, f"{len(bad)} of {n}:\n" + "\n".join(bad[:200])
 
 
