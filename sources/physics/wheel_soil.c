@@ -101,7 +101,7 @@ char *wheel_options_describe(const WheelOptions *o, char *buf, size_t size)
     buf[0] = '\0';
     if (o)
         snprintf(buf, size, "wheel.slipLaw = %d, wheel.stressModel = %d, wheel.maxStressC1 = "
-                 "%g, wheel.maxStressC2 = %g, wheel.slipSinkage = %d", o->slip_law,
+                 "%.15g, wheel.maxStressC2 = %.15g, wheel.slipSinkage = %d", o->slip_law,
                  o->stress_model, o->c1, o->c2, o->slip_sinkage);
     return buf;
 }

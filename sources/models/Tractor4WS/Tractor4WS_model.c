@@ -109,6 +109,12 @@ static FmuStatus validate(FmuContext *ctx, const double *v)
                 p.rear_radius, p.rear_width);
         return FMU_ERROR;
     }
+    if (why && strncmp(why, "wheel.", 6) == 0) {   /* the wheel-soil law's options */
+        char wheel[WHEEL_OPTIONS_DESCRIBE_SIZE];
+        fmu_log(ctx, FMU_ERROR, "logStatusError", "inconsistent parameters: %s (%s)", why,
+                wheel_options_describe(&p.wheel, wheel, sizeof wheel));
+        return FMU_ERROR;
+    }
     if (why) {
         fmu_log(ctx, FMU_ERROR, "logStatusError", "inconsistent parameters: %s", why);
         return FMU_ERROR;
