@@ -23,7 +23,37 @@ import xml.etree.ElementTree as ET
 
 TYPES = ("Real", "Integer", "Enumeration", "Boolean", "String")
 # one item of an Integer type's description: "twoWheel = 1 (2WS ...), fourWheel = 2 (...)"
-CHOICE_ITEM = re.compile(r"([A-Za-z_]\w*)\s*=\s*(-?\d+)")
+CHOICE_ITEM = re.compile(r"\s*([A-Za-z_]\w*)\s*=\s*(-?\d+)\s*(?:\((.*)\))?\s*", re.S)
+
+
+def _split_top_level(text, sep):
+    """text split at each `sep` outside parentheses."""
+    parts, depth, start = [], 0, 0
+    for i, c in enumerate(text):
+        depth += (c == "(") - (c == ")")
+        if c == sep and depth == 0:
+            parts.append(text[start:i])
+            start = i + 1
+    parts.append(text[start:])
+    return parts
+
+
+def choice_items(description):
+    """The named choices listed by a description: its list "name = value (meaning), name =
+    value (meaning), ..." (after an optional "Label:"), split at the commas outside
+    parentheses. Only that list counts: an "i = 0" inside a meaning's parentheses or in
+    text after the list is no item. [(name, value, meaning)], [] when there is no list.
+    (src/t4ws/choices.py has the same rule; fmu_test/test_choice_items.py holds them equal.)"""
+    for text in (description, ":".join(_split_top_level(description, ":")[1:])):
+        items = []
+        for part in _split_top_level(text, ","):
+            m = CHOICE_ITEM.fullmatch(part)
+            if m is None:
+                break
+            items.append((m[1], int(m[2]), (m[3] or "").strip()))
+        if items:
+            return items
+    return []
 CAUSALITIES = ("parameter", "calculatedParameter", "input", "output", "local", "independent")
 VARIABILITIES = ("constant", "fixed", "tunable", "discrete", "continuous")
 
@@ -64,6 +94,7 @@ def load_model_description(path):
     problems = []
     guid, identifier, source_files = _co_simulation(root, path, problems)
     simple_types = _simple_types(root)
+    problems += _choice_problems(simple_types)
     units = _units(root)
     variables = []
     for index, sv in enumerate(root.findall("ModelVariables/ScalarVariable"), start=1):
@@ -126,9 +157,33 @@ def _simple_types(root):
         elif elem.tag == "Integer":
             # named choices declared as an Integer type (libcosim ignores Enumerations):
             # the items are listed in the type's description as "name = value (...)"
-            info["items"] = [(n, int(v), "") for n, v in CHOICE_ITEM.findall(st.get("description", ""))]
+            info["items"] = choice_items(st.get("description", ""))
         simple_types[st.get("name")] = info
     return simple_types
+
+
+def _choice_problems(simple_types):
+    """The items of a named-choice type: names and values unique, every value inside the
+    type's min/max (the range the FMU accepts), every value of that range named."""
+    problems = []
+    for tname, t in simple_types.items():
+        items = t["items"]
+        if not items:
+            continue
+        names = [n for n, _, _ in items]
+        values = [v for _, v, _ in items]
+        if len(set(names)) != len(names) or len(set(values)) != len(values):
+            problems.append(f"type {tname}: items {names} = {values} are not unique")
+        try:
+            lo = int(t["attrs"].get("min", min(values)))
+            hi = int(t["attrs"].get("max", max(values)))
+        except ValueError:
+            problems.append(f"type {tname}: min/max {t['attrs']} are not integers")
+            continue
+        if sorted(set(values)) != list(range(lo, hi + 1)):
+            problems.append(f"type {tname}: items {dict(zip(names, values))} do not name "
+                            f"exactly the values {lo}..{hi} of its min/max")
+    return problems
 
 
 def _units(root):

@@ -12,7 +12,37 @@ import re
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
-_ITEM = re.compile(r"([A-Za-z_]\w*)\s*=\s*(-?\d+)")
+_ITEM = re.compile(r"\s*([A-Za-z_]\w*)\s*=\s*(-?\d+)\s*(?:\((.*)\))?\s*", re.S)
+
+
+def _split_top_level(text: str, sep: str) -> list[str]:
+    """text split at each `sep` outside parentheses."""
+    parts, depth, start = [], 0, 0
+    for i, c in enumerate(text):
+        depth += (c == "(") - (c == ")")
+        if c == sep and depth == 0:
+            parts.append(text[start:i])
+            start = i + 1
+    parts.append(text[start:])
+    return parts
+
+
+def description_items(description: str) -> dict[str, int]:
+    """The named choices a description lists: "name = value (meaning), name = value
+    (meaning), ..." (after an optional "Label:"), split at the commas outside parentheses.
+    Only that list counts: an "i = 0" inside a meaning or after the list is no item.
+    {} when the description lists none. (scripts/gen_vars.py's choice_items, which the
+    FMUs' C headers and FMI 3.0 Enumerations are made from, has the same rule.)"""
+    for text in (description, ":".join(_split_top_level(description, ":")[1:])):
+        items: dict[str, int] = {}
+        for part in _split_top_level(text, ","):
+            m = _ITEM.fullmatch(part)
+            if m is None:
+                break
+            items[m[1]] = int(m[2])
+        if items:
+            return items
+    return {}
 
 
 def type_items(root: ET.Element) -> dict[str, dict[str, int]]:
@@ -25,7 +55,7 @@ def type_items(root: ET.Element) -> dict[str, dict[str, int]]:
         if elem.tag == "Enumeration":
             out[st.get("name")] = {it.get("name"): int(it.get("value")) for it in elem.findall("Item")}
         elif elem.tag == "Integer":
-            items = {name: int(value) for name, value in _ITEM.findall(st.get("description", ""))}
+            items = description_items(st.get("description", ""))
             if items:
                 out[st.get("name")] = items
     return out
@@ -44,7 +74,7 @@ def variable_choices(xml_path: str | Path) -> dict[str, dict[str, int]]:
             elif declared is None and elem.tag == "Integer":
                 # an FMU that copied the variable without its type (the FMU container of
                 # t4ws.container): the items are in the variable's own description
-                own = {name: int(value) for name, value in _ITEM.findall(sv.get("description", ""))}
+                own = description_items(sv.get("description", ""))
                 if len(own) >= 2:
                     out[sv.get("name")] = own
     return out
