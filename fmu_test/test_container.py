@@ -178,12 +178,11 @@ def test_container_runs_through_t4ws_and_raised_it_is_the_tractor(container_fmu)
     alone = steady_turn(-250.0, 1.0, "twoWheel", duration=8.0)
     pulling = steady_turn(-250.0, 1.0, "fourWheel", duration=8.0, fmu_path=container_fmu)
     # the container tool logs "Solver configure...." with status fmi2Error at instantiation
-    # although every call returns fmi2OK (docs/systems.md); t4ws reports every FMU error, so
-    # that one message is the only reason the container's runs are not "ok"
-    quirk = "FMU error: t = 0 s: Solver configure...."
+    # although every call returns fmi2OK (docs/systems.md): t4ws does not count that one
+    # (t4ws.container.SPURIOUS_ERRORS), so the container's runs are "ok" as the tractor's
     assert alone["reached"], alone["reason"]
     for run in (raised, pulling):
-        assert run["settled"] and run["reason"] in ("ok", quirk), run["reason"]
+        assert run["reached"] and run["reason"] == "ok", run["reason"]
     for key in ("V", "beta", "omega", "radius", "tire.rl.slip", "tire.fl.normalLoad"):
         assert raised[key] == pytest.approx(alone[key], rel=1e-12, abs=1e-15), key
     assert pulling["V"] < alone["V"]          # the implement's draft slows the tractor

@@ -17,14 +17,21 @@ at every step, as the fmpy master and libcosim do: docs/systems.md gives the num
 
 What the toolbox puts in the FMU: its own container binary (binaries/linux64/TractorImplement.so,
 the toolbox's resources/linux64/container.so, needing libc only) and the embedded FMUs under
-resources/00, resources/01. It logs "Solver configure...." with status fmi2Error at
-instantiation although nothing failed (the calls return fmi2OK).
+resources/00, resources/01. The toolbox writes the container's variables without unit,
+declared type, min or max: build() copies them (and the unit and type definitions they use)
+from each variable's own FMU into the container's modelDescription.xml (add_units), so units
+such as fmpy's ``(-250, "deg")`` and named choices work on the container as on the tractor.
+Its binary logs "Solver configure...." with status fmi2Error at instantiation although
+nothing failed (the calls return fmi2OK): SPURIOUS_ERRORS, which t4ws.simulate does not count
+as an FMU error.
 """
 from __future__ import annotations
 
 import os
 import shutil
 import tempfile
+import xml.etree.ElementTree as ET
+import zipfile
 from pathlib import Path
 from typing import Mapping
 
@@ -34,6 +41,16 @@ SYSTEM_DIR = paths.REPO_ROOT / "systems" / "TractorImplement"
 DESCRIPTION = SYSTEM_DIR / "container.json"
 CONTAINER_PATH = paths.BUILD_DIR / "TractorImplement.fmu"
 FMUS = ("Tractor4WS", "Implement")
+
+#: generationTool of the containers the toolbox makes -> the messages its container binary
+#: logs at status fmi2Error although every call returns fmi2OK (it goes on: "Solver configured
+#: to use ... integrator"): not an error of the run (t4ws.simulate logs them as OK).
+SPURIOUS_ERRORS = {"FMUContainer-2.0": ("Solver configure....",)}
+
+#: attributes of an embedded variable's type element the container's variable gets
+#: (start stays the container's; derivative would index the embedded FMU's variables)
+_COPIED = ("declaredType", "quantity", "unit", "displayUnit", "relativeQuantity", "min", "max",
+           "nominal", "unbounded")
 
 
 def toolbox_version() -> str:
@@ -71,6 +88,8 @@ def build(out: str | os.PathLike = CONTAINER_PATH,
         built = work / "TractorImplement.fmu"
         if not built.is_file():
             raise RuntimeError(f"fmucontainer made no {built.name} in {work}")
+        add_units(built, {f"{n}.fmu": work / f"{n}.fmu" for n in FMUS},
+                  _sources(DESCRIPTION, FMUS))
         out.parent.mkdir(parents=True, exist_ok=True)
         tmp = out.with_name(out.name + f".{os.getpid()}.tmp")
         shutil.copyfile(built, tmp)
@@ -87,3 +106,110 @@ def ensure_built(path: str | os.PathLike = CONTAINER_PATH) -> Path:
     if not path.is_file() or path.stat().st_mtime < max(s.stat().st_mtime for s in sources):
         build(path)
     return path
+
+
+def _sources(description: Path, fmus) -> dict[str, tuple[str, str]]:
+    """Container variable -> (embedded FMU file, its variable), from container.json: the
+    exposed inputs, parameters and outputs, and the links' locals ("tractor4ws.hitch.velocityX":
+    the toolbox names them <fmu name in lower case>.<variable>)."""
+    import json
+    d = json.loads(description.read_text())
+    out = {name: (fmu, var) for name, fmu, var in d.get("input", [])}
+    out.update({name: (fmu, var) for fmu, var, name in d.get("output", [])})
+    for fmu_a, var_a, _fmu_b, _var_b in d.get("link", []):
+        out[f"{Path(fmu_a).stem.lower()}.{var_a}"] = (fmu_a, var_a)
+    return out
+
+
+def _copy(e: ET.Element) -> ET.Element:
+    """A deep copy of ``e`` without the whitespace around it."""
+    c = ET.fromstring(ET.tostring(e))
+    c.tail = None
+    return c
+
+
+def _same(a: ET.Element, b: ET.Element) -> bool:
+    return ET.tostring(_copy(a)) == ET.tostring(_copy(b))
+
+
+def add_units(fmu: Path, embedded: Mapping[str, Path], sources: Mapping[str, tuple[str, str]]):
+    """Give the container FMU's variables the unit, declared type, quantity, min, max and
+    nominal of the variable they are in their own FMU (``embedded``: FMU file name -> path;
+    ``sources``: container variable -> (FMU file name, variable)), with the UnitDefinitions
+    and TypeDefinitions those use (a unit both FMUs define: the same base unit, the display
+    units of both). Rewrites ``fmu`` in place; RuntimeError when the FMUs' definitions clash
+    or a variable's source is missing."""
+    roots = {}
+    for name, path in embedded.items():
+        with zipfile.ZipFile(path) as z:
+            roots[name] = ET.fromstring(z.read("modelDescription.xml"))
+    with zipfile.ZipFile(fmu) as z:
+        entries = [(i, z.read(i.filename)) for i in z.infolist()]
+    md = next(data for i, data in entries if i.filename == "modelDescription.xml")
+    root = ET.fromstring(md)
+
+    units: dict[str, ET.Element] = {}
+    types: dict[str, ET.Element] = {}
+
+    def need_unit(fmu_name, unit):
+        if not unit:
+            return
+        src = roots[fmu_name].find(f"UnitDefinitions/Unit[@name='{unit}']")
+        if src is None:
+            return
+        have = units.get(unit)
+        if have is None:
+            units[unit] = _copy(src)
+            return
+        base_a, base_b = have.find("BaseUnit"), src.find("BaseUnit")
+        if (base_a is None) != (base_b is None) or (base_a is not None and base_a.attrib != base_b.attrib):
+            raise RuntimeError(f"unit {unit!r}: the embedded FMUs define different base units")
+        for du in src.findall("DisplayUnit"):
+            mine = have.find(f"DisplayUnit[@name='{du.get('name')}']")
+            if mine is None:
+                have.append(_copy(du))
+            elif mine.attrib != du.attrib:
+                raise RuntimeError(f"unit {unit!r}: display unit {du.get('name')!r} differs "
+                                   "between the embedded FMUs")
+
+    for sv in root.findall("ModelVariables/ScalarVariable"):
+        name = sv.get("name")
+        if name == "time" and sv.get("causality") == "independent":
+            continue
+        if name not in sources:
+            raise RuntimeError(f"container variable {name!r}: not in {DESCRIPTION.name}")
+        fmu_name, var = sources[name]
+        src = roots[fmu_name].find(f"ModelVariables/ScalarVariable[@name='{var}']")
+        if src is None:
+            raise RuntimeError(f"container variable {name!r}: {fmu_name} has no {var!r}")
+        elem = next(e for e in sv if e.tag in ("Real", "Integer", "Boolean", "String", "Enumeration"))
+        src_elem = next(e for e in src if e.tag == elem.tag)
+        for attr in _COPIED:
+            if attr in src_elem.attrib:
+                elem.set(attr, src_elem.get(attr))
+        need_unit(fmu_name, src_elem.get("unit"))
+        declared = src_elem.get("declaredType")
+        if declared:
+            st = roots[fmu_name].find(f"TypeDefinitions/SimpleType[@name='{declared}']")
+            if st is None:
+                raise RuntimeError(f"{fmu_name}: {var!r} has an undefined type {declared!r}")
+            if declared in types and not _same(types[declared], st):
+                raise RuntimeError(f"type {declared!r}: the embedded FMUs define it differently")
+            types[declared] = _copy(st)
+            need_unit(fmu_name, next(iter(st)).get("unit"))
+
+    # fmiModelDescription's sequence: ..., CoSimulation, UnitDefinitions, TypeDefinitions, ...
+    at = list(root).index(root.find("CoSimulation")) + 1
+    for tag, defs in (("TypeDefinitions", types), ("UnitDefinitions", units)):
+        if root.find(tag) is not None:
+            raise RuntimeError(f"the container already has {tag}")
+        if defs:
+            el = ET.Element(tag)
+            el.extend(defs[k] for k in sorted(defs))
+            root.insert(at, el)
+    new = ET.tostring(root, encoding="UTF-8", xml_declaration=True)
+    tmp = fmu.with_name(fmu.name + ".units.tmp")
+    with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
+        for info, data in entries:
+            z.writestr(info, new if info.filename == "modelDescription.xml" else data)
+    os.replace(tmp, fmu)

@@ -166,14 +166,17 @@ class _LogCollector:
 
     A message that does not say its time (the FMI layer's, e.g. an input clamped when it was
     set) gets "t = <time> s: " in front: the communication point the master had reached.
+    A message of ``spurious`` (what the FMU's generation tool is known to log at error level
+    while nothing fails: t4ws.container.SPURIOUS_ERRORS) is kept as "OK".
     """
 
     LABELS = ("OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING")
 
-    def __init__(self, sink: list | None, limit: int = 200):
+    def __init__(self, sink: list | None, limit: int = 200, spurious: Iterable[str] = ()):
         self.sink = sink if sink is not None else []
         self.limit = limit
         self.time = 0.0
+        self.spurious = frozenset(spurious)
 
     def step_finished(self, time, recorder) -> bool:
         self.time = float(time)
@@ -184,9 +187,17 @@ class _LogCollector:
             label = self.LABELS[status] if 0 <= status < len(self.LABELS) else str(status)
             cat = category.decode("utf-8", "replace") if category else ""
             msg = message.decode("utf-8", "replace") if message else ""
+            if label == "ERROR" and msg in self.spurious:
+                label = "OK"
             if not msg.startswith("t = "):
                 msg = f"t = {self.time:g} s: {msg}"
             self.sink.append((label, cat, msg))
+
+
+def spurious_errors(loaded: "LoadedFMU") -> tuple[str, ...]:
+    """The messages the FMU's generation tool logs at error level while nothing fails."""
+    from .container import SPURIOUS_ERRORS
+    return SPURIOUS_ERRORS.get(loaded.model_description.generationTool or "", ())
 
 
 def _close(name: str, names: Iterable[str]) -> str:
@@ -311,7 +322,7 @@ def simulate_turn(steering_wheel_deg: float = -250.0, speed: float = 1.0, mode: 
         missing = [o for o in outputs if o not in loaded.variables]
         if missing:
             raise KeyError(f"{loaded.path.name} has no variable(s) {missing}")
-    collector = _LogCollector(log)
+    collector = _LogCollector(log, spurious=spurious_errors(loaded))
     try:
         return simulate_fmu(
             loaded.unzipdir, validate=False, model_description=loaded.model_description,
