@@ -23,8 +23,10 @@ all: $(STAMP)
 	  $(CMAKE) -S . -B $(BUILD); fi
 	$(CMAKE) --build $(BUILD) -j $(JOBS)
 
-# The system packages (mingw-w64, Wine, valgrind) that the tests and CI need: installed
-# when missing by scripts/install_deps.sh (apt-get; T4WS_NO_INSTALL=1 to only warn).
+# The system packages (mingw-w64, Wine, valgrind) that the win64 tests and CI need: installed
+# when missing by scripts/install_deps.sh as root (apt-get; CI runs as root); as another user,
+# or with T4WS_NO_INSTALL=1, it only names what is missing and the tests needing it skip.
+# `make` and `make run` need none of them.
 deps:
 	@scripts/install_deps.sh
 
@@ -60,16 +62,22 @@ $(STAMP): requirements.txt pyproject.toml
 
 # The main job: wheel forces vs slip, the reference turn (4WS and 2WS), the tractor pulling
 # an implement (fmpy master and libcosim); tables on stdout, CSV and PNG into out/.
-run: deps
+run:
 	@$(MAKE) all
 	$(PY) -m t4ws wheel --out out
 	$(PY) -m t4ws turn --out out
 	$(PY) -m t4ws system --out out/system
 
-# the tests also use the SSP archive and the container FMU (docs/systems.md examples)
+# the tests also use the SSP archive and the container FMU (docs/systems.md examples). The
+# last line says what was skipped for want of Wine or mingw-w64 (or that valgrind, which
+# only `make valgrind` needs, is missing) and how to install them (fmu_test/skipped_tools.py).
+SKIP_REPORT := $(BUILD)/skipped-tools.txt
 test: deps
 	@$(MAKE) all systems
-	$(PY) -m pytest fmu_test
+	@rm -f $(SKIP_REPORT)
+	@T4WS_SKIP_REPORT=$(abspath $(SKIP_REPORT)) PYTHONPATH=fmu_test \
+	  $(PY) -m pytest -p skipped_tools fmu_test; rc=$$?; \
+	  if [ -s $(SKIP_REPORT) ]; then cat $(SKIP_REPORT); fi; exit $$rc
 
 # The FMI cross-check (docs/cross_check.md): every FMU with its reference results for
 # linux64 and win64 (computed by that platform's binary, win64 under Wine) in the layout of
