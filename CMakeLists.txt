@@ -109,6 +109,7 @@ function(add_fmu NAME)
     target_link_options(${NAME} PRIVATE -Wl,--no-undefined)
   endif()
   t4ws_strict(${NAME})
+  t4ws_glibc_baseline(${NAME})
 
   set(fmu ${CMAKE_CURRENT_BINARY_DIR}/${NAME}.fmu)
   set(packaged ${FMI2_LAYER} ${FMU_CORE} ${FMI2_LAYER_HEADERS} ${model_src} ${model_headers}
@@ -121,6 +122,7 @@ function(add_fmu NAME)
             --xml ${xml} ${binary_args} --out ${fmu} ${packaged}
     DEPENDS ${NAME} ${binary_deps} ${xml} ${packaged}
             ${CMAKE_CURRENT_SOURCE_DIR}/scripts/package_fmu.py
+            ${CMAKE_CURRENT_SOURCE_DIR}/scripts/gen_fmu_doc.py
     COMMENT "Packaging ${NAME}.fmu"
     VERBATIM)
   add_custom_target(${NAME}_fmu ALL DEPENDS ${fmu})
@@ -196,6 +198,7 @@ function(t4ws_register_fmu NAME xml model_dir model_src)
 endfunction()
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/platforms.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/glibc_baseline.cmake)
 
 # (host build only: the win64 tree builds the FMI 2.0 DLLs; FMI 3.0 is linux64 for now)
 if(NOT T4WS_CROSS_WIN64)
@@ -269,6 +272,7 @@ function(t4ws_add_fmu3 NAME)
     target_link_options(${lib} PRIVATE -Wl,--no-undefined)
   endif()
   t4ws_strict(${lib})
+  t4ws_glibc_baseline(${lib})
 
   set(fmu ${FMI3_OUT}/${NAME}.fmu)
   add_custom_command(
@@ -278,6 +282,7 @@ function(t4ws_add_fmu3 NAME)
             ${FMI3_LAYER} ${model_sources} ${headers}
     DEPENDS ${lib} ${xml3} ${FMI3_LAYER} ${model_sources} ${headers}
             ${CMAKE_CURRENT_SOURCE_DIR}/scripts/package_fmu3.py
+            ${CMAKE_CURRENT_SOURCE_DIR}/scripts/gen_fmu_doc.py
     COMMENT "Packaging fmi3/${NAME}.fmu"
     VERBATIM)
   add_custom_target(${NAME}_fmi3_fmu ALL DEPENDS ${fmu})
