@@ -16,6 +16,7 @@ import os
 import sys
 import zipfile
 
+from gen_fmu_doc import index_html
 from gen_vars import ModelDescriptionError, load_model_description
 
 #: The repository's licence, shipped in every FMU as documentation/LICENSE.txt.
@@ -89,6 +90,8 @@ def main(argv=None):
             z.write(names[base], f"sources/{base}")
         # BSD-2-Clause asks that binary redistributions carry the notice: it travels inside
         z.write(LICENSE, "documentation/LICENSE.txt")
+        # the page Modelica tools show: summary and variable table (scripts/gen_fmu_doc.py)
+        z.writestr("documentation/index.html", index_html(args.xml, sorted(binaries)))
     os.replace(tmp, args.out)
     return 0
 
