@@ -104,6 +104,13 @@ container: all
 
 systems: ssp container
 
+# A wheel of the Python package t4ws with the built FMUs inside (dist/t4ws-*.whl):
+# `pip install dist/t4ws-*.whl` anywhere, then `python -m t4ws turn` needs no compiler and no
+# checkout (scripts/build_wheel.py).
+.PHONY: wheel
+wheel: all systems
+	$(PY) scripts/build_wheel.py --out dist
+
 # Performance figures (not a test): the FMU through a C driver (on the FMU extracted to
 # build/bench/) and through fmpy, wheel and slip-solve costs, accuracy against fine numerics,
 # a 200-case sweep on 1 and 2 workers; also written to out/bench/bench.txt. docs/performance.md

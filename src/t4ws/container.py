@@ -37,7 +37,7 @@ from typing import Mapping
 
 from . import paths
 
-SYSTEM_DIR = paths.REPO_ROOT / "systems" / "TractorImplement"
+SYSTEM_DIR = paths.SYSTEMS_DIR / "TractorImplement"
 DESCRIPTION = SYSTEM_DIR / "container.json"
 CONTAINER_PATH = paths.BUILD_DIR / "TractorImplement.fmu"
 FMUS = ("Tractor4WS", "Implement")

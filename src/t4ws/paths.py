@@ -2,6 +2,10 @@
 
 ``ensure_built()`` runs ``make`` at the top level when an FMU is missing, so a
 script or test can start from a fresh checkout.
+
+Installed from a wheel (``make wheel``, scripts/build_wheel.py) there is no checkout: the
+wheel carries the built FMUs and the system files in the package's ``_data/`` folder, and
+BUILD_DIR and SYSTEMS_DIR point there (nothing is built then; no compiler is needed).
 """
 from __future__ import annotations
 
@@ -14,8 +18,19 @@ from pathlib import Path
 #: installed in editable mode, so this is the checkout).
 REPO_ROOT = Path(__file__).resolve().parents[2]
 
-#: Where ``make`` puts the FMUs.
-BUILD_DIR = REPO_ROOT / "build"
+#: What a wheel of t4ws carries: _data/fmus/ (the FMUs as in build/: <FMU>.fmu, fmi3/,
+#: TractorImplement.fmu) and _data/systems/ (as systems/ of the checkout).
+PACKAGED_DIR = Path(__file__).resolve().parent / "_data"
+
+#: True when this package is the checkout's (src/t4ws of a repository with its CMakeLists.txt)
+#: rather than an installed wheel's.
+IN_CHECKOUT = (REPO_ROOT / "CMakeLists.txt").is_file() and (REPO_ROOT / "src" / "t4ws").is_dir()
+
+#: Where ``make`` puts the FMUs (a wheel's own FMUs when installed from one).
+BUILD_DIR = REPO_ROOT / "build" if IN_CHECKOUT else PACKAGED_DIR / "fmus"
+
+#: The soil sets and the tractor + implement system description (systems/).
+SYSTEMS_DIR = REPO_ROOT / "systems" if IN_CHECKOUT else PACKAGED_DIR / "systems"
 
 #: Environment variable that points at another Tractor4WS FMU (e.g. a CI artefact).
 FMU_ENV = "TRACTOR4WS_FMU"
@@ -45,6 +60,11 @@ def ensure_made(path: Path) -> Path:
     first if it is missing, under the build directory's lock."""
     if path.is_file():
         return path
+    if not IN_CHECKOUT:
+        raise FileNotFoundError(
+            f"{path} is missing: this t4ws is installed from a wheel, which carries the FMUs "
+            f"{', '.join(sorted(p.name for p in BUILD_DIR.glob('*.fmu'))) or '(none)'} in "
+            f"{BUILD_DIR} and builds nothing; build it in a checkout of Tractor4WS (`make`)")
     BUILD_DIR.mkdir(parents=True, exist_ok=True)
     with open(BUILD_DIR / ".ensure_built.lock", "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)

@@ -24,7 +24,7 @@ from typing import Any
 from . import paths
 
 #: Where the soil sets are.
-SOILS_DIR = paths.REPO_ROOT / "systems" / "soils"
+SOILS_DIR = paths.SYSTEMS_DIR / "soils"
 
 #: The FMUs' own default soil (Wong's clayey soil, Thailand, 38 % moisture), as a set.
 DEFAULT = "clayey_soil_38"

@@ -62,7 +62,7 @@ SSD_NS = "http://ssp-standard.org/SSP1/SystemStructureDescription"
 SSC_NS = soils.SSC_NS
 MASTER_NS = "urn:tractor4ws:master"
 
-SYSTEM_DIR = paths.REPO_ROOT / "systems" / "TractorImplement"
+SYSTEM_DIR = paths.SYSTEMS_DIR / "TractorImplement"
 SSD_SOURCE = SYSTEM_DIR / "SystemStructure.ssd"
 SSP_PATH = paths.BUILD_DIR / "TractorImplement.ssp"
 

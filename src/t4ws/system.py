@@ -47,8 +47,8 @@ from . import master, paths
 from .simulate import load_fmu  # noqa: F401 - t4ws.system.load_fmu, used by the tests
 
 REPO_ROOT = paths.REPO_ROOT
-OSP_CONFIG = REPO_ROOT / "systems" / "TractorImplement" / "OspSystemStructure.xml"
-OUT_DIR = REPO_ROOT / "out" / "system"
+OSP_CONFIG = paths.SYSTEMS_DIR / "TractorImplement" / "OspSystemStructure.xml"
+OUT_DIR = REPO_ROOT / "out" / "system" if paths.IN_CHECKOUT else Path("out") / "system"
 
 #: Slave names (as in the OSP file) and the FMU each runs.
 SLAVES = ("tractor", "implement")
