@@ -37,4 +37,8 @@ function(t4ws_glibc_baseline target)
   set_target_properties(${target} PROPERTIES
     C_COMPILER_LAUNCHER "${launcher}"
     RULE_LAUNCH_LINK "${launch_link}")
+  # the FMI 3.0 standard headers (fmi3FunctionTypes.h) declare two callback types with ()
+  # that clang's -Wpedantic calls deprecated; gcc's warning set, the project's, has no such
+  # warning (-Wstrict-prototypes is not in -Wall -Wextra -Wpedantic for gcc)
+  target_compile_options(${target} PRIVATE -Wno-strict-prototypes)
 endfunction()

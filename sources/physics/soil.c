@@ -47,7 +47,7 @@ static int pressure_rises(const SoilParams *s, double b, double r)
     int k;
     double prev = soil_pressure(s, b, 0.0);
     for (k = 1; k <= N; k++) {
-        double p = soil_pressure(s, b, r * (double)k / N);
+        double p = soil_pressure(s, b, r * (double)k / (double)N);
         if (!isfinite(p) || !(p > prev) || !(p > 0.0)) return 0;
         prev = p;
     }
