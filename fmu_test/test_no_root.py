@@ -147,3 +147,28 @@ def test_the_skip_line_names_the_tool_the_tests_and_the_install():
     mingw = [("fmu_test/test_win64.py", "no mingw-w64 cross compiler (x86_64-w64-mingw32-gcc), "
               "so the FMUs carry no win64 binary")]
     assert "for want of mingw-w64" in skipped_tools.summary_line(mingw, False)
+
+
+def test_the_plugin_writes_the_line_from_a_real_pytest_run(tmp_path):
+    """`make test`'s way: pytest -p skipped_tools with T4WS_SKIP_REPORT, on tests that skip
+    as test_win64.py does without Wine."""
+    import sys
+    (tmp_path / "test_fake_win64.py").write_text(
+        "import pytest\n"
+        "@pytest.fixture\n"
+        "def wine():\n"
+        "    pytest.skip('Wine cannot run the win64 driver: no Wine (apt-get install wine64)')\n"
+        "def test_a(wine): pass\n"
+        "def test_b(wine): pass\n"
+        "def test_c(): pass\n")
+    report = tmp_path / "skipped-tools.txt"
+    done = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "skipped_tools",
+                           "-p", "no:cacheprovider", "--rootdir", str(tmp_path),
+                           "-c", "/dev/null", str(tmp_path / "test_fake_win64.py")],
+                          env={**os.environ, "T4WS_SKIP_REPORT": str(report),
+                               "PYTHONPATH": str(REPO_ROOT / "fmu_test")},
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stdout + done.stderr
+    (line,) = report.read_text().splitlines()
+    assert line.startswith("make test skipped 2 tests for want of Wine (test_fake_win64.py")
+    assert "sudo apt-get install wine64" in line
