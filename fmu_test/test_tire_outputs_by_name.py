@@ -24,7 +24,7 @@ import numpy as np
 import pytest
 from fmpy import simulate_fmu
 
-from conftest import REPO_ROOT
+from fmu_helpers import REPO_ROOT
 from fmu_helpers import copy_repository
 from t4ws.model_description import load_model_description
 

@@ -27,7 +27,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import REPO_ROOT
+from fmu_helpers import REPO_ROOT
 from fmu_slave import ERROR, OK, WARNING, Slave, status_of
 from t4ws import paths
 

@@ -18,6 +18,8 @@ import zipfile
 
 from t4ws.model_description import ModelDescriptionError, load_model_description
 
+from gen_fmu_doc import index_html   # beside this script
+
 #: The repository's licence, shipped in every FMU as documentation/LICENSE.txt.
 LICENSE = os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, "LICENSE")
 
@@ -89,6 +91,8 @@ def main(argv=None):
             z.write(names[base], f"sources/{base}")
         # BSD-2-Clause asks that binary redistributions carry the notice: it travels inside
         z.write(LICENSE, "documentation/LICENSE.txt")
+        # the page Modelica tools show: summary and variable table (scripts/gen_fmu_doc.py)
+        z.writestr("documentation/index.html", index_html(args.xml, sorted(binaries)))
     os.replace(tmp, args.out)
     return 0
 

@@ -137,7 +137,7 @@ static int pressure_rises(const SinkageLaw *law, const SoilParams *s, double b, 
     int k;
     double prev = law->pressure(s, b, 0.0);
     for (k = 1; k <= N; k++) {
-        double p = law->pressure(s, b, r * (double)k / N);
+        double p = law->pressure(s, b, r * (double)k / (double)N);
         if (!isfinite(p) || !(p > prev) || !(p > 0.0)) return 0;
         prev = p;
     }

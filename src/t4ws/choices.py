@@ -34,7 +34,7 @@ def variable_choices(xml_path: str | Path) -> dict[str, dict[str, int]]:
             elif declared is None and elem.tag == "Integer":
                 # an FMU that copied the variable without its type (the FMU container of
                 # t4ws.container): the items are in the variable's own description
-                own = dict(choice_items(sv.get("description")))
+                own = {n: v for n, v, _ in choice_items(sv.get("description"))}
                 if len(own) >= 2:
                     out[sv.get("name")] = own
     return out
