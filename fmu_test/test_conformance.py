@@ -110,7 +110,7 @@ def test_capability_flags_are_set_and_true(fmu, fmi_version):
     assert not cs.canBeInstantiatedOnlyOncePerProcess
     assert not cs.providesDirectionalDerivative and not cs.canInterpolateInputs
     # the categories the shared layer logs in (fmi2SetDebugLogging knows exactly these)
-    assert load_model_description(any_fmu)["log_categories"] == \
+    assert load_model_description(fmu)["log_categories"] == \
         ["logEvents", "logStatusWarning", "logStatusError", "logAll"]
 
 
