@@ -4,9 +4,9 @@ The rule of docs/testing.md ("Rules for new code"): every validation branch has 
 reaches it from outside, every boundary value is tested on both sides. Here:
 
 - ``BRANCHES``: each message the models' validation can give (soil.h ``soil_check_params``,
-  soil.c ``soil_check``, tractor.c ``tractor_validate``, implement.c ``implement_check``, the
-  models' ``validate``), reached through fmi2/fmi3 calls with values each inside its declared
-  range, the message checked for the variables, the values, the limit and the units; and the
+  soil.c ``soil_check`` and the laws' checks, wheel_soil.c ``wheel_options_check``, tractor.c
+  ``tractor_validate``, implement.c ``implement_check``, the models' ``validate``), reached
+  through fmi2/fmi3 calls with values each inside its declared range, the message checked for the variables, the values, the limit and the units; and the
   same values moved just to the other side of the boundary accepted. Cross-variable rules are
   tried with the front and the rear tyres unequal, both ways round (a check of the rear tyres
   done with the front radius is refused here), and on the width as well as the radius where
@@ -16,8 +16,10 @@ reaches it from outside, every boundary value is tested on both sides. Here:
   value first; each reason is checked against the XML, and the layer's own refusal at that
   bound is tested below (every declared min and max accepted, the next double beyond refused
   with the variable, the value, the range and the unit).
-- ``test_every_validation_message_has_a_case``: the messages are read from the C sources; a
-  new one without an entry in either table fails, naming it.
+- ``test_every_validation_message_has_a_case``: the messages are read from the C sources
+  where they live (the validators' literal returns, the reasons of their ParamRule tables of
+  param_rules.h with the files' macros expanded, each law of SINKAGE_LAWS with its own check
+  and its reason); a new one without an entry in either table fails, naming it.
 """
 from __future__ import annotations
 
@@ -27,8 +29,8 @@ from pathlib import Path
 
 import pytest
 
-from conftest import REPO_ROOT
-from fmu_slave import ERROR, OK, WARNING, Slave, status_of
+from fmu_helpers import REPO_ROOT, built_fmu, open_slave
+from fmu_slave import ERROR, OK, WARNING, Slave
 from t4ws import paths
 
 PHYSICS = REPO_ROOT / "sources" / "physics"
@@ -38,6 +40,7 @@ MODELS = REPO_ROOT / "sources" / "models"
 VALIDATORS = [
     (PHYSICS / "soil.h", "soil_check_params"),
     (PHYSICS / "soil.c", "soil_check"),
+    (PHYSICS / "wheel_soil.c", "options_check"),
     (PHYSICS / "tractor.c", "tractor_validate"),
     (PHYSICS / "implement.c", "implement_check"),
     (MODELS / "RigidWheelSoil" / "RigidWheelSoil_model.c", "validate"),
@@ -154,9 +157,9 @@ BRANCHES = [
 
 # The model's wrapper messages, reached by every case of their FMU.
 WRAPPERS = {
-    "inconsistent parameters: %s (soil.sinkageModel": "tractor-kc-kphi-zero",
-    "inconsistent parameters: %s (wheel.slipLaw": "tractor-c1-c2-sum",
-    "%s (tire.radius = %g m, tire.width = %g m; soil:": "wheel-kc-over-width",
+    "inconsistent parameters: %s (%s; tire.front.radius = %g m": "tractor-kc-kphi-zero",
+    "inconsistent parameters: %s (%s)": "tractor-c1-c2-sum",
+    "%s (tire.radius = %g m, tire.width = %g m; %s; %s)": "wheel-kc-over-width",
     "Implement: %s (draft.A": "implement-b-discriminant",
 }
 
@@ -166,6 +169,7 @@ WRAPPERS = {
 # (test_conformance.py), "internal" a NULL argument no model passes.
 UNREACHABLE = {
     "no soil parameters": [("internal",)],
+    "no wheel options": [("internal",)],
     "soil.cohesion must be >= 0": [("Tractor4WS", "soil.cohesion", "min>=", 0.0),
                                    ("RigidWheelSoil", "soil.cohesion", "min>=", 0.0)],
     "soil.frictionAngle must lie in (0, 90 deg)": [
@@ -245,36 +249,219 @@ UNREACHABLE = {
 
 
 # ------------------------------------------------------------------------ the C's messages
+#
+# The messages live in three kinds of place, all read here:
+# - the literal returns of the validators (VALIDATORS): `return "..."`, `why = "..."`, the
+#   format of a `fmu_log(..., "logStatusError", "...")`;
+# - the rule tables the validators walk (param_rules.h): every `ParamRule NAME[] = {...}` of
+#   a validator's file (a static table or a validator's local one), the last string of each
+#   rule (its `why`), with the file's function-like macros (TR_POSITIVE, IM_RULE, ...)
+#   expanded and adjacent literals joined as C joins them;
+# - the table of the pressure-sinkage laws (SINKAGE_LAWS, soil.c): each law's `not_rising`
+#   reason and its `check` function (a validator of its own), and the `const char NAME[]`
+#   reasons (SINKAGE_UNKNOWN) a validator returns by name.
+
+_STRING = r'"(?:[^"\\]|\\.)*"'
+
+
+def _strip_comments(text: str) -> str:
+    """The text without comments (a `/*` or `//` inside a string literal is kept)."""
+    return re.sub(r'(' + _STRING + r')|/\*.*?\*/|//[^\n]*',
+                  lambda m: m.group(1) or " ", text, flags=re.S)
+
 
 def _function_body(text: str, name: str) -> str:
     m = re.search(r"^[A-Za-z][\w \*]*\b" + re.escape(name) + r"\s*\([^;{]*\)\s*\{", text, re.M)
     assert m, f"no function {name}"
-    depth, k = 1, m.end()
-    while depth:
-        depth += {"{": 1, "}": -1}.get(text[k], 0)
+    return _braced(text, m.end() - 1)
+
+
+def _braced(text: str, k: int) -> str:
+    """The text inside the brace at text[k] and its match (strings skipped)."""
+    assert text[k] == "{"
+    depth, j = 0, k
+    while True:
+        if text[j] == '"':
+            j = re.compile(_STRING).match(text, j).end()
+            continue
+        depth += {"{": 1, "}": -1}.get(text[j], 0)
+        j += 1
+        if depth == 0:
+            return text[k + 1:j - 1]
+
+
+def _split_top(text: str) -> list[str]:
+    """text split at its commas outside parentheses, braces and strings."""
+    out, depth, k, start = [], 0, 0, 0
+    while k < len(text):
+        c = text[k]
+        if c == '"':
+            k = re.compile(_STRING).match(text, k).end()
+            continue
+        if c in "({[":
+            depth += 1
+        elif c in ")}]":
+            depth -= 1
+        elif c == "," and depth == 0:
+            out.append(text[start:k])
+            start = k + 1
         k += 1
-    return text[m.end():k]
+    out.append(text[start:])
+    return [s.strip() for s in out]
+
+
+def _macros(text: str) -> dict:
+    """The function-like macros of a file: name -> (parameters, body)."""
+    out = {}
+    for m in re.finditer(r"^#define\s+(\w+)\(([^)]*)\)((?:[^\n\\]|\\\n|\\.)*)", text, re.M):
+        out[m.group(1)] = ([a.strip() for a in m.group(2).split(",")],
+                           m.group(3).replace("\\\n", " "))
+    return out
+
+
+def _expand(text: str, macros: dict) -> str:
+    """text with every call of a function-like macro of `macros` expanded, until none is left."""
+    if not macros:
+        return text
+    text = re.sub(r"^[ \t]*#define(?:[^\n\\]|\\\n|\\.)*", "", text, flags=re.M)
+    for _ in range(10000):
+        m = None
+        for m in re.finditer(r"\b(" + "|".join(map(re.escape, macros)) + r")\s*\(", text):
+            break
+        if m is None:
+            return text
+        params, body = macros[m.group(1)]
+        depth, k = 1, m.end()
+        while depth:
+            if text[k] == '"':
+                k = re.compile(_STRING).match(text, k).end()
+                continue
+            depth += {"(": 1, ")": -1}.get(text[k], 0)
+            k += 1
+        args = _split_top(text[m.end():k - 1])
+        assert len(args) == len(params), (m.group(1), args)
+        sub = dict(zip(params, args))
+        body = re.sub(r'(' + _STRING + r')|\b(\w+)\b',
+                      lambda t: t.group(1) or sub.get(t.group(2), t.group(2)), body)
+        text = text[:m.start()] + " " + body + " " + text[k:]
+    raise AssertionError("macro expansion does not end")
+
+
+def _joined(literals: str) -> str:
+    """The value of a run of adjacent string literals, joined as C joins them."""
+    return "".join(s[1:-1] for s in re.findall(_STRING, literals))
+
+
+def _literal_messages(body: str) -> list[str]:
+    """Each run of adjacent string literals returned, assigned to `why`, chosen by `?:` or
+    passed to fmu_log as the format of an error."""
+    out, groups = [], []   # runs of adjacent string literals, with the text before each
+    for m in re.finditer(_STRING, body):
+        if groups and not body[groups[-1][1]:m.start()].strip():
+            groups[-1][1] = m.end()
+            groups[-1][2].append(m.group(0)[1:-1])
+        else:
+            groups.append([m.start(), m.end(), [m.group(0)[1:-1]]])
+    for start, _, lits in groups:
+        before = body[:start].rstrip()
+        if re.search(r'(\breturn|\bwhy\s*=|[?:]|"logStatusError",)$', before):
+            out.append("".join(lits))
+    return out
+
+
+def _tables(text: str, type_name: str) -> dict:
+    """The arrays `type_name NAME[] = {...}` of a text: name -> its entries, each split into
+    its fields."""
+    out = {}
+    for m in re.finditer(r"\b" + type_name + r"\s+(\w+)\s*\[\s*\]\s*=\s*\{", text):
+        body = _braced(text, m.end() - 1)
+        entries = [e for e in _split_top(body) if e]
+        assert all(e.startswith("{") and e.endswith("}") for e in entries), (m.group(1), body)
+        out[m.group(1)] = [_split_top(e[1:-1]) for e in entries]
+    return out
+
+
+def _struct_fields(text: str, name: str) -> list[str]:
+    """The field names of `typedef struct name {...}`, in order."""
+    m = re.search(r"typedef\s+struct\s+" + name + r"\s*\{", text)
+    assert m, f"no struct {name}"
+    fields = []
+    for decl in _braced(text, m.end() - 1).split(";"):
+        if decl.strip():
+            f = re.search(r"\(\s*\*\s*(\w+)\s*\)", decl) or re.search(r"(\w+)\s*(\[[^]]*\])?\s*$",
+                                                                      decl)
+            fields.append(f.group(1))
+    return fields
+
+
+def rule_tables() -> dict:
+    """Every ParamRule table of the validators' files: (file, table) -> the `why` of each rule.
+    Each rule names one field (one `offsetof`) and has one reason, a string."""
+    out = {}
+    for path in sorted({p for p, _ in VALIDATORS}):
+        text = _strip_comments(path.read_text())
+        text = _expand(text, _macros(text))
+        for name, entries in _tables(text, "ParamRule").items():
+            whys = []
+            for fields in entries:
+                assert len(fields) == 6 and fields[0].startswith("offsetof"), (path.name, fields)
+                assert re.fullmatch(r"(?:" + _STRING + r"\s*)+", fields[5]), (path.name, fields)
+                whys.append(_joined(fields[5]))
+            out[(path.name, name)] = whys
+    return out
+
+
+def sinkage_laws() -> list[dict]:
+    """The entries of SINKAGE_LAWS (soil.c) by field name (soil.h's struct SinkageLaw)."""
+    fields = _struct_fields(_strip_comments((PHYSICS / "soil.h").read_text()), "SinkageLaw")
+    text = _strip_comments((PHYSICS / "soil.c").read_text())
+    laws = _tables(text, "SinkageLaw")["SINKAGE_LAWS"]
+    assert laws and all(len(law) == len(fields) for law in laws), (fields, laws)
+    return [dict(zip(fields, law)) for law in laws]
 
 
 def c_messages() -> list[str]:
-    """The messages of the validators: each string literal (adjacent ones joined) returned,
-    assigned to `why`, or passed to fmu_log as the format."""
+    """The messages of the validators: their literal returns, the reasons of their rule tables
+    and of the laws' table, the named reasons they return, the literal returns of each law's
+    own check."""
     out = []
-    for path, fn in VALIDATORS:
-        body = _function_body(path.read_text(), fn)
-        body = re.sub(r"/\*.*?\*/", "", body, flags=re.S)
-        groups, k = [], 0   # runs of adjacent string literals, with the text before each
-        for m in re.finditer(r'"(?:[^"\\]|\\.)*"', body):
-            if groups and not body[groups[-1][1]:m.start()].strip():
-                groups[-1][1] = m.end()
-                groups[-1][2].append(m.group(0)[1:-1])
-            else:
-                groups.append([m.start(), m.end(), [m.group(0)[1:-1]]])
-        for start, _, lits in groups:
-            before = body[:start].rstrip()
-            if re.search(r'(\breturn|\bwhy\s*=|[?:]|"logStatusError",)$', before):
-                out.append("".join(lits))
+    funcs = list(VALIDATORS)
+    for law in sinkage_laws():
+        out.append(_joined(law["not_rising"]))
+        funcs.append((PHYSICS / "soil.c", law["check"]))
+    for whys in rule_tables().values():
+        out += whys
+    for path, fn in funcs:
+        text = _strip_comments(path.read_text())
+        body = _function_body(text, fn)
+        out += _literal_messages(body)
+        # a reason returned by name: `const char NAME[] = "..."` of soil.c or this file
+        for src in {path, PHYSICS / "soil.c"}:
+            for m in re.finditer(r"\bconst\s+char\s+(\w+)\s*\[\s*\]\s*=\s*((?:" + _STRING
+                                 + r"\s*)+);", _strip_comments(src.read_text())):
+                if re.search(r"\b" + m.group(1) + r"\b", body):
+                    out.append(_joined(m.group(2)))
     return sorted(set(out))
+
+
+def test_the_parse_reads_every_rule_table():
+    """The rule tables of the four validators are found, one reason per rule (the rules of a
+    table and its `offsetof`s counted independently), and every law of SINKAGE_LAWS has its
+    reason and its check."""
+    tables = rule_tables()
+    assert {f for f, _ in tables} >= {"soil.h", "wheel_soil.c", "tractor.c", "implement.c"}, \
+        tables
+    for path in sorted({p for p, _ in VALIDATORS}):
+        text = _strip_comments(path.read_text())
+        text = _expand(text, _macros(text))
+        n_rules = sum(len(whys) for (f, _), whys in tables.items() if f == path.name)
+        n_offsetof = sum(len(re.findall(r"\boffsetof\s*\(", _braced(text, m.end() - 1)))
+                         for m in re.finditer(r"\bParamRule\s+\w+\s*\[\s*\]\s*=\s*\{", text))
+        assert n_rules == n_offsetof, (path.name, n_rules, n_offsetof)
+    assert sum(map(len, tables.values())) >= 30, tables
+    laws = sinkage_laws()
+    assert [law["name"] for law in laws] == ['"bekker"', '"polynomial"'], laws
+    assert all(law["check"].endswith("_check") for law in laws), laws
 
 
 def test_every_validation_message_has_a_case():
@@ -291,6 +478,26 @@ def test_every_validation_message_has_a_case():
     # and no entry is stale: every anchor names a message the C still has
     stale = [a for a in anchors if not any(a in m for m in msgs)]
     assert not stale, f"anchors of no C message: {stale}"
+
+
+def _format_regex(fmt: str) -> str:
+    """A regex of what a printf format prints (%s any text, %g and %.15g a number)."""
+    parts = re.split(r"(%s|%(?:\.\d+)?g|%d)", fmt)
+    return "".join(".+?" if p == "%s" else r"\S+" if p.startswith("%") else re.escape(p)
+                   for p in parts)
+
+
+def test_a_wrapper_is_the_message_its_case_gives():
+    """Each model's wrapper around the validators' reasons is what its case logs, as a whole
+    (the reason and the values of every parameter the wrapper names)."""
+    msgs = c_messages()
+    cases = {c.id: c for c in BRANCHES}
+    for anchor, cid in WRAPPERS.items():
+        (fmt,) = [m for m in msgs if anchor in m]
+        case = cases[cid]
+        _, ex, log = validate_at_init(2, case.fmu, case.refused)
+        assert ex == ERROR and any(re.fullmatch(_format_regex(fmt), m.strip(), re.S)
+                                   for m in log), (fmt, log)
 
 
 def _range(v) -> tuple[float, float]:
@@ -323,33 +530,18 @@ def test_an_unreachable_branch_is_refused_first_by_the_declared_range(anchor):
 
 # ------------------------------------------------------------------------ FMI 2 and FMI 3
 
-def _fmi3(name):
-    from test_fmi3 import Fmu3
-    return Fmu3(name)
-
-
 def validate_at_init(version: int, fmu: str, values: dict):
     """Set `values` in initialization mode, exit it: (status of the set, of the exit, the
-    messages)."""
+    messages), through the test master of FMI `version` (fmu_slave.Slave or Slave3)."""
     kw = {k.replace(".", "__"): v for k, v in values.items()}
-    if version == 2:
-        s = Slave(paths.ensure_built(fmu))
-        try:
-            assert s.setup() == OK and s.enter_init() == OK
-            st = s.set(**kw)
-            ex = s.exit_init() if st <= WARNING else None
-            return st, ex, [m for m in s.logged()]
-        finally:
-            s.free()
-    f = _fmi3(fmu)
+    s = open_slave(built_fmu(fmu, version), version=version)
     try:
-        f.fmu.enterInitializationMode()
-        st = f.set(**kw)
-        ex = status_of(f.fmu.fmi3ExitInitializationMode, f.fmu.component) if st <= WARNING \
-            else None
-        return st, ex, f.logged()
+        assert s.setup() == OK and s.enter_init() == OK
+        st = s.set(**kw)
+        ex = s.exit_init() if st <= WARNING else None
+        return st, ex, list(s.logged())
     finally:
-        f.close()
+        s.free()
 
 
 @pytest.mark.parametrize("version", [2, 3])
