@@ -6,8 +6,9 @@ reaches it from outside, every boundary value is tested on both sides. Here:
 - ``BRANCHES``: each message the models' validation can give (soil.h ``soil_check_params``,
   soil.c ``soil_check`` and the laws' checks, wheel_soil.c ``wheel_options_check``, tractor.c
   ``tractor_validate``, implement.c ``implement_check``, the models' ``validate``), reached
-  through fmi2/fmi3 calls with values each inside its declared range, the message checked for the variables, the values, the limit and the units; and the
-  same values moved just to the other side of the boundary accepted. Cross-variable rules are
+  through fmi2/fmi3 calls with values each inside its declared range, the message checked
+  for the variables, the values, the limit and the units; and the same values moved just to
+  the other side of the boundary accepted. Cross-variable rules are
   tried with the front and the rear tyres unequal, both ways round (a check of the rear tyres
   done with the front radius is refused here), and on the width as well as the radius where
   the rule depends on it (RigidWheelSoil: k_c / b + k_phi > 0).
