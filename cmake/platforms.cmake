@@ -1,4 +1,4 @@
-# Platforms inside every FMU (issue 12): binaries/linux64/<id>.so from this tree and
+# Platforms inside every FMU: binaries/linux64/<id>.so from this tree and
 # binaries/win64/<id>.dll from a second CMake tree, build/win64/, cross-compiled with
 # mingw-w64 (toolchain file cmake/mingw-w64-x86_64.cmake). Included by CMakeLists.txt after
 # add_fmu() is defined; add_fmu() calls t4ws_platform_binaries() and t4ws_platform_target()

@@ -7,7 +7,7 @@
 3. Its numbers: it initializes the tractor before the implement (so without the implement's
    force) and then steps both with 0.01 s, Jacobi. The two-FMU master run in that order
    (t4ws.ssp.run(order="fmucontainer") on the SSP of the same FMUs) gives its numbers bit for
-   bit; the libcosim-order master of scripts/system_sim.py differs by the initial exchange
+   bit; the libcosim-order master of src/t4ws/master.py differs by the initial exchange
    only: 1e-12 straight ahead, 1e-9 of each quantity's scale in the 16 s turn.
 4. It runs through t4ws: with the implement raised, its steady turn is the tractor's alone;
    a soil set applies to it as to the tractor.

@@ -7,10 +7,9 @@
    file. Build outputs (``build/``, ``out/``, ``.venv/``) are not checked: make targets create
    them. A ``<file>.py::<test>`` reference must name a test function of that file.
 2. The same for the backticked paths in the docstrings and comments of src/ and
-   fmu_test/*.py; and (not yet required) for the paths they name without backticks.
+   fmu_test/*.py, and for the paths they name without backticks.
 3. No issue number (of a tracker the repository does not carry) and no commit hash outside
-   CHANGELOG.md, which keeps the history: docs/ and README.md strictly, the code folders
-   expected to pass once their comments are rewritten.
+   CHANGELOG.md, which keeps the history: in docs/, README.md and every code folder.
 
 The checkers are tested on made-up text too, so each of them is shown to fail.
 """
@@ -143,9 +142,6 @@ def test_every_backticked_path_in_the_code_docstrings_and_comments_exists():
         "\n  ".join(problems)
 
 
-@pytest.mark.xfail(strict=False, reason="the comments and docstrings of src/ and fmu_test/ are "
-                   "being rewritten in parallel work; some still name scripts that moved into "
-                   "src/t4ws (e.g. the system master's former script)")
 def test_every_path_the_code_docstrings_and_comments_name_exists():
     problems = [f"{_rel(f)}: {p}" for f in python_files() for p in path_problems(code_prose(f))]
     assert not problems, "paths that are not in the repository:\n  " + "\n  ".join(problems)
@@ -181,7 +177,7 @@ HEX_WORD = re.compile(r"(?<![\w.-])[0-9a-f]{7,40}(?![\w-])")
 
 def _is_hash(word: str) -> bool:
     """A commit hash (abbreviated or not): hex with a digit and a letter, and not a number in
-    exponent notation that a double can hold (1000e10 is a number, 250e774 is no double)."""
+    exponent notation that a double can hold (1000e10 is a number, 2e999 is no double)."""
     if not (re.search(r"[a-f]", word) and re.search(r"\d", word)):
         return False
     number = re.fullmatch(r"\d+e(\d+)", word)
@@ -207,7 +203,10 @@ def _text_files(paths):
 
 
 def _marks_in(paths) -> list[str]:
-    return [f"{_rel(p)} {m}" for p, text in _text_files(paths) for m in history_marks(text)]
+    """The history marks of the files, but this file's own (its checks' examples)."""
+    here = Path(__file__).resolve()
+    return [f"{_rel(p)} {m}" for p, text in _text_files(paths) if p.resolve() != here
+            for m in history_marks(text)]
 
 
 def test_the_history_check_finds_issue_numbers_and_hashes():
@@ -231,16 +230,11 @@ def _rest_of_repository() -> list[Path]:
             and p.name not in ("CHANGELOG.md", "README.md")]
 
 
-#: the code folders, and whether their comments still carry issue numbers or hashes while the
-#: parallel work on them is merged (then expected to fail, not required)
-CODE_FOLDERS = {"sources": True, "src": False, "scripts": True, "cmake": True, "fmu_test": True}
-_PENDING = pytest.mark.xfail(strict=False, reason="comments in this folder are being rewritten "
-                             "by parallel work; they still name issue numbers or hashes")
+#: the code folders checked one by one (the rest of the repository is one more case)
+CODE_FOLDERS = ["sources", "src", "scripts", "cmake", "fmu_test"]
 
 
-@pytest.mark.parametrize("folder", [pytest.param(f, marks=_PENDING) if pending else f
-                                    for f, pending in CODE_FOLDERS.items()] +
-                         [pytest.param(None, marks=_PENDING, id="rest")])
+@pytest.mark.parametrize("folder", CODE_FOLDERS + [pytest.param(None, id="rest")])
 def test_the_code_names_no_issue_numbers_or_commit_hashes(folder):
     files = list(_files(REPO / folder)) if folder else _rest_of_repository()
     marks = _marks_in(files)

@@ -1,6 +1,6 @@
 """Every turn of the paper's grid reaches a steady state, on several soils.
 
-The grid of section 5 (Figs. 11a-b; scripts/reproduce_paper.py): 2WS and 4WS, steering wheel
+The grid of section 5 (Figs. 11a-b; src/t4ws/cli/paper.py): 2WS and 4WS, steering wheel
 angle -50 ... -450 deg in steps of 50, nominal speed 0.5 ... 3 m/s in steps of 0.5, i.e. 108
 turns of 30 s. A turn passes when |dV/dt|, |dbeta/dt| and |domega/dt| stay below 1e-6 (SI)
 over its last second, or when it ends for a reason the FMU logged (a wheel lift-off or a

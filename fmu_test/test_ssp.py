@@ -3,7 +3,7 @@
 1. The archive builds from systems/TractorImplement/SystemStructure.ssd and its parameter
    files, and it, its SSD and every .ssv in it validate against the SSP 1.0 schemas (the
    Modelica Association's XSDs, as fmpy ships them); a wrong document does not.
-2. The SSD describes the system of the OSP file and scripts/system_sim.py: the same four hitch
+2. The SSD describes the system of the OSP file and src/t4ws/system.py: the same four hitch
    connections, and every connector is a variable of its FMU with the matching causality.
 3. Run from the SSD (its parameter bindings applied), the Jacobi master gives the numbers of
    system_sim's fmpy master and of libcosim on the OSP file to 1e-9 (in practice bit for bit),

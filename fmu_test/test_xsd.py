@@ -2,7 +2,7 @@
 
 FMI 2.0 FMUs (build/<FMU>.fmu and the container build/TractorImplement.fmu) against
 fmi2ModelDescription.xsd, FMI 3.0 FMUs (build/fmi3/<FMU>.fmu) against
-fmi3ModelDescription.xsd and their sources/buildDescription.xml against
+fmi3ModelDescription.xsd and the buildDescription.xml in their sources folder against
 fmi3BuildDescription.xsd. The schemas state some rules only in words (xs:documentation);
 those are checked here too: names unique (variables, types, units, display units, log
 categories, enumeration items), item values unique in an enumeration, every declaredType

@@ -6,8 +6,8 @@
 
 On the reference turn (4WS, steering wheel -250 deg, nominal speed 1.0 m/s, 10 s):
 
-0. callgrind instructions per 0.01 s step of the default model, against the figure before
-   issue 10 (limit +15 %), and of the wheel-soil options (paper slip law, Lyasko slip
+0. callgrind instructions per 0.01 s step of the default model, against the figure of the
+   paper's wheel law without the root checks (limit +15 %), and of the wheel-soil options (paper slip law, Lyasko slip
    sinkage, Wong-Reece stresses) beside it, from build/bench_step_cost;
 1. the FMU's own cost per internal step and real-time factor at solver.stepSize 0.01 s and
    0.001 s, from build/bench_fmu_driver (C, dlopen()s the extracted FMU, fmi2DoStep loop);
@@ -69,8 +69,9 @@ def run_c(exe: Path, *args: str) -> tuple[str, list[dict]]:
 
 # --------------------------------------------------------------------------- callgrind
 
-# Instructions per 0.01 s step of the default model on the reference turn before issue 10
-# (git 939adec, measured by callgrind_per_step below); the default must stay within 15 %.
+# Instructions per 0.01 s step of the default model on the reference turn with the paper's
+# wheel law and no root checks (measured by callgrind_per_step below, CHANGELOG.md says when);
+# the default must stay within 15 % of it.
 BASELINE_INSTR_PER_STEP = 29062
 STEP_COST_VARIANTS = [("default", "default (continuous slip law, paper stresses)"),
                       ("paperLaw", "wheel.slipLaw = paper"),
@@ -275,7 +276,7 @@ def main(argv=None) -> int:
             per = callgrind_per_step(build / "bench_step_cost", variant)
             default = per if default is None else default
             note = (f"  ({per / BASELINE_INSTR_PER_STEP - 1:+.1%} vs {BASELINE_INSTR_PER_STEP} "
-                    "before issue 10, limit +15 %)" if variant == "default"
+                    "of the paper's law, limit +15 %)" if variant == "default"
                     else f"  ({per / default:.2f}x default)")
             say(f"   {label:<48} {per:>11,.0f}{note}")
         say()

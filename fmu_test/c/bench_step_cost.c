@@ -9,8 +9,8 @@
  * slip law, paper stresses), paperLaw (wheel.slipLaw = paper), wongReece
  * (wheel.stressModel = wongReece), lyasko (wheel.slipSinkage = lyasko), wongReeceLyasko.
  * Built without BENCH_OLD_API it needs the wheel.* options (TractorParams.wheel) and
- * tractor_configure; with it, only "default" and the API before issue 14 (for measuring a
- * tree before them). */
+ * tractor_configure; with it, only "default" and the older API that passed the parameters
+ * to every call (for measuring a tree from before tractor_configure). */
 #include "tractor.h"
 
 #include <stdio.h>
@@ -54,7 +54,7 @@ int main(int argc, char **argv)
     tractor_init(&st, &in, &out);
     for (k = 0; k < steps; ++k) tractor_step(&st, &in, 0.01, NULL);
     tractor_outputs(&st, &in, &out);
-#else   /* the API before issue 14: the parameters passed to every call */
+#else   /* the older API: the parameters passed to every call */
     tractor_init(&p, &in, &st, &out);
     for (k = 0; k < steps; ++k) tractor_step(&p, &in, &st, 0.01, NULL);
     tractor_outputs(&p, &in, &st, &out);

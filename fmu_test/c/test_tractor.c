@@ -525,7 +525,7 @@ static void fallback_checks(void)
     check_true((st & PHYS_NOT_DRIVEN) && a.i_l == WS_SLIP_MIN, "differential: axle not turning -> locked wheels");
 }
 
-/* Issue 10 item 2: the paper's wheel law jumps at i = 0 (eq. (6) for i >= 0, eqs. (7)-(10)
+/* Only true roots: the paper's wheel law jumps at i = 0 (eq. (6) for i >= 0, eqs. (7)-(10)
  * below); on K = 3 mm soil by several hundred N. Scanning the axle speed across the slips
  * where one wheel of an unequally loaded axle crosses 0, every equal-thrust solve must give
  * |H_l - H_r| <= 1e-6 W (a true root) or report the equal-torque fallback: a sign change

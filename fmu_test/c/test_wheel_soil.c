@@ -754,7 +754,7 @@ static void test_robustness(void)
 }
 
 /* ---------------------------------------------------------------------------------- */
-/* 6. Continuity in slip (issue 10): no jump in H, F, T/r, S beyond what the slopes on   */
+/* 6. Continuity in slip:          no jump in H, F, T/r, S beyond what the slopes on   */
 /*    either side predict, on four soils, loads 2-8 kN, side slips 0-0.3 rad             */
 /* ---------------------------------------------------------------------------------- */
 
@@ -906,7 +906,7 @@ static void test_wong_reece(void)
     check(worst_ly < 1e-12, "Lyasko: Z = Z0 (1 + i)/(1 - 0.5 i), W carried", worst_ly, 0.0);
 }
 
-/* Issue 14: one soil-validity rule (soil.h). The wheel functions' per-call guard is the O(1)
+/* One soil-validity rule (soil.h). The wheel functions' per-call guard is the O(1)
  * part of soil_check (soil_check_params) with wheel_options_check; only the sampled pressure
  * check is the FMUs' alone. Before, the guard had its own list, which let through what
  * soil_check refuses: a Bekker exponent n <= 0, kc / b + kphi <= 0, and maxStressC1/C2 out of

@@ -689,7 +689,7 @@ FmuStatus fmu_core_free_state(Instance *inst, const char *fname, void **state)
  *   4  FNV-1a checksum of all bytes before it
  * A state of one FMI version is refused by the other (their magics differ).
  */
-#define SER_VERSION 2u   /* 2: Tractor4WS's model state holds its configuration (issue 14) */
+#define SER_VERSION 2u   /* 2: Tractor4WS's model state holds its configuration */
 
 static size_t serialized_size(void)
 {

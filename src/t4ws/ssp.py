@@ -3,7 +3,7 @@
     from t4ws import ssp
     path = ssp.build()                          # build/TractorImplement.ssp (FMUs built if missing)
     ssp.validate(path)                          # [] : SSD and every .ssv against the SSP 1.0 schemas
-    r = ssp.run(path, stop_time=8.0)            # the Jacobi master of scripts/system_sim.py
+    r = ssp.run(path, stop_time=8.0)            # the Jacobi master of src/t4ws/master.py
     r = ssp.run(path, start={"tractor.steeringWheelAngle": math.radians(-250)})
     r = ssp.run_libcosim(path, stop_time=8.0)   # libcosim's own SSP reader and master
     r = ssp.run_fmpy_ssp(path, stop_time=8.0)   # fmpy's own SSP simulation (fmpy.ssp.simulation)
@@ -21,9 +21,9 @@ Three ways to run it (docs/systems.md, "SSP"):
 
 - ``run``: reads the SSD (components, connections, parameter bindings with the SSP
   precedence: later bindings over earlier, system level over component level) and runs the
-  libcosim-style Jacobi master of scripts/system_sim.py on it: initial values propagated
+  libcosim-style Jacobi master of src/t4ws/master.py on it: initial values propagated
   through the connections before the first step, communication points k*h computed from
-  integer nanoseconds. Its results equal system_sim.run_fmpy and libcosim on the OSP file.
+  integer nanoseconds. Its results equal t4ws.system.run_fmpy and libcosim on the OSP file.
 - ``run_libcosim``: libcosim (libcosimpy) reads the archive itself, bindings included, and
   runs its fixed-step algorithm: the same numbers again.
 - ``run_fmpy_ssp``: fmpy 0.3.32's ``simulate_ssp``, given the same start values (it does not
@@ -368,7 +368,7 @@ def run(path: str | os.PathLike = SSP_PATH, stop_time: float | None = None,
     start: start values over the bindings ({'tractor.steeringWheelAngle': -4.36,
         'implement.draft.engaged': False}; a system input connector by its own name).
     record: component -> extra (Real) variables to record beside the connectors.
-    order: "master" (the data flow of scripts/system_sim.py and libcosim), "fmpy-ssp" (that of
+    order: "master" (the data flow of src/t4ws/master.py and libcosim), "fmpy-ssp" (that of
     fmpy.ssp.simulation.simulate_ssp, module docstring) or "fmucontainer" (that of the
     fmu_manipulation_toolbox container, t4ws.container: the components initialized one after
     the other in SSD order, each with the outputs of those before it, so the tractor starts

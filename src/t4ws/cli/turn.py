@@ -80,7 +80,7 @@ def print_table(rows, steering: float, speed: float, duration: float, notes=()) 
 
 def write_csv(path: Path, results: dict[str, np.ndarray]) -> None:
     """One row per (mode, time): every recorded output, SI units; each header cell carries
-    its unit in brackets, "yawRate [rad/s]" (the CSV conventions of docs/outputs.md)."""
+    its unit in brackets, "yawRate [rad/s]" (the CSV conventions of t4ws.units)."""
     from ..units import CSV_FORMAT, csv_cell
     names = [n for n in next(iter(results.values())).dtype.names]
     header = header_with_units(names)
