@@ -18,7 +18,8 @@ module.
   ``refused_state``;
 - ``refused``: an fmpy call refused with fmiError and a logged reason;
 - ``source_fmu``: an FMU with its binaries removed and rebuilt from its sources/ by fmpy;
-- ``copy_repository``: a throwaway copy of the repository's git files, to change and build.
+- ``copy_repository``: a throwaway copy of the repository's git files, to change and build;
+  ``run_command``: a command that must succeed, its output.
 """
 from __future__ import annotations
 
@@ -241,6 +242,16 @@ def produce_state_file(fmu: str, out_dir: str, version: int = 2) -> None:
     Path(out_dir, "expected.bin").write_bytes(run(s, seed=3, steps=6, t0=0.2))
     s.free_state(state)
     s.free()
+
+
+def run_command(args, cwd, env=None, timeout=600) -> str:
+    """Run a command (its arguments made strings); its stdout, or a failed assertion with the
+    command, its status and the ends of its stdout and stderr."""
+    done = subprocess.run([str(a) for a in args], cwd=cwd, env=env, capture_output=True,
+                          text=True, timeout=timeout)
+    assert done.returncode == 0, (f"{' '.join(map(str, args))} failed ({done.returncode}):\n"
+                                  f"{done.stdout[-4000:]}\n{done.stderr[-4000:]}")
+    return done.stdout
 
 
 def copy_repository(dst: Path) -> None:

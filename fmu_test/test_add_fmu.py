@@ -22,7 +22,7 @@ from pathlib import Path
 
 import pytest
 
-from fmu_helpers import REPO_ROOT, copy_repository
+from fmu_helpers import REPO_ROOT, copy_repository, run_command
 
 NAME = "FourthFmu"    # unique as a -k expression: no test name contains it
 
@@ -31,25 +31,17 @@ NAME = "FourthFmu"    # unique as a -k expression: no test name contains it
 PER_FMU_TESTS = ["test_conformance.py", "test_fmi_layer.py", "test_hardening.py"]
 
 
-def run(args, cwd, env=None, timeout=600):
-    done = subprocess.run([str(a) for a in args], cwd=cwd, env=env, capture_output=True,
-                          text=True, timeout=timeout)
-    assert done.returncode == 0, (f"{' '.join(map(str, args))} failed ({done.returncode}):\n"
-                                  f"{done.stdout[-4000:]}\n{done.stderr[-4000:]}")
-    return done.stdout
-
-
 @pytest.fixture(scope="module")
 def fourth(tmp_path_factory):
     """The copy with the new FMU added and built: (repo, build dir, env for its Python)."""
     repo = tmp_path_factory.mktemp("add_fmu") / "repo"
     copy_repository(repo)
-    run([sys.executable, repo / "scripts" / "new_fmu.py", NAME], repo)
+    run_command([sys.executable, repo / "scripts" / "new_fmu.py", NAME], repo)
     build = repo / "build"
     cmake = shutil.which("cmake", path=str(Path(sys.executable).parent)) or "cmake"
-    run([cmake, "-S", repo, "-B", build, f"-DPython3_EXECUTABLE={sys.executable}",
+    run_command([cmake, "-S", repo, "-B", build, f"-DPython3_EXECUTABLE={sys.executable}",
          "-DT4WS_WIN64=OFF"], repo)
-    run([cmake, "--build", build, "-j", "2", "--target", f"{NAME}_fmu", f"{NAME}_fmi3_fmu",
+    run_command([cmake, "--build", build, "-j", "2", "--target", f"{NAME}_fmu", f"{NAME}_fmi3_fmu",
          f"fmu_stress_{NAME}", f"fmu3_stress_{NAME}"], repo)
     # The copy's own Python package and tests; `make` there would make a venv: a clear failure
     # instead (nothing in the copy may need more than what was built above).
@@ -75,7 +67,7 @@ def test_new_fmu_writes_the_model_and_one_add_fmu_call(fourth):
                     f"  MODEL_SOURCE sources/models/{NAME}/{NAME}_model.c)"}, diff
     # its variable table is generated and current (test_readme.py's check)
     assert f"<!-- BEGIN VARS {NAME} -->" in (repo / "docs" / "variables.md").read_text()
-    run([sys.executable, repo / "scripts" / "gen_readme_tables.py", "--check"], repo)
+    run_command([sys.executable, repo / "scripts" / "gen_readme_tables.py", "--check"], repo)
 
 
 def test_the_registry_lists_it_for_the_makefile_and_the_tests(fourth):
@@ -87,7 +79,7 @@ def test_the_registry_lists_it_for_the_makefile_and_the_tests(fourth):
     assert Path(e["model_dir"]) == repo / "sources" / "models" / NAME
     assert e["fmi_versions"] == ["2.0", "3.0"]
     # what the Makefile's fuzz, sanitize-test and valgrind loops run over
-    names = run([sys.executable, "-m", "t4ws.devtools.registry", "names", build], repo, env)
+    names = run_command([sys.executable, "-m", "t4ws.devtools.registry", "names", build], repo, env)
     assert names.split() == [x["name"] for x in entries]
 
 
@@ -108,15 +100,15 @@ def test_both_fmus_carry_their_binary_and_sources(fourth):
                                          (f"fmi3/fmu3_stress_{NAME}", f"fmi3/lib/{NAME}.so")])
 def test_its_stress_drivers_fuzz_it_and_run_it_on_threads(fourth, driver, lib):
     _, build, _ = fourth
-    out = run([build / driver, "fuzz", build / lib, 300, 1], build)
+    out = run_command([build / driver, "fuzz", build / lib, 300, 1], build)
     assert re.search(r"300 cases, \d+ checked calls .* 0 failures", out), out
-    out = run([build / driver, "threads", build / lib, 2, 50], build)
+    out = run_command([build / driver, "threads", build / lib, 2, 50], build)
     assert re.search(r"0 differ", out), out
 
 
 def test_the_per_fmu_tests_pass_on_it(fourth):
     repo, _, env = fourth
-    out = run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-rs",
+    out = run_command([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-rs",
                *[f"fmu_test/{t}" for t in PER_FMU_TESTS],
                "-k", f"{NAME} and not another_fmu"], repo, env)
     summary = out.strip().splitlines()[-1]

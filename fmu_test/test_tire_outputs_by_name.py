@@ -24,22 +24,13 @@ import numpy as np
 import pytest
 from fmpy import simulate_fmu
 
-from fmu_helpers import REPO_ROOT
-from fmu_helpers import copy_repository
+from fmu_helpers import REPO_ROOT, copy_repository, run_command
 from t4ws.model_description import load_model_description
 
 XML = REPO_ROOT / "modelDescription.xml"
 GEN = REPO_ROOT / "scripts" / "gen_vars.py"
 NEW = "transitionAngle"          # the throwaway quantity
 TURN = {"steeringWheelAngle": -4.3633, "nominalSpeed": 1.0}   # -250 deg, 1 m/s
-
-
-def run(args, cwd, env=None, timeout=600):
-    done = subprocess.run([str(a) for a in args], cwd=cwd, env=env, capture_output=True,
-                          text=True, timeout=timeout)
-    assert done.returncode == 0, (f"{' '.join(map(str, args))} failed ({done.returncode}):\n"
-                                  f"{done.stdout[-4000:]}\n{done.stderr[-4000:]}")
-    return done.stdout
 
 
 def with_tire_quantity(xml_text: str, quantity: str, like: str = "entryAngle",
@@ -70,7 +61,7 @@ def with_tire_quantity(xml_text: str, quantity: str, like: str = "entryAngle",
 
 
 def test_the_table_gives_every_tire_output_its_own_value_reference(tmp_path):
-    run([sys.executable, GEN, XML, "--out-dir", tmp_path], tmp_path)
+    run_command([sys.executable, GEN, XML, "--out-dir", tmp_path], tmp_path)
     header = (tmp_path / "Tractor4WS_vars.h").read_text()
     table = header[header.index("FMU_TIRE_OUTPUTS[FMU_TIRE_MEMBERS] = {"):]
     md = load_model_description(XML)
@@ -114,9 +105,9 @@ def grown(tmp_path_factory):
                      encoding="utf-8")
     build = repo / "build"
     cmake = shutil.which("cmake", path=str(Path(sys.executable).parent)) or "cmake"
-    run([cmake, "-S", repo, "-B", build, f"-DPython3_EXECUTABLE={sys.executable}",
+    run_command([cmake, "-S", repo, "-B", build, f"-DPython3_EXECUTABLE={sys.executable}",
          "-DT4WS_WIN64=OFF"], repo)
-    run([cmake, "--build", build, "-j", "2", "--target", "Tractor4WS_fmu"], repo)
+    run_command([cmake, "--build", build, "-j", "2", "--target", "Tractor4WS_fmu"], repo)
     return repo, build / "Tractor4WS.fmu"
 
 
@@ -157,7 +148,7 @@ def test_the_grown_fmu_serves_the_old_outputs_bitwise_and_the_new_one(grown, tra
 def test_the_python_side_reads_the_new_quantity_from_the_xml(grown):
     repo, _ = grown
     env = dict(os.environ, PYTHONPATH=str(repo / "src"))
-    out = run([sys.executable, "-c", "import t4ws; from t4ws.simulate import TIRE_QUANTITIES, "
+    out = run_command([sys.executable, "-c", "import t4ws; from t4ws.simulate import TIRE_QUANTITIES, "
                "WHEELS; print(t4ws.__file__); print(' '.join(WHEELS)); "
                "print(' '.join(TIRE_QUANTITIES))"], repo, env)
     where, wheels, quantities = out.strip().splitlines()

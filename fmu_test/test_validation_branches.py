@@ -168,35 +168,32 @@ WRAPPERS = {
 # the declared minimum refuses first, "max < x" the declared maximum, "choice" an Integer
 # whose declared range is the set of its items, "finite" the layer's refusal of NaN and inf
 # (test_conformance.py), "internal" a NULL argument no model passes.
+def both_soil_fmus(*entry):
+    """The same unreachable branch in the two FMUs with soil (the same soil.* and wheel.*
+    variables)."""
+    return [(fmu, *entry) for fmu in ("Tractor4WS", "RigidWheelSoil")]
+
+
 UNREACHABLE = {
     "no soil parameters": [("internal",)],
     "no wheel options": [("internal",)],
-    "soil.cohesion must be >= 0": [("Tractor4WS", "soil.cohesion", "min>=", 0.0),
-                                   ("RigidWheelSoil", "soil.cohesion", "min>=", 0.0)],
+    "soil.cohesion must be >= 0": [*both_soil_fmus("soil.cohesion", "min>=", 0.0)],
     "soil.frictionAngle must lie in (0, 90 deg)": [
-        ("Tractor4WS", "soil.frictionAngle", "in_open", 0.0, math.pi / 2),
-        ("RigidWheelSoil", "soil.frictionAngle", "in_open", 0.0, math.pi / 2)],
-    "soil.shearModulus must be > 0": [("Tractor4WS", "soil.shearModulus", "min>", 0.0),
-                                      ("RigidWheelSoil", "soil.shearModulus", "min>", 0.0)],
+        *both_soil_fmus("soil.frictionAngle", "in_open", 0.0, math.pi / 2)],
+    "soil.shearModulus must be > 0": [*both_soil_fmus("soil.shearModulus", "min>", 0.0)],
     "soil.rutRecovery must lie in [0.5, 1]": [
-        ("Tractor4WS", "soil.rutRecovery", "in_closed", 0.5, 1.0),
-        ("RigidWheelSoil", "soil.rutRecovery", "in_closed", 0.5, 1.0)],
+        *both_soil_fmus("soil.rutRecovery", "in_closed", 0.5, 1.0)],
     "wheel.slipLaw must be continuous (1) or paper (2)": [
-        ("Tractor4WS", "wheel.slipLaw", "choice", 1, 2),
-        ("RigidWheelSoil", "wheel.slipLaw", "choice", 1, 2)],
+        *both_soil_fmus("wheel.slipLaw", "choice", 1, 2)],
     "wheel.stressModel must be paper (1) or wongReece (2)": [
-        ("Tractor4WS", "wheel.stressModel", "choice", 1, 2),
-        ("RigidWheelSoil", "wheel.stressModel", "choice", 1, 2)],
+        *both_soil_fmus("wheel.stressModel", "choice", 1, 2)],
     "wheel.slipSinkage must be none (1) or lyasko (2)": [
-        ("Tractor4WS", "wheel.slipSinkage", "choice", 1, 2),
-        ("RigidWheelSoil", "wheel.slipSinkage", "choice", 1, 2)],
-    "soil.n must be > 0": [("Tractor4WS", "soil.n", "min>", 0.0),
-                           ("RigidWheelSoil", "soil.n", "min>", 0.0)],
+        *both_soil_fmus("wheel.slipSinkage", "choice", 1, 2)],
+    "soil.n must be > 0": [*both_soil_fmus("soil.n", "min>", 0.0)],
     "soil.kc and soil.kphi must be finite": [("finite",)],
     "soil.poly0 ... soil.poly6 must be finite": [("finite",)],
     "soil.sinkageModel must be bekker (1) or polynomial (2)": [
-        ("Tractor4WS", "soil.sinkageModel", "choice", 1, 2),
-        ("RigidWheelSoil", "soil.sinkageModel", "choice", 1, 2)],
+        *both_soil_fmus("soil.sinkageModel", "choice", 1, 2)],
     "the wheel needs a positive radius and width": [
         ("Tractor4WS", "tire.front.radius", "min>", 0.0),
         ("Tractor4WS", "tire.front.width", "min>", 0.0),
@@ -277,18 +274,23 @@ def _function_body(text: str, name: str) -> str:
     return _braced(text, m.end() - 1)
 
 
-def _braced(text: str, k: int) -> str:
-    """The text inside the brace at text[k] and its match (strings skipped)."""
-    assert text[k] == "{"
+def _closing(text: str, k: int, opening: str, closing: str) -> int:
+    """The index just past the bracket that closes the one at text[k] (strings skipped)."""
+    assert text[k] == opening
     depth, j = 0, k
     while True:
         if text[j] == '"':
             j = re.compile(_STRING).match(text, j).end()
             continue
-        depth += {"{": 1, "}": -1}.get(text[j], 0)
+        depth += {opening: 1, closing: -1}.get(text[j], 0)
         j += 1
         if depth == 0:
-            return text[k + 1:j - 1]
+            return j
+
+
+def _braced(text: str, k: int) -> str:
+    """The text inside the brace at text[k] and its match (strings skipped)."""
+    return text[k + 1:_closing(text, k, "{", "}") - 1]
 
 
 def _split_top(text: str) -> list[str]:
@@ -332,13 +334,7 @@ def _expand(text: str, macros: dict) -> str:
         if m is None:
             return text
         params, body = macros[m.group(1)]
-        depth, k = 1, m.end()
-        while depth:
-            if text[k] == '"':
-                k = re.compile(_STRING).match(text, k).end()
-                continue
-            depth += {"(": 1, ")": -1}.get(text[k], 0)
-            k += 1
+        k = _closing(text, m.end() - 1, "(", ")")
         args = _split_top(text[m.end():k - 1])
         assert len(args) == len(params), (m.group(1), args)
         sub = dict(zip(params, args))

@@ -307,6 +307,15 @@ def fmu_refusal(exc: BaseException, log: Sequence | None) -> UserError:
 
 # --------------------------------------------------------------------------- outputs
 
+def write_csv_and_png(csv_path: Path, png_path: Path, write_csv, plot) -> None:
+    """A command line's two outputs, written together or not at all (``all_or_nothing``):
+    ``write_csv(path)`` and ``plot(path)`` write to temporary paths; then says where."""
+    with all_or_nothing(csv_path, png_path) as (csv_tmp, png_tmp):
+        write_csv(csv_tmp)
+        plot(png_tmp)
+    print(f"wrote {csv_path} and {png_path}")
+
+
 @contextmanager
 def all_or_nothing(*targets: Path) -> Iterator[list[Path]]:
     """Temporary paths for ``targets``, moved onto them only when the block succeeds; after an

@@ -239,12 +239,10 @@ def main(argv=None) -> int:
     notes = ([parameter_line(parameters)] if parameters else []) + verdict_lines(states)
     print_table(summary_rows(states, results), args.steering, args.speed, args.duration, notes)
     print_messages(logs)
-    out = Path(args.out)
-    csv_path, png_path = out / "tractor_turn.csv", out / "tractor_turn_paths.png"
-    with common.all_or_nothing(csv_path, png_path) as (csv_tmp, png_tmp):
-        write_csv(csv_tmp, results)
-        plot_paths(png_tmp, results, args.steering, args.speed)
-    print(f"wrote {csv_path} and {png_path}")
+    common.write_csv_and_png(Path(args.out) / "tractor_turn.csv",
+                             Path(args.out) / "tractor_turn_paths.png",
+                             lambda p: write_csv(p, results),
+                             lambda p: plot_paths(p, results, args.steering, args.speed))
     return 0 if all(states[m]["reason"] == "ok" for m in modes) else 1
 
 

@@ -147,12 +147,10 @@ def main(argv=None):
     except Exception as exc:  # noqa: BLE001 - the FMU's refusal, with its reason
         raise common.fmu_refusal(exc, DEFAULT_LOG) from None
     print_table(rows, args.load, args.alpha_deg[0])
-    out = Path(args.out)
-    csv_path, png_path = out / "wheel_forces.csv", out / "wheel_forces.png"
-    with common.all_or_nothing(csv_path, png_path) as (csv_tmp, png_tmp):
-        write_csv(csv_tmp, rows)
-        plot(png_tmp, rows, args.load, args.alpha_deg)
-    print(f"wrote {csv_path} and {png_path}")
+    common.write_csv_and_png(Path(args.out) / "wheel_forces.csv",
+                             Path(args.out) / "wheel_forces.png",
+                             lambda p: write_csv(p, rows),
+                             lambda p: plot(p, rows, args.load, args.alpha_deg))
     return 0
 
 
