@@ -663,8 +663,12 @@ static void rate_update(const TractorParams *p, const TractorInputs *in, Tractor
             dy2 += dy * dy;
             df2 += df * df;
         }
-        if (dy2 > TR_RATE_DY_MIN * TR_RATE_DY_MIN && isfinite(df2))
-            st->stiffness = sqrt(df2 / dy2);
+        if (dy2 > TR_RATE_DY_MIN * TR_RATE_DY_MIN && isfinite(df2)) {
+            double rho = sqrt(df2 / dy2);
+            /* bounded: beyond TRACTOR_RATE_MAX every step of at least 64 / TRACTOR_RATE_MAX
+             * takes TRACTOR_SUBSTEPS_MAX sub-steps anyway, and a state never holds more */
+            st->stiffness = rho < TRACTOR_RATE_MAX ? rho : TRACTOR_RATE_MAX;
+        }
     }
     for (k = 0; k < 3; ++k) { st->rate_y[k] = y[k]; st->rate_f[k] = f[k]; }
     for (k = 0; k < 4; ++k) st->rate_inputs[k] = ki[k];
@@ -721,7 +725,7 @@ static unsigned step_core(const TractorParams *p, const Geometry *g, const Tract
     st->X = y[3]; st->Y = y[4]; st->psi = y[5];
     if (c.consistent) guess_to_state(&c.guess, st);
     st->cache_valid = 0;
-    st->steps++;
+    if (st->steps < TRACTOR_STEPS_MAX) st->steps++;   /* a counter: never a signed overflow */
     return c.status;
 }
 
@@ -741,10 +745,24 @@ static unsigned stable_step(const TractorParams *p, const Geometry *g, const Tra
     return status;
 }
 
+/* The work of a run so far (tractor_advance_bounded): wheel_tangential calls of the solves
+ * plus one per step and sub-step taken, times the caller's cost of one call. */
+typedef struct Work {
+    double eval_cost;   /* <= 0: unbounded (tractor_advance) */
+    double max, done;
+    long long steps0;   /* st->steps at the start */
+    int stopped;        /* 1 when the run stopped at the bound */
+} Work;
+
+static double work_so_far(const Work *w, const TractorState *st, int evals)
+{
+    return ((double)evals + (double)(st->steps - w->steps0)) * w->eval_cost;
+}
+
 /* Everything tractor_step and tractor_advance share: the steps, then the outputs, with the
  * configuration (validated and derived once, by tractor_configure). */
-static unsigned run(TractorState *st, const TractorInputs *in, double H, double hmax, int split,
-                    TractorOutputs *out)
+static unsigned run_bounded(TractorState *st, const TractorInputs *in, double H, double hmax,
+                            int split, Work *w, TractorOutputs *out)
 {
     TractorInputs u;
     const TractorParams *p = &st->params;
@@ -771,6 +789,12 @@ static unsigned run(TractorState *st, const TractorInputs *in, double H, double 
                 unsigned s = stable_step(p, g, &u, &sa, st, last ? rem : hmax, &evals);
                 status |= s;
                 if (last || (s & PHYS_INVALID)) break;
+                if (w->eval_cost > 0.0 && work_so_far(w, st, evals) > w->max) {
+                    /* the bound: (k + 1) steps of hmax done, the rest not computed */
+                    w->done = (double)(k + 1) * hmax;
+                    w->stopped = 1;
+                    return finish(st, status, evals, NULL);
+                }
             }
         }
     }
@@ -781,6 +805,29 @@ static unsigned run(TractorState *st, const TractorInputs *in, double H, double 
         fill_outputs(p, st, e, u.nominal_speed == 0.0, out);
     }
     return finish(st, status, evals, out);
+}
+
+static unsigned run(TractorState *st, const TractorInputs *in, double H, double hmax, int split,
+                    TractorOutputs *out)
+{
+    Work w;
+    memset(&w, 0, sizeof w);
+    return run_bounded(st, in, H, hmax, split, &w, out);
+}
+
+unsigned tractor_advance_bounded(TractorState *st, const TractorInputs *in, double H,
+                                 double hmax, double eval_cost, double work_max, double *done,
+                                 TractorOutputs *out)
+{
+    Work w;
+    unsigned status;
+    memset(&w, 0, sizeof w);
+    w.eval_cost = eval_cost;
+    w.max = work_max;
+    w.steps0 = st->steps;
+    status = run_bounded(st, in, H, hmax, 1, &w, out);
+    if (done) *done = w.stopped ? w.done : H;
+    return status;
 }
 
 unsigned tractor_step(TractorState *st, const TractorInputs *in, double h, TractorOutputs *out)

@@ -37,6 +37,11 @@ enum {
 #define TRACTOR_SUBSTEPS_MAX 64     /* most sub-steps the paper scheme splits a step into when
                                        its local rate rho says h rho > 1 (docs/vehicle_motion.md,
                                        "Step stability") */
+#define TRACTOR_RATE_MAX 1.0e7      /* [1/s] largest local rate rho a state holds (measured
+                                       rates beyond it are taken as it: every step of 6.4 us or
+                                       more then takes TRACTOR_SUBSTEPS_MAX sub-steps anyway) */
+#define TRACTOR_STEPS_MAX 9007199254740992LL  /* 2^53: the step counter stops there (exact in
+                                       a double, far below the 64-bit limit) */
 
 /* Status: the PHYS_* bits of status.h (0 = all well). Returned by tractor_init/step/advance/
  * outputs and reported in TractorOutputs.status: the tractor's own (PHYS_LOW_SPEED,
@@ -244,6 +249,17 @@ unsigned tractor_step(TractorState *st, const TractorInputs *in, double h, Tract
  * shorter; outputs (may be NULL) at the end. H <= 0 only evaluates the outputs. */
 unsigned tractor_advance(TractorState *st, const TractorInputs *in, double H, double hmax,
                          TractorOutputs *out);
+
+/* tractor_advance with a bound on its work: it stops after the first step of hmax at which
+ * the work done so far exceeds work_max, where work is (the wheel_tangential calls of the
+ * solves + the steps and sub-steps taken) * eval_cost. *done is the time advanced: H when the
+ * run completed (then *out is filled as tractor_advance fills it), else a multiple of hmax
+ * below H, the state part-way and *out untouched: the caller puts back its copy of the state
+ * (the FMU discards the step). Deterministic: the same state, inputs and H stop at the same
+ * step, so a run of any H up to *done repeats the steps that fitted. */
+unsigned tractor_advance_bounded(TractorState *st, const TractorInputs *in, double H,
+                                 double hmax, double eval_cost, double work_max, double *done,
+                                 TractorOutputs *out);
 
 /* Outputs at the current state and inputs, without advancing. */
 unsigned tractor_outputs(TractorState *st, const TractorInputs *in, TractorOutputs *out);

@@ -196,14 +196,26 @@ static FmuStatus update_outputs(FmuContext *ctx, double *v, void *state)
     return FMU_OK;   /* conditions are reported by the step that meets them */
 }
 
-/* The work of one doStep is bounded, so that it returns within about a second on a
- * desktop machine (measured: some 7 us per internal step with the paper scheme, 3.5 times
- * that with the consistent one, docs/conformance.md): more internal steps than this in one
- * doStep are refused rather than computed (a communication step of 1e300 s would otherwise
- * never return). Discarded with the state untouched (fmi2Discard, logged), so a master can
- * retry with shorter communication steps. The budget counts steps of the paper scheme. */
-#define MAX_WORK_PER_DOSTEP 1.0e5
+/* The work of one doStep is bounded, so that no doStep takes more than about a second of
+ * CPU on a desktop machine, for any parameter values in their declared ranges and any input
+ * (docs/conformance.md, "The work bound"). Two checks:
+ *  - at once, before anything is computed: ceil(h / solver.stepSize) internal steps times
+ *    what one ordinary step costs (CONSISTENT_SCHEME_COST for the consistent scheme,
+ *    WONG_REECE_COST under wheel.stressModel = wongReece) beyond MAX_STEPS_PER_DOSTEP steps
+ *    of the default step (a communication step of 1e300 s returns at once);
+ *  - while computing, the work actually done (tractor_advance_bounded): every wheel-soil
+ *    evaluation of every solve (stability sub-steps, stage evaluations, solve iterations)
+ *    and every step taken, weighted by the cost of one evaluation (WONG_REECE_COST under
+ *    wongReece), beyond MAX_WORK_PER_DOSTEP units (a unit is one evaluation with the paper
+ *    stresses, measured about 1 us on this machine).
+ * Beyond either the step is discarded with the state untouched (fmi2Discard / fmi3Discard,
+ * logged with the largest step that fits), so a master retries with shorter steps; the
+ * largest step that fits is computed from the work it did, which a retry repeats. */
+#define MAX_STEPS_PER_DOSTEP 1.0e5
 #define CONSISTENT_SCHEME_COST 3.5
+#define WONG_REECE_COST 30.0
+#define MAX_WORK_PER_DOSTEP 8.0e5
+#define WORK_RETRY_MARGIN 0.9   /* the suggested step: this share of what fitted */
 
 /* Bounds of a physical state of this tractor (runaway detection, item "outputs that are no
  * longer physical are an error"): far beyond anything the declared inputs can produce
@@ -240,6 +252,12 @@ static int check_physical(FmuContext *ctx, const double *v, double t)
     return 1;
 }
 
+/* The cost of one wheel-soil evaluation of these parameters, in work units. */
+static double eval_cost(const TractorParams *p)
+{
+    return p->soil.stress_model == STRESS_WONG_REECE ? WONG_REECE_COST : 1.0;
+}
+
 static FmuStatus do_step(FmuContext *ctx, double *v, void *state, double t, double h)
 {
     ModelState *m = (ModelState *)state;
@@ -247,82 +265,202 @@ static FmuStatus do_step(FmuContext *ctx, double *v, void *state, double t, doub
     TractorInputs in;
     TractorOutputs out;
     unsigned status;
-    double cost, work;   /* budget units per internal step, and of this doStep */
+    double cost, steps, done;   /* budget units per internal step, internal steps, time done */
     inputs_from(v, &in);
     if (!m->tractor.configured)   /* the layer validated the parameters: never here */
         return report(ctx, m, PHYS_BAD_PARAMS, t + h, v);
-    cost = p->scheme == TRACTOR_SCHEME_CONSISTENT ? CONSISTENT_SCHEME_COST : 1.0;
-    work = ceil(h / p->step_size) * cost;
-    if (!(work <= MAX_WORK_PER_DOSTEP)) {
+    cost = (p->scheme == TRACTOR_SCHEME_CONSISTENT ? CONSISTENT_SCHEME_COST : 1.0) *
+           eval_cost(p);
+    steps = ceil(h / p->step_size);
+    if (!(steps * cost <= MAX_STEPS_PER_DOSTEP)) {
         fmu_log(ctx, FMU_WARNING, "logStatusWarning",
                 "t = %.6g s: a communication step of %g s is %g internal steps of "
                 "solver.stepSize %g s, more work than one doStep may take (%g steps of the "
-                "paper scheme, about a second; the consistent scheme counts %g): not computed, "
-                "use communication steps of at most %g s", t, h, ceil(h / p->step_size),
-                p->step_size, MAX_WORK_PER_DOSTEP, CONSISTENT_SCHEME_COST,
-                p->step_size * floor(MAX_WORK_PER_DOSTEP / cost));
+                "default paper scheme, about half a second; one step of these parameters "
+                "counts %g): not computed, use communication steps of at most %g s", t, h,
+                steps, p->step_size, MAX_STEPS_PER_DOSTEP, cost,
+                p->step_size * floor(MAX_STEPS_PER_DOSTEP / cost));
         return FMU_DISCARD;
     }
-    status = tractor_advance(&m->tractor, &in, h, p->step_size, &out);
+    status = tractor_advance_bounded(&m->tractor, &in, h, p->step_size, eval_cost(p),
+                                     MAX_WORK_PER_DOSTEP, &done, &out);
+    if (done < h) {   /* stopped at the work bound: the layer puts the state back */
+        double fit = p->step_size * floor(WORK_RETRY_MARGIN * done / p->step_size);
+        if (fit < p->step_size) fit = p->step_size;
+        fmu_log(ctx, FMU_WARNING, "logStatusWarning",
+                "t = %.6g s: a communication step of %g s is more work than one doStep may "
+                "take (%g work units, about a second; the bound was reached after %g s of "
+                "internal steps of solver.stepSize %g s, stiff dynamics split them into "
+                "sub-steps): not computed, use communication steps of at most %g s", t, h,
+                MAX_WORK_PER_DOSTEP, done, p->step_size, fit);
+        return FMU_DISCARD;
+    }
     if (status & (PHYS_BAD_PARAMS | PHYS_INVALID)) return report(ctx, m, status, t + h, v);
     outputs_to(v, &out);
     if (!check_physical(ctx, v, t + h)) return FMU_ERROR;   /* the layer restores the state */
     return report(ctx, m, status, t + h, v);
 }
 
-/* A model state from outside (fmi2SetFMUstate / fmi2DeSerializeFMUstate): the dynamic
- * state must be finite and physical, the flags what the physics writes; the configuration
- * is derived again from the state's values v (tractor_restore). */
+/* A model state from outside (fmi2SetFMUstate / fmi2DeSerializeFMUstate): every field of
+ * the working data is checked against what the physics writes: the dynamic state finite and
+ * physical, every warm start of every wheel and axle in its domain, the step-stability
+ * fields (rate, its last point and inputs) finite and bounded, the flags 0 or 1, the step
+ * counter with headroom; the configuration is derived again from the state's values v
+ * (tractor_restore), and a cached evaluation is checked against a new one at its own key
+ * (dropped when they differ: then the next call computes it). */
+#define STATE_RATE_F_MAX 1.0e12   /* |derivative| of a stored rate point, far beyond any */
+#define CACHE_REL_TOL 1.0e-3      /* a cached evaluation against a new one: the solves'
+                                     tolerance is 1e-9 relative, their warm start differs */
+
+static const char *check_dynamics(const TractorState *st)
+{
+    double dyn[8];
+    int k;
+    dyn[0] = st->V; dyn[1] = st->beta; dyn[2] = st->omega; dyn[3] = st->X; dyn[4] = st->Y;
+    dyn[5] = st->psi; dyn[6] = st->ax; dyn[7] = st->ay;
+    for (k = 0; k < 8; k++)
+        if (!isfinite(dyn[k])) return "a non-finite speed, angle, position or acceleration";
+    if (!(fabs(st->V) <= RUNAWAY_SPEED_MAX))   /* V is signed: reverse gear */
+        return "|speed| beyond 50 m/s";
+    if (!(fabs(st->omega) <= RUNAWAY_YAW_RATE_MAX)) return "|yawRate| beyond 100 rad/s";
+    if (!(fabs(st->beta) <= 3.2)) return "|sideSlipAngle| beyond pi";
+    if (!(fabs(st->X) <= RUNAWAY_POSITION_MAX && fabs(st->Y) <= RUNAWAY_POSITION_MAX))
+        return "a position beyond 1e8 m";
+    if (!(fabs(st->ax) <= RUNAWAY_ACCELERATION_MAX && fabs(st->ay) <= RUNAWAY_ACCELERATION_MAX))
+        return "an acceleration beyond 1000 m/s2";
+    return NULL;
+}
+
+/* The warm starts: per axle the left slip (NaN: none; else a clamped slip), the secant slope
+ * (>= 0) and the fallback flag; per wheel the entry angle (0: none; else in [0, pi]). */
+static const char *check_warm_start(const TractorState *st)
+{
+    int k;
+    for (k = 0; k < 2; k++) {
+        double i = st->slip_guess[k];
+        if (!(isnan(i) || (i >= WS_SLIP_MIN && i <= WS_SLIP_MAX)))
+            return k == 0 ? "a corrupt slip-solve warm start (front slip)"
+                          : "a corrupt slip-solve warm start (rear slip)";
+        if (!(isfinite(st->slip_slope[k]) && st->slip_slope[k] >= 0.0))
+            return k == 0 ? "a corrupt slip-solve warm start (front slope)"
+                          : "a corrupt slip-solve warm start (rear slope)";
+        if (st->fallback_last[k] != 0 && st->fallback_last[k] != 1)
+            return k == 0 ? "a corrupt slip-solve warm start (front fallback flag)"
+                          : "a corrupt slip-solve warm start (rear fallback flag)";
+    }
+    for (k = 0; k < TIRE_COUNT; k++)
+        if (!(st->theta1_guess[k] >= 0.0 && st->theta1_guess[k] <= 3.2))
+            return "a corrupt sinkage warm start (an entry angle outside [0, pi])";
+    return NULL;
+}
+
+/* Step stability (tractor.h): the rate in [0, TRACTOR_RATE_MAX], the point it was measured
+ * at a state of this tractor, the derivatives and inputs there finite. */
+static const char *check_stability(const TractorState *st)
+{
+    int k;
+    if (st->rate_valid != 0 && st->rate_valid != 1) return "a corrupt step-stability flag";
+    if (!(st->stiffness >= 0.0 && st->stiffness <= TRACTOR_RATE_MAX))
+        return "a step-stability rate outside [0, 1e7] 1/s";
+    if (!(fabs(st->rate_y[0]) <= RUNAWAY_SPEED_MAX && fabs(st->rate_y[1]) <= 3.2 &&
+          fabs(st->rate_y[2]) <= RUNAWAY_YAW_RATE_MAX))
+        return "a step-stability point beyond the physical state";
+    for (k = 0; k < 3; k++)
+        if (!(fabs(st->rate_f[k]) <= STATE_RATE_F_MAX))
+            return "a step-stability derivative non-finite or beyond 1e12";
+    for (k = 0; k < 4; k++)
+        if (!isfinite(st->rate_inputs[k])) return "non-finite step-stability inputs";
+    return NULL;
+}
+
+static const char *check_counters(const TractorState *st)
+{
+    if ((st->cache_valid != 0 && st->cache_valid != 1) ||
+        (st->configured != 0 && st->configured != 1))
+        return "corrupt flags";
+    if (!(st->steps >= 0 && st->steps <= TRACTOR_STEPS_MAX))
+        return "a step counter outside [0, 2^53]";
+    return NULL;
+}
+
+static int close_to(double a, double b, double scale)
+{
+    return fabs(a - b) <= CACHE_REL_TOL * (fabs(b) + scale);
+}
+
+/* The cached evaluation against a new one at its key (the inputs and state it claims to be
+ * for), on a copy: 1 when every force, load, angle and slip agrees within CACHE_REL_TOL. */
+static int cache_is_evaluation(const TractorState *st)
+{
+    TractorState copy;   /* on the stack: every instance may run on its own thread */
+    TractorInputs in;
+    TractorOutputs out;
+    const double force = st->params.mass * 9.80665, torque = force * 2.0;
+    int w;
+    memcpy(&copy, st, sizeof copy);
+    copy.cache_valid = 0;
+    in.steering_wheel_angle = st->cache_key_inputs[0];
+    in.nominal_speed = st->cache_key_inputs[1];
+    in.hitch_force_x = st->cache_key_inputs[2];
+    in.hitch_force_y = st->cache_key_inputs[3];
+    (void)tractor_outputs(&copy, &in, &out);
+    if (!(close_to(st->cache.force_x, copy.cache.force_x, force) &&
+          close_to(st->cache.force_y, copy.cache.force_y, force) &&
+          close_to(st->cache.moment_z, copy.cache.moment_z, torque)))
+        return 0;
+    for (w = 0; w < TIRE_COUNT; w++) {
+        const TireOutputs *a = &st->cache.tire[w], *b = &copy.cache.tire[w];
+        if (!(close_to(a->normal_load, b->normal_load, force) &&
+              close_to(a->thrust, b->thrust, force) &&
+              close_to(a->rolling_resistance, b->rolling_resistance, force) &&
+              close_to(a->tractive_force, b->tractive_force, force) &&
+              close_to(a->lateral_force, b->lateral_force, force) &&
+              close_to(a->torque, b->torque, torque) &&
+              close_to(a->steer_angle, b->steer_angle, 1.0) &&
+              close_to(a->side_slip_angle, b->side_slip_angle, 1.0) &&
+              close_to(a->slip, b->slip, 1.0) && close_to(a->sinkage, b->sinkage, 0.1) &&
+              close_to(a->entry_angle, b->entry_angle, 1.0) &&
+              close_to(a->exit_angle, b->exit_angle, 1.0) &&
+              close_to(a->transition_angle, b->transition_angle, 1.0) &&
+              close_to(a->long_velocity, b->long_velocity, 1.0) &&
+              close_to(a->circ_speed, b->circ_speed, 1.0)))
+            return 0;
+    }
+    return 1;
+}
+
 static FmuStatus check_state(FmuContext *ctx, const double *v, void *state)
 {
     ModelState *m = (ModelState *)state;
     TractorState *st = &m->tractor;
     TractorParams p;
-    const char *why = NULL;
-    double dyn[8];
+    const char *why = check_dynamics(st);
     int k;
-    dyn[0] = st->V; dyn[1] = st->beta; dyn[2] = st->omega; dyn[3] = st->X; dyn[4] = st->Y;
-    dyn[5] = st->psi; dyn[6] = st->ax; dyn[7] = st->ay;
-    for (k = 0; k < 8 && !why; k++)
-        if (!isfinite(dyn[k])) why = "a non-finite speed, angle, position or acceleration";
-    if (!why && !(fabs(st->V) <= RUNAWAY_SPEED_MAX))   /* V is signed: reverse gear */
-        why = "|speed| beyond 50 m/s";
-    else if (!why && !(fabs(st->omega) <= RUNAWAY_YAW_RATE_MAX))
-        why = "|yawRate| beyond 100 rad/s";
-    else if (!why && !(fabs(st->beta) <= 3.2))
-        why = "|sideSlipAngle| beyond pi";
-    else if (!why && !(fabs(st->X) <= RUNAWAY_POSITION_MAX && fabs(st->Y) <= RUNAWAY_POSITION_MAX))
-        why = "a position beyond 1e8 m";
-    else if (!why && !(fabs(st->ax) <= RUNAWAY_ACCELERATION_MAX &&
-                       fabs(st->ay) <= RUNAWAY_ACCELERATION_MAX))
-        why = "an acceleration beyond 1000 m/s2";
-    for (k = 0; k < 2 && !why; k++) {
-        if (!(isnan(st->slip_guess[k]) || isfinite(st->slip_guess[k])) ||
-            !isfinite(st->slip_slope[k]) ||
-            (st->fallback_last[k] != 0 && st->fallback_last[k] != 1))
-            why = "a corrupt slip-solve warm start";
-    }
-    for (k = 0; k < TIRE_COUNT && !why; k++)
-        if (!isfinite(st->theta1_guess[k])) why = "a corrupt sinkage warm start";
-    if (!why && ((st->cache_valid != 0 && st->cache_valid != 1) || st->steps < 0 ||
-                 (st->configured != 0 && st->configured != 1)))
-        why = "corrupt flags";
-    if (!why && st->cache_valid &&
-        !(isfinite(st->cache.force_x) && isfinite(st->cache.force_y) &&
-          isfinite(st->cache.moment_z)))
-        why = "a non-finite cached force";
+    if (!why) why = check_warm_start(st);
+    if (!why) why = check_stability(st);
+    if (!why) why = check_counters(st);
+    for (k = 0; k < 4 && !why && st->cache_valid; k++)
+        if (!isfinite(st->cache_key_inputs[k])) why = "a non-finite cache key";
     if (why) {
         fmu_log(ctx, FMU_ERROR, "logStatusError", "Tractor4WS state: %s", why);
         return FMU_ERROR;
     }
     /* The configuration it carries (parameters, geometry, steering set-up) is not trusted:
-     * taken again from v, validated and derived. The evaluation cache and the rest of the
-     * dynamic state stay: a state this FMU made has them from exactly these values (every
-     * set of a parameter reconfigured it), so a restored state continues bit for bit and is
-     * bitwise the state that was saved. Values that fail validation (possible only before
-     * initialization is over) leave it unconfigured: initialize configures it. */
+     * taken again from v, validated and derived. The rest of the dynamic state stays: a
+     * state this FMU made has it from exactly these values (every set of a parameter
+     * reconfigured it), so a restored state continues bit for bit and is bitwise the state
+     * that was saved. Values that fail validation (possible only before initialization is
+     * over) leave it unconfigured: initialize configures it. */
     params_from(v, &p);
     (void)tractor_restore(st, &p);
+    /* The evaluation cache is kept only when it is the evaluation at its key, with these
+     * parameters; else dropped (computed again when next needed). */
+    if (st->cache_valid && (!st->configured || !cache_is_evaluation(st))) {
+        if (st->configured)
+            fmu_log(ctx, FMU_OK, "logEvents", "Tractor4WS state: its cached forces are not "
+                    "those of its state: dropped, computed again");
+        st->cache_valid = 0;
+    }
     return FMU_OK;
 }
 
