@@ -443,8 +443,8 @@ def test_a_discarded_step_of_the_tractor_keeps_its_time_and_a_saved_state_resume
         st, ev, term, early, last = f.raw_step(0.5, 2e5)
         assert (st, ev, term, early, last) == (2, False, False, False, 0.5)
         assert any(s == 1 and "discarded" in m for s, c, m in f.log)
-        st, *_ = f.raw_step(0.5, 0.1)
-        assert st == 3 and "last step discarded" in f.errors()[-1]
+        # Step Mode, the state before the call (FMI 3.0 section 2.2.3): the shorter retry
+        assert f.raw_step(0.5, 0.1)[0] == 0 and f.fmu.getFloat64([f.vr["time"]]) == [0.6]
         f.fmu.setFMUState(saved)
         assert f.raw_step(0.5, 0.1)[0] == 0 and f.fmu.getFloat64([f.vr["time"]]) == [0.6]
         f.fmu.freeFMUState(saved)

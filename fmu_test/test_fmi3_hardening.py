@@ -337,11 +337,11 @@ def test_a_fmi3_step_beyond_its_work_bound_is_discarded_at_once_with_a_reason():
         assert (st, ev, term, early, last) == (2, False, False, False, 0.0)
         assert any(s == 1 and "more work than one doStep" in m for s, c, m in f.log)
         after = state_bytes(f)
-        # bitwise the same but for the instance state (Step Mode after a discarded step) and
-        # the checksum: values, times and the model's working data are untouched
+        # bitwise the same: the instance state (Step Mode, the state before the call),
+        # values, times and the model's working data are untouched
         at = _value_offset(f, before) - 4 * 8 - 3 * 4   # the instance state field
-        assert struct.unpack_from("<I", after, at) == (8,)   # CS_STEP_FAILED
-        assert before[:at] == after[:at] and before[at + 4:-4] == after[at + 4:-4]
+        assert struct.unpack_from("<I", after, at) == (4,)   # CS_STEP
+        assert before == after
         saved = f.fmu.deserializeFMUState(before)
         f.fmu.setFMUState(saved)
         f.fmu.freeFMUState(saved)

@@ -56,8 +56,9 @@ static void check_variables_that_cannot_be_set(void)
     free_instance(c);
 }
 
-/* A discarded step: the FMU stays where it was, takes no further step, and may go on from
- * a saved state (or be terminated). */
+/* A discarded step: the FMU stays where it was and may go on from a saved state (or be
+ * terminated); FMI 2 takes no further step (stepFailed), FMI 3 is in the state before the
+ * call (Step Mode) and takes the retry. */
 static void check_discarded_step(void)
 {
     void *c = started();
@@ -66,7 +67,8 @@ static void check_discarded_step(void)
     CHECK(get_state(c, &before) == FMU_OK);
     CHECK(set_real(c, V_IN, 6.0) == FMU_OK);
     CHECK(do_step(c, 0.1, 0.1) == FMU_DISCARD);
-    CHECK(do_step(c, 0.1, 0.1) == FMU_ERROR);   /* no step after a discarded one */
+    CHECK(do_step(c, 0.1, 0.1) ==   /* FMI 2: none after a discarded one; FMI 3: again */
+          (FMU_LAYER.discard_state == CS_STEP ? FMU_DISCARD : FMU_ERROR));
     CHECK(set_state(c, before) == FMU_OK);      /* retry from the saved state */
     CHECK(set_real(c, V_IN, 0.5) == FMU_OK);
     CHECK(do_step(c, 0.1, 0.05) == FMU_OK);

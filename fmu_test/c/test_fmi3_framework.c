@@ -111,14 +111,17 @@ static void test_step_outputs_from_a_start_time_of_2(void)
     CHECK(o.st == fmi3OK && !o.ev && !o.term && !o.early && o.last == 2.5);
     CHECK(get_real(c, V_OUT) == 2.0 * 1.0 + 1.0);
 
-    /* discarded: fmi3Discard, the FMU stays at 2.5, the master may retry or terminate */
+    /* discarded: fmi3Discard, the FMU stays at 2.5 in Step Mode (the state before the
+     * call, FMI 3.0 section 2.2.3): the master may retry or terminate */
     CHECK(set_real(c, V_IN, 6.0) == fmi3OK);
     o = step(c, 2.5, 0.5);
     CHECK(o.st == fmi3Discard && !o.ev && !o.term && !o.early && o.last == 2.5);
     before = errors_logged;
-    o = step(c, 2.5, 0.5);   /* no step after a discarded one: set a state or terminate */
-    CHECK(o.st == fmi3Error && errors_logged == before + 1 &&
-          strstr(last_message, "last step discarded") != NULL);
+    o = step(c, 2.5, 0.5);   /* the same step again: discarded again, no error */
+    CHECK(o.st == fmi3Discard && errors_logged == before && o.last == 2.5);
+    CHECK(set_real(c, V_IN, 1.0) == fmi3OK);   /* an input is still settable: Step Mode */
+    o = step(c, 2.5, 0.5);   /* the retry the model takes */
+    CHECK(o.st == fmi3OK && o.last == 3.0);
     CHECK(fmi3Terminate(c) == fmi3OK);
     CHECK(fmi3Reset(c) == fmi3OK);
     CHECK(enter_init(c) == fmi3OK);

@@ -10,6 +10,7 @@
  * by default (loggingOn = false only silences debug logging: logEvents and logAll);
  * SetDebugLogging switches any category on or off.
  */
+#include <float.h>
 #include <limits.h>
 #include <math.h>
 #include <stdarg.h>
@@ -220,11 +221,20 @@ static char *dup_string(const Instance *inst, const char *s)
 }
 
 static void free_snapshot(Snapshot *s);
+static void states_lock(Instance *inst);
+static void states_unlock(Instance *inst);
 
 void fmu_core_free(Instance *inst)
 {
     void (*release)(void *) = inst->release;
-    while (inst->states) free_snapshot(&inst->states->snap);
+    for (;;) {
+        StateNode *head;
+        states_lock(inst);
+        head = inst->states;
+        states_unlock(inst);
+        if (!head) break;
+        free_snapshot(&head->snap);
+    }
     snapshot_release(inst, &inst->s);
     snapshot_release(inst, &inst->scratch);
     inst_free(inst, inst->candidate);
@@ -301,7 +311,7 @@ static FmuStatus initialize_model(Instance *inst)
     ms = values_check(inst, ms, "initialization");
     st = worst(st, ms);
     if (st < FMU_ERROR) {
-        inst->s.dirty = 0;
+        inst->s.dirty = inst->outputs_restored = 0;
         inst->params_pending = 0;
     }
     return st;
@@ -325,6 +335,8 @@ void fmu_core_reset(Instance *inst)
 {
     snapshot_fresh(&inst->s);
     inst->params_pending = 0;   /* the start values are consistent */
+    inst->last_h = 0.0;
+    inst->outputs_restored = 0;
 }
 
 /* ------------------------------------------------------------------------------------ */
@@ -341,18 +353,19 @@ const char *fmu_core_type_name(FmuType t)
     }
 }
 
-/* Recompute outputs after a set (lazy): in initialization mode via initialize, in step
- * mode via update_outputs on a copy of the model state. */
+/* Recompute outputs after a set or a restored FMU state (lazy): in initialization mode via
+ * initialize, after it (step mode, a discarded step, terminated) via update_outputs on a
+ * copy of the model state. In the error state the values stay as the failure left them. */
 static FmuStatus refresh_outputs(Instance *inst, const char *fname)
 {
     FmuStatus st = FMU_OK;
-    if (!inst->s.dirty) return FMU_OK;
+    if (!inst->s.dirty && !inst->outputs_restored) return FMU_OK;
     if (inst->s.state == CS_INITIALIZATION) {
         st = initialize_model(inst);
         if (st >= FMU_ERROR)
             LOG_ERROR(inst, "%s: the outputs could not be computed from the current values",
                       fname);
-    } else if (inst->s.state == CS_STEP) {
+    } else if (inst->s.state & (CS_STEP | CS_STEP_FAILED | CS_TERMINATED)) {
         if (inst->params_pending && FMU_MODEL.validate &&
             FMU_MODEL.validate(inst, inst->s.v) >= FMU_ERROR) {
             LOG_ERROR(inst, "%s: the outputs cannot be computed: the parameters set since the "
@@ -372,7 +385,7 @@ static FmuStatus refresh_outputs(Instance *inst, const char *fname)
             if (st >= FMU_ERROR)
                 LOG_ERROR(inst, "%s: the outputs could not be updated from the inputs", fname);
         }
-        if (st < FMU_ERROR) inst->s.dirty = 0;
+        if (st < FMU_ERROR) inst->s.dirty = inst->outputs_restored = 0;
     }
     return st;
 }
@@ -523,6 +536,28 @@ FmuStatus fmu_core_set_values(Instance *inst, const char *fname, const unsigned 
 /* ------------------------------------------------------------------------------------ */
 /* FMU state: copies of the instance's mutable data                                     */
 
+/* The lock of an instance's list of FMU states: a state made by instance A may be freed
+ * through instance B (on B's thread) while A makes or frees states on its own. A spin lock
+ * held only for the few pointer writes of a link or unlink (GCC/Clang atomic builtins, no
+ * thread library; the memory is allocated and released outside it). */
+static void states_lock(Instance *inst)
+{
+#if defined(__GNUC__)
+    while (__atomic_test_and_set(&inst->states_lock, __ATOMIC_ACQUIRE)) { /* spin */ }
+#else
+    (void)inst;
+#endif
+}
+
+static void states_unlock(Instance *inst)
+{
+#if defined(__GNUC__)
+    __atomic_clear(&inst->states_lock, __ATOMIC_RELEASE);
+#else
+    (void)inst;
+#endif
+}
+
 static Snapshot *new_snapshot(Instance *inst)
 {
     StateNode *n = (StateNode *)inst_alloc(inst, 1, sizeof(StateNode));
@@ -533,20 +568,25 @@ static Snapshot *new_snapshot(Instance *inst)
     }
     n->owner = inst;
     n->prev = NULL;
+    states_lock(inst);
     n->next = inst->states;
     if (inst->states) inst->states->prev = n;
     inst->states = n;
+    states_unlock(inst);
     return &n->snap;
 }
 
-/* Unlinks an FMU state from its instance and frees it with that instance's allocator. */
+/* Unlinks an FMU state from its instance (under that instance's lock) and frees it with that
+ * instance's allocator. */
 static void free_snapshot(Snapshot *s)
 {
     StateNode *n = (StateNode *)s;
     Instance *owner = n->owner;
+    states_lock(owner);
     if (n->prev) n->prev->next = n->next;
     else owner->states = n->next;
     if (n->next) n->next->prev = n->prev;
+    states_unlock(owner);
     snapshot_release(owner, &n->snap);
     inst_free(owner, n);
 }
@@ -660,6 +700,11 @@ FmuStatus fmu_core_set_state(Instance *inst, const char *fname, const void *stat
         inst->scratch = t;
     }
     inst->params_pending = 0;   /* checked above (or checked at exitInitializationMode) */
+    inst->last_h = 0.0;
+    /* the outputs a state carries are not trusted: computed again from its model state and
+     * inputs before they are read (the same values for a state this FMU made; the state's
+     * own dirty flag is kept, so that the instance is bitwise the state) */
+    inst->outputs_restored = (inst->s.state & (CS_STEP | CS_STEP_FAILED | CS_TERMINATED)) != 0;
     return FMU_OK;
 }
 
@@ -935,31 +980,56 @@ FmuStatus fmu_core_deserialize(Instance *inst, const char *fname, const unsigned
 /* ------------------------------------------------------------------------------------ */
 /* Stepping                                                                             */
 
-static int times_match(double a, double b)
+/* The tolerance of a communication point against the FMU's time: 1e-9 relative to the time
+ * (at least 1e-9 s), but never more than STEP_TIME_FRACTION of the step (this one's, and the
+ * one that reached the time), so that a repeated point (the last step's start) is never taken
+ * for the time however large the time; and never less than a few units in the last place
+ * (a master's t = k h and the FMU's t + h differ by rounding). */
+#define TIME_REL_TOL 1e-9
+#define STEP_TIME_FRACTION 1e-6
+#define TIME_ULPS 8.0
+
+static double time_tolerance(const Instance *inst, double a, double b, double h)
 {
     double scale = fabs(a) > fabs(b) ? fabs(a) : fabs(b);
-    return fabs(a - b) <= 1e-9 * (scale > 1.0 ? scale : 1.0);
+    double tol = TIME_REL_TOL * (scale > 1.0 ? scale : 1.0), frac = STEP_TIME_FRACTION * h;
+    if (inst->last_h > 0.0 && STEP_TIME_FRACTION * inst->last_h < frac)
+        frac = STEP_TIME_FRACTION * inst->last_h;
+    if (frac < tol) tol = frac;
+    if (tol < TIME_ULPS * DBL_EPSILON * scale) tol = TIME_ULPS * DBL_EPSILON * scale;
+    return tol;
+}
+
+static int times_match(const Instance *inst, double a, double b, double h)
+{
+    return fabs(a - b) <= time_tolerance(inst, a, b, h);
 }
 
 /* The step's arguments: the master's communication point is the FMU's time (within the
- * tolerance), the step size positive and finite, the step's end not beyond a defined stop
- * time. Logs why and returns 0 when not. */
+ * tolerance), the step size positive, finite and large enough to move the time, the step's
+ * end not beyond a defined stop time. Logs why and returns 0 when not. */
 static int step_arguments_ok(Instance *inst, const char *fname, double current, double h)
 {
     double t = inst->s.time, t_end;
-    if (!isfinite(current) || !times_match(current, t)) {
-        LOG_ERROR(inst, "%s: currentCommunicationPoint %.17g s does not match the FMU's "
-                        "time %.17g s (tolerance 1e-9 relative, at least 1e-9 s)", fname,
-                  current, t);
-        return 0;
-    }
     if (!(h > 0.0) || !isfinite(h)) {
         LOG_ERROR(inst, "%s: communicationStepSize %g must be positive and finite", fname, h);
         return 0;
     }
+    if (!isfinite(current) || !times_match(inst, current, t, h)) {
+        LOG_ERROR(inst, "%s: currentCommunicationPoint %.17g s does not match the FMU's "
+                        "time %.17g s (tolerance %.3g s: 1e-9 relative, at least 1e-9 s, at "
+                        "most 1e-6 of the step)", fname, current, t,
+                  isfinite(current) ? time_tolerance(inst, current, t, h) : 0.0);
+        return 0;
+    }
     t_end = current + h;
+    if (!(t_end - current >= 0.5 * h)) {
+        LOG_ERROR(inst, "%s: communicationStepSize %g s is too small to advance the time "
+                        "%.17g s in double precision", fname, h, current);
+        return 0;
+    }
     if (inst->s.stop_time_defined && t_end > inst->s.stop_time &&
-        !times_match(t_end, inst->s.stop_time)) {
+        !times_match(inst, t_end, inst->s.stop_time, h)) {
         LOG_ERROR(inst, "%s: step to %.17g goes beyond the stop time %.17g", fname, t_end,
                   inst->s.stop_time);
         return 0;
@@ -1005,13 +1075,15 @@ FmuStatus fmu_core_do_step(Instance *inst, double current, double h)
     ms = values_check(inst, ms, fname);
     if (ms >= FMU_DISCARD) step_undo(inst);
     if (ms == FMU_DISCARD) {
-        inst->s.state = CS_STEP_FAILED;
+        inst->s.state = FMU_LAYER.discard_state;
         LOG_WARNING(inst, "%s: the step from %g by %g was discarded by the model", fname, t, h);
         return FMU_DISCARD;
     }
     if (ms >= FMU_ERROR) return fmu_core_model_result(inst, ms, fname);
     inst->s.time = t_end;   /* = currentCommunicationPoint + communicationStepSize */
     inst->s.last_successful_time = t_end;
+    inst->last_h = h;
+    inst->outputs_restored = 0;   /* computed by the step */
     inst->s.dirty = 0;
     return ms;
 #undef fname

@@ -90,6 +90,10 @@ typedef struct FmuLayer {
     /* appended to a range refusal, "" for none */
     const char *(*range_note)(int kind);
     const char *do_step_name;         /* "fmi2DoStep" / "fmi3DoStep" */
+    /* the instance state after a discarded step: CS_STEP_FAILED (FMI 2: stepFailed, the
+     * master sets a saved state or terminates) or CS_STEP (FMI 3: the FMU is in the state
+     * before the call and takes the shorter retry) */
+    int discard_state;
 } FmuLayer;
 
 /* Defined by the one layer an FMU binary links (as FMU_MODEL by its one model). */
@@ -117,6 +121,13 @@ struct FmuInstance {
     int params_pending;         /* parameters set since the model last validated them: the
                                  * cross-variable checks run at exitInitializationMode and at
                                  * the next doStep, so any set order works */
+    double last_h;              /* the size of the last step that reached the current time
+                                 * (0: none, or the time came from an FMU state): a repeated
+                                 * communication point is told from the time by it */
+    int outputs_restored;       /* the outputs came with an FMU state: computed again from its
+                                 * model state and inputs before they are read (not trusted) */
+    volatile char states_lock;  /* guards `states`: an FMU state may be freed through another
+                                 * instance while this one runs on another thread */
 };
 
 /* An FMU state handed to the master: a snapshot linked into the list of the instance that

@@ -123,7 +123,8 @@ const FmuLayer FMU_LAYER = {
     "state of another GUID",
     "(only get, reset and free are allowed)",
     state_name, emit, check_vr, may_clamp, range_note,
-    "fmi2DoStep"   /* legal in MASK_DoStep = stepComplete */
+    "fmi2DoStep",  /* legal in MASK_DoStep = stepComplete */
+    ST_STEP_FAILED /* after fmi2Discard: stepFailed (set a saved state, or terminate) */
 };
 
 static fmi2Status to_fmi2(FmuStatus s) { return (fmi2Status)s; }

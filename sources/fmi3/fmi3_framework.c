@@ -17,7 +17,9 @@
  *
  *   fmi3InstantiateCoSimulation -> INSTANTIATED --EnterInitializationMode--> INITIALIZATION
  *   INITIALIZATION --ExitInitializationMode--> STEP_MODE --DoStep--> STEP_MODE
- *   DoStep returned fmi3Discard -> STEP_DISCARDED (get, set state, terminate, reset)
+ *   DoStep returned fmi3Discard -> STEP_MODE, the state before the call (FMI 3.0 section
+ *   2.2.3: the master may retry with a shorter step, or set a saved FMU state); an FMU state
+ *   saved in the Step Mode after a discarded step by an older binary is STEP_DISCARDED
  *   Terminate -> TERMINATED;  a model error -> ERROR;  fmi3Fatal -> FATAL
  *   Reset: from any state but FATAL back to INSTANTIATED
  *
@@ -173,7 +175,9 @@ const FmuLayer FMU_LAYER = {
     "state of another token",
     "(only get, FMU state get/free, reset and free are allowed)",
     state_name, emit, check_vr, may_clamp, range_note,
-    "fmi3DoStep"   /* legal in MASK_DoStep = Step Mode */
+    "fmi3DoStep",  /* legal in MASK_DoStep = Step Mode */
+    ST_STEP_MODE   /* after fmi3Discard: the state before the call (FMI 3.0 section 2.2.3),
+                    * so the master may retry with a shorter step */
 };
 
 /* ------------------------------------------------------------------------------------ */
