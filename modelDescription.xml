@@ -531,12 +531,12 @@
       <Integer declaredType="StressModel" start="1"/>
     </ScalarVariable>
     <!-- 118 -->
-    <ScalarVariable name="wheel.maxStressC1" valueReference="117" causality="parameter" variability="tunable" description="Wong-Reece angle of maximum normal stress theta_m = (c1 + c2 i) theta1: c1 (c1 + c2 &lt; 1)">
-      <Real unit="1" start="0.43" min="0" max="1"/>
+    <ScalarVariable name="wheel.maxStressC1" valueReference="117" causality="parameter" variability="tunable" description="Wong-Reece angle of maximum normal stress theta_m = (c1 + c2 i) theta1: c1 (c1 + c2 &lt; 1; the maximum 0.67 with c2 at its default)">
+      <Real unit="1" start="0.43" min="0" max="0.67"/>
     </ScalarVariable>
     <!-- 119 -->
-    <ScalarVariable name="wheel.maxStressC2" valueReference="118" causality="parameter" variability="tunable" description="Wong-Reece angle of maximum normal stress theta_m = (c1 + c2 i) theta1: c2 (c1 + c2 &lt; 1)">
-      <Real unit="1" start="0.32" min="0" max="1"/>
+    <ScalarVariable name="wheel.maxStressC2" valueReference="118" causality="parameter" variability="tunable" description="Wong-Reece angle of maximum normal stress theta_m = (c1 + c2 i) theta1: c2 (c1 + c2 &lt; 1; the maximum 0.56 with c1 at its default)">
+      <Real unit="1" start="0.32" min="0" max="0.56"/>
     </ScalarVariable>
     <!-- 120 -->
     <ScalarVariable name="wheel.slipSinkage" valueReference="119" causality="parameter" variability="tunable" description="Slip sinkage: none = 1 (default), lyasko = 2">

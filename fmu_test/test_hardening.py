@@ -57,10 +57,14 @@ def test_every_declared_bound_is_accepted_and_computes(any_fmu, any_fmu_dir):
                 continue
             st = s.exit_init()
             if st > WARNING:
+                # A declared bound of a Real is accepted alone, the rest at defaults (a range
+                # is a range the FMU takes). Only a choice may need its own companions: the
+                # polynomial soil law (soil.sinkageModel = 2) its coefficients, which are 0
+                # by default; the error must then name the variables.
                 text = " ".join(s.logged(ERROR))
                 named = [v.name for v in probe.md.modelVariables if v.name in text]
-                if var.name in text and len(named) >= 2:
-                    continue    # a cross-variable error naming the variables: acceptable
+                if var.type != "Real" and var.name in text and len(named) >= 2:
+                    continue
                 problems.append(f"{var.name} = {bound:g}: exitInitializationMode {st}: {text}")
                 continue
             h = 0.05

@@ -57,6 +57,28 @@ static FmuStatus implement_validate(FmuContext *ctx, const double *v)
     return FMU_OK;
 }
 
+/* The inputs within the physical bound of a hitch speed (IMPLEMENT_SPEED_BOUND, beyond any
+ * tractor): 1, else 0 with the input, its value, the bound and the unit logged. */
+static int hitch_velocity_physical(FmuContext *ctx, const double *v)
+{
+    static const struct { unsigned vr; const char *name; } IN[] = {
+        { VR_hitch_velocityX, "hitch.velocityX" }, { VR_hitch_velocityY, "hitch.velocityY" }
+    };
+    size_t k;
+    for (k = 0; k < sizeof IN / sizeof IN[0]; k++) {
+        double x = v[IN[k].vr];
+        if (!(fabs(x) <= IMPLEMENT_SPEED_BOUND)) {
+            fmu_log(ctx, FMU_ERROR, "logStatusError",
+                    "Implement: %s = %g m/s is beyond the physical bound |%s| <= %g m/s of a "
+                    "hitch velocity (no tractor moves so fast: check the connection and its "
+                    "unit): no draft computed", IN[k].name, x, IN[k].name,
+                    IMPLEMENT_SPEED_BOUND);
+            return 0;
+        }
+    }
+    return 1;
+}
+
 /* Outputs from the inputs; `note` logs the entry into the low-speed fade. A hitch velocity
  * so large that the draft overflows is an error (the outputs keep their last values). */
 static FmuStatus compute_outputs(FmuContext *ctx, double *v, ImplementState *s, int note)
@@ -64,6 +86,7 @@ static FmuStatus compute_outputs(FmuContext *ctx, double *v, ImplementState *s, 
     ImplementParams p;
     ImplementForce f;
     params_from(v, &p);
+    if (!hitch_velocity_physical(ctx, v)) return FMU_ERROR;
     f = implement_hitch_force(&p, v[VR_hitch_velocityX], v[VR_hitch_velocityY]);
     if (!force_is_finite(&f)) {
         fmu_log(ctx, FMU_ERROR, "logStatusError",

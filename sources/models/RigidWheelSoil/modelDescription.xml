@@ -185,11 +185,11 @@
     <ScalarVariable name="wheel.stressModel" valueReference="30" causality="parameter" variability="tunable" description="Normal stress and sinkage model: paper = 1 (default), wongReece = 2">
       <Integer declaredType="StressModel" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="wheel.maxStressC1" valueReference="31" causality="parameter" variability="tunable" description="Wong-Reece angle of maximum normal stress theta_m = (c1 + c2 i) theta1: c1 (c1 + c2 &lt; 1)">
-      <Real declaredType="Ratio" start="0.43" min="0" max="1"/>
+    <ScalarVariable name="wheel.maxStressC1" valueReference="31" causality="parameter" variability="tunable" description="Wong-Reece angle of maximum normal stress theta_m = (c1 + c2 i) theta1: c1 (c1 + c2 &lt; 1; the maximum 0.67 with c2 at its default)">
+      <Real declaredType="Ratio" start="0.43" min="0" max="0.67"/>
     </ScalarVariable>
-    <ScalarVariable name="wheel.maxStressC2" valueReference="32" causality="parameter" variability="tunable" description="Wong-Reece angle of maximum normal stress theta_m = (c1 + c2 i) theta1: c2 (c1 + c2 &lt; 1)">
-      <Real declaredType="Ratio" start="0.32" min="0" max="1"/>
+    <ScalarVariable name="wheel.maxStressC2" valueReference="32" causality="parameter" variability="tunable" description="Wong-Reece angle of maximum normal stress theta_m = (c1 + c2 i) theta1: c2 (c1 + c2 &lt; 1; the maximum 0.56 with c1 at its default)">
+      <Real declaredType="Ratio" start="0.32" min="0" max="0.56"/>
     </ScalarVariable>
     <ScalarVariable name="wheel.slipSinkage" valueReference="33" causality="parameter" variability="tunable" description="Slip sinkage: none = 1 (default), lyasko = 2">
       <Integer declaredType="SlipSinkage" start="1"/>
