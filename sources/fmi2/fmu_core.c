@@ -650,9 +650,12 @@ static int snapshot_acceptable(Instance *inst, Snapshot *s, const char *fname)
     for (k = 0; k < FMU_MODEL.nvars; k++)
         if (!value_acceptable(inst, fname, &FMU_MODEL.vars[k], s->v[k])) return 0;
     /* Before initialization is over, parameters may legitimately be inconsistent for a
-     * while (they are validated at exitInitializationMode); afterwards they must pass. */
+     * while (they are validated at exitInitializationMode); afterwards they must pass,
+     * unless the state was saved between two sets of one change (SNAP_PARAMS_PENDING, as
+     * this FMU writes it): then they are validated when used, as in the instance that
+     * saved it (no step and no output until they agree). */
     if (FMU_MODEL.validate && !(s->state & (CS_INSTANTIATED | CS_INITIALIZATION)) &&
-        FMU_MODEL.validate(inst, s->v) >= FMU_ERROR) {
+        !(s->dirty & SNAP_PARAMS_PENDING) && FMU_MODEL.validate(inst, s->v) >= FMU_ERROR) {
         LOG_ERROR(inst, "%s: state rejected: its parameters fail the model's validation "
                         "(above)", fname);
         return 0;
@@ -680,6 +683,7 @@ FmuStatus fmu_core_get_state(Instance *inst, const char *fname, void **state)
         return FMU_ERROR;
     }
     snapshot_copy(s, &inst->s);
+    if (inst->params_pending) s->dirty |= SNAP_PARAMS_PENDING;
     *state = s;
     return FMU_OK;
 }
@@ -699,7 +703,10 @@ FmuStatus fmu_core_set_state(Instance *inst, const char *fname, const void *stat
         inst->s = inst->scratch;
         inst->scratch = t;
     }
-    inst->params_pending = 0;   /* checked above (or checked at exitInitializationMode) */
+    /* checked above, or checked at exitInitializationMode or the next doStep or output read
+     * (a state saved while a change was half set, as the instance that saved it) */
+    inst->params_pending = (inst->s.dirty & SNAP_PARAMS_PENDING) != 0;
+    inst->s.dirty &= SNAP_DIRTY;
     inst->last_h = 0.0;
     /* the outputs a state carries are not trusted: computed again from its model state and
      * inputs before they are read (the same values for a state this FMU made; the state's
@@ -728,7 +735,7 @@ FmuStatus fmu_core_free_state(Instance *inst, const char *fname, void **state)
  *   4  format version         8  total byte size
  *   4  identifier length, identifier bytes     4  GUID length, GUID bytes
  *   4  nvars     8  model state size
- *   4  state     4  dirty     4  stop time defined
+ *   4  state     4  dirty (| 2: parameters pending)     4  stop time defined
  *   8  time      8  start time    8  stop time    8  last successful time
  *   8 * nvars values      state-size bytes of model state (a pointer-free POD struct)
  *   4  FNV-1a checksum of all bytes before it
@@ -890,7 +897,10 @@ static const char *ser_read_instance(Reader *r, Snapshot *tmp)
     uint64_t st = get_u(r, 4);
     if (!valid_state_value(st)) why = "invalid instance state";
     tmp->state = why ? 0 : (int)st;
-    tmp->dirty = get_u(r, 4) ? 1 : 0;
+    {
+        uint64_t d = get_u(r, 4);   /* SNAP_DIRTY | SNAP_PARAMS_PENDING; else dirty */
+        tmp->dirty = d <= (SNAP_DIRTY | SNAP_PARAMS_PENDING) ? (int)d : SNAP_DIRTY;
+    }
     tmp->stop_time_defined = get_u(r, 4) ? 1 : 0;
     tmp->time = get_double(r);
     tmp->start_time = get_double(r);

@@ -53,7 +53,10 @@ typedef struct Snapshot {
     uint32_t magic;
     const FmuModelDef *model;   /* &FMU_MODEL of the binary that made it */
     int state;                  /* FmuCoreState */
-    int dirty;                  /* inputs/parameters changed since outputs were computed */
+    int dirty;                  /* SNAP_DIRTY: inputs/parameters changed since outputs were
+                                 * computed; in an FMU state also SNAP_PARAMS_PENDING: the
+                                 * parameters were set and not yet validated (a state saved
+                                 * between two sets of one consistent change) */
     int stop_time_defined;
     double time;
     double start_time;
@@ -62,6 +65,9 @@ typedef struct Snapshot {
     double *v;                  /* FMU_MODEL.nvars values */
     unsigned char *model_state; /* FMU_MODEL.state_size bytes (at least one allocated) */
 } Snapshot;
+
+#define SNAP_DIRTY 1
+#define SNAP_PARAMS_PENDING 2
 
 struct FmuInstance;
 
