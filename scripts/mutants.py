@@ -36,7 +36,8 @@ LIST = REPO / "scripts" / "mutants.txt"
 
 #: pytest files in the order they run: the pointed, fast ones first (a mutant stops at the
 #: first failure); every other fmu_test/test_*.py follows in name order.
-FIRST = ["test_c_units.py", "test_turn_outputs.py", "test_wheel_law_independent.py",
+FIRST = ["test_c_units.py", "test_state_fields.py", "test_input_bounds.py", "test_work_bound.py",
+         "test_turn_outputs.py", "test_wheel_law_independent.py",
          "test_state_roundtrip.py",
          "test_parameter_wiring.py", "test_fmi_layer.py", "test_rigid_wheel_fmu.py",
          "test_implement.py", "test_tractor_fmu.py", "test_conformance.py", "test_system.py"]
