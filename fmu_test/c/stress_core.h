@@ -259,6 +259,19 @@ static void op_do_step(Case *k)
             h = 400.0 * dt;
         k->env.errors_logged = before;
     }
+    if (pick == 3 && isfinite(t) && chance(&k->rng, 0.25)) {
+        /* now and then a large step, up to the work bound or beyond it (1e2 .. 1e6 s): timed
+         * in CPU seconds; with T4WS_STRESS_STEP_CPU_MAX set (seconds), a longer one fails */
+        const char *limit = getenv("T4WS_STRESS_STEP_CPU_MAX");
+        double c0, cpu;
+        h = pow(10.0, 2.0 + 4.0 * uniform(&k->rng));
+        c0 = (double)clock() / CLOCKS_PER_SEC;
+        step_call(k, t, h);
+        cpu = (double)clock() / CLOCKS_PER_SEC - c0;
+        op(k, "  the large step of %g s took %.3f s of CPU", h, cpu);
+        if (limit && cpu > atof(limit)) fail(k, "one doStep took longer than the work bound");
+        return;
+    }
     step_call(k, t, h);
 }
 
@@ -267,17 +280,30 @@ static void op_do_step(Case *k)
  * check the values themselves (type, range, its validation), not trust the intact checksum. */
 static int forge_state(Case *k, unsigned char *buf, size_t n)
 {
+    /* the model's working data too: any 8-byte slot of it (the step-stability rate, its
+     * point, the warm starts, the counters), written with a value the physics never writes */
+    static const double WEIRD[] = { NAN, -INFINITY, INFINITY, -1.0, 1e300, -1e300, 2e7,
+                                    9.2233720368547758e18 };
     size_t off = 8 + 4 + 8 + 4 + strlen(FMU_MODEL_IDENTIFIER) + 4 + strlen(FMU_GUID) + 4 + 8 +
                  3 * 4 + 4 * 8;
+    size_t model = off + 8 * (size_t)FMU_NVARS, model_size = n > model + 4 ? n - 4 - model : 0;
     unsigned vr = below(&k->rng, FMU_NVARS);
     double x = random_value(&k->rng, &FMU_VARS[vr], 0.5);
     uint32_t h = 2166136261u;
     size_t j;
     if (off + 8 * (size_t)FMU_NVARS + 4 > n) return 0;
-    memcpy(buf + off + 8 * (size_t)vr, &x, sizeof x);   /* little-endian hosts only */
+    if (model_size >= 8 && chance(&k->rng, 0.5)) {
+        size_t slot = 8 * (size_t)below(&k->rng, (unsigned)(model_size / 8));
+        x = WEIRD[below(&k->rng, (unsigned)(sizeof WEIRD / sizeof WEIRD[0]))];
+        memcpy(buf + model + slot, &x, sizeof x);
+        op(k, "forged model state bytes %lu..%lu = %g (checksum recomputed)",
+           (unsigned long)slot, (unsigned long)(slot + 7), x);
+    } else {
+        memcpy(buf + off + 8 * (size_t)vr, &x, sizeof x);   /* little-endian hosts only */
+        op(k, "forged %s = %g (checksum recomputed)", FMU_VARS[vr].name, x);
+    }
     for (j = 0; j + 4 < n; j++) { h ^= buf[j]; h *= 16777619u; }
     for (j = 0; j < 4; j++) buf[n - 4 + j] = (unsigned char)((h >> (8 * j)) & 0xffu);
-    op(k, "forged %s = %g (checksum recomputed)", FMU_VARS[vr].name, x);
     return 1;
 }
 
