@@ -44,12 +44,12 @@
       <Real unit="s" min="0.001" max="1000" start="0.5"/>
     </ScalarVariable>
     <!-- 5 -->
-    <ScalarVariable name="yMin" valueReference="4" causality="parameter" variability="tunable" description="Lower limit of y (below yMax)">
-      <Real unit="1" min="-1e6" max="1e6" start="-100"/>
+    <ScalarVariable name="yMin" valueReference="4" causality="parameter" variability="tunable" description="Lower limit of y (below yMax; a declared range is one the FMU accepts alone, the other values at their defaults)">
+      <Real unit="1" min="-1e6" max="99" start="-100"/>
     </ScalarVariable>
     <!-- 6 -->
-    <ScalarVariable name="yMax" valueReference="5" causality="parameter" variability="tunable" description="Upper limit of y (above yMin)">
-      <Real unit="1" min="-1e6" max="1e6" start="100"/>
+    <ScalarVariable name="yMax" valueReference="5" causality="parameter" variability="tunable" description="Upper limit of y (above yMin; accepted alone down to -99, yMin at its default)">
+      <Real unit="1" min="-99" max="1e6" start="100"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
