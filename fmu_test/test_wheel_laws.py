@@ -195,7 +195,7 @@ def test_exit_angle_zero_is_accepted(wheel):
     ("wheel.stressModel", 0, ["wheel.stressModel", "0", "[1, 2]"]),
     ("wheel.slipSinkage", 5, ["wheel.slipSinkage", "5", "[1, 2]"]),
     ("wheel.maxStressC1", -0.1, ["wheel.maxStressC1", "-0.1", "[0, 0.67]"]),
-    ("wheel.maxStressC2", 0.7, ["wheel.maxStressC2", "0.7", "[0, 0.56]"]),
+    ("wheel.maxStressC2", 0.75, ["wheel.maxStressC2", "0.75", "[0, 0.56]"]),
 ])
 def test_bad_law_parameters_are_rejected_by_name(wheel, name, value, words):
     """A single value out of its range is refused when set; a rule between values (c1 + c2 < 1)
