@@ -875,8 +875,9 @@ def test_fmi3_do_step_gives_its_output_arguments_and_the_last_successful_time(sl
 
 @pytest.mark.fmi(3)
 def test_a_discarded_step_of_the_tractor_keeps_its_time_and_a_saved_state_resumes(fmi_version):
-    """Tractor4WS discards a step of more than 1e7 internal steps (55 h here): fmi3Discard,
-    terminateSimulation false (the master may retry), lastSuccessfulTime the old time."""
+    """Tractor4WS discards a step beyond its work bound (55 h here): fmi2Discard/fmi3Discard,
+    terminateSimulation false (the master may retry), lastSuccessfulTime the old time; FMI 3
+    takes a shorter retry at once, FMI 2 after the master restores a state."""
     s = open_slave(built_fmu("Tractor4WS", fmi_version), name="tractor", version=fmi_version)
     try:
         s.start()
@@ -884,7 +885,10 @@ def test_a_discarded_step_of_the_tractor_keeps_its_time_and_a_saved_state_resume
         _, saved = s.get_state()
         assert s.do_step_outputs(0.5, 2e5) == (DISCARD, False, False, False, 0.5)
         assert any("discarded" in m for m in s.logged(WARNING)), s.messages
-        assert s.do_step(0.5, 0.1) == ERROR and "last step discarded" in s.logged(ERROR)[-1]
+        if fmi_version == 3:   # Step Mode, the state before the call (FMI 3.0 section 2.2.3)
+            assert s.do_step(0.5, 0.1) == OK and s.get("time")[1] == {"time": 0.6}
+        else:                  # FMI 2: stepFailed until the master restores a state
+            assert s.do_step(0.5, 0.1) == ERROR and "last step discarded" in s.logged(ERROR)[-1]
         assert s.set_state(saved) == OK
         assert s.do_step(0.5, 0.1) == OK and s.get("time")[1] == {"time": 0.6}
         s.free_state(saved)
@@ -907,11 +911,11 @@ def test_a_fmi3_step_beyond_its_work_bound_is_discarded_at_once_with_a_reason(fm
         assert outputs == (DISCARD, False, False, False, 0.0)
         assert any("more work than one doStep" in m for m in s.logged(WARNING)), s.messages
         after = state_bytes(s)
-        # bitwise the same but for the instance state (Step Mode after a discarded step) and
-        # the checksum: values, times and the model's working data are untouched
+        # bitwise the same: the instance state (Step Mode, the state before the call),
+        # values, times and the model's working data are untouched
         at = value_offset(s, before) - 4 * 8 - 3 * 4   # the instance state field
-        assert struct.unpack_from("<I", after, at) == (8,)   # CS_STEP_FAILED
-        assert before[:at] == after[:at] and before[at + 4:-4] == after[at + 4:-4]
+        assert struct.unpack_from("<I", after, at) == (4,)   # CS_STEP
+        assert before == after
         st, saved = s.deserialize(before)
         assert st == OK and s.set_state(saved) == OK
         s.free_state(saved)

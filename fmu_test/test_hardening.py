@@ -53,10 +53,14 @@ def _bound_problem(s, probe, var, bound) -> str | None:
         return f"{var.name} = {bound:g}: refused by fmi2Set ({s.logged(ERROR)})"
     st = s.exit_init()
     if st > WARNING:
+        # A declared bound of a Real is accepted alone, the rest at defaults (a range is a
+        # range the FMU takes). Only a choice may need its own companions: the polynomial soil
+        # law (soil.sinkageModel = 2) its coefficients, which are 0 by default; the error must
+        # then name the variables.
         text = " ".join(s.logged(ERROR))
         named = [v.name for v in probe.md.modelVariables if v.name in text]
-        if var.name in text and len(named) >= 2:
-            return None    # a cross-variable error naming the variables: acceptable
+        if var.type != "Real" and var.name in text and len(named) >= 2:
+            return None
         return f"{var.name} = {bound:g}: exitInitializationMode {st}: {text}"
     return _run_problem(s, f"{var.name} = {bound:g}", reals)
 
