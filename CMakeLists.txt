@@ -316,6 +316,11 @@ if(EXISTS ${SRC}/models/Implement/Implement_model.c)
     PHYSICS_SOURCES ${PHYS}/implement.c)
 endif()
 
+add_fmu(Driver
+  XML sources/models/Driver/modelDescription.xml
+  MODEL_SOURCE sources/models/Driver/Driver_model.c
+  PHYSICS_SOURCES ${PHYS}/driver.c ${PHYS}/steering.c)
+
 # (scripts/new_fmu.py adds a new FMU's add_fmu() call above this line)
 
 # the win64 tree, for every FMU registered above (cmake/platforms.cmake)

@@ -21,7 +21,9 @@ static void params_from(const double *v, ImplementParams *p)
     p->C = v[VR_draft_C];
     p->soil_factor = v[VR_draft_soilFactor];
     p->width = v[VR_draft_width];
-    p->depth = 100.0 * v[VR_draft_depth];   /* m at the interface, the cm of D497's coefficients */
+    /* m at the interface, the cm of D497's coefficients; the input `lowered` (1 by default)
+     * is the fraction of draft.depth the implement works at (0: raised out of the soil) */
+    p->depth = 100.0 * v[VR_draft_depth] * v[VR_lowered];
     p->smoothing_speed = v[VR_draft_smoothingSpeed];
     p->engaged = v[VR_draft_engaged] != 0.0;
 }
@@ -40,6 +42,7 @@ static FmuStatus implement_validate(FmuContext *ctx, const double *v)
     ImplementForce f;
     const char *why;
     params_from(v, &p);
+    p.depth = 100.0 * v[VR_draft_depth];   /* checked at the full depth, whatever `lowered` */
     why = implement_check(&p);
     if (!why) {
         f = implement_hitch_force(&p, IMPLEMENT_SPEED_BOUND, 0.0);

@@ -9,7 +9,7 @@
   description="Drawn implement at the tractor hitch: ASABE/ASAE D497 draft D = F_i [A + B S + C S^2] w d (S km/h, w m, d in cm: the FMU takes draft.depth in m and converts) against the hitch velocity. Defaults: single-gang disk harrow, secondary tillage, fine soil (ASAE D497.4 Table 1: A 86, B 4.5, C 0, F_1 1.0), 1.5 m wide, 5 cm deep: 766.5 N at 1 m/s"
   author="The Tractor4WS authors" version="0.1.0"
   copyright="Copyright (c) 2026, the Tractor4WS authors" license="BSD-2-Clause (SPDX: BSD-2-Clause); the full text is documentation/LICENSE.txt in this FMU"
-  generationTool="Tractor4WS (hand-written XML; C table generated from it by scripts/gen_vars.py)" generationDateAndTime="2026-12-15T00:00:00Z"
+  generationTool="Tractor4WS (hand-written XML; C table generated from it by scripts/gen_vars.py)" generationDateAndTime="2026-12-20T00:00:00Z"
   variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Implement" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="false" needsExecutionTool="false" canInterpolateInputs="false" providesDirectionalDerivative="false">
     <SourceFiles>
@@ -94,19 +94,23 @@
     <ScalarVariable name="draft.engaged" valueReference="13" causality="parameter" variability="tunable" description="Implement lowered into the soil; false: raised, no force">
       <Boolean start="true"/>
     </ScalarVariable>
+    <!-- 15 -->
+    <ScalarVariable name="lowered" valueReference="14" causality="input" variability="continuous" description="Raise/lower command (connect Driver implement.lowered): 1 lowered to draft.depth, 0 raised out of the soil (no force); between, the working depth is this fraction of draft.depth (D497's draft is proportional to the depth), so a ramped command lifts the implement gradually">
+      <Real unit="1" min="0.0" max="1.0" start="1.0"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="3" dependencies="1 2"/>
-      <Unknown index="4" dependencies="1 2"/>
-      <Unknown index="5" dependencies="1 2"/>
-      <Unknown index="6" dependencies="1 2"/>
+      <Unknown index="3" dependencies="1 2 15"/>
+      <Unknown index="4" dependencies="1 2 15"/>
+      <Unknown index="5" dependencies="1 2 15"/>
+      <Unknown index="6" dependencies="1 2 15"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="3" dependencies="1 2 7 8 9 10 11 12 13 14"/>
-      <Unknown index="4" dependencies="1 2 7 8 9 10 11 12 13 14"/>
-      <Unknown index="5" dependencies="1 2 7 8 9 10 11 12 13 14"/>
-      <Unknown index="6" dependencies="1 2 7 8 9 10 11 12 13 14"/>
+      <Unknown index="3" dependencies="1 2 7 8 9 10 11 12 13 14 15"/>
+      <Unknown index="4" dependencies="1 2 7 8 9 10 11 12 13 14 15"/>
+      <Unknown index="5" dependencies="1 2 7 8 9 10 11 12 13 14 15"/>
+      <Unknown index="6" dependencies="1 2 7 8 9 10 11 12 13 14 15"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

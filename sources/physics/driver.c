@@ -1,0 +1,500 @@
+/* The path-following driver: pure pursuit (Coulter 1992, CMU-RI-TR-92-01) on the kinematic
+ * steering geometry of Tractor4WS, speed profile, shuttle, headland manoeuvres (driver.h). */
+#include "driver.h"
+
+#include <math.h>
+
+#include "steering.h"
+
+#define DRV_PI 3.14159265358979323846
+#define DRV_END_TOL 0.02      /* m: a leg is at its end this close to its last point */
+#define DRV_CREEP 0.1         /* m/s: least speed command on the way to a stop point */
+#define DRV_WINDOW 60         /* points searched ahead of the last nearest one per step */
+
+void driver_default(DriverParams *p)
+{
+    p->lookahead_min = 1.5;
+    p->lookahead_gain = 0.5;
+    p->steering_mode = DRV_STEER_4WS;
+    p->wheelbase = 1.7;
+    p->cg_ratio = 0.45;
+    p->steer_ratio = 9.0;
+    p->rear_gain = 0.25;
+    p->phase_change = 200.0 * DRV_PI / 180.0;
+    p->lock = 450.0 * DRV_PI / 180.0;
+    p->steer_rate = 2.0 * DRV_PI;
+    p->speed_work = 1.0;
+    p->speed_turn = 1.0;
+    p->accel = 0.5;
+    p->shuttle_threshold = 0.02;
+    p->shuttle_dwell = 0.5;
+    p->shuttle_max_wait = 10.0;
+    p->manoeuvre = DRV_UTURN;
+    p->side = 1;
+    p->width = 1.5;
+    p->radius = 0.0;
+    p->lock_fraction = 0.8;
+    p->edge = 3.0;
+    p->implement_offset = 2.0;
+    p->exit_length = 5.0;
+    p->reverse_length = 1.0;
+    p->spacing = 0.05;
+}
+
+static double clamp(double x, double lo, double hi)
+{
+    return x < lo ? lo : (x > hi ? hi : x);
+}
+
+static double wrap(double a)   /* to (-pi, pi] */
+{
+    a = fmod(a, 2.0 * DRV_PI);
+    if (a > DRV_PI) a -= 2.0 * DRV_PI;
+    if (a <= -DRV_PI) a += 2.0 * DRV_PI;
+    return a;
+}
+
+/* Turning centre of the kinematic steering (docs/model.md section 4, the axle lines of the
+ * virtual front and rear wheels; steering.c's steering_angles uses the same centre). */
+void driver_kinematic(const DriverParams *p, double theta, double *kappa, double *beta)
+{
+    SteeringParams sp;
+    double L = p->wheelbase, lf = p->cg_ratio * L;
+    double df, dr, tf, tr, D, yc, xc;
+    sp.mode = p->steering_mode == DRV_STEER_4WS ? STEER_FOUR_WHEEL : STEER_TWO_WHEEL;
+    sp.ratio = p->steer_ratio;
+    sp.rear_gain = p->rear_gain;
+    sp.theta_c = p->phase_change;
+    sp.lock = p->lock;
+    sp.lf = lf;
+    sp.lr = L - lf;
+    sp.tf = sp.tr = 1.0;
+    df = clamp(theta / p->steer_ratio, -STEER_DELTA_MAX, STEER_DELTA_MAX);
+    dr = clamp(steering_rear_mean(&sp, theta, df), -STEER_DELTA_MAX, STEER_DELTA_MAX);
+    tf = tan(df);
+    tr = tan(dr);
+    D = tf - tr;
+    if (fabs(D) < 1e-12) {   /* parallel axle lines: straight or crab */
+        *kappa = 0.0;
+        *beta = -df;
+        return;
+    }
+    yc = -L / D;
+    xc = lf + yc * tf;
+    *kappa = (yc > 0.0 ? 1.0 : -1.0) / hypot(xc, yc);
+    *beta = atan(-xc / yc);
+}
+
+/* Left-turn curvature at steering wheel angle -t (t >= 0). */
+static double left_curvature(const DriverParams *p, double t)
+{
+    double k, b;
+    driver_kinematic(p, -t, &k, &b);
+    return k;
+}
+
+double driver_steer_for_curvature(const DriverParams *p, double kappa)
+{
+    double target = fabs(kappa), lo = 0.0, hi = p->lock, mid;
+    int i;
+    if (!(target > 0.0)) return 0.0;
+    if (target >= left_curvature(p, hi)) return kappa > 0.0 ? -hi : hi;
+    for (i = 0; i < 60; ++i) {   /* the curvature rises with t (driver_check) */
+        mid = 0.5 * (lo + hi);
+        if (left_curvature(p, mid) < target) lo = mid; else hi = mid;
+    }
+    mid = 0.5 * (lo + hi);
+    return kappa > 0.0 ? -mid : mid;
+}
+
+double driver_turn_radius(const DriverParams *p)
+{
+    double k;
+    if (p->radius > 0.0) return p->radius;
+    k = left_curvature(p, p->lock_fraction * p->lock);
+    return k > 0.0 ? 1.0 / k : HUGE_VAL;
+}
+
+const char *driver_check(const DriverParams *p)
+{
+    const double v[] = {p->lookahead_min, p->lookahead_gain, p->wheelbase, p->cg_ratio,
+                        p->steer_ratio, p->rear_gain, p->phase_change, p->lock, p->steer_rate,
+                        p->speed_work, p->speed_turn, p->accel, p->shuttle_threshold,
+                        p->shuttle_dwell, p->shuttle_max_wait, p->width, p->radius,
+                        p->lock_fraction, p->edge, p->implement_offset, p->exit_length,
+                        p->reverse_length, p->spacing};
+    unsigned i;
+    int k;
+    double prev = 0.0, c;
+    for (i = 0; i < sizeof v / sizeof v[0]; ++i)
+        if (!isfinite(v[i])) return "a parameter is not finite";
+    if (p->steering_mode != DRV_STEER_2WS && p->steering_mode != DRV_STEER_4WS)
+        return "steeringMode must be 1 (2WS) or 2 (4WS)";
+    if (p->manoeuvre < DRV_UTURN || p->manoeuvre > DRV_SEMICIRCLE)
+        return "path.manoeuvre must be 1 (U-turn), 2 (three-point turn) or 3 (semicircle)";
+    if (p->side != 1 && p->side != -1) return "path.side must be 1 (left) or -1 (right)";
+    if (!(p->lookahead_min > 0.0) || !(p->wheelbase > 0.0) || !(p->steer_ratio > 0.0)
+        || !(p->phase_change > 0.0) || !(p->lock > 0.0) || !(p->steer_rate > 0.0)
+        || !(p->speed_work > 0.0) || !(p->speed_turn > 0.0) || !(p->accel > 0.0)
+        || !(p->width > 0.0) || !(p->spacing > 0.0) || !(p->cg_ratio > 0.0 && p->cg_ratio < 1.0))
+        return "a parameter that must be positive is not";
+    /* the inversion of the steering needs a curvature that rises with |theta| */
+    for (k = 1; k <= 64; ++k) {
+        c = left_curvature(p, p->lock * k / 64.0);
+        if (!(c > prev))
+            return "the kinematic curvature of the steering geometry does not rise with the "
+                   "steering wheel angle up to the lock (steering.rearGain, "
+                   "steering.phaseChangeAngle): the driver cannot invert it";
+        prev = c;
+    }
+    if (!isfinite(driver_turn_radius(p))) return "the automatic turning radius is not finite";
+    return 0;
+}
+
+/* ---- paths ------------------------------------------------------------------------------ */
+
+typedef struct Builder {
+    DriverPath *P;
+    const char *err;
+    double ds;
+    int side;
+} Builder;
+
+static void add_point(Builder *b, double x, double y, int lowered)
+{
+    DriverPath *P = b->P;
+    int first = P->leg_start[P->nlegs - 1];
+    double yy = b->side * y;
+    if (b->err) return;
+    if (P->n > first && hypot(x - P->x[P->n - 1], yy - P->y[P->n - 1]) < 1e-9) {
+        P->lowered[P->n - 1] = lowered;
+        return;
+    }
+    if (P->n >= DRV_MAX_POINTS) {
+        b->err = "the path has too many points (more than 2400): raise path.spacing";
+        return;
+    }
+    P->x[P->n] = x;
+    P->y[P->n] = yy;
+    P->s[P->n] = P->n > first ? P->s[P->n - 1] + hypot(x - P->x[P->n - 1], yy - P->y[P->n - 1])
+                              : 0.0;
+    P->lowered[P->n] = lowered;
+    P->n++;
+}
+
+/* a new leg starting at the last point of the previous one (the cusp) */
+static void new_leg(Builder *b, int dir)
+{
+    DriverPath *P = b->P;
+    double x = P->x[P->n - 1], y = P->y[P->n - 1];
+    int low = P->lowered[P->n - 1];
+    if (b->err) return;
+    if (P->nlegs >= DRV_MAX_LEGS) { b->err = "too many legs"; return; }
+    P->leg_start[P->nlegs] = P->n;
+    P->leg_dir[P->nlegs] = dir;
+    P->nlegs++;
+    add_point(b, x, b->side * y, low);
+}
+
+/* straight line (x0, y0) -> (x1, y1) in the left-turn frame; with low_when_below the
+ * implement is lowered at the points with x <= x_low, else raised */
+static void add_line(Builder *b, double x0, double y0, double x1, double y1,
+                     double x_low, int low_when_below)
+{
+    double len = hypot(x1 - x0, y1 - y0);
+    int n = (int)ceil(len / b->ds), k;
+    if (n < 1) n = 1;
+    for (k = 0; k <= n; ++k) {
+        double t = (double)k / n, x = x0 + t * (x1 - x0), y = y0 + t * (y1 - y0);
+        int low = low_when_below ? x <= x_low + 1e-12 : 0;
+        add_point(b, x, y, low);
+    }
+}
+
+/* circular arc about (cx, cy) of radius R from angle a0 to a1 (a1 > a0: counter-clockwise,
+ * a left turn; a1 < a0: clockwise, a right turn), implement raised */
+static void add_arc(Builder *b, double cx, double cy, double R, double a0, double a1)
+{
+    int n = (int)ceil(fabs(a1 - a0) * R / b->ds), k;
+    if (n < 1) n = 1;
+    for (k = 0; k <= n; ++k) {
+        double a = a0 + (a1 - a0) * k / n;
+        add_point(b, cx + R * cos(a), cy + R * sin(a), 0);
+    }
+}
+
+/* The manoeuvres in the frame of a left turn (y mirrored by add_point for side = -1); the
+ * CG drives the pass to X0 = edge + implement offset (the implement then leaves the field),
+ * turns, and drives the next pass at y = w from x = X0 on to the exit. */
+const char *driver_build_path(const DriverParams *p, DriverPath *P)
+{
+    Builder b;
+    double R = driver_turn_radius(p), w = p->width, X0 = p->edge + p->implement_offset;
+    double Xin = p->edge - p->implement_offset;   /* implement lowered again from here */
+    double Xend = Xin - p->exit_length;
+    b.P = P;
+    b.err = 0;
+    b.ds = p->spacing;
+    b.side = p->side;
+    P->n = 0;
+    P->nlegs = 1;
+    P->leg_start[0] = 0;
+    P->leg_dir[0] = 1;
+    P->radius = R;
+    if (!(R > 0.0) || !isfinite(R)) return "the turning radius is not positive and finite";
+    if (!(X0 > 0.0)) return "the turn must begin ahead of the start: path.edge + "
+                            "path.implementOffset must be > 0";
+    /* the pass: lowered up to X0 (the implement, implement_offset behind, reaches the edge) */
+    add_line(&b, 0.0, 0.0, X0, 0.0, X0 - 1e-9, 1);
+    if (p->manoeuvre == DRV_SEMICIRCLE) {
+        P->radius = 0.5 * w;
+        add_arc(&b, X0, 0.5 * w, 0.5 * w, -0.5 * DRV_PI, 0.5 * DRV_PI);
+    } else if (p->manoeuvre == DRV_UTURN && w >= 2.0 * R) {
+        /* quarter circle, straight across, quarter circle */
+        add_arc(&b, X0, R, R, -0.5 * DRV_PI, 0.0);
+        add_line(&b, X0 + R, R, X0 + R, w - R, 0.0, 0);
+        add_arc(&b, X0, w - R, R, 0.0, 0.5 * DRV_PI);
+    } else if (p->manoeuvre == DRV_UTURN) {
+        /* the loop ("bulb", omega turn) for w < 2R: right arc about C1 = (X0, -R), left arc
+         * about C2 = (X0 + a, w/2), right arc about C3 = (X0, w + R); neighbouring circles
+         * touch: |C1 C2| = |C2 C3| = 2R, so a = sqrt(4R^2 - (w/2 + R)^2) */
+        double h = 0.5 * w + R, a = sqrt(4.0 * R * R - h * h);
+        double a12 = atan2(h, a), a23 = atan2(h, -a);
+        add_arc(&b, X0, -R, R, 0.5 * DRV_PI, a12);
+        add_arc(&b, X0 + a, 0.5 * w, R, a12 + DRV_PI, a23 + 2.0 * DRV_PI);
+        add_arc(&b, X0, w + R, R, a23 - DRV_PI, -0.5 * DRV_PI);
+    } else {
+        /* three-point (fishtail) turn: forward quarter circle to heading 90 deg and on
+         * straight by e, reverse straight to y = w - R, forward quarter circle into the next
+         * pass; the reverse leg is e + 2R - w >= path.reverseLength long */
+        double e = (w > 2.0 * R ? w - 2.0 * R : 0.0) + p->reverse_length;
+        add_arc(&b, X0, R, R, -0.5 * DRV_PI, 0.0);
+        add_line(&b, X0 + R, R, X0 + R, R + e, 0.0, 0);
+        new_leg(&b, -1);
+        add_line(&b, X0 + R, R + e, X0 + R, w - R, 0.0, 0);
+        new_leg(&b, 1);
+        add_arc(&b, X0, w - R, R, 0.0, 0.5 * DRV_PI);
+    }
+    /* the next pass, driven along -x; the implement, implement_offset behind the CG (at
+     * larger x), is lowered again once the CG is at Xin */
+    add_line(&b, X0, w, Xend, w, Xin + 1e-9, 1);
+    P->leg_start[P->nlegs] = P->n;
+    if (b.err) return b.err;
+    {
+        int k;
+        for (k = 0; k < P->nlegs; ++k)
+            if (P->leg_start[k + 1] - P->leg_start[k] < 2) return "a leg of the path is empty";
+    }
+    return 0;
+}
+
+/* ---- control ---------------------------------------------------------------------------- */
+
+/* Where the CG is on leg k near point *idx: the nearest point (searched ahead only),
+ * the projection's distance along the leg, the lateral offset (left of the path > 0) and
+ * the path's direction there. */
+typedef struct Where {
+    int idx;
+    double s, lateral, tangent;
+} Where;
+
+static Where locate(const DriverPath *P, int leg, int idx, double x, double y)
+{
+    Where w;
+    int a = P->leg_start[leg], last = P->leg_start[leg + 1] - 1, j, best = idx, i0;
+    double d2, dbest = HUGE_VAL, ex, ey, len, t;
+    if (idx < a) idx = a;
+    for (j = idx; j <= last && j <= idx + DRV_WINDOW; ++j) {
+        d2 = (P->x[j] - x) * (P->x[j] - x) + (P->y[j] - y) * (P->y[j] - y);
+        if (d2 < dbest) { dbest = d2; best = j; }
+    }
+    w.idx = best;
+    i0 = best < last ? best : last - 1;
+    ex = P->x[i0 + 1] - P->x[i0];
+    ey = P->y[i0 + 1] - P->y[i0];
+    len = hypot(ex, ey);
+    ex /= len;
+    ey /= len;
+    t = (x - P->x[i0]) * ex + (y - P->y[i0]) * ey;
+    if (i0 > a && t < 0.0) t = t > -len ? t : -len;   /* before this segment: the previous */
+    w.s = P->s[i0] + t;
+    w.lateral = ex * (y - P->y[i0]) - ey * (x - P->x[i0]);
+    w.tangent = atan2(ey, ex);
+    return w;
+}
+
+/* The goal point L_d ahead of the projection at s on leg k (beyond its end: on the line of
+ * its last segment, so the leg is driven to its end point). */
+static void goal_point(const DriverPath *P, int leg, int idx, double s, double *gx, double *gy)
+{
+    int last = P->leg_start[leg + 1] - 1, j = idx;
+    double ex, ey, len, t;
+    while (j < last && P->s[j + 1] < s) ++j;
+    if (j >= last) {
+        j = last - 1;
+    }
+    ex = P->x[j + 1] - P->x[j];
+    ey = P->y[j + 1] - P->y[j];
+    len = hypot(ex, ey);
+    t = (s - P->s[j]) / len;
+    *gx = P->x[j] + t * ex;
+    *gy = P->y[j] + t * ey;
+}
+
+/* Pure pursuit (Coulter 1992, eq. of the arc through the vehicle point, tangent to its
+ * direction of travel, through the goal point: curvature gamma = 2 y_g / (x_g^2 + y_g^2) with
+ * the goal (x_g, y_g) in axes along that direction), applied to the CG moving along
+ * psi + beta (beta: kinematic side slip at the last command) or, reversing, opposite to
+ * it; the chassis curvature dir * gamma is then turned into a steering wheel angle by the
+ * inverse kinematic steering. */
+static double pursuit(const DriverParams *p, const DriverPath *P, int leg, const Where *w,
+                      const DriverInput *in, double theta_last)
+{
+    double kappa_last, beta, travel, gx, gy, dx, dy, xg, yg, ld, gamma;
+    int dir = P->leg_dir[leg];
+    driver_kinematic(p, theta_last, &kappa_last, &beta);
+    travel = in->psi + beta + (dir < 0 ? DRV_PI : 0.0);
+    ld = p->lookahead_min;
+    if (p->lookahead_gain * fabs(in->speed) > ld) ld = p->lookahead_gain * fabs(in->speed);
+    goal_point(P, leg, w->idx, w->s + ld, &gx, &gy);
+    dx = gx - in->x;
+    dy = gy - in->y;
+    xg = cos(travel) * dx + sin(travel) * dy;
+    yg = -sin(travel) * dx + cos(travel) * dy;
+    gamma = 2.0 * yg / (xg * xg + yg * yg + 1e-12);
+    return driver_steer_for_curvature(p, dir * gamma);
+}
+
+static void ramp_speed(const DriverParams *p, DriverState *st, double target, double h)
+{
+    double dv = p->accel * h;
+    st->v_cmd = target > st->v_cmd + dv ? st->v_cmd + dv
+              : (target < st->v_cmd - dv ? st->v_cmd - dv : target);
+}
+
+/* speed of the leg at point j, limited so that the tractor can stop at the leg's end when
+ * the next leg drives the other way or the path ends (v = sqrt(2 a d)) */
+static double speed_target(const DriverParams *p, const DriverPath *P, int leg, int j,
+                           double to_go)
+{
+    double v = P->lowered[j] ? p->speed_work : p->speed_turn, vs;
+    int stop = leg + 1 >= P->nlegs || P->leg_dir[leg + 1] != P->leg_dir[leg];
+    if (stop) {
+        vs = sqrt(2.0 * p->accel * (to_go > 0.0 ? to_go : 0.0));
+        if (vs < DRV_CREEP) vs = DRV_CREEP;
+        if (vs < v) v = vs;
+    }
+    return P->leg_dir[leg] * v;
+}
+
+void driver_init(const DriverParams *p, const DriverPath *P, const DriverInput *in,
+                 DriverState *st)
+{
+    Where w;
+    st->phase = DRV_TRACK;
+    st->leg = 0;
+    st->idx = 0;
+    st->theta = 0.0;
+    st->wait = st->dwell = 0.0;
+    w = locate(P, 0, 0, in->x, in->y);
+    st->idx = w.idx;
+    st->lateral_error = w.lateral;
+    st->heading_error = wrap(in->psi - w.tangent);
+    st->distance_to_go = P->s[P->leg_start[1] - 1] - w.s;
+    st->implement = P->lowered[w.idx];
+    st->v_cmd = speed_target(p, P, 0, w.idx, st->distance_to_go);
+}
+
+static void steer_to(const DriverParams *p, DriverState *st, double theta, double h, int *notes)
+{
+    double d = p->steer_rate * h;
+    if (theta >= p->lock || theta <= -p->lock) *notes |= DRV_NOTE_LOCK;
+    theta = clamp(theta, -p->lock, p->lock);
+    st->theta = clamp(theta, st->theta - d, st->theta + d);
+}
+
+int driver_step(const DriverParams *p, const DriverPath *P, const DriverInput *in, double h,
+                DriverState *st)
+{
+    int notes = 0, last;
+    Where w;
+    if (!isfinite(in->x) || !isfinite(in->y) || !isfinite(in->psi) || !isfinite(in->speed))
+        return DRV_NOTE_BAD_INPUT;
+    if (st->phase == DRV_DONE) {
+        ramp_speed(p, st, 0.0, h);
+        return 0;
+    }
+    w = locate(P, st->leg, st->idx, in->x, in->y);
+    last = P->leg_start[st->leg + 1] - 1;
+    st->idx = w.idx;
+    st->lateral_error = w.lateral;
+    st->heading_error = wrap(in->psi + (P->leg_dir[st->leg] < 0 ? DRV_PI : 0.0) - w.tangent);
+    st->distance_to_go = P->s[last] - w.s;
+    if (st->phase == DRV_TRACK) {
+        st->implement = P->lowered[w.idx];
+        if (st->distance_to_go <= DRV_END_TOL) {
+            if (st->leg + 1 >= P->nlegs) {
+                st->phase = DRV_DONE;
+                ramp_speed(p, st, 0.0, h);
+                return notes | DRV_NOTE_DONE;
+            }
+            if (P->leg_dir[st->leg + 1] == P->leg_dir[st->leg]) {
+                st->leg++;
+                st->idx = P->leg_start[st->leg];
+                notes |= DRV_NOTE_LEG;
+                w = locate(P, st->leg, st->idx, in->x, in->y);
+                st->idx = w.idx;
+            } else {
+                st->phase = DRV_STOPPING;
+                st->wait = st->dwell = 0.0;
+            }
+        }
+    }
+    if (st->phase == DRV_TRACK) {
+        steer_to(p, st, pursuit(p, P, st->leg, &w, in, st->theta), h, &notes);
+        ramp_speed(p, st, speed_target(p, P, st->leg, w.idx, st->distance_to_go), h);
+        return notes;
+    }
+    /* the shuttle: speed command to 0, then wait until |V| stays below the threshold for
+     * the dwell time (the tractor's standstill may chatter: a rise above it starts the
+     * dwell again), steering meanwhile towards the next leg; after max_wait go anyway */
+    ramp_speed(p, st, 0.0, h);
+    if (st->v_cmd != 0.0) return notes;
+    st->phase = DRV_DWELL;
+    st->wait += h;
+    st->dwell = fabs(in->speed) < p->shuttle_threshold ? st->dwell + h : 0.0;
+    {
+        int next = st->leg + 1;
+        Where wn = locate(P, next, P->leg_start[next], in->x, in->y);
+        steer_to(p, st, pursuit(p, P, next, &wn, in, st->theta), h, &notes);
+        if (st->dwell >= p->shuttle_dwell || st->wait >= p->shuttle_max_wait) {
+            if (st->dwell < p->shuttle_dwell) notes |= DRV_NOTE_SHUTTLE_TIMEOUT;
+            st->leg = next;
+            st->idx = wn.idx;
+            st->phase = DRV_TRACK;
+            st->wait = st->dwell = 0.0;
+            notes |= DRV_NOTE_LEG;
+        }
+    }
+    return notes;
+}
+
+const char *driver_check_state(const DriverParams *p, const DriverPath *P, const DriverState *st)
+{
+    if (st->phase < DRV_TRACK || st->phase > DRV_DONE) return "phase out of range";
+    if (st->leg < 0 || st->leg >= P->nlegs) return "leg out of range";
+    if (st->idx < P->leg_start[st->leg] || st->idx >= P->leg_start[st->leg + 1])
+        return "point index outside its leg";
+    if ((st->phase == DRV_STOPPING || st->phase == DRV_DWELL) && st->leg + 1 >= P->nlegs)
+        return "a shuttle on the last leg";
+    if (!isfinite(st->theta) || fabs(st->theta) > p->lock) return "steering command beyond the lock";
+    if (!isfinite(st->v_cmd) || fabs(st->v_cmd) > (p->speed_work > p->speed_turn
+                                                    ? p->speed_work : p->speed_turn) + 1e-9)
+        return "speed command beyond the leg speeds";
+    if (!isfinite(st->wait) || !isfinite(st->dwell) || st->wait < 0.0 || st->dwell < 0.0)
+        return "shuttle timers not finite or negative";
+    if (!isfinite(st->lateral_error) || !isfinite(st->heading_error)
+        || !isfinite(st->distance_to_go) || !(st->implement == 0.0 || st->implement == 1.0))
+        return "outputs not finite";
+    return 0;
+}
