@@ -10,6 +10,8 @@
 #define DRV_END_TOL 0.02      /* m: a leg is at its end this close to its last point */
 #define DRV_CREEP 0.1         /* m/s: least speed command on the way to a stop point */
 #define DRV_WINDOW 60         /* points searched ahead of the last nearest one per step */
+#define DRV_LINE_POINTS 200   /* most segments of one straight line of a built-in path */
+#define DRV_ARC_STEP 0.02     /* rad: least angle of an arc's segment (a full circle: 315) */
 
 void driver_default(DriverParams *p)
 {
@@ -85,33 +87,67 @@ void driver_kinematic(const DriverParams *p, double theta, double *kappa, double
     *beta = atan(-xc / yc);
 }
 
-/* Left-turn curvature at steering wheel angle -t (t >= 0). */
-static double left_curvature(const DriverParams *p, double t)
+static double curvature(const DriverParams *p, double theta)
 {
     double k, b;
-    driver_kinematic(p, -t, &k, &b);
+    driver_kinematic(p, theta, &k, &b);
     return k;
 }
 
+#define DRV_SCAN 128   /* samples of [-lock, lock] for the inverse steering */
+
+/* The inverse of the kinematic steering by a scan and bisection, so that any geometry works
+ * (a 4WS rear gain or phase change angle may make the curvature rise, fall and change sign
+ * with theta): of the sample intervals where kappa(theta) - kappa crosses 0 the one nearest
+ * theta = 0, refined by bisection; without a crossing the sample of the closest curvature. */
 double driver_steer_for_curvature(const DriverParams *p, double kappa)
 {
-    double target = fabs(kappa), lo = 0.0, hi = p->lock, mid;
-    int i;
-    if (!(target > 0.0)) return 0.0;
-    if (target >= left_curvature(p, hi)) return kappa > 0.0 ? -hi : hi;
-    for (i = 0; i < 60; ++i) {   /* the curvature rises with t (driver_check) */
-        mid = 0.5 * (lo + hi);
-        if (left_curvature(p, mid) < target) lo = mid; else hi = mid;
+    double best = 0.0, best_err = HUGE_VAL, bracket_lo = 0.0, bracket_hi = 0.0;
+    double lo, hi, flo, mid, fmid, th, f, th_prev = 0.0, f_prev = 0.0;
+    int i, found = 0;
+    for (i = 0; i <= DRV_SCAN; ++i) {
+        th = p->lock * (2.0 * i / DRV_SCAN - 1.0);
+        f = curvature(p, th) - kappa;
+        if (fabs(f) < best_err) { best_err = fabs(f); best = th; }
+        if (i > 0 && ((f_prev <= 0.0 && f >= 0.0) || (f_prev >= 0.0 && f <= 0.0))) {
+            double near = fabs(th_prev) < fabs(th) ? fabs(th_prev) : fabs(th);
+            double near_found = fabs(bracket_lo) < fabs(bracket_hi) ? fabs(bracket_lo)
+                                                                     : fabs(bracket_hi);
+            if (!found || near < near_found) { bracket_lo = th_prev; bracket_hi = th; }
+            found = 1;
+        }
+        th_prev = th;
+        f_prev = f;
     }
-    mid = 0.5 * (lo + hi);
-    return kappa > 0.0 ? -mid : mid;
+    if (!found) return best;
+    lo = bracket_lo;
+    hi = bracket_hi;
+    flo = curvature(p, lo) - kappa;
+    for (i = 0; i < 50; ++i) {
+        mid = 0.5 * (lo + hi);
+        fmid = curvature(p, mid) - kappa;
+        if ((fmid <= 0.0) == (flo <= 0.0)) { lo = mid; flo = fmid; } else hi = mid;
+    }
+    return 0.5 * (lo + hi);
+}
+
+/* the largest left-turn curvature over |theta| <= fraction * lock (kappa is odd in theta) */
+static double max_curvature(const DriverParams *p, double fraction)
+{
+    double kmax = 0.0, k;
+    int i;
+    for (i = 0; i <= DRV_SCAN; ++i) {
+        k = fabs(curvature(p, fraction * p->lock * i / DRV_SCAN));
+        if (k > kmax) kmax = k;
+    }
+    return kmax;
 }
 
 double driver_turn_radius(const DriverParams *p)
 {
     double k;
     if (p->radius > 0.0) return p->radius;
-    k = left_curvature(p, p->lock_fraction * p->lock);
+    k = max_curvature(p, p->lock_fraction);
     return k > 0.0 ? 1.0 / k : HUGE_VAL;
 }
 
@@ -124,8 +160,6 @@ const char *driver_check(const DriverParams *p)
                         p->lock_fraction, p->edge, p->implement_offset, p->exit_length,
                         p->reverse_length, p->spacing};
     unsigned i;
-    int k;
-    double prev = 0.0, c;
     for (i = 0; i < sizeof v / sizeof v[0]; ++i)
         if (!isfinite(v[i])) return "a parameter is not finite";
     if (p->steering_mode != DRV_STEER_2WS && p->steering_mode != DRV_STEER_4WS)
@@ -138,16 +172,7 @@ const char *driver_check(const DriverParams *p)
         || !(p->speed_work > 0.0) || !(p->speed_turn > 0.0) || !(p->accel > 0.0)
         || !(p->width > 0.0) || !(p->spacing > 0.0) || !(p->cg_ratio > 0.0 && p->cg_ratio < 1.0))
         return "a parameter that must be positive is not";
-    /* the inversion of the steering needs a curvature that rises with |theta| */
-    for (k = 1; k <= 64; ++k) {
-        c = left_curvature(p, p->lock * k / 64.0);
-        if (!(c > prev))
-            return "the kinematic curvature of the steering geometry does not rise with the "
-                   "steering wheel angle up to the lock (steering.rearGain, "
-                   "steering.phaseChangeAngle): the driver cannot invert it";
-        prev = c;
-    }
-    if (!isfinite(driver_turn_radius(p))) return "the automatic turning radius is not finite";
+    if (!isfinite(driver_turn_radius(p))) return "the steering geometry does not turn the tractor (no kinematic curvature up to path.lockFraction of steering.lock): no automatic path.turnRadius";
     return 0;
 }
 
@@ -203,6 +228,7 @@ static void add_line(Builder *b, double x0, double y0, double x1, double y1,
 {
     double len = hypot(x1 - x0, y1 - y0);
     int n = (int)ceil(len / b->ds), k;
+    if (n > DRV_LINE_POINTS) n = DRV_LINE_POINTS;   /* a long line: fewer, longer segments */
     if (n < 1) n = 1;
     for (k = 0; k <= n; ++k) {
         double t = (double)k / n, x = x0 + t * (x1 - x0), y = y0 + t * (y1 - y0);
@@ -216,6 +242,8 @@ static void add_line(Builder *b, double x0, double y0, double x1, double y1,
 static void add_arc(Builder *b, double cx, double cy, double R, double a0, double a1)
 {
     int n = (int)ceil(fabs(a1 - a0) * R / b->ds), k;
+    int nmax = (int)ceil(fabs(a1 - a0) / DRV_ARC_STEP);
+    if (n > nmax) n = nmax;   /* a large arc: at most DRV_ARC_STEP per segment */
     if (n < 1) n = 1;
     for (k = 0; k <= n; ++k) {
         double a = a0 + (a1 - a0) * k / n;
@@ -277,7 +305,8 @@ const char *driver_build_path(const DriverParams *p, DriverPath *P)
     }
     /* the next pass, driven along -x; the implement, implement_offset behind the CG (at
      * larger x), is lowered again once the CG is at Xin */
-    add_line(&b, X0, w, Xend, w, Xin + 1e-9, 1);
+    add_line(&b, X0, w, Xin, w, 0.0, 0);
+    add_line(&b, Xin, w, Xend, w, Xin + 1e-9, 1);
     P->leg_start[P->nlegs] = P->n;
     if (b.err) return b.err;
     {

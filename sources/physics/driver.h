@@ -113,11 +113,13 @@ const char *driver_check(const DriverParams *p);
 void driver_kinematic(const DriverParams *p, double theta, double *kappa, double *beta);
 
 /* The steering wheel angle in [-lock, lock] whose kinematic CG curvature is kappa (the
- * inverse of driver_kinematic, by bisection; beyond the lock's curvature: the lock). */
+ * inverse of driver_kinematic: the root nearest straight ahead, by a scan and bisection;
+ * with no root, the angle of the closest curvature, e.g. the lock). */
 double driver_steer_for_curvature(const DriverParams *p, double kappa);
 
 /* The radius of the CG path the manoeuvre uses: p->radius, or with p->radius = 0 the
- * kinematic radius at lock_fraction * lock. */
+ * smallest kinematic radius for |theta| <= lock_fraction * lock (at lock_fraction * lock
+ * where the curvature rises with |theta|, as for Tractor4WS's defaults). */
 double driver_turn_radius(const DriverParams *p);
 
 /* Builds the manoeuvre's path; NULL when done, else why not (a static string). */

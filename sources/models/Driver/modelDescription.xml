@@ -214,21 +214,21 @@
       <Unknown index="9" dependencies=""/>
       <Unknown index="10" dependencies=""/>
       <Unknown index="11" dependencies=""/>
-      <Unknown index="12" dependencies=""/>
+      <Unknown index="12" dependencies="1 2 3 4"/>
       <Unknown index="13" dependencies=""/>
       <Unknown index="14" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="5"/>
-      <Unknown index="6"/>
-      <Unknown index="7"/>
-      <Unknown index="8"/>
-      <Unknown index="9"/>
-      <Unknown index="10"/>
-      <Unknown index="11"/>
-      <Unknown index="12"/>
-      <Unknown index="13"/>
-      <Unknown index="14"/>
+      <Unknown index="5" dependencies=""/>
+      <Unknown index="6" dependencies="1 25"/>
+      <Unknown index="7" dependencies=""/>
+      <Unknown index="8" dependencies="2"/>
+      <Unknown index="9" dependencies="3"/>
+      <Unknown index="10" dependencies="1 17 18 19 20 21 22 23 32 34 35 36 37 38 39 40 41"/>
+      <Unknown index="11" dependencies=""/>
+      <Unknown index="12" dependencies="1 2 3 4 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41"/>
+      <Unknown index="13" dependencies="17 18 19 20 21 22 23 32 35 36"/>
+      <Unknown index="14" dependencies="17 18 19 20 21 22 23 32 34 35 36 37 38 39 40 41"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>
