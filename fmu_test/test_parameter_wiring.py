@@ -16,6 +16,8 @@ table of cases.
 """
 from __future__ import annotations
 
+import math
+
 import pytest
 
 import independent as ind
@@ -205,6 +207,10 @@ _SOIL_ELSEWHERE = {
     "wheel.maxStressC2": (_WONG_REECE_ONLY, {"wheel.stressModel": 2}, 0.45, True),
 }
 
+#: the Driver at the cusp of a three-point turn (end of its forward leg), stopping at once
+_THREE_POINT_CUSP = {"path.manoeuvre": 2, "path.turnRadius": 2.0, "position.x": 7.0,
+                     "position.y": 3.0, "heading": math.pi / 2, "speed.acceleration": 10.0}
+
 #: per FMU: the running case (inputs), the outputs compared after a tunable change (None: all),
 #: the new value of each parameter acting in the running case, and `elsewhere`: parameter ->
 #: (why it does not act in the running case, the overrides where it does, its new value there,
@@ -237,6 +243,44 @@ RIGS = {
             "draft.engaged": False,
         },
         elsewhere={}),
+    "Driver": dict(
+        # the tractor on the pass, a little left of it: the driver steers back (a steering
+        # rate high enough not to limit the first steps); the geometry and path parameters
+        # act through turnRadius and pathLength too
+        inputs={"position.x": 1.0, "position.y": 0.05, "heading": 0.0, "speed": 1.0,
+                "steering.rate": 100.0},
+        state=None,
+        change={
+            "pursuit.lookahead": 3.0, "pursuit.lookaheadGain": 5.0, "steeringMode": 1,
+            "vehicle.wheelbase": 2.0, "vehicle.cgRatio": 0.55, "steering.ratio": 11.0,
+            "steering.rearGain": 0.4, "steering.phaseChangeAngle": 300 * DEG,
+            "steering.lock": 400 * DEG, "speed.work": 1.5, "path.manoeuvre": 2,
+            "path.width": 2.5, "path.turnRadius": 3.0, "path.lockFraction": 0.6,
+            "path.edge": 4.0, "path.implementOffset": 2.5, "path.exitLength": 8.0,
+            "path.spacing": 0.07,
+        },
+        elsewhere={
+            "path.reverseLength": ("the three-point turn's reverse leg: the running case's "
+                                   "manoeuvre is the U-turn", {"path.manoeuvre": 2}, 2.0, True),
+            **{name: ("acts in the headland (the U-turn's loop): the running case is on the "
+                      "pass", {"position.x": 5.2, "position.y": 0.3, "heading": 0.4}, new, True)
+               for name, new in (("speed.turn", 1.5), ("implement.liftTime", 3.0),
+                                 ("path.side", -1))},
+            "steering.rate": ("the rate limit: the running case steers less than it allows",
+                              {"steering.rate": 0.5}, 50.0, True),
+            "speed.acceleration": (
+                "the ramp of the speed command: in the running case the command is at its "
+                "target; near the end of the path the target is sqrt(2 a d)",
+                {"position.x": -3.5, "position.y": 1.5, "heading": math.pi}, 2.0, True),
+            **{name: ("the shuttle: acts only while the tractor stops at a change of "
+                      "direction (the end of the three-point turn's first leg, at (7, 3) for "
+                      "a radius of 2 m, the command braked to 0 in one step)",
+                      dict(_THREE_POINT_CUSP, **over), new, True)
+               for name, over, new in (
+                   ("shuttle.dwell", {"speed": 0.0}, 0.0),
+                   ("shuttle.speedThreshold", {"speed": 0.05, "shuttle.dwell": 0.005}, 0.1),
+                   ("shuttle.maxWait", {"speed": 0.05, "shuttle.maxWait": 0.5}, 0.0))},
+        }),
 }
 
 #: steps of the running case before a tunable parameter changes (the Tractor's front wheels

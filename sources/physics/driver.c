@@ -96,39 +96,51 @@ static double curvature(const DriverParams *p, double theta)
 
 #define DRV_SCAN 128   /* samples of [-lock, lock] for the inverse steering */
 
-/* The inverse of the kinematic steering by a scan and bisection, so that any geometry works
+/* r(theta) = 0 solved over [-lock, lock] by a scan and bisection, so that any geometry works
  * (a 4WS rear gain or phase change angle may make the curvature rise, fall and change sign
- * with theta): of the sample intervals where kappa(theta) - kappa crosses 0 the one nearest
- * theta = 0, refined by bisection; without a crossing the sample of the closest curvature. */
-double driver_steer_for_curvature(const DriverParams *p, double kappa)
+ * with theta): of the sample intervals where r changes sign the one nearest theta = 0,
+ * refined by bisection; without a sign change the sample of the smallest |r|. */
+typedef double (*Residual)(const DriverParams *p, double theta, const void *ctx);
+
+static double solve_theta(const DriverParams *p, Residual r, const void *ctx)
 {
-    double best = 0.0, best_err = HUGE_VAL, bracket_lo = 0.0, bracket_hi = 0.0;
+    double best = 0.0, best_err = HUGE_VAL, b_lo = 0.0, b_hi = 0.0;
     double lo, hi, flo, mid, fmid, th, f, th_prev = 0.0, f_prev = 0.0;
     int i, found = 0;
     for (i = 0; i <= DRV_SCAN; ++i) {
         th = p->lock * (2.0 * i / DRV_SCAN - 1.0);
-        f = curvature(p, th) - kappa;
+        f = r(p, th, ctx);
         if (fabs(f) < best_err) { best_err = fabs(f); best = th; }
         if (i > 0 && ((f_prev <= 0.0 && f >= 0.0) || (f_prev >= 0.0 && f <= 0.0))) {
             double near = fabs(th_prev) < fabs(th) ? fabs(th_prev) : fabs(th);
-            double near_found = fabs(bracket_lo) < fabs(bracket_hi) ? fabs(bracket_lo)
-                                                                     : fabs(bracket_hi);
-            if (!found || near < near_found) { bracket_lo = th_prev; bracket_hi = th; }
+            double near_found = fabs(b_lo) < fabs(b_hi) ? fabs(b_lo) : fabs(b_hi);
+            if (!found || near < near_found) { b_lo = th_prev; b_hi = th; }
             found = 1;
         }
         th_prev = th;
         f_prev = f;
     }
     if (!found) return best;
-    lo = bracket_lo;
-    hi = bracket_hi;
-    flo = curvature(p, lo) - kappa;
+    lo = b_lo;
+    hi = b_hi;
+    flo = r(p, lo, ctx);
     for (i = 0; i < 50; ++i) {
         mid = 0.5 * (lo + hi);
-        fmid = curvature(p, mid) - kappa;
+        fmid = r(p, mid, ctx);
         if ((fmid <= 0.0) == (flo <= 0.0)) { lo = mid; flo = fmid; } else hi = mid;
     }
     return 0.5 * (lo + hi);
+}
+
+static double curvature_residual(const DriverParams *p, double theta, const void *ctx)
+{
+    return curvature(p, theta) - *(const double *)ctx;
+}
+
+double driver_steer_for_curvature(const DriverParams *p, double kappa)
+{
+    if (kappa == 0.0 && curvature(p, 0.0) == 0.0) return 0.0;   /* straight ahead */
+    return solve_theta(p, curvature_residual, &kappa);
 }
 
 /* the largest left-turn curvature over |theta| <= fraction * lock (kappa is odd in theta) */
@@ -327,13 +339,13 @@ typedef struct Where {
     double s, lateral, tangent;
 } Where;
 
-static Where locate(const DriverPath *P, int leg, int idx, double x, double y)
+static Where locate(const DriverPath *P, int leg, int idx, int window, double x, double y)
 {
     Where w;
     int a = P->leg_start[leg], last = P->leg_start[leg + 1] - 1, j, best = idx, i0;
     double d2, dbest = HUGE_VAL, ex, ey, len, t;
     if (idx < a) idx = a;
-    for (j = idx; j <= last && j <= idx + DRV_WINDOW; ++j) {
+    for (j = idx; j <= last && j <= idx + window; ++j) {
         d2 = (P->x[j] - x) * (P->x[j] - x) + (P->y[j] - y) * (P->y[j] - y);
         if (d2 < dbest) { dbest = d2; best = j; }
     }
@@ -370,28 +382,81 @@ static void goal_point(const DriverPath *P, int leg, int idx, double s, double *
     *gy = P->y[j] + t * ey;
 }
 
-/* Pure pursuit (Coulter 1992, eq. of the arc through the vehicle point, tangent to its
- * direction of travel, through the goal point: curvature gamma = 2 y_g / (x_g^2 + y_g^2) with
- * the goal (x_g, y_g) in axes along that direction), applied to the CG moving along
- * psi + beta (beta: kinematic side slip at the last command) or, reversing, opposite to
- * it; the chassis curvature dir * gamma is then turned into a steering wheel angle by the
- * inverse kinematic steering. */
-static double pursuit(const DriverParams *p, const DriverPath *P, int leg, const Where *w,
-                      const DriverInput *in, double theta_last)
+/* Pure pursuit (Coulter 1992: the arc through the vehicle point, tangent to its direction of
+ * travel, through the goal point L_d ahead on the path has the curvature
+ * gamma = 2 y_g / (x_g^2 + y_g^2), (x_g, y_g) the goal in axes along that direction),
+ * applied forward to the CG: with the kinematic steering its direction of travel is
+ * psi + beta(theta) and its curvature kappa(theta) (driver_kinematic), so theta solves
+ * kappa(theta) = gamma(theta), both sides at the same theta (no loop through the last
+ * command). Reversing, to the no-slip point (the rear axle centre in 2WS), moving along
+ * psi + pi: reversing turns the same steering the other way relative to the travel, so
+ * kappa_p(theta) = -gamma(theta). */
+typedef struct PursuitGoal {
+    double dx, dy, psi;   /* goal relative to the CG, heading */
+    int dir;
+} PursuitGoal;
+
+/* The no-slip point of the kinematic steering: the foot (x_p, 0) of the perpendicular from
+ * the turning centre onto the body x axis (x_p = x_c; its velocity is along the heading), and
+ * its signed curvature 1 / y_c = (tan delta_r - tan delta_f) / L. 2WS: the rear axle centre. */
+static void no_slip_point(const DriverParams *p, double theta, double *xp, double *kappa)
 {
-    double kappa_last, beta, travel, gx, gy, dx, dy, xg, yg, ld, gamma;
-    int dir = P->leg_dir[leg];
-    driver_kinematic(p, theta_last, &kappa_last, &beta);
-    travel = in->psi + beta + (dir < 0 ? DRV_PI : 0.0);
-    ld = p->lookahead_min;
-    if (p->lookahead_gain * fabs(in->speed) > ld) ld = p->lookahead_gain * fabs(in->speed);
-    goal_point(P, leg, w->idx, w->s + ld, &gx, &gy);
-    dx = gx - in->x;
-    dy = gy - in->y;
+    SteeringParams sp;
+    double L = p->wheelbase, lf = p->cg_ratio * L, df, dr, tf, tr, D, ratio;
+    sp.mode = p->steering_mode == DRV_STEER_4WS ? STEER_FOUR_WHEEL : STEER_TWO_WHEEL;
+    sp.ratio = p->steer_ratio;
+    sp.rear_gain = p->rear_gain;
+    sp.theta_c = p->phase_change;
+    sp.lock = p->lock;
+    sp.lf = lf;
+    sp.lr = L - lf;
+    sp.tf = sp.tr = 1.0;
+    df = clamp(theta / p->steer_ratio, -STEER_DELTA_MAX, STEER_DELTA_MAX);
+    dr = clamp(steering_rear_mean(&sp, theta, df), -STEER_DELTA_MAX, STEER_DELTA_MAX);
+    tf = tan(df);
+    tr = tan(dr);
+    D = tf - tr;
+    *kappa = -D / L;
+    /* x_c = l_f - L tan(delta_f) / D; straight ahead its limit with tan(delta_r) / tan(delta_f)
+     * -> k_r (4WS) or 0 (2WS); held within 10 L (near crab steering it runs off) */
+    ratio = fabs(D) > 1e-9 ? tf / D
+          : 1.0 / (1.0 - (sp.mode == STEER_FOUR_WHEEL ? p->rear_gain : 0.0));
+    *xp = isfinite(ratio) ? clamp(lf - L * ratio, -10.0 * L, 10.0 * L) : -10.0 * L;
+}
+
+static double pursuit_residual(const DriverParams *p, double theta, const void *ctx)
+{
+    const PursuitGoal *g = (const PursuitGoal *)ctx;
+    double kappa, beta, travel, xg, yg, dx = g->dx, dy = g->dy, xp;
+    if (g->dir > 0) {
+        /* forward: the CG, moving along psi + beta */
+        driver_kinematic(p, theta, &kappa, &beta);
+        travel = g->psi + beta;
+    } else {
+        /* reversing: the no-slip point, moving along psi + pi (the CG's side slip makes a
+         * CG-referenced pursuit unstable when the steered axle trails) */
+        no_slip_point(p, theta, &xp, &kappa);
+        dx -= xp * cos(g->psi);
+        dy -= xp * sin(g->psi);
+        travel = g->psi + DRV_PI;
+    }
     xg = cos(travel) * dx + sin(travel) * dy;
     yg = -sin(travel) * dx + cos(travel) * dy;
-    gamma = 2.0 * yg / (xg * xg + yg * yg + 1e-12);
-    return driver_steer_for_curvature(p, dir * gamma);
+    return kappa - g->dir * 2.0 * yg / (xg * xg + yg * yg + 1e-12);
+}
+
+static double pursuit(const DriverParams *p, const DriverPath *P, int leg, const Where *w,
+                      const DriverInput *in)
+{
+    PursuitGoal g;
+    double gx, gy, ld = p->lookahead_min;
+    if (p->lookahead_gain * fabs(in->speed) > ld) ld = p->lookahead_gain * fabs(in->speed);
+    goal_point(P, leg, w->idx, w->s + ld, &gx, &gy);
+    g.dx = gx - in->x;
+    g.dy = gy - in->y;
+    g.psi = in->psi;
+    g.dir = P->leg_dir[leg];
+    return solve_theta(p, pursuit_residual, &g);
 }
 
 static void ramp_speed(const DriverParams *p, DriverState *st, double target, double h)
@@ -425,7 +490,7 @@ void driver_init(const DriverParams *p, const DriverPath *P, const DriverInput *
     st->idx = 0;
     st->theta = 0.0;
     st->wait = st->dwell = 0.0;
-    w = locate(P, 0, 0, in->x, in->y);
+    w = locate(P, 0, 0, DRV_MAX_POINTS, in->x, in->y);   /* the whole first leg */
     st->idx = w.idx;
     st->lateral_error = w.lateral;
     st->heading_error = wrap(in->psi - w.tangent);
@@ -453,7 +518,7 @@ int driver_step(const DriverParams *p, const DriverPath *P, const DriverInput *i
         ramp_speed(p, st, 0.0, h);
         return 0;
     }
-    w = locate(P, st->leg, st->idx, in->x, in->y);
+    w = locate(P, st->leg, st->idx, DRV_WINDOW, in->x, in->y);
     last = P->leg_start[st->leg + 1] - 1;
     st->idx = w.idx;
     st->lateral_error = w.lateral;
@@ -471,7 +536,7 @@ int driver_step(const DriverParams *p, const DriverPath *P, const DriverInput *i
                 st->leg++;
                 st->idx = P->leg_start[st->leg];
                 notes |= DRV_NOTE_LEG;
-                w = locate(P, st->leg, st->idx, in->x, in->y);
+                w = locate(P, st->leg, st->idx, DRV_WINDOW, in->x, in->y);
                 st->idx = w.idx;
             } else {
                 st->phase = DRV_STOPPING;
@@ -480,7 +545,7 @@ int driver_step(const DriverParams *p, const DriverPath *P, const DriverInput *i
         }
     }
     if (st->phase == DRV_TRACK) {
-        steer_to(p, st, pursuit(p, P, st->leg, &w, in, st->theta), h, &notes);
+        steer_to(p, st, pursuit(p, P, st->leg, &w, in), h, &notes);
         ramp_speed(p, st, speed_target(p, P, st->leg, w.idx, st->distance_to_go), h);
         return notes;
     }
@@ -494,13 +559,17 @@ int driver_step(const DriverParams *p, const DriverPath *P, const DriverInput *i
     st->dwell = fabs(in->speed) < p->shuttle_threshold ? st->dwell + h : 0.0;
     {
         int next = st->leg + 1;
-        Where wn = locate(P, next, P->leg_start[next], in->x, in->y);
-        steer_to(p, st, pursuit(p, P, next, &wn, in, st->theta), h, &notes);
+        Where wn = locate(P, next, P->leg_start[next], DRV_WINDOW, in->x, in->y);
+        steer_to(p, st, pursuit(p, P, next, &wn, in), h, &notes);
         if (st->dwell >= p->shuttle_dwell || st->wait >= p->shuttle_max_wait) {
             if (st->dwell < p->shuttle_dwell) notes |= DRV_NOTE_SHUTTLE_TIMEOUT;
             st->leg = next;
             st->idx = wn.idx;
             st->phase = DRV_TRACK;
+            st->lateral_error = wn.lateral;   /* the outputs describe the new leg */
+            st->heading_error = wrap(in->psi + (P->leg_dir[next] < 0 ? DRV_PI : 0.0)
+                                     - wn.tangent);
+            st->distance_to_go = P->s[P->leg_start[next + 1] - 1] - wn.s;
             st->wait = st->dwell = 0.0;
             notes |= DRV_NOTE_LEG;
         }

@@ -131,7 +131,7 @@ static FmuStatus driver_initialize(FmuContext *ctx, double *v, void *state, doub
     if (why) return refuse(ctx, why, &p);
     driver_init(&p, &m->path, &in, &m->st);
     m->lock_noted = 0;
-    m->implement = m->st.implement;
+    m->implement = 1.0;   /* the tractor starts at work: lowered, raised (ramped) if not */
     write_outputs(v, m);
     return FMU_OK;
 }
