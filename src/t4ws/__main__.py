@@ -11,6 +11,7 @@ COMMANDS = {
     "system": ("t4ws.system", "the tractor pulling the implement, fmpy and libcosim (t4ws-system)"),
     "sweep": ("t4ws.sweep_cli", "a grid of steady turns, local or on Dask (t4ws-sweep)"),
     "paper": ("t4ws.reproduce_paper", "the paper's Figs. 11a-c and 12 (t4ws-paper)"),
+    "headland": ("t4ws.headland_cli", "a headland turn driven by the Driver FMU (t4ws-headland)"),
 }
 
 

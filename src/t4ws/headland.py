@@ -20,7 +20,8 @@ corner of the tractor's outline (outer tire edges) or of the implement (a rectan
 ``draft.width`` wide behind the hitch, rigidly mounted) goes past the field edge), the turn
 time and distance (from the implement leaving the field to it re-entering), the lateral and
 heading error of the CG when the implement re-enters, the peak |slip| of the four tires and
-the peak |side slip| of the CG in the turn, and whether the turn completed (the driver reached
+the peak |side slip| of the CG in the turn while moving (|speed| >= 0.1 m/s: at rest in a
+shuttle the tractor's wheels are locked and its standstill slip is meaningless), and whether the turn completed (the driver reached
 the end of its path with the entry errors inside the tolerances). ``kinematic_width`` is the
 same headland width for the tractor following the planned path without slip (Ackermann).
 """
@@ -54,6 +55,9 @@ CONNECTIONS = (
 )
 
 WHEELS = ("fl", "fr", "rl", "rr")
+
+#: |speed| from which the peak slips count, m/s (module docstring)
+MOVING = 0.1
 
 READS = {
     "tractor": ["position.x", "position.y", "heading", "speed", "sideSlipAngle",
@@ -325,7 +329,11 @@ def _evaluate(series, outline, width, edge, implement_offset, side) -> dict[str,
     i_in = int(after[0]) if entered else len(t) - 1
     seg = slice(i_out, i_in + 1)
     dist = float(np.sum(np.hypot(np.diff(x[seg]), np.diff(y[seg]))))
-    slips = np.max(np.abs(np.stack([series[f"tractor.tire.{w}.slip"][seg] for w in WHEELS])))
+    # peak slips while moving: at rest during a shuttle the wheels are locked and the slip
+    # of the tractor's standstill (speed ~ 0) runs to the edge of its range
+    moving = np.abs(series["tractor.speed"][seg]) >= MOVING
+    slip = np.stack([series[f"tractor.tire.{w}.slip"][seg][moving] for w in WHEELS])
+    slips = np.max(np.abs(slip)) if slip.size else 0.0
     return {
         "headland_width": headland,
         "turn_time": float(t[i_in] - t[i_out]),
@@ -333,7 +341,8 @@ def _evaluate(series, outline, width, edge, implement_offset, side) -> dict[str,
         "entry_lateral_error": float(y[i_in] - side * width) * side,
         "entry_heading_error": float(_wrap(psi[i_in] - math.pi)),
         "peak_slip": float(slips),
-        "peak_side_slip": float(np.max(np.abs(series["tractor.sideSlipAngle"][seg]))),
+        "peak_side_slip": float(np.max(np.abs(series["tractor.sideSlipAngle"][seg][moving]),
+                                   initial=0.0)),
         "entered": entered,
     }
 
