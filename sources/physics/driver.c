@@ -10,12 +10,13 @@
 #define DRV_END_TOL 0.02      /* m: a leg is at its end this close to its last point */
 #define DRV_CREEP 0.1         /* m/s: least speed command on the way to a stop point */
 #define DRV_WINDOW 60         /* points searched ahead of the last nearest one per step */
+#define DRV_REVERSE_LOOKAHEAD 2.0   /* reversing, the steered axle trails: look twice as far */
 #define DRV_LINE_POINTS 200   /* most segments of one straight line of a built-in path */
 #define DRV_ARC_STEP 0.02     /* rad: least angle of an arc's segment (a full circle: 315) */
 
 void driver_default(DriverParams *p)
 {
-    p->lookahead_min = 1.5;
+    p->lookahead_min = 1.0;
     p->lookahead_gain = 0.5;
     p->steering_mode = DRV_STEER_4WS;
     p->wheelbase = 1.7;
@@ -451,6 +452,7 @@ static double pursuit(const DriverParams *p, const DriverPath *P, int leg, const
     PursuitGoal g;
     double gx, gy, ld = p->lookahead_min;
     if (p->lookahead_gain * fabs(in->speed) > ld) ld = p->lookahead_gain * fabs(in->speed);
+    if (P->leg_dir[leg] < 0) ld *= DRV_REVERSE_LOOKAHEAD;
     goal_point(P, leg, w->idx, w->s + ld, &gx, &gy);
     g.dx = gx - in->x;
     g.dy = gy - in->y;
@@ -551,7 +553,8 @@ int driver_step(const DriverParams *p, const DriverPath *P, const DriverInput *i
     }
     /* the shuttle: speed command to 0, then wait until |V| stays below the threshold for
      * the dwell time (the tractor's standstill may chatter: a rise above it starts the
-     * dwell again), steering meanwhile towards the next leg; after max_wait go anyway */
+     * dwell again) and the steering, turned meanwhile at its rate towards the next leg's
+     * command, has reached it; after max_wait go anyway */
     ramp_speed(p, st, 0.0, h);
     if (st->v_cmd != 0.0) return notes;
     st->phase = DRV_DWELL;
@@ -560,8 +563,11 @@ int driver_step(const DriverParams *p, const DriverPath *P, const DriverInput *i
     {
         int next = st->leg + 1;
         Where wn = locate(P, next, P->leg_start[next], DRV_WINDOW, in->x, in->y);
-        steer_to(p, st, pursuit(p, P, next, &wn, in), h, &notes);
-        if (st->dwell >= p->shuttle_dwell || st->wait >= p->shuttle_max_wait) {
+        double want = clamp(pursuit(p, P, next, &wn, in), -p->lock, p->lock);
+        int steered;
+        steer_to(p, st, want, h, &notes);
+        steered = st->theta == want;   /* the wheels are set for the next leg */
+        if ((st->dwell >= p->shuttle_dwell && steered) || st->wait >= p->shuttle_max_wait) {
             if (st->dwell < p->shuttle_dwell) notes |= DRV_NOTE_SHUTTLE_TIMEOUT;
             st->leg = next;
             st->idx = wn.idx;

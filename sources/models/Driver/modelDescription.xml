@@ -97,8 +97,8 @@
       <Real unit="m"/>
     </ScalarVariable>
     <!-- 15 -->
-    <ScalarVariable name="pursuit.lookahead" valueReference="14" causality="parameter" variability="tunable" description="Pure pursuit (Coulter 1992): least look-ahead distance L_d; L_d = max(pursuit.lookahead, pursuit.lookaheadGain |V|)">
-      <Real unit="m" min="0.1" max="50.0" start="1.5"/>
+    <ScalarVariable name="pursuit.lookahead" valueReference="14" causality="parameter" variability="tunable" description="Pure pursuit (Coulter 1992): least look-ahead distance L_d; L_d = max(pursuit.lookahead, pursuit.lookaheadGain |V|), twice that when reversing">
+      <Real unit="m" min="0.1" max="50.0" start="1.0"/>
     </ScalarVariable>
     <!-- 16 -->
     <ScalarVariable name="pursuit.lookaheadGain" valueReference="15" causality="parameter" variability="tunable" description="Pure pursuit: look-ahead distance per speed">
@@ -220,11 +220,11 @@
     </Outputs>
     <InitialUnknowns>
       <Unknown index="5" dependencies=""/>
-      <Unknown index="6" dependencies="1 25"/>
+      <Unknown index="6" dependencies="2 25 26"/>
       <Unknown index="7" dependencies=""/>
-      <Unknown index="8" dependencies="2"/>
-      <Unknown index="9" dependencies="3"/>
-      <Unknown index="10" dependencies="1 17 18 19 20 21 22 23 32 34 35 36 37 38 39 40 41"/>
+      <Unknown index="8" dependencies="1 2 17 18 19 20 21 22 23 32 34 35 36 37 38 41"/>
+      <Unknown index="9" dependencies="1 2 3 17 18 19 20 21 22 23 32 34 35 36 37 38 41"/>
+      <Unknown index="10" dependencies="1 2 17 18 19 20 21 22 23 32 34 35 36 37 38 39 40 41"/>
       <Unknown index="11" dependencies=""/>
       <Unknown index="12" dependencies="1 2 3 4 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41"/>
       <Unknown index="13" dependencies="17 18 19 20 21 22 23 32 35 36"/>
