@@ -36,10 +36,11 @@ LIST = REPO / "scripts" / "mutants.txt"
 
 #: pytest files in the order they run: the pointed, fast ones first (a mutant stops at the
 #: first failure); every other fmu_test/test_*.py follows in name order.
-FIRST = ["test_c_units.py", "test_turn_outputs.py", "test_wheel_law_independent.py",
+FIRST = ["test_c_units.py", "test_driver.py", "test_turn_outputs.py", "test_wheel_law_independent.py",
          "test_state_roundtrip.py",
          "test_parameter_wiring.py", "test_fmi_layer.py", "test_rigid_wheel_fmu.py",
-         "test_implement.py", "test_tractor_fmu.py", "test_conformance.py", "test_system.py"]
+         "test_implement.py", "test_tractor_fmu.py", "test_headland.py", "test_conformance.py",
+         "test_system.py"]
 #: Timing tests that measure the machine, not the code (they fail under load, whatever the
 #: mutant): left out of the mutation runs.
 DESELECT = ["fmu_test/test_conformance.py::test_python_threads_really_run_the_fmu_concurrently"]

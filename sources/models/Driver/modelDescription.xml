@@ -3,7 +3,7 @@
      Implementation of the Pure Pursuit Path Tracking Algorithm, CMU-RI-TR-92-01, 1992) on the
      tractor's kinematic steering geometry, a speed profile with a shuttle for a reverse leg, and
      the built-in headland manoeuvres (docs/headland.md). Physics: sources/physics/driver.c.
-     Names: docs/variables.md, section "The driver FMU". -->
+     Names: docs/variables.md, section "Driver". -->
 <fmiModelDescription fmiVersion="2.0" modelName="Driver" guid="{461fc733-8cb7-436a-9f43-a5f4fc091c9e}"
   description="Path-following driver of a tractor in a headland turn: pure pursuit (Coulter 1992, CMU-RI-TR-92-01) on the kinematic 2WS/4WS steering of Tractor4WS, steering lock and rate limits, speed ramps and a shuttle; U-turn (omega loop when the working width is below twice the turning radius), three-point turn, semicircle"
   author="The Tractor4WS authors" version="0.1.0"
