@@ -94,7 +94,8 @@ def test_new_fmu_writes_the_model_and_one_add_fmu_call(fourth):
 def test_the_registry_lists_it_for_the_makefile_and_the_tests(fourth):
     repo, build, env = fourth
     entries = json.loads((build / "fmus.json").read_text())["fmus"]
-    assert [e["name"] for e in entries] == ["RigidWheelSoil", "Tractor4WS", "Implement", NAME]
+    assert [e["name"] for e in entries] == ["RigidWheelSoil", "Tractor4WS", "Implement", "Driver",
+                                            NAME]
     e = entries[-1]
     assert Path(e["xml"]) == repo / "sources" / "models" / NAME / "modelDescription.xml"
     assert Path(e["model_dir"]) == repo / "sources" / "models" / NAME

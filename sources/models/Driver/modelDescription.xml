@@ -121,11 +121,11 @@
       <Real unit="1" min="0.1" max="1000.0" start="9.0"/>
     </ScalarVariable>
     <!-- 21 -->
-    <ScalarVariable name="steering.rearGain" valueReference="20" causality="parameter" variability="fixed" description="4WS rear/front gain k_r of the tractor driven (as Tractor4WS steering.rearGain)">
+    <ScalarVariable name="steering.rearGain" valueReference="20" causality="parameter" variability="fixed" description="Rear/front gain k_r (4WS) of the tractor driven (as Tractor4WS steering.rearGain)">
       <Real unit="1" min="-5.0" max="5.0" start="0.25"/>
     </ScalarVariable>
     <!-- 22 -->
-    <ScalarVariable name="steering.phaseChangeAngle" valueReference="21" causality="parameter" variability="fixed" description="4WS phase change angle theta_c of the tractor driven (as Tractor4WS steering.phaseChangeAngle): rear wheels in phase below, opposite phase beyond">
+    <ScalarVariable name="steering.phaseChangeAngle" valueReference="21" causality="parameter" variability="fixed" description="Phase change angle theta_c (4WS) of the tractor driven (as Tractor4WS steering.phaseChangeAngle): rear wheels in phase below, opposite phase beyond">
       <Real unit="rad" displayUnit="deg" min="0.01" max="100.0" start="3.490658503988659"/>
     </ScalarVariable>
     <!-- 23 -->
