@@ -9,6 +9,7 @@
 - the ordering of the findings: 4WS in opposite phase needs less headland and less time than
   2WS, and 2WS less than 4WS kept in phase (phaseChangeAngle beyond the lock);
 - the implement is raised in the headland: its draft is 0 there and back on the next pass;
+- fmpy's master and libcosim agree bit for bit on the system (systems/HeadlandTurn);
 - the command line writes its CSV (one row per turn, the headland width in m), PNG and GIF,
   and refuses a bad option with a message naming it.
 """
@@ -115,3 +116,20 @@ def test_command_line_refuses_bad_options(tmp_path, args, words):
     assert "Traceback" not in done.stderr
     for w in words:
         assert w in done.stderr
+
+
+@pytest.mark.parametrize("manoeuvre,steps", [("uTurn", 300), ("threePoint", 500)])
+def test_fmpy_and_libcosim_agree_bit_for_bit(manoeuvre, steps):
+    """The headland system (systems/HeadlandTurn/OspSystemStructure.xml) under libcosim and
+    the package's fmpy master: the same numbers to the last bit, through the loop and (the
+    three-point turn) the shuttle."""
+    a = headland.run_fmpy(steps, manoeuvre=manoeuvre)
+    b = headland.run_libcosim(steps, manoeuvre=manoeuvre)
+    off = int(np.argmin(np.abs(a["time"] - b["time"][0])))
+    assert len(b["time"]) == steps
+    assert np.allclose(a["time"][off:off + steps], b["time"], rtol=1e-12, atol=0.0)
+    for k in b:
+        if k != "time":   # libcosim's clock is nanoseconds times 1e-9, the master's / 1e9
+            assert np.array_equal(a[k][off:off + steps], b[k]), k
+    if manoeuvre == "threePoint":
+        assert np.min(b["tractor.speed"]) < -0.3      # the reverse leg is inside the run

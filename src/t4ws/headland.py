@@ -205,6 +205,47 @@ def _slaves(fmus):
     return {name: master.Slave(name, fmus[name], READS[name]) for name in FMU_NAMES}
 
 
+def _default_soil() -> str:
+    from . import soils
+    return soils.DEFAULT
+
+
+def start_values(soil: str | None = None, mode: str = "4WS", manoeuvre: str = "uTurn",
+                 side: str = "left", width: float = 1.5, speed: float = 1.0,
+                 turn_speed: float | None = None, edge: float = 3.0,
+                 implement_offset: float = 2.0, turn_radius: float = 0.0,
+                 lock_fraction: float = 0.8, tractor: Mapping[str, Any] | None = None,
+                 implement: Mapping[str, Any] | None = None,
+                 driver: Mapping[str, Any] | None = None) -> dict[str, dict[str, Any]]:
+    """slave -> {variable: start value} of a headland turn (headland_turn's arguments): the
+    soil's set and the steering mode on the tractor, the working width on the implement, the
+    manoeuvre and the tractor's steering geometry (the same values) on the driver."""
+    from . import soils
+
+    if mode not in MODES:
+        raise ValueError(f"mode {mode!r}: one of {', '.join(MODES)}")
+    if manoeuvre not in MANOEUVRES:
+        raise ValueError(f"manoeuvre {manoeuvre!r}: one of {', '.join(MANOEUVRES)}")
+    if side not in SIDES:
+        raise ValueError(f"side {side!r}: one of {', '.join(SIDES)}")
+    if not width > 0.0:
+        raise ValueError(f"width {width} m: must be > 0")
+    tractor_values: dict[str, Any] = dict(soils.load(soil)) if soil else {}
+    tractor_values["steeringMode"] = MODES[mode]
+    tractor_values.update(tractor or {})
+    tractor_values["nominalSpeed"] = speed
+    geometry = {k: float(tractor_values.get(k, TRACTOR_DEFAULTS[k])) for k in SHARED_GEOMETRY}
+    driver_values: dict[str, Any] = {
+        **geometry, "steeringMode": MODES[mode], "path.manoeuvre": MANOEUVRES[manoeuvre],
+        "path.side": SIDES[side], "path.width": width, "path.edge": edge,
+        "path.implementOffset": implement_offset, "path.turnRadius": turn_radius,
+        "path.lockFraction": lock_fraction, "speed.work": speed,
+        "speed.turn": speed if turn_speed is None else turn_speed}
+    driver_values.update(driver or {})
+    implement_values = {"draft.width": width, **(implement or {})}
+    return {"tractor": tractor_values, "implement": implement_values, "driver": driver_values}
+
+
 def headland_turn(soil: str | None = None, mode: str = "4WS", manoeuvre: str = "uTurn",
                   side: str = "left", width: float = 1.5, speed: float = 1.0,
                   turn_speed: float | None = None, edge: float = 3.0,
@@ -224,30 +265,13 @@ def headland_turn(soil: str | None = None, mode: str = "4WS", manoeuvre: str = "
     override the rest."""
     import time as _time
 
-    from . import soils
-
-    if mode not in MODES:
-        raise ValueError(f"mode {mode!r}: one of {', '.join(MODES)}")
-    if manoeuvre not in MANOEUVRES:
-        raise ValueError(f"manoeuvre {manoeuvre!r}: one of {', '.join(MANOEUVRES)}")
-    if side not in SIDES:
-        raise ValueError(f"side {side!r}: one of {', '.join(SIDES)}")
-    if not width > 0.0:
-        raise ValueError(f"width {width} m: must be > 0")
-    soil_name = soil or soils.DEFAULT
-    tractor_values: dict[str, Any] = dict(soils.load(soil_name)) if soil else {}
-    tractor_values["steeringMode"] = MODES[mode]
-    tractor_values.update(tractor or {})
-    geometry = {k: float(tractor_values.get(k, TRACTOR_DEFAULTS[k])) for k in SHARED_GEOMETRY}
-    driver_values: dict[str, Any] = {
-        **geometry, "steeringMode": MODES[mode], "path.manoeuvre": MANOEUVRES[manoeuvre],
-        "path.side": SIDES[side], "path.width": width, "path.edge": edge,
-        "path.implementOffset": implement_offset, "path.turnRadius": turn_radius,
-        "path.lockFraction": lock_fraction, "speed.work": speed,
-        "speed.turn": speed if turn_speed is None else turn_speed}
-    driver_values.update(driver or {})
-    implement_values = {"draft.width": width, **(implement or {})}
-    tractor_values["nominalSpeed"] = speed
+    tractor_values, implement_values, driver_values = start_values(
+        soil=soil, mode=mode, manoeuvre=manoeuvre, side=side, width=width, speed=speed,
+        turn_speed=turn_speed, edge=edge, implement_offset=implement_offset,
+        turn_radius=turn_radius, lock_fraction=lock_fraction, tractor=tractor,
+        implement=implement, driver=driver).values()
+    soil_name = soil or _default_soil()
+    geometry = {k: float(driver_values[k]) for k in SHARED_GEOMETRY}
 
     fmus = dict(fmus) if fmus else {n: Path(paths.ensure_built(f)) for n, f in FMU_NAMES.items()}
     slaves: dict[str, master.Slave] = {}
@@ -433,3 +457,41 @@ def animate(path: Path, result: HeadlandResult, frames: int = 60, fps: int = 12)
     anim = FuncAnimation(fig, frame, frames=len(idx), blit=False)
     anim.save(str(path), writer=PillowWriter(fps=fps))
     plt.close(fig)
+
+
+# ------------------------------------------------------------------- the two masters, fixed steps
+
+#: The headland system for libcosim (the same connections and step as the fmpy master here).
+OSP_CONFIG = paths.REPO_ROOT / "systems" / "HeadlandTurn" / "OspSystemStructure.xml"
+STEP = 0.05
+
+
+def run_fmpy(steps: int, **case) -> dict[str, np.ndarray]:
+    """``steps`` communication steps of STEP of the turn ``case`` (start_values' arguments)
+    with the package's fmpy Jacobi master (t4ws.master.run_jacobi); columns 'time' and
+    '<slave>.<variable>' of READS, from t = 0."""
+    fmus = {n: Path(paths.ensure_built(f)) for n, f in FMU_NAMES.items()}
+    slaves: dict[str, master.Slave] = {}
+    try:
+        slaves = _slaves(fmus)
+        for name, values in start_values(**case).items():
+            slaves[name].set(values)
+        rows = master.run_jacobi(slaves, CONNECTIONS, 0.0, steps, STEP, _row)
+    finally:
+        master.free(slaves)
+    return master.columns(rows)
+
+
+def run_libcosim(steps: int, **case) -> dict[str, np.ndarray]:
+    """The same with libcosim's fixed-step master on systems/HeadlandTurn/OspSystemStructure.xml
+    (columns from the first step on, as libcosim records)."""
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+
+    log_output_level(CosimLogLevel.ERROR)
+    for f in FMU_NAMES.values():
+        paths.ensure_built(f)      # the OSP file points at build/
+    execution = CosimExecution.from_osp_config_file(str(OSP_CONFIG))
+    result = master.run_libcosim(execution, start_values(**case), lambda variables: READS, steps)
+    del execution
+    return result
