@@ -123,7 +123,7 @@ def test_three_point_turn_reverses_after_a_shuttle(driver_fmu, mode):
     # each leg change waited until the speed stayed below the threshold for the dwell time
     for k in np.nonzero(np.diff(legs))[0] + 1:
         before = r["v"][:k][::-1]          # the speeds the driver saw before the change
-        at_rest = np.nonzero(np.abs(before) >= 0.02)[0]
+        at_rest = np.nonzero(np.abs(before) >= 0.05)[0]
         rest_time = (at_rest[0] if len(at_rest) else len(before)) * H
         assert rest_time >= 0.5 - 1e-9, rest_time
     assert any("leg 1 (reverse)" in m for m in log)
@@ -140,7 +140,7 @@ def test_shuttle_waits_through_chatter(driver_fmu):
             stop["t"] = t
         # bursts above the threshold 0-0.2 s, 0.6-0.8 s, ..., 2.4-2.6 s after the stop
         if "t" in stop and t - stop["t"] < 3.0 and int((t - stop["t"]) / 0.2) % 3 == 0:
-            return 0.05
+            return 0.08
         return v
 
     r, st, _ = drive(driver_fmu, {"path.manoeuvre": 2}, chatter=chatter)
@@ -153,7 +153,7 @@ def test_shuttle_gives_up_after_max_wait_with_a_warning(driver_fmu):
     """A tractor that never comes to rest: the direction changes after shuttle.maxWait, and
     the step says so with a warning naming the parameters."""
     r, st, log = drive(driver_fmu, {"path.manoeuvre": 2, "shuttle.maxWait": 2.0},
-                       chatter=lambda t, v: v if abs(v) > 0.05 else 0.05)
+                       chatter=lambda t, v: v if abs(v) > 0.08 else 0.08)
     assert WARNING in st
     assert any("shuttle.maxWait" in m and "shuttle.speedThreshold" in m for m in log)
     assert 1 in r["leg"]

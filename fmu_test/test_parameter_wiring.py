@@ -278,8 +278,8 @@ RIGS = {
                       dict(_THREE_POINT_CUSP, **over), new, True)
                for name, over, new in (
                    ("shuttle.dwell", {"speed": 0.0}, 0.0),
-                   ("shuttle.speedThreshold", {"speed": 0.05, "shuttle.dwell": 0.005}, 0.1),
-                   ("shuttle.maxWait", {"speed": 0.05, "shuttle.maxWait": 0.5}, 0.0))},
+                   ("shuttle.speedThreshold", {"speed": 0.08, "shuttle.dwell": 0.005}, 0.1),
+                   ("shuttle.maxWait", {"speed": 0.08, "shuttle.maxWait": 0.5}, 0.0))},
         }),
 }
 

@@ -29,7 +29,7 @@ void driver_default(DriverParams *p)
     p->speed_work = 1.0;
     p->speed_turn = 1.0;
     p->accel = 0.5;
-    p->shuttle_threshold = 0.02;
+    p->shuttle_threshold = 0.05;
     p->shuttle_dwell = 0.5;
     p->shuttle_max_wait = 10.0;
     p->manoeuvre = DRV_UTURN;

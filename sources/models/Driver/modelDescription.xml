@@ -150,7 +150,7 @@
     </ScalarVariable>
     <!-- 28 -->
     <ScalarVariable name="shuttle.speedThreshold" valueReference="27" causality="parameter" variability="tunable" description="Shuttle: |speed| below this counts as at rest">
-      <Real unit="m/s" min="0.001" max="1.0" start="0.02"/>
+      <Real unit="m/s" min="0.001" max="1.0" start="0.05"/>
     </ScalarVariable>
     <!-- 29 -->
     <ScalarVariable name="shuttle.dwell" valueReference="28" causality="parameter" variability="tunable" description="Shuttle: time |speed| must stay below shuttle.speedThreshold (with the speed command at 0) before the direction changes; a rise above starts it again">
