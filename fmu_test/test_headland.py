@@ -23,6 +23,7 @@ import sys
 import numpy as np
 import pytest
 
+from fmu_slave import Slave
 from t4ws import headland, headland_turn
 
 KINEMATIC_TOLERANCE = 0.3   # m
@@ -133,3 +134,18 @@ def test_fmpy_and_libcosim_agree_bit_for_bit(manoeuvre, steps):
             assert np.array_equal(a[k][off:off + steps], b[k]), k
     if manoeuvre == "threePoint":
         assert np.min(b["tractor.speed"]) < -0.3      # the reverse leg is inside the run
+
+
+def test_implement_lowered_input_scales_the_draft():
+    """The Implement's input `lowered`: 1 (its default) the D497 draft at draft.depth, 0 none,
+    between the draft at that fraction of the depth (D497's draft is linear in the depth)."""
+    drafts = {}
+    for lowered in (1.0, 0.5, 0.0):
+        s = Slave(headland.paths.ensure_built("Implement"))
+        s.start(hitch__velocityX=1.0, lowered=lowered)
+        s.do_step(0.0, 0.01)
+        drafts[lowered] = s.get("draft")[1]["draft"]
+        s.free()
+    assert drafts[1.0] == pytest.approx(766.5, rel=1e-12)      # the XML's stated default
+    assert drafts[0.5] == pytest.approx(0.5 * drafts[1.0], rel=1e-12)
+    assert drafts[0.0] == 0.0

@@ -125,7 +125,8 @@ double driver_turn_radius(const DriverParams *p);
 /* Builds the manoeuvre's path; NULL when done, else why not (a static string). */
 const char *driver_build_path(const DriverParams *p, DriverPath *path);
 
-/* Start: leg 0, the nearest point to the pose, the speed command at the first point's. */
+/* Start: leg 0 at its point nearest to the pose (the whole leg searched), the steering
+ * straight, the speed command at that point's target (no ramp from rest). */
 void driver_init(const DriverParams *p, const DriverPath *path, const DriverInput *in,
                  DriverState *st);
 

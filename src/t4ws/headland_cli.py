@@ -80,8 +80,10 @@ def main(argv=None) -> int:
                                        side=args.side, width=args.width, speed=args.speed,
                                        edge=args.edge, max_time=args.max_time)
             results.append(r)
+            kin = (f" (kinematic {r.kinematic_width:.2f} m)"
+                   if math.isfinite(r.kinematic_width) else "")
             print(f"{mode} {manoeuvre} on {r.soil} at {r.speed:g} m/s: headland width "
-                  f"{r.headland_width:.2f} m (kinematic {r.kinematic_width:.2f} m), turn "
+                  f"{r.headland_width:.2f} m{kin}, turn "
                   f"{r.turn_time:.1f} s over {r.turn_distance:.1f} m, entry error "
                   f"{r.entry_lateral_error * 100:+.1f} cm / "
                   f"{math.degrees(r.entry_heading_error):+.1f} deg, peak slip "
