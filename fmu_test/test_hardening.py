@@ -199,7 +199,10 @@ def test_tractor_states_depend_on_no_input():
     assert d["acceleration.x"] == {"steeringWheelAngle", "nominalSpeed", "hitch.forceX",
                                    "hitch.forceY"}
     d = declared(built_fmu("Implement"))["outputs"]
-    assert d["draft"] == {"hitch.velocityX", "hitch.velocityY"}
+    assert d["draft"] == {"hitch.velocityX", "hitch.velocityY", "lowered"}
+    # the raise/lower command comes from the Driver's state alone: no loop through it either
+    d = declared(built_fmu("Driver"))["outputs"]
+    assert d["implement.lowered"] == set() and d["steeringWheelAngle"] == set()
 
 
 # ---- a runaway state is an error at the step that produces it ----------------------------------
