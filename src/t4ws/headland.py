@@ -462,7 +462,7 @@ def animate(path: Path, result: HeadlandResult, frames: int = 60, fps: int = 12)
 # ------------------------------------------------------------------- the two masters, fixed steps
 
 #: The headland system for libcosim (the same connections and step as the fmpy master here).
-OSP_CONFIG = paths.REPO_ROOT / "systems" / "HeadlandTurn" / "OspSystemStructure.xml"
+OSP_CONFIG = paths.SYSTEMS_DIR / "HeadlandTurn" / "OspSystemStructure.xml"
 STEP = 0.05
 
 

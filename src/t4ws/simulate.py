@@ -30,9 +30,11 @@ from .choices import variable_choices
 from .model_description import load_model_description
 
 #: The per-tire outputs tire.<wheel>.<quantity> of Tractor4WS, as its modelDescription.xml
-#: (the repository's top level) declares them: the wheels and the quantities, which the
-#: steady-state summary copies (SI, FMU names).
-_TIRES = load_model_description(paths.REPO_ROOT / "modelDescription.xml")["output_families"]["tire"]
+#: declares them (the repository's top level in a checkout, the packaged FMU's in an
+#: installed wheel): the wheels and the quantities, which the steady-state summary copies
+#: (SI, FMU names).
+_TIRES = load_model_description(paths.REPO_ROOT / "modelDescription.xml" if paths.IN_CHECKOUT
+                                else paths.fmu_path("Tractor4WS"))["output_families"]["tire"]
 WHEELS = tuple(_TIRES.members)
 TIRE_QUANTITIES = tuple(_TIRES.quantities)
 
