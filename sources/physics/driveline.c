@@ -69,28 +69,30 @@ static double slip_right(const DiffCtx *c, double u)
     return 1.0 - c->vf_r / (c->two_vc * (1.0 - u));
 }
 
-/* The wheel law for any kinematic slip i = 1 - V_f / V_c of a wheel turning forward (V_c > 0)
- * or locked (V_c = 0), by the mirror mapping of docs/vehicle_motion.md section 2 (table row 2).
- * i <= WS_SLIP_MAX: wheel_tangential at i (clamped below at WS_SLIP_MIN), *sign = 1.
- * i > WS_SLIP_MAX (V_f < 0: the wheel is dragged backward against its rotation): by the
- * symmetry x -> -x of the wheel and its rut, the mirror image is a wheel travelling forward
- * whose rim turns backward, i.e. slip below -infinity; the law's nearest case is the locked
- * wheel, so t is the law at WS_SLIP_MIN and *sign = -1: the caller's thrust, rolling resistance
- * and torque are -t->H, -t->R, -t->T (the lateral force keeps its sign; tractor.c).
- * Returns the PHYS_* bits (PHYS_SLIP_SATURATED when mirrored). */
+/* The wheel law for any kinematic slip i = 1 - V_f / V_c of a wheel turning forward (V_c > 0),
+ * docs/vehicle_motion.md section 2, "One law through V_f = 0".
+ * i <= WS_SLIP_MAX: wheel_tangential at i (clamped below at WS_SLIP_MIN).
+ * i > WS_SLIP_MAX (V_f < 0: the rim turns forward while the wheel travels backward, e.g. dragged
+ * back by a pull, or a reverse-geared wheel still rolling forward): the slip is just above 1
+ * (i - 1 = -V_f / V_c), and the shear displacement of the Janosi-Hanamoto law,
+ * j = r [(theta1 - theta) - (1 - i)(sin theta1 - sin theta)], is the spin-in-place one plus
+ * (i - 1) r (sin theta1 - sin theta): the law is taken at its spin-in-place limit i = 1
+ * (WS_SLIP_MAX), continuous with the wheel spinning in place at V_f = 0. The rolling
+ * resistance follows the wheel's travel (tractor.c, rut_resistance).
+ * *sign is 1 (kept for the caller's frame bookkeeping). Returns the PHYS_* bits
+ * (PHYS_SLIP_SATURATED past i = 1). */
 static int wheel_law_any_direction(const WheelSoil *w, const WheelContact *c, double i,
                                    WheelTangential *t, double *sign)
 {
-    if (i > WS_SLIP_MAX) {
-        *sign = -1.0;
-        return wheel_tangential(w, c, WS_SLIP_MIN, NULL, t) | PHYS_SLIP_SATURATED;
-    }
     *sign = 1.0;
+    if (i > WS_SLIP_MAX)
+        return wheel_tangential(w, c, WS_SLIP_MAX, NULL, t) | PHYS_SLIP_SATURATED;
     return wheel_tangential(w, c, clamp_slip(i), NULL, t);
 }
 
 /* The differential's residual, left minus right: thrust (the paper's rule, eq. (26) with
- * H_l = H_r) or torque, each wheel by wheel_law_any_direction (mirrored past i = 1). */
+ * H_l = H_r) or torque, each wheel by wheel_law_any_direction (its spin-in-place limit past
+ * i = 1). */
 static double diff_residual(double u, void *vctx)
 {
     DiffCtx *c = (DiffCtx *)vctx;
@@ -282,11 +284,8 @@ static int axle_symmetric(const DiffCtx *c, double vc_axle, AxleSlips *out)
     out->vc_l = out->vc_r = vc_axle;
     out->evals = 0;
     status = out->i_l == i_kin ? PHYS_OK : PHYS_SLIP_SATURATED;
-    if (i_kin > WS_SLIP_MAX) {   /* dragged backward against the rotation: mirrored */
-        out->i_l = out->i_r = WS_SLIP_MIN;
-        out->against[0] = out->against[1] = 1;
-        status |= PHYS_AGAINST_ROTATION;
-    }
+    /* dragged backward against the rotation: the spin-in-place limit i = 1 (clamp_slip) */
+    if (i_kin > WS_SLIP_MAX) status |= PHYS_AGAINST_ROTATION;
     return status;
 }
 
@@ -364,17 +363,18 @@ static int solve_on_domain(DiffCtx *c, const DiffWarmStart *w, double u0, double
     return status;
 }
 
-/* The slips of the solution u (eqs. (27)-(30)), clamped to the wheel's range or mirrored when a
- * wheel travels against its rotation, and the last trial's tangential parts (the fast path). */
+/* The slips of the solution u (eqs. (27)-(30)), clamped to the wheel's range [WS_SLIP_MIN,
+ * WS_SLIP_MAX] (i > 1, a wheel travelling against its rotation: the spin-in-place limit), and
+ * the last trial's tangential parts (the fast path). */
 static int axle_result(const DiffCtx *c, double u, int status, AxleSlips *out)
 {
     double il = slip_left(c, u), ir = slip_right(c, u);
     if (il != clamp_slip(il) || ir != clamp_slip(ir)) status |= PHYS_SLIP_SATURATED;
-    out->against[0] = il > WS_SLIP_MAX;
-    out->against[1] = ir > WS_SLIP_MAX;
-    if (out->against[0] || out->against[1]) status |= PHYS_AGAINST_ROTATION;
-    out->i_l = out->against[0] ? WS_SLIP_MIN : clamp_slip(il);
-    out->i_r = out->against[1] ? WS_SLIP_MIN : clamp_slip(ir);
+    /* a wheel travelling against its rotation (i > 1) keeps its own frame: the law's
+     * spin-in-place limit i = 1 (wheel_law_any_direction) */
+    if (il > WS_SLIP_MAX || ir > WS_SLIP_MAX) status |= PHYS_AGAINST_ROTATION;
+    out->i_l = clamp_slip(il);
+    out->i_r = clamp_slip(ir);
     out->u = u;
     out->vc_l = c->two_vc * u;
     out->vc_r = c->two_vc * (1.0 - u);

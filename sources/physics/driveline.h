@@ -23,7 +23,8 @@ enum { DIFF_EQUAL_THRUST = 1, DIFF_EQUAL_TORQUE = 2 };   /* docs/variables.md dr
  * (a slip at the edge of its legal range: domain end, wheel slip clamp, or an axle that does
  * not turn), PHYS_NOT_DRIVEN (axle circumferential speed <= 0: wheels locked), PHYS_DIFF_JUMP
  * (a sign change across a jump of the wheel law refused as a root, docs/vehicle_motion.md),
- * PHYS_AGAINST_ROTATION (a wheel travels against its rotation: its law is mirrored). */
+ * PHYS_AGAINST_ROTATION (a wheel travels against its rotation: kinematic slip above 1, taken
+ * at the law's spin-in-place limit i = 1; or a locked wheel dragged backward, mirrored). */
 
 /* Root acceptance (docs/vehicle_motion.md, "Differential"): a bracketed root u is accepted only
  * when the residual there is at most DL_ROOT_TOL_W times the mean wheel load of the axle
@@ -50,11 +51,12 @@ typedef struct AxleSlips {
     double u;             /* V_c,l / (2 V_c,axle) */
     double residual;      /* H_l - H_r (or T_l - T_r under equal torque) at the solution */
     int rule;             /* DIFF_EQUAL_THRUST or DIFF_EQUAL_TORQUE: the rule actually used */
-    int against[2];       /* left, right: the wheel travels against its rotation (its slip
-                             1 - V_f / V_c exceeds 1, or it is locked and V_f < 0). Its forces
-                             are the law's at slip i (= WS_SLIP_MIN) for the mirror image, a
-                             wheel travelling forward: thrust, resistance, torque change sign
-                             (driveline.c) */
+    int against[2];       /* left, right: a locked wheel (axle not turning) dragged backward
+                             (V_f < 0). Its forces are the law's at slip i (= WS_SLIP_MIN) for
+                             its mirror image x -> -x, a locked wheel sliding forward: thrust,
+                             resistance, torque change sign (tractor.c). A turning wheel that
+                             travels against its rotation (slip 1 - V_f / V_c above 1) is not
+                             mirrored: its slip is WS_SLIP_MAX, the spin-in-place limit */
     int evals;            /* wheel_tangential calls spent */
     int status;           /* PHYS_* bits */
     /* the tangential parts of the solve's last trial (left, right): when their slips equal

@@ -50,9 +50,10 @@ enum {
                                          law was refused as a root (docs/vehicle_motion.md); with
                                          PHYS_FALLBACK for the thrust rule, with PHYS_NO_DIFF_ROOT
                                          when the torque rule jumps too */
-    PHYS_AGAINST_ROTATION = 1u << 15  /* a wheel travels against its rotation (kinematic slip
-                                         > 1, or a locked wheel dragged backward): its law is
-                                         mirrored (docs/vehicle_motion.md, "Any direction") */
+    PHYS_AGAINST_ROTATION = 1u << 15  /* a wheel travels against its rotation: kinematic slip
+                                         > 1 (taken at the law's spin-in-place limit i = 1), or
+                                         a locked wheel dragged backward (mirrored)
+                                         (docs/vehicle_motion.md, "Any direction") */
 };
 
 /* Either axle fell back to equal torque (the tractor's status.equalTorqueFallback). */

@@ -364,6 +364,21 @@ static unsigned eval_axle(const EvalCtx *x, int a, double vc_axle, const WheelWo
     return (unsigned)ds;
 }
 
+/* The rolling (compaction) resistance R of a wheel travelling at v along its law frame's
+ * forward direction (docs/vehicle_motion.md, "Standstill and V = 0", eq. (S1)):
+ * R = R_law sat(v / TRACTOR_V_RUT), sat(x) = max(-1, min(1, x)): the rut work per distance
+ * (Bekker's compaction resistance) needs travel, so R vanishes at standstill and follows the
+ * travel direction continuously through v = 0 (a bounded denominator, as tyre models treat
+ * low speed). Above TRACTOR_V_RUT the law's R and F are kept bit for bit. */
+static void rut_resistance(double v, WheelForces *f)
+{
+    double s;
+    if (v >= TRACTOR_V_RUT) return;
+    s = v <= -TRACTOR_V_RUT ? -1.0 : v / TRACTOR_V_RUT;
+    f->R *= s;
+    f->F = f->H + f->R;
+}
+
 /* Step 4, the wheel forces of wheel side k (0 left, 1 right) of a solved axle: from the solve's
  * last trial when its slip is the solution (the fast path of wheel_soil.h: only the lateral
  * pass is new), else a full wheel_forces. axle_sign: the axle's mirror (step 3). */
@@ -385,6 +400,7 @@ static unsigned eval_tire(const WheelSoil *ws, const WheelWork *wk, const AxleSl
         st |= PHYS_WHEEL_LIFTED;
         f.H = f.R = f.F = f.S = f.T = 0.0;
     }
+    rut_resistance(m * wk->vf, &f);
     t->steer_angle = wk->delta;
     t->side_slip_angle = wk->alpha;
     t->slip = slip;
@@ -425,6 +441,51 @@ static void eval_sums(const EvalCtx *x, const WheelWork wk[TIRE_COUNT], TractorE
     }
 }
 
+/* Standstill of a tractor whose axles do not turn (v_n = 0) inside the band |V| < TRACTOR_V_MIN
+ * (docs/vehicle_motion.md, "Standstill and V = 0", eqs. (S2)-(S4)): Karnopp's stick-slip rule.
+ * Each locked wheel resists up to its locked-wheel capacity, the law's sliding resistance at
+ * the band edge, C_w = -(H(WS_SLIP_MIN) + R sat(TRACTOR_V_MIN / TRACTOR_V_RUT)) (eq. (S2));
+ * C = sum C_w. Stick (eq. (S3)), |F_hx| <= C: the wheels carry the hitch force as reactions
+ * shared by capacity (F_w = -F_hx C_w / C along vehicle x, the lateral hitch force shared by
+ * load), the sums F_x = F_y = M_z = 0, e->stuck = 1: the tractor stays at rest with zero
+ * acceleration. Slip (eq. (S4)), |F_hx| > C: each wheel resists with its capacity against the
+ * pull, F_x = F_hx - sgn(F_hx) C, so the tractor moves off continuously from rest. */
+static void standstill(const EvalCtx *x, const WheelWork wk[TIRE_COUNT], TractorEval *e)
+{
+    double C[TIRE_COUNT], Ctot = 0.0, Wtot = 0.0, P = x->in->hitch_force_x;
+    double Py = x->in->hitch_force_y, sat = TRACTOR_V_MIN / TRACTOR_V_RUT;
+    int w, stick;
+    for (w = 0; w < TIRE_COUNT; ++w) {
+        WheelSoil ws = wheel_on_soil(x, w / 2);
+        WheelForces f;
+        C[w] = 0.0;
+        if (!(wk[w].W > 0.0)) continue;
+        if (wheel_forces(&ws, &wk[w].contact, WS_SLIP_MIN, 0.0, NULL, &f) & PHYS_WHEEL_LIFTED)
+            continue;
+        C[w] = fmax(0.0, -(f.H + f.R * sat));   /* eq. (S2) */
+        Ctot += C[w];
+        Wtot += wk[w].W;
+    }
+    stick = fabs(P) <= Ctot;
+    for (w = 0; w < TIRE_COUNT; ++w) {
+        TireOutputs *t = &e->tire[w];
+        double r = x->g->wheel[w / 2].r;
+        /* vehicle-axes force of the wheel, eq. (S3) or (S4) */
+        double fx = stick ? (Ctot > 0.0 ? -P * C[w] / Ctot : 0.0) : (P > 0.0 ? -C[w] : C[w]);
+        double fy = Wtot > 0.0 ? -Py * wk[w].W / Wtot : 0.0;
+        t->tractive_force = fx * wk[w].cd - fy * wk[w].sd;
+        t->lateral_force = fx * wk[w].sd + fy * wk[w].cd;
+        t->thrust = t->tractive_force;      /* shear reaction; no travel: no rut resistance */
+        t->rolling_resistance = 0.0;
+        t->torque = r * t->thrust;          /* the locked axle holds the rim */
+        if (stick) t->slip = 0.0;
+    }
+    e->stuck = stick;
+    e->force_x = stick ? 0.0 : P - (P > 0.0 ? Ctot : -Ctot);
+    e->force_y = 0.0;
+    e->moment_z = 0.0;
+}
+
 /* One force evaluation at (V, beta, omega) with the loads of the accelerations (ax, ay): the
  * steps of tractor.h's tractor_step, item 1. */
 static unsigned evaluate(const EvalCtx *x, const Motion *mo, SlipGuess *guess, TractorEval *e)
@@ -451,6 +512,8 @@ static unsigned evaluate(const EvalCtx *x, const Motion *mo, SlipGuess *guess, T
             status |= eval_tire(&ws, &wk[2 * a + k], &slips, k, axle_sign, &e->tire[2 * a + k]);
     }
     eval_sums(x, wk, e);
+    e->stuck = 0;
+    if (x->in->nominal_speed == 0.0 && fabs(mo->V) < TRACTOR_V_MIN) standstill(x, wk, e);
     e->status = status;
     return status;
 }
@@ -458,9 +521,9 @@ static unsigned evaluate(const EvalCtx *x, const Motion *mo, SlipGuess *guess, T
 /* eq. (35): the equations of motion (1)-(3) solved for the derivatives, with V signed
  * (docs/vehicle_motion.md: V < 0 moves along beta + pi; eq. (35) holds as written).
  * Below |V| = TRACTOR_V_MIN eq. (35) is singular in beta: beta is frozen. A tractor whose
- * axles do not turn (v_n = 0) is held at rest there by its locked wheels (the slip-based tire
- * model has no static friction, and would otherwise let a resting tractor creep or spin in
- * place). */
+ * axles do not turn (v_n = 0) does not yaw there, and it is at rest while the standstill rule
+ * says it sticks (e->stuck, eq. (S3): the slip-based tire model has no static friction of
+ * its own). */
 static unsigned derivatives(const TractorParams *p, const double y[3], const TractorEval *e,
                             int not_driven, double d[3])
 {
@@ -475,7 +538,10 @@ static unsigned derivatives(const TractorParams *p, const double y[3], const Tra
     } else {
         d[1] = 0.0;
         status |= PHYS_LOW_SPEED;
-        if (not_driven) d[0] = d[2] = 0.0;
+        /* locked axles: the yaw is held; at rest within the locked-wheel capacity the tractor
+         * sticks (standstill, eq. (S3)), else it slides off along V (eq. (S4)) */
+        if (not_driven) d[2] = 0.0;
+        if (e->stuck) d[0] = 0.0;
     }
     return status;
 }
@@ -766,8 +832,8 @@ static unsigned step_core(const EvalCtx *x, TractorState *st, double h, int *eva
      * a = F / m of the forces at the step start (eqs. (1)-(2)) */
     st->ax = e0->force_x / p->mass;
     st->ay = e0->force_y / p->mass;
-    if (in->nominal_speed == 0.0 && fabs(y[0]) < TRACTOR_V_MIN) {
-        y[0] = 0.0;     /* axles not turning: the locked wheels hold the tractor at rest */
+    if (e0->stuck) {
+        y[0] = 0.0;     /* stick (eq. (S3)): the locked wheels hold the tractor at rest */
         y[2] = 0.0;
         c.status |= PHYS_LOW_SPEED;
     }

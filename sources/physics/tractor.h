@@ -33,6 +33,10 @@ enum {
 #define TRACTOR_VN_STOP 1e-6        /* [m/s] |nominal speed| below this is taken as 0: the axles
                                        do not turn, and below TRACTOR_V_MIN the locked wheels
                                        hold the tractor at rest (V = omega = 0) */
+#define TRACTOR_V_RUT 0.1           /* [m/s] regularisation speed of the rolling (compaction)
+                                       resistance: below this wheel travel speed R is scaled by
+                                       V_f / TRACTOR_V_RUT, so it passes through 0 at V_f = 0
+                                       (docs/vehicle_motion.md, "Standstill and V = 0") */
 #define TRACTOR_RADIUS_MAX 1.0e6    /* [m] turning radius reported when omega ~ 0 */
 #define TRACTOR_SUBSTEPS_MAX 64     /* most sub-steps the paper scheme splits a step into when
                                        its local rate rho says h rho > 1 (docs/vehicle_motion.md,
@@ -112,6 +116,8 @@ typedef struct TractorEval {
     double force_x, force_y, moment_z;   /* sums of eqs. (1)-(3), hitch included [N, N m] */
     unsigned status;                     /* PHYS_* bits */
     int evals;                           /* wheel_tangential calls of the solves */
+    int stuck;                           /* 1: at rest held by the locked wheels (stick state,
+                                            docs/vehicle_motion.md, "Standstill and V = 0") */
 } TractorEval;
 
 /* What tractor_configure derives from the parameters, once per parameter set: the wheel
