@@ -115,9 +115,9 @@ def _fallback_kind(k, v, flags, l, r):
     if dT <= band("torque"):
         return "equal torque"
     # no equal-torque root either (docs/model.md §5): a slip at the domain end, and the step
-    # says so: a rim spinning in place (i = 1), or a wheel dragged against its rotation
-    # (V_c > 0, V_f < 0), whose law case is its mirror image, the locked wheel i = -50
-    # (docs/vehicle_motion.md §2)
+    # says so: a rim spinning in place (i = 1), a wheel dragged against its rotation
+    # (V_c > 0, V_f < 0), which takes the law's spin-in-place limit i = 1, or a locked wheel
+    # sliding (i = -50) (docs/vehicle_motion.md §2)
     assert flags[1], f"step {k}: axle {l}/{r}: torques {dT:g} N m apart, not saturated"
     ends = [w for w in (l, r) if v[f"tire.{w}.slip"] == pytest.approx(1.0, abs=1e-9)
             or v[f"tire.{w}.slip"] == -50.0]
@@ -360,12 +360,17 @@ def test_kinetic_energy_never_grows_without_drive_or_pull(tractor_fmu):
 
 def test_energy_balance_of_a_driven_slide_on_a_frictionless_soil(tractor_fmu):
     """Driven at 3 m/s on the nearly frictionless soil the wheels cannot pass on the drive
-    (shear stress ~ 0): the tractor must slow down, not be driven backward up to 4.3 m/s."""
+    (shear stress ~ 0): the tractor must slow down, not be driven backward up to 4.3 m/s. It
+    ends creeping at a few mm/s, where the little thrust of the spinning wheels balances the
+    rolling resistance, which fades to 0 with the travel speed (docs/vehicle_motion.md,
+    "Standstill and V = 0"): there the power is 0 up to rounding."""
     s = start(tractor_fmu, -450.0, 3.0, "fourWheel", **WEAK_SOIL)
     r = record(s, ["speed", "sideSlipAngle", "yawRate", "force.x", "force.y", "moment.z"], 20.0)
     s.free()
     E = kinetic_energy(r)
-    assert np.max(power(r)) <= 0.0
+    P = power(r)
+    assert np.max(P) <= 1e-12 * np.max(np.abs(P)), f"power up to {np.max(P):.4g} W"
+    assert abs(r["speed"][-1]) < 0.01
     assert np.max(E) <= E[0] * (1 + 1e-12)
     assert np.max(np.abs(r["speed"])) <= 3.0
 

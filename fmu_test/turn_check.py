@@ -247,15 +247,24 @@ class Checker:
             front = w[0] == "f"
             rad = p["tire.front.radius" if front else "tire.rear.radius"]
             wid = p["tire.front.width" if front else "tire.rear.width"]
-            # the mirror mapping (docs/vehicle_motion.md §2): the law knows a wheel travelling
-            # forward; a wheel travelling backward (V_f < 0) is its mirror image x -> -x: side
-            # slip atan2(V_l, |V_f|), H, R, F, T back with their sign changed
+            # the mirror mapping (docs/vehicle_motion.md §2): the law knows a wheel turning
+            # forward; a reverse-geared axle (V_c < 0), or a locked wheel travelling backward,
+            # is its mirror image x -> -x: side slip atan2(V_l, |V_f|), H, R, F, T back with
+            # their sign changed. A forward-turning wheel dragged backward keeps its frame (the
+            # law's spin-in-place limit, slip 1). The rolling resistance follows the wheel's
+            # travel v in the law's frame, scaled by max(-1, v / 0.1 m/s) below 0.1 m/s (eq. (S1))
             alpha = o[f"tire.{w}.sideSlipAngle"]
             a_law = math.atan2(math.sin(alpha), abs(math.cos(alpha)))
             e = ind.wheel(o[f"tire.{w}.normalLoad"], o[f"tire.{w}.slip"],
                           a_law, rad, wid, ind.Soil.from_params(p))
-            if vf[w] < 0.0:
+            vc = self.vn * (p["driveline.leadRatio"] if front else 1.0)
+            flip = vc < 0.0 or (vc == 0.0 and vf[w] < 0.0)
+            if flip:
                 e = dict(e, **{q: -e[q] for q in ("H", "R", "F", "T")})
+            v_law = -vf[w] if flip else vf[w]
+            if v_law < 0.1:
+                e["R"] *= max(-1.0, v_law / 0.1)
+                e["F"] = e["H"] + e["R"]
             for q, key in (("sinkage", "Z"), ("entryAngle", "theta1"), ("exitAngle", "theta2"),
                            ("thrust", "H"), ("rollingResistance", "R"),
                            ("tractiveForce", "F"), ("lateralForce", "S"), ("torque", "T")):
