@@ -53,6 +53,7 @@
     <SimpleType name="SlipLaw" description="continuous = 1 (eq. 6's shear displacement for every slip: continuous through i = 0), paper = 2 (eq. 6 for i &gt;= 0, eqs. 7-10 for i &lt; 0: jumps at i = 0)"><Integer min="1" max="2"/></SimpleType>
     <SimpleType name="StressModel" description="paper = 1 (parabolic normal stress of eq. 5, static sinkage of eqs. 22-23), wongReece = 2 (Wong and Reece 1967 normal stress, sinkage from vertical equilibrium)"><Integer min="1" max="2"/></SimpleType>
     <SimpleType name="SlipSinkage" description="none = 1 (sinkage independent of slip), lyasko = 2 (Lyasko 2010: Z = Z0 (1 + i)/(1 - 0.5 i) for i &gt; 0)"><Integer min="1" max="2"/></SimpleType>
+    <SimpleType name="InitialState" description="paper = 1 (the steady turn of the initial steering input at the nominal speed, eqs. 31-33), straight = 2 (straight ahead at the nominal speed, no side slip, no yaw), rest = 3 (standing still)"><Integer min="1" max="3"/></SimpleType>
   </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Events and notes"/>
@@ -315,7 +316,7 @@
       <Real unit="N"/>
     </ScalarVariable>
     <!-- 64 -->
-    <ScalarVariable name="tire.fl.rollingResistance" valueReference="63" causality="output" variability="continuous" description="Front left tire: rolling resistance R (&lt;= 0)">
+    <ScalarVariable name="tire.fl.rollingResistance" valueReference="63" causality="output" variability="continuous" description="Front left tire: rolling resistance R, against the wheel's travel (Front left tire: rolling resistance R (&lt;= 0)lt;= 0 travelling forward, Front left tire: rolling resistance R (&lt;= 0)gt;= 0 backward, 0 at rest)">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- 65 -->
@@ -363,7 +364,7 @@
       <Real unit="N"/>
     </ScalarVariable>
     <!-- 76 -->
-    <ScalarVariable name="tire.fr.rollingResistance" valueReference="75" causality="output" variability="continuous" description="Front right tire: rolling resistance R (&lt;= 0)">
+    <ScalarVariable name="tire.fr.rollingResistance" valueReference="75" causality="output" variability="continuous" description="Front right tire: rolling resistance R, against the wheel's travel (Front right tire: rolling resistance R (&lt;= 0)lt;= 0 travelling forward, Front right tire: rolling resistance R (&lt;= 0)gt;= 0 backward, 0 at rest)">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- 77 -->
@@ -411,7 +412,7 @@
       <Real unit="N"/>
     </ScalarVariable>
     <!-- 88 -->
-    <ScalarVariable name="tire.rl.rollingResistance" valueReference="87" causality="output" variability="continuous" description="Rear left tire: rolling resistance R (&lt;= 0)">
+    <ScalarVariable name="tire.rl.rollingResistance" valueReference="87" causality="output" variability="continuous" description="Rear left tire: rolling resistance R, against the wheel's travel (Rear left tire: rolling resistance R (&lt;= 0)lt;= 0 travelling forward, Rear left tire: rolling resistance R (&lt;= 0)gt;= 0 backward, 0 at rest)">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- 89 -->
@@ -459,7 +460,7 @@
       <Real unit="N"/>
     </ScalarVariable>
     <!-- 100 -->
-    <ScalarVariable name="tire.rr.rollingResistance" valueReference="99" causality="output" variability="continuous" description="Rear right tire: rolling resistance R (&lt;= 0)">
+    <ScalarVariable name="tire.rr.rollingResistance" valueReference="99" causality="output" variability="continuous" description="Rear right tire: rolling resistance R, against the wheel's travel (Rear right tire: rolling resistance R (&lt;= 0)lt;= 0 travelling forward, Rear right tire: rolling resistance R (&lt;= 0)gt;= 0 backward, 0 at rest)">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- 101 -->
@@ -541,6 +542,10 @@
     <!-- 120 -->
     <ScalarVariable name="wheel.slipSinkage" valueReference="119" causality="parameter" variability="tunable" description="Slip sinkage: none = 1 (default), lyasko = 2">
       <Integer declaredType="SlipSinkage" start="1"/>
+    </ScalarVariable>
+    <!-- 121 -->
+    <ScalarVariable name="initialState" valueReference="120" causality="parameter" variability="fixed" description="Start state: paper = 1 (the steady turn of the initial steering input at the nominal speed, the paper's start), straight = 2 (straight ahead at the nominal speed), rest = 3 (standing still)">
+      <Integer declaredType="InitialState" start="1"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -129,3 +129,31 @@ def test_a_wheel_dragged_against_its_rotation_takes_the_spin_in_place_limit(trac
         for q in ("thrust", "tractiveForce"):
             x = r[f"tire.{w}.{q}"]
             assert abs(x[k + 1] - x[k - 1]) < 0.05 * W, (w, q, x[k - 1:k + 2])
+
+
+@pytest.mark.parametrize("state,expect", [(1, "paper"), (2, "straight"), (3, "rest")])
+def test_the_start_state_is_the_users_choice(tractor_fmu, state, expect):
+    """initialState: the paper's steady start (eqs. (31)-(33), the default), straight ahead
+    at the nominal speed, or at rest; from rest the driven tractor moves off."""
+    s = Slave(tractor_fmu)
+    s.start(nominalSpeed=1.5, steeringWheelAngle=-250.0 * np.pi / 180.0, initialState=state)
+    _, o = s.get("speed", "sideSlipAngle", "yawRate")
+    for k in range(100):
+        s.do_step(k * 0.01, 0.01)
+    _, o1 = s.get("speed", "yawRate")
+    s.free()
+    if expect == "paper":
+        assert o["speed"] == 1.5 and o["sideSlipAngle"] > 0.1 and o["yawRate"] > 0.1
+    else:
+        assert o["sideSlipAngle"] == 0.0 and o["yawRate"] == 0.0
+        assert o["speed"] == (1.5 if expect == "straight" else 0.0)
+    assert o1["speed"] > 0.5 and o1["yawRate"] > 0.1     # it turns left either way
+
+
+def test_a_start_state_out_of_range_is_refused_with_its_name(tractor_fmu):
+    s = Slave(tractor_fmu)
+    with pytest.raises(Exception):
+        s.start(initialState=4)
+    text = " ".join(s.logged())
+    s.free()
+    assert "initialState" in text

@@ -46,6 +46,7 @@ void tractor_default(TractorParams *p)
     wheel_options_default(&p->wheel);
     p->step_size = 0.01;
     p->scheme = TRACTOR_SCHEME_PAPER;
+    p->initial_state = TRACTOR_START_PAPER;
     p->quadrature_nodes = 0;
     p->slip_tolerance = 0.0;
 }
@@ -96,6 +97,8 @@ static const ParamRule SOLVER_RULES[] = {
     TR_POSITIVE(step_size, "solver.stepSize"),
     TR_RULE(scheme, RULE_INT, TRACTOR_SCHEME_PAPER, TRACTOR_SCHEME_CONSISTENT, 0,
             "solver.scheme must be paper (1) or consistent (2)"),
+    TR_RULE(initial_state, RULE_INT, TRACTOR_START_PAPER, TRACTOR_START_REST, 0,
+            "initialState must be paper (1), straight (2) or rest (3)"),
 };
 
 #define TR_COUNT(rules) (sizeof rules / sizeof rules[0])
@@ -708,6 +711,11 @@ unsigned tractor_init(TractorState *st, const TractorInputs *in, TractorOutputs 
     st->V = u.nominal_speed;
     st->beta = atan((g->lf * tan(gamma_r) + g->lr * tan(gamma_f)) / (g->lf + g->lr));
     st->omega = st->V * (tan(gamma_f) * cos(st->beta) - sin(st->beta)) / g->lf;
+    if (p->initial_state != TRACTOR_START_PAPER) {
+        /* straight ahead at v_n, or at rest (docs/model.md section 8) */
+        st->V = p->initial_state == TRACTOR_START_REST ? 0.0 : u.nominal_speed;
+        st->beta = st->omega = 0.0;
+    }
     st->X = st->Y = st->psi = 0.0;   /* section 5.4: start at the origin, heading 0 */
     st->ax = st->ay = 0.0;           /* no previous step: static loads */
 

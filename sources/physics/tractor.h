@@ -27,6 +27,14 @@ enum {
     TRACTOR_SCHEME_CONSISTENT = 2  /* forces re-evaluated at every Runge-Kutta stage */
 };
 
+/* Start states (initialState): the paper's steady start of eqs. (31)-(33), straight ahead at
+ * the nominal speed, or at rest. */
+enum {
+    TRACTOR_START_PAPER = 1,
+    TRACTOR_START_STRAIGHT = 2,
+    TRACTOR_START_REST = 3
+};
+
 #define TRACTOR_GRAVITY 9.80665     /* [m/s^2] standard gravity */
 #define TRACTOR_V_MIN 0.01          /* [m/s] below this CG speed beta is frozen (eq. (35) is
                                        singular at V = 0) and wheel side slip fades out */
@@ -77,6 +85,7 @@ typedef struct TractorParams {
     WheelOptions wheel;         /* wheel.*: the wheel-soil law options */
     double step_size;           /* solver.stepSize [s]: largest step of tractor_advance */
     int scheme;                 /* solver.scheme: TRACTOR_SCHEME_PAPER, _CONSISTENT */
+    int initial_state;          /* initialState: TRACTOR_START_PAPER, _STRAIGHT, _REST */
     /* numerics, not in the FMU interface (accuracy studies, scripts/bench.py): */
     int quadrature_nodes;       /* Gauss-Legendre nodes per contact segment, 0 = default rule */
     double slip_tolerance;      /* relative tolerance of the slip solves, 0 = DL_DEFAULT_TOL */
@@ -224,8 +233,9 @@ const char *tractor_configure(TractorState *st, const TractorParams *p);
  * parameters changed goes through tractor_configure). NULL, or the reason (unconfigured). */
 const char *tractor_restore(TractorState *st, const TractorParams *p);
 
-/* Initial state (eqs. (31)-(33)) of the configured tractor: V = v_n, beta, omega from the
- * virtual wheels without side slip; X = Y = psi = 0; static loads for the first evaluation.
+/* Initial state of the configured tractor by params.initial_state: TRACTOR_START_PAPER,
+ * eqs. (31)-(33): V = v_n, beta, omega from the virtual wheels without side slip;
+ * TRACTOR_START_STRAIGHT: V = v_n, beta = omega = 0; TRACTOR_START_REST: V = beta = omega = 0; X = Y = psi = 0; static loads for the first evaluation.
  * The configuration is kept, everything else reset. Fills *out (may be NULL). */
 unsigned tractor_init(TractorState *st, const TractorInputs *in, TractorOutputs *out);
 

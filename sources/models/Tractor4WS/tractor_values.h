@@ -39,6 +39,7 @@ static void params_from(const double *v, TractorParams *p)
     wheel_options_from_values(v, &p->wheel);
     p->step_size = v[VR_solver_stepSize];
     p->scheme = fmu_int(v[VR_solver_scheme]);
+    p->initial_state = fmu_int(v[VR_initialState]);
 }
 
 #endif
