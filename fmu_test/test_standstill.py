@@ -157,3 +157,19 @@ def test_a_start_state_out_of_range_is_refused_with_its_name(tractor_fmu):
     text = " ".join(s.logged())
     s.free()
     assert "initialState" in text
+
+
+@pytest.mark.parametrize("aw,warned", [(0.7, True), (0.5, False)])
+def test_wong_reece_with_a_non_standard_rut_recovery_is_said_at_initialisation(
+        tractor_fmu, aw, warned):
+    s = Slave(tractor_fmu)
+    s.start(**{"wheel.stressModel": 2, "soil.rutRecovery": aw})
+    notes = [m for m in s.logged() if "rutRecovery" in m]
+    for k in range(3):
+        s.do_step(k * 0.01, 0.01)
+    later = [m for m in s.logged() if "rutRecovery" in m]
+    s.free()
+    assert len(notes) == (1 if warned else 0), notes
+    assert later == notes                                    # once, at initialisation
+    if warned:
+        assert "0.7" in notes[0] and "0.5" in notes[0]

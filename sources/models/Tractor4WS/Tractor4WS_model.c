@@ -26,7 +26,21 @@
 typedef struct ModelState {
     TractorState tractor;
     unsigned logged;        /* PHYS_* bits whose episode has been logged and not yet ended */
+    int rut_warned;         /* the wongReece rut-recovery note was logged (once per instance) */
 } ModelState;
+
+/* Under wheel.stressModel = wongReece the standard wheel of Wong & Reece has its exit angle at
+ * the bottom (theta2 = 0, soil.rutRecovery = 0.5); any other value is this model's extension
+ * (docs/model.md section 6, "wongReece and the rut recovery"). Said once, at initialisation. */
+static void note_rut_recovery(FmuContext *ctx, ModelState *m, const TractorParams *p)
+{
+    if (m->rut_warned || p->wheel.stress_model != STRESS_WONG_REECE || p->soil.aw == 0.5) return;
+    m->rut_warned = 1;
+    fmu_log(ctx, FMU_WARNING, "logStatusWarning",
+            "wheel.stressModel = wongReece with soil.rutRecovery = %g: Wong and Reece's standard "
+            "wheel has rutRecovery 0.5 (exit angle 0); with 0.5 the default tractor cannot move "
+            "on the default soil (docs/model.md)", p->soil.aw);
+}
 
 static void inputs_from(const double *v, TractorInputs *in)
 {
@@ -167,10 +181,13 @@ static FmuStatus initialize(FmuContext *ctx, double *v, void *state, double t0)
     unsigned status;
     unsigned logged = m->logged;   /* initialize runs again at exitInitializationMode: a
                                       condition it already reported is not reported twice */
+    int rut_warned = m->rut_warned;
     params_from(v, &p);
     inputs_from(v, &in);
     memset(m, 0, sizeof *m);
     m->logged = logged;
+    m->rut_warned = rut_warned;
+    note_rut_recovery(ctx, m, &p);
     (void)tractor_configure(&m->tractor, &p);   /* refused: tractor_init says PHYS_BAD_PARAMS */
     status = tractor_init(&m->tractor, &in, &out);
     if (status & PHYS_BAD_PARAMS) return report(ctx, m, status, t0, v);
