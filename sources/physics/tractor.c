@@ -476,8 +476,8 @@ static void standstill(const EvalCtx *x, const WheelWork wk[TIRE_COUNT], Tractor
         /* vehicle-axes force of the wheel, eq. (S3) or (S4) */
         double fx = stick ? (Ctot > 0.0 ? -P * C[w] / Ctot : 0.0) : (P > 0.0 ? -C[w] : C[w]);
         double fy = Wtot > 0.0 ? -Py * wk[w].W / Wtot : 0.0;
-        t->tractive_force = fx * wk[w].cd - fy * wk[w].sd;
-        t->lateral_force = fx * wk[w].sd + fy * wk[w].cd;
+        t->tractive_force = fx * wk[w].cd - fy * wk[w].sd + 0.0;   /* + 0.0: no -0 */
+        t->lateral_force = fx * wk[w].sd + fy * wk[w].cd + 0.0;
         t->thrust = t->tractive_force;      /* shear reaction; no travel: no rut resistance */
         t->rolling_resistance = 0.0;
         t->torque = r * t->thrust;          /* the locked axle holds the rim */
