@@ -35,7 +35,7 @@ DEFAULTS = {
     "soil.kphi": 692150.0, "soil.n": 0.5, **{f"soil.poly{k}": 0.0 for k in range(7)},
     "soil.rutRecovery": 0.7, "solver.stepSize": 0.01, "solver.scheme": 1,
     "wheel.slipLaw": 1, "wheel.stressModel": 1, "wheel.maxStressC1": 0.43,
-    "wheel.maxStressC2": 0.32, "wheel.slipSinkage": 1,
+    "wheel.maxStressC2": 0.32, "wheel.slipSinkage": 1, "initialState": 1,
 }
 
 
@@ -339,7 +339,12 @@ def lifted(p: dict, ax: float, ay: float, fhx: float = 0.0, fhy: float = 0.0) ->
 
 
 def initial_state(p: dict, theta_sw: float, vn: float):
-    """eqs. (31)-(33): the virtual front and rear wheels without side slip."""
+    """eqs. (31)-(33): the virtual front and rear wheels without side slip (initialState 1,
+    the paper's); 2: straight ahead at v_n; 3: at rest."""
+    if p.get("initialState", 1) == 2:
+        return vn, 0.0, 0.0
+    if p.get("initialState", 1) == 3:
+        return 0.0, 0.0, 0.0
     g = geometry(p)
     d = steer_angles(p, theta_sw)
     gf = -(d["fl"] + d["fr"]) / 2

@@ -76,6 +76,7 @@ CASES = {
     "wheel.slipSinkage": {"wheel.slipSinkage": 2},
     "solver.stepSize": {"solver.stepSize": 0.02},
     "solver.scheme": {"solver.scheme": 2},
+    "initialState": {"initialState": 2},
 }
 
 
