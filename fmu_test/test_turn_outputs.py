@@ -155,19 +155,22 @@ def test_input_or_tunable_set_between_steps_reaches_the_outputs_at_once(tractor_
 
 def test_paper_scheme_splits_the_steps_its_rate_rule_names(tractor_fmu):
     """docs/vehicle_motion.md §6: the paper scheme splits a step into ceil(h rho) sub-steps when
-    h rho > 1, rho = |f_n - f_(n-1)| / |y_n - y_(n-1)| from two step starts. The violent start
-    of 4WS -400 deg at 3 m/s reaches h rho ~ 1.26 (the rule evaluated here on the outputs,
-    turn_check.Checker.substepped). A split step shows as a state that leaves the single
+    h rho > 1, rho = |f_n - f_(n-1)| / |y_n - y_(n-1)| from two step starts. The stiff tyres
+    of K = 3 mm in 4WS -150 deg at 0.41 m/s reach h rho ~ 2 (the rule evaluated here on the
+    outputs, turn_check.Checker.substepped; the violent start of 4WS -400 deg at 3 m/s on the
+    default soil, which reached 1.26 while a dragged wheel's forces jumped at V_f = 0, now
+    stays at 0.72). A split step shows as a state that leaves the single
     held-force step (DOP853 from the reported state with the reported forces) by far more
     than the 1e-9 an unsplit step agrees to (measured: ~8e-4 against ~1e-11). Asserted: the
     rule names steps, each is followed within one step by a split step (the C measures the
     rate in the step and applies it from the next one: a lag of one step, reported), and no
     step is split that the rule does not name (within that lag)."""
-    r = tc.record(tractor_fmu, {}, -400 * DEG, 3.0, 160)
-    c = tc.Checker({}, -400 * DEG, 3.0)
+    over = {"soil.shearModulus": 0.003}
+    r = tc.record(tractor_fmu, over, -150 * DEG, 0.41, 160)
+    c = tc.Checker(over, -150 * DEG, 0.41)
     named = c.substepped(r)
     assert len(named) >= 3, "the case no longer reaches h rho > 1"
-    p = ind.params_with()
+    p = ind.params_with(**over)
     names = ("speed", "sideSlipAngle", "yawRate", "position.x", "position.y", "heading")
 
     def left_single_step(k):
@@ -176,9 +179,14 @@ def test_paper_scheme_splits_the_steps_its_rate_rule_names(tractor_fmu):
                                        r["force.y"][k:k + 2], r["moment.z"][k:k + 2])
         return max(abs(ys[-1][j] - r[n][k + 1]) for j, n in enumerate(names))
 
-    split = {k for k in range(100, 159) if left_single_step(k) > 1e-6}
+    split = {k for k in range(1, 159) if left_single_step(k) > 1e-6}
     assert split, "no step was split"
-    for k in named:
+    # a split shows only while the state moves: the turn settles within some 10 steps, after
+    # which the sub-steps and the single step agree to below 1e-6
+    moving = {k for k in range(1, 159)
+              if max(abs(r[n][k + 1] - r[n][k]) for n in names[:3]) > 1e-3}
+    assert moving & set(named), "no named step while the state moves"
+    for k in set(named) & moving:
         assert {k, k + 1} & split, f"rule names step {k}, neither it nor the next is split"
     for k in split:
         assert {k, k - 1} & set(named), f"step {k} split though the rule names neither it nor the one before"
