@@ -35,7 +35,8 @@ enum {
     PHYS_ALPHA_CLAMPED    = 1u << 8,  /* |side slip angle| beyond 85 deg (WS_ALPHA_MAX) clamped */
     /* tractor */
     PHYS_LOW_SPEED        = 1u << 9,  /* |V| < TRACTOR_V_MIN: beta frozen (with the axles not
-                                         turning the tractor is held at rest) */
+                                         turning the stick-slip rule of the locked wheels
+                                         applies, docs/vehicle_motion.md section 2a) */
     PHYS_BAD_INPUT        = 1u << 10, /* a NaN/Inf input was taken as 0 and the call went on
                                          (steering: also an unusable geometry) */
     PHYS_BAD_PARAMS       = 1u << 11, /* not configured (tractor_configure refused the

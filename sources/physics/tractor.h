@@ -40,7 +40,8 @@ enum {
                                        singular at V = 0) and wheel side slip fades out */
 #define TRACTOR_VN_STOP 1e-6        /* [m/s] |nominal speed| below this is taken as 0: the axles
                                        do not turn, and below TRACTOR_V_MIN the locked wheels
-                                       hold the tractor at rest (V = omega = 0) */
+                                       hold the tractor at rest up to their locked-wheel
+                                       capacity, beyond it it slides (tractor.c, standstill) */
 #define TRACTOR_V_RUT 0.1           /* [m/s] regularisation speed of the rolling (compaction)
                                        resistance: below this wheel travel speed R is scaled by
                                        V_f / TRACTOR_V_RUT, so it passes through 0 at V_f = 0

@@ -47,7 +47,8 @@ static const StatusNote STATUS_NOTES[] = {
       "jump itself when the torque jumps too" },
     { PHYS_AGAINST_ROTATION, FMU_WARNING,
       "a wheel travels against its rotation (dragged backward, or reverse gear while rolling "
-      "forward): its forces are those of its mirror image, a locked wheel (docs/vehicle_motion.md)" },
+      "forward): its forces are the wheel law's at its spin-in-place limit, slip 1; a locked "
+      "wheel sliding backward has its mirror image's (docs/vehicle_motion.md)" },
     { PHYS_BAD_PARAMS, FMU_ERROR, "the parameters are inconsistent: nothing was computed" },
     { PHYS_INVALID, FMU_ERROR, "the step gave a non-finite state and was rejected" },
 };
