@@ -53,6 +53,7 @@
     <SimpleType name="SlipLaw" description="continuous = 1 (eq. 6's shear displacement for every slip: continuous through i = 0), paper = 2 (eq. 6 for i &gt;= 0, eqs. 7-10 for i &lt; 0: jumps at i = 0)"><Integer min="1" max="2"/></SimpleType>
     <SimpleType name="StressModel" description="paper = 1 (parabolic normal stress of eq. 5, static sinkage of eqs. 22-23), wongReece = 2 (Wong and Reece 1967 normal stress, sinkage from vertical equilibrium)"><Integer min="1" max="2"/></SimpleType>
     <SimpleType name="SlipSinkage" description="none = 1 (sinkage independent of slip), lyasko = 2 (Lyasko 2010: Z = Z0 (1 + i)/(1 - 0.5 i) for i &gt; 0)"><Integer min="1" max="2"/></SimpleType>
+    <SimpleType name="InitialState" description="paper = 1 (the steady turn of the initial steering input at the nominal speed, eqs. 31-33), straight = 2 (straight ahead at the nominal speed, no side slip, no yaw), rest = 3 (standing still)"><Integer min="1" max="3"/></SimpleType>
   </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Events and notes"/>
@@ -315,7 +316,7 @@
       <Real unit="N"/>
     </ScalarVariable>
     <!-- 64 -->
-    <ScalarVariable name="tire.fl.rollingResistance" valueReference="63" causality="output" variability="continuous" description="Front left tire: rolling resistance R (&lt;= 0)">
+    <ScalarVariable name="tire.fl.rollingResistance" valueReference="63" causality="output" variability="continuous" description="Front left tire: rolling resistance R, against the wheel's travel (Front left tire: rolling resistance R (&lt;= 0)lt;= 0 travelling forward, Front left tire: rolling resistance R (&lt;= 0)gt;= 0 backward, 0 at rest)">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- 65 -->
@@ -363,7 +364,7 @@
       <Real unit="N"/>
     </ScalarVariable>
     <!-- 76 -->
-    <ScalarVariable name="tire.fr.rollingResistance" valueReference="75" causality="output" variability="continuous" description="Front right tire: rolling resistance R (&lt;= 0)">
+    <ScalarVariable name="tire.fr.rollingResistance" valueReference="75" causality="output" variability="continuous" description="Front right tire: rolling resistance R, against the wheel's travel (Front right tire: rolling resistance R (&lt;= 0)lt;= 0 travelling forward, Front right tire: rolling resistance R (&lt;= 0)gt;= 0 backward, 0 at rest)">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- 77 -->
@@ -411,7 +412,7 @@
       <Real unit="N"/>
     </ScalarVariable>
     <!-- 88 -->
-    <ScalarVariable name="tire.rl.rollingResistance" valueReference="87" causality="output" variability="continuous" description="Rear left tire: rolling resistance R (&lt;= 0)">
+    <ScalarVariable name="tire.rl.rollingResistance" valueReference="87" causality="output" variability="continuous" description="Rear left tire: rolling resistance R, against the wheel's travel (Rear left tire: rolling resistance R (&lt;= 0)lt;= 0 travelling forward, Rear left tire: rolling resistance R (&lt;= 0)gt;= 0 backward, 0 at rest)">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- 89 -->
@@ -459,7 +460,7 @@
       <Real unit="N"/>
     </ScalarVariable>
     <!-- 100 -->
-    <ScalarVariable name="tire.rr.rollingResistance" valueReference="99" causality="output" variability="continuous" description="Rear right tire: rolling resistance R (&lt;= 0)">
+    <ScalarVariable name="tire.rr.rollingResistance" valueReference="99" causality="output" variability="continuous" description="Rear right tire: rolling resistance R, against the wheel's travel (Rear right tire: rolling resistance R (&lt;= 0)lt;= 0 travelling forward, Rear right tire: rolling resistance R (&lt;= 0)gt;= 0 backward, 0 at rest)">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- 101 -->
@@ -542,6 +543,10 @@
     <ScalarVariable name="wheel.slipSinkage" valueReference="119" causality="parameter" variability="tunable" description="Slip sinkage: none = 1 (default), lyasko = 2">
       <Integer declaredType="SlipSinkage" start="1"/>
     </ScalarVariable>
+    <!-- 121 -->
+    <ScalarVariable name="initialState" valueReference="120" causality="parameter" variability="fixed" description="Start state: paper = 1 (the steady turn of the initial steering input at the nominal speed, the paper's start), straight = 2 (straight ahead at the nominal speed), rest = 3 (standing still)">
+      <Integer declaredType="InitialState" start="1"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -620,77 +625,77 @@
     </Outputs>
     <InitialUnknowns>
       <Unknown index="44" dependencies="2"/>
-      <Unknown index="45" dependencies="1 5 8 9 11 12 23 24 25"/>
-      <Unknown index="46" dependencies="1 2 5 8 9 11 12 23 24 25"/>
-      <Unknown index="47" dependencies="1 2 5 8 9 11 12 23 24 25"/>
-      <Unknown index="48" dependencies="1 2 5 8 9 11 12 23 24 25"/>
-      <Unknown index="49" dependencies="1 2 5 8 9 11 12 23 24 25"/>
-      <Unknown index="50" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 19 20 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120"/>
-      <Unknown index="51" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 19 20 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120"/>
+      <Unknown index="45" dependencies="1 5 8 9 11 12 23 24 25 121"/>
+      <Unknown index="46" dependencies="1 2 5 8 9 11 12 23 24 25 121"/>
+      <Unknown index="47" dependencies="1 2 5 8 9 11 12 23 24 25 121"/>
+      <Unknown index="48" dependencies="1 2 5 8 9 11 12 23 24 25 121"/>
+      <Unknown index="49" dependencies="1 2 5 8 9 11 12 23 24 25 121"/>
+      <Unknown index="50" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 19 20 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121"/>
+      <Unknown index="51" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 19 20 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121"/>
       <Unknown index="52" dependencies=""/>
       <Unknown index="53" dependencies=""/>
       <Unknown index="54" dependencies=""/>
       <Unknown index="55" dependencies="14"/>
       <Unknown index="56" dependencies=""/>
-      <Unknown index="57" dependencies="1 2 5 8 9 11 12 23 24 25"/>
-      <Unknown index="58" dependencies="1 2 5 8 9 11 12 15 23 24 25"/>
+      <Unknown index="57" dependencies="1 2 5 8 9 11 12 23 24 25 121"/>
+      <Unknown index="58" dependencies="1 2 5 8 9 11 12 15 23 24 25 121"/>
       <Unknown index="59" dependencies="1 5 8 11 23 24 25"/>
-      <Unknown index="60" dependencies="1 2 5 8 9 11 12 23 24 25"/>
-      <Unknown index="61" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 117 120"/>
+      <Unknown index="60" dependencies="1 2 5 8 9 11 12 23 24 25 121"/>
+      <Unknown index="61" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 117 120 121"/>
       <Unknown index="62" dependencies="3 4 6 8 9 11 13 16"/>
-      <Unknown index="63" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120"/>
-      <Unknown index="64" dependencies="1 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120"/>
-      <Unknown index="65" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120"/>
-      <Unknown index="66" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120"/>
+      <Unknown index="63" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121"/>
+      <Unknown index="64" dependencies="1 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121"/>
+      <Unknown index="65" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121"/>
+      <Unknown index="66" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121"/>
       <Unknown index="67" dependencies="3 4 6 8 9 11 13 16 17 18 31 32 33 41 117 120"/>
       <Unknown index="68" dependencies="3 4 6 8 9 11 13 16 17 18 31 32 33 41 117 120"/>
       <Unknown index="69" dependencies="3 4 6 8 9 11 13 16 17 18 31 32 33 41 117 120"/>
-      <Unknown index="70" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120"/>
+      <Unknown index="70" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121"/>
       <Unknown index="71" dependencies="1 5 8 11 23 24 25"/>
-      <Unknown index="72" dependencies="1 2 5 8 9 11 12 23 24 25"/>
-      <Unknown index="73" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 117 120"/>
+      <Unknown index="72" dependencies="1 2 5 8 9 11 12 23 24 25 121"/>
+      <Unknown index="73" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 117 120 121"/>
       <Unknown index="74" dependencies="3 4 6 8 9 11 13 16"/>
-      <Unknown index="75" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120"/>
-      <Unknown index="76" dependencies="1 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120"/>
-      <Unknown index="77" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120"/>
-      <Unknown index="78" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120"/>
+      <Unknown index="75" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121"/>
+      <Unknown index="76" dependencies="1 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121"/>
+      <Unknown index="77" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121"/>
+      <Unknown index="78" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121"/>
       <Unknown index="79" dependencies="3 4 6 8 9 11 13 16 17 18 31 32 33 41 117 120"/>
       <Unknown index="80" dependencies="3 4 6 8 9 11 13 16 17 18 31 32 33 41 117 120"/>
       <Unknown index="81" dependencies="3 4 6 8 9 11 13 16 17 18 31 32 33 41 117 120"/>
-      <Unknown index="82" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120"/>
+      <Unknown index="82" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121"/>
       <Unknown index="83" dependencies="1 5 8 12 23 24 25"/>
-      <Unknown index="84" dependencies="1 2 5 8 9 11 12 23 24 25"/>
-      <Unknown index="85" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 116 117 120"/>
+      <Unknown index="84" dependencies="1 2 5 8 9 11 12 23 24 25 121"/>
+      <Unknown index="85" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121"/>
       <Unknown index="86" dependencies="3 4 6 8 9 12 13 16"/>
-      <Unknown index="87" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 116 117 120"/>
-      <Unknown index="88" dependencies="1 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 116 117 120"/>
-      <Unknown index="89" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 116 117 120"/>
-      <Unknown index="90" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 116 117 120"/>
+      <Unknown index="87" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121"/>
+      <Unknown index="88" dependencies="1 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121"/>
+      <Unknown index="89" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121"/>
+      <Unknown index="90" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121"/>
       <Unknown index="91" dependencies="3 4 6 8 9 12 13 16 19 20 31 32 33 41 117 120"/>
       <Unknown index="92" dependencies="3 4 6 8 9 12 13 16 19 20 31 32 33 41 117 120"/>
       <Unknown index="93" dependencies="3 4 6 8 9 12 13 16 19 20 31 32 33 41 117 120"/>
-      <Unknown index="94" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 116 117 120"/>
+      <Unknown index="94" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121"/>
       <Unknown index="95" dependencies="1 5 8 12 23 24 25"/>
-      <Unknown index="96" dependencies="1 2 5 8 9 11 12 23 24 25"/>
-      <Unknown index="97" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 116 117 120"/>
+      <Unknown index="96" dependencies="1 2 5 8 9 11 12 23 24 25 121"/>
+      <Unknown index="97" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121"/>
       <Unknown index="98" dependencies="3 4 6 8 9 12 13 16"/>
-      <Unknown index="99" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 116 117 120"/>
-      <Unknown index="100" dependencies="1 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 116 117 120"/>
-      <Unknown index="101" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 116 117 120"/>
-      <Unknown index="102" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 116 117 120"/>
+      <Unknown index="99" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121"/>
+      <Unknown index="100" dependencies="1 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121"/>
+      <Unknown index="101" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121"/>
+      <Unknown index="102" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121"/>
       <Unknown index="103" dependencies="3 4 6 8 9 12 13 16 19 20 31 32 33 41 117 120"/>
       <Unknown index="104" dependencies="3 4 6 8 9 12 13 16 19 20 31 32 33 41 117 120"/>
       <Unknown index="105" dependencies="3 4 6 8 9 12 13 16 19 20 31 32 33 41 117 120"/>
-      <Unknown index="106" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 116 117 120"/>
-      <Unknown index="107" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 19 20 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120"/>
-      <Unknown index="108" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 19 20 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120"/>
-      <Unknown index="109" dependencies="1 2 3 4 5 6 7 8 9 11 12 13 15 16 17 18 19 20 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120"/>
-      <Unknown index="110" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 19 20 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120"/>
-      <Unknown index="111" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 19 20 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120"/>
-      <Unknown index="112" dependencies="1 2 3 4 5 6 8 9 11 12 13 15 16 17 18 19 20 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120"/>
-      <Unknown index="113" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 116 117 118 119 120"/>
-      <Unknown index="114" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 116 117 118 119 120"/>
-      <Unknown index="115" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 116 117 118 119 120"/>
+      <Unknown index="106" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121"/>
+      <Unknown index="107" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 19 20 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121"/>
+      <Unknown index="108" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 19 20 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121"/>
+      <Unknown index="109" dependencies="1 2 3 4 5 6 7 8 9 11 12 13 15 16 17 18 19 20 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121"/>
+      <Unknown index="110" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 19 20 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121"/>
+      <Unknown index="111" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 19 20 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121"/>
+      <Unknown index="112" dependencies="1 2 3 4 5 6 8 9 11 12 13 15 16 17 18 19 20 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121"/>
+      <Unknown index="113" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 116 117 118 119 120 121"/>
+      <Unknown index="114" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 116 117 118 119 120 121"/>
+      <Unknown index="115" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 116 117 118 119 120 121"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

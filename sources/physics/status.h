@@ -35,7 +35,8 @@ enum {
     PHYS_ALPHA_CLAMPED    = 1u << 8,  /* |side slip angle| beyond 85 deg (WS_ALPHA_MAX) clamped */
     /* tractor */
     PHYS_LOW_SPEED        = 1u << 9,  /* |V| < TRACTOR_V_MIN: beta frozen (with the axles not
-                                         turning the tractor is held at rest) */
+                                         turning the stick-slip rule of the locked wheels
+                                         applies, docs/vehicle_motion.md section 2a) */
     PHYS_BAD_INPUT        = 1u << 10, /* a NaN/Inf input was taken as 0 and the call went on
                                          (steering: also an unusable geometry) */
     PHYS_BAD_PARAMS       = 1u << 11, /* not configured (tractor_configure refused the
@@ -50,9 +51,10 @@ enum {
                                          law was refused as a root (docs/vehicle_motion.md); with
                                          PHYS_FALLBACK for the thrust rule, with PHYS_NO_DIFF_ROOT
                                          when the torque rule jumps too */
-    PHYS_AGAINST_ROTATION = 1u << 15  /* a wheel travels against its rotation (kinematic slip
-                                         > 1, or a locked wheel dragged backward): its law is
-                                         mirrored (docs/vehicle_motion.md, "Any direction") */
+    PHYS_AGAINST_ROTATION = 1u << 15  /* a wheel travels against its rotation: kinematic slip
+                                         > 1 (taken at the law's spin-in-place limit i = 1), or
+                                         a locked wheel dragged backward (mirrored)
+                                         (docs/vehicle_motion.md, "Any direction") */
 };
 
 /* Either axle fell back to equal torque (the tractor's status.equalTorqueFallback). */

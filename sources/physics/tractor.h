@@ -27,12 +27,25 @@ enum {
     TRACTOR_SCHEME_CONSISTENT = 2  /* forces re-evaluated at every Runge-Kutta stage */
 };
 
+/* Start states (initialState): the paper's steady start of eqs. (31)-(33), straight ahead at
+ * the nominal speed, or at rest. */
+enum {
+    TRACTOR_START_PAPER = 1,
+    TRACTOR_START_STRAIGHT = 2,
+    TRACTOR_START_REST = 3
+};
+
 #define TRACTOR_GRAVITY 9.80665     /* [m/s^2] standard gravity */
 #define TRACTOR_V_MIN 0.01          /* [m/s] below this CG speed beta is frozen (eq. (35) is
                                        singular at V = 0) and wheel side slip fades out */
 #define TRACTOR_VN_STOP 1e-6        /* [m/s] |nominal speed| below this is taken as 0: the axles
                                        do not turn, and below TRACTOR_V_MIN the locked wheels
-                                       hold the tractor at rest (V = omega = 0) */
+                                       hold the tractor at rest up to their locked-wheel
+                                       capacity, beyond it it slides (tractor.c, standstill) */
+#define TRACTOR_V_RUT 0.1           /* [m/s] regularisation speed of the rolling (compaction)
+                                       resistance: below this wheel travel speed R is scaled by
+                                       V_f / TRACTOR_V_RUT, so it passes through 0 at V_f = 0
+                                       (docs/vehicle_motion.md, "Standstill and V = 0") */
 #define TRACTOR_RADIUS_MAX 1.0e6    /* [m] turning radius reported when omega ~ 0 */
 #define TRACTOR_SUBSTEPS_MAX 64     /* most sub-steps the paper scheme splits a step into when
                                        its local rate rho says h rho > 1 (docs/vehicle_motion.md,
@@ -78,6 +91,7 @@ typedef struct TractorParams {
     WheelOptions wheel;         /* wheel.*: the wheel-soil law options */
     double step_size;           /* solver.stepSize [s]: largest step of tractor_advance */
     int scheme;                 /* solver.scheme: TRACTOR_SCHEME_PAPER, _CONSISTENT */
+    int initial_state;          /* initialState: TRACTOR_START_PAPER, _STRAIGHT, _REST */
     /* numerics, not in the FMU interface (accuracy studies, scripts/bench.py): */
     int quadrature_nodes;       /* Gauss-Legendre nodes per contact segment, 0 = default rule */
     double slip_tolerance;      /* relative tolerance of the slip solves, 0 = DL_DEFAULT_TOL */
@@ -117,6 +131,8 @@ typedef struct TractorEval {
     double force_x, force_y, moment_z;   /* sums of eqs. (1)-(3), hitch included [N, N m] */
     unsigned status;                     /* PHYS_* bits */
     int evals;                           /* wheel_tangential calls of the solves */
+    int stuck;                           /* 1: at rest held by the locked wheels (stick state,
+                                            docs/vehicle_motion.md, "Standstill and V = 0") */
 } TractorEval;
 
 /* What tractor_configure derives from the parameters, once per parameter set: the wheel
@@ -223,8 +239,9 @@ const char *tractor_configure(TractorState *st, const TractorParams *p);
  * parameters changed goes through tractor_configure). NULL, or the reason (unconfigured). */
 const char *tractor_restore(TractorState *st, const TractorParams *p);
 
-/* Initial state (eqs. (31)-(33)) of the configured tractor: V = v_n, beta, omega from the
- * virtual wheels without side slip; X = Y = psi = 0; static loads for the first evaluation.
+/* Initial state of the configured tractor by params.initial_state: TRACTOR_START_PAPER,
+ * eqs. (31)-(33): V = v_n, beta, omega from the virtual wheels without side slip;
+ * TRACTOR_START_STRAIGHT: V = v_n, beta = omega = 0; TRACTOR_START_REST: V = beta = omega = 0; X = Y = psi = 0; static loads for the first evaluation.
  * The configuration is kept, everything else reset. Fills *out (may be NULL). */
 unsigned tractor_init(TractorState *st, const TractorInputs *in, TractorOutputs *out);
 
