@@ -53,6 +53,8 @@
     <SimpleType name="SlipLaw" description="continuous = 1 (eq. 6's shear displacement for every slip: continuous through i = 0), paper = 2 (eq. 6 for i &gt;= 0, eqs. 7-10 for i &lt; 0: jumps at i = 0)"><Integer min="1" max="2"/></SimpleType>
     <SimpleType name="StressModel" description="paper = 1 (parabolic normal stress of eq. 5, static sinkage of eqs. 22-23), wongReece = 2 (Wong and Reece 1967 normal stress, sinkage from vertical equilibrium)"><Integer min="1" max="2"/></SimpleType>
     <SimpleType name="SlipSinkage" description="none = 1 (sinkage independent of slip), lyasko = 2 (Lyasko 2010: Z = Z0 (1 + i)/(1 - 0.5 i) for i &gt; 0)"><Integer min="1" max="2"/></SimpleType>
+    <SimpleType name="CombinedSlip" description="paper = 1 (eqs. 13-14: tangential and lateral shear mobilised independently), resultant = 2 (one shear stress along the resultant shear displacement, bounded by c + sigma tan phi)"><Integer min="1" max="2"/></SimpleType>
+    <SimpleType name="BrakedStress" description="partI = 1 (Wong and Reece Part I for every slip), partII = 2 (Wong and Reece 1967 Part II, towed and braked wheels, for slip &lt; 0; under wheel.stressModel = wongReece)"><Integer min="1" max="2"/></SimpleType>
   </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Events and notes"/>
@@ -541,6 +543,14 @@
     <!-- 120 -->
     <ScalarVariable name="wheel.slipSinkage" valueReference="119" causality="parameter" variability="tunable" description="Slip sinkage: none = 1 (default), lyasko = 2">
       <Integer declaredType="SlipSinkage" start="1"/>
+    </ScalarVariable>
+    <!-- 121 -->
+    <ScalarVariable name="wheel.combinedSlip" valueReference="120" causality="parameter" variability="tunable" description="Combined slip: paper = 1 (default, independent tangential and lateral shear), resultant = 2 (shear along the resultant shear displacement, docs/wheel_soil_laws.md)">
+      <Integer declaredType="CombinedSlip" start="1"/>
+    </ScalarVariable>
+    <!-- 122 -->
+    <ScalarVariable name="wheel.brakedStress" valueReference="121" causality="parameter" variability="tunable" description="Wong-Reece stresses at slip &lt; 0 (wheel.stressModel = wongReece): partI = 1 (default, theta_m = (c1 + c2 i) theta1), partII = 2 (Wong and Reece 1967 Part II: theta_m = theta0, shear of eqs. 8-10)">
+      <Integer declaredType="BrakedStress" start="1"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -32,7 +32,7 @@ enum {
     PHYS_SLIP_SATURATED   = 1u << 7,  /* a slip at the edge of its legal range: the wheel's clamp
                                          to [WS_SLIP_MIN, WS_SLIP_MAX], a differential domain end,
                                          or an axle that does not turn */
-    PHYS_ALPHA_CLAMPED    = 1u << 8,  /* |side slip angle| beyond 85 deg (WS_ALPHA_MAX) clamped */
+    PHYS_ALPHA_CLAMPED    = 1u << 8,  /* |side slip angle| beyond 90 deg (WS_ALPHA_MAX) clamped */
     /* tractor */
     PHYS_LOW_SPEED        = 1u << 9,  /* |V| < TRACTOR_V_MIN: beta frozen (with the axles not
                                          turning the tractor is held at rest) */

@@ -67,6 +67,8 @@ void wheel_options_default(WheelOptions *o)
     o->c1 = 0.43;                                    /* Wong & Reece 1967 */
     o->c2 = 0.32;
     o->slip_sinkage = SLIP_SINKAGE_NONE;
+    o->combined_slip = COMBINED_SLIP_PAPER;
+    o->braked_stress = BRAKED_PART_I;
 }
 
 /* wheel_options_check, static so that the per-call guard (wheel_soil_ok) inlines it */
@@ -79,6 +81,10 @@ static inline const char *options_check(const WheelOptions *o)
           "wheel.stressModel must be paper (1) or wongReece (2)" },
         { offsetof(WheelOptions, slip_sinkage), RULE_INT, SLIP_SINKAGE_NONE,
           SLIP_SINKAGE_LYASKO, 0, "wheel.slipSinkage must be none (1) or lyasko (2)" },
+        { offsetof(WheelOptions, combined_slip), RULE_INT, COMBINED_SLIP_PAPER,
+          COMBINED_SLIP_RESULTANT, 0, "wheel.combinedSlip must be paper (1) or resultant (2)" },
+        { offsetof(WheelOptions, braked_stress), RULE_INT, BRAKED_PART_I, BRAKED_PART_II, 0,
+          "wheel.brakedStress must be partI (1) or partII (2)" },
     };
     const char *why;
     if (!o) return "no wheel options";
@@ -101,8 +107,9 @@ char *wheel_options_describe(const WheelOptions *o, char *buf, size_t size)
     buf[0] = '\0';
     if (o)
         snprintf(buf, size, "wheel.slipLaw = %d, wheel.stressModel = %d, wheel.maxStressC1 = "
-                 "%g, wheel.maxStressC2 = %g, wheel.slipSinkage = %d", o->slip_law,
-                 o->stress_model, o->c1, o->c2, o->slip_sinkage);
+                 "%g, wheel.maxStressC2 = %g, wheel.slipSinkage = %d, wheel.combinedSlip = %d, "
+                 "wheel.brakedStress = %d", o->slip_law, o->stress_model, o->c1, o->c2,
+                 o->slip_sinkage, o->combined_slip, o->braked_stress);
     return buf;
 }
 
@@ -493,6 +500,7 @@ typedef struct Kinematics {
     double th0, th1, th2, sth0, sth1, kp;
     int negative_slip;    /* the paper's construction for i < 0, eqs. (7)-(10) */
     int wong_reece;       /* normal stress of Wong & Reece 1967 instead of eq. (5) */
+    int part2;            /* Wong & Reece 1967 Part II at i < 0 (wheel.brakedStress) */
     double thm;           /* Wong & Reece: angle of the maximum normal stress */
     double b;
     const SoilParams *s;
@@ -667,6 +675,72 @@ static void integrate_lateral(const Kinematics *k, const Segment *seg, double ta
     *tl_a += sa;
 }
 
+/* wheel.combinedSlip = resultant, (CS1)-(CS2) of docs/wheel_soil_laws.md: the shear stress
+ * mobilised along the resultant shear displacement j = (j_t, j_l) (Wong, Theory of Ground
+ * Vehicles, the Janosi-Hanamoto law of eq. (4) on |j|; j_l of eq. (12), as Ishigami et al. 2007
+ * write j_y): |tau| = (c + sigma tan phi)(1 - exp(-|j|/K)), directed along j, so
+ *     e_t = (j_t / |j|)(1 - exp(-|j|/K)),   e_l = -(j_l / |j|)(1 - exp(-|j|/K))
+ * (e_l against j_l as in eq. (14)); e_t^2 + e_l^2 < 1, so the local shear never exceeds the
+ * Mohr-Coulomb strength c + sigma tan phi. At j_l = 0 it is eq. (4) exactly. */
+static void mobilisation_resultant(double jt, double jl, double inv_K, double *et, double *el)
+{
+    double jr = hypot(jt, jl), m;
+    if (!(jr > 0.0)) { *et = 0.0; *el = 0.0; return; }
+    m = 1.0 - exp_nonpositive(-jr * inv_K);
+    *et = m * (jt / jr);
+    *el = -m * (jl / jr);
+}
+
+/* The combined pass over one segment under wheel.combinedSlip = resultant: the tangential sums
+ * (W, H, R, T, eqs. (15)-(20)) and the lateral ones (S, eq. (21)) with the shear of
+ * mobilisation_resultant, one sin/cos and one exp per node. */
+static void integrate_combined(const Kinematics *k, const Segment *seg, double tan_alpha, Sums *S,
+                               double *tl_c, double *tl_a)
+{
+    double m = 0.5 * (seg->hi + seg->lo), h = 0.5 * (seg->hi - seg->lo);
+    NodeSums a = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    double sc = 0.0, sa = 0.0;
+    int n, N = k->rule.n;
+    for (n = 0; n < N; ++n) {
+        double th = m + h * k->rule.x[n], w = h * k->rule.w[n], sth, cth, P, j, et, el, tc, ta;
+        if (seg->graded) graded_node(seg, &k->rule, n, &th, &w);
+        sth = sin(th);
+        cth = cos(th);
+        P = stress_shape(k, th);
+        if (!k->negative_slip)
+            j = j_t(k, th, sth);
+        else if (seg->region == REGION_FRONT)
+            j = j_1(k, th, sth);
+        else
+            j = j_2(k, th, sth);
+        mobilisation_resultant(j, j_l(k->r, k->q, tan_alpha, th, k->th1), k->inv_K, &et, &el);
+        tc = tau(1.0, 0.0, k->tanphi, et) * w;
+        ta = tau(0.0, P, k->tanphi, et) * w;
+        sc += tau(1.0, 0.0, k->tanphi, el) * w;
+        sa += tau(0.0, P * w, k->tanphi, el);
+        P *= w;
+        a.Pcos += P * cth;
+        a.tsin_c += tc * sth;
+        a.tsin_a += ta * sth;
+        a.tcos_c += tc * cth;
+        a.tcos_a += ta * cth;
+        a.Psin += P * sth;
+        a.t_c += tc;
+        a.t_a += ta;
+    }
+    S->Pcos += a.Pcos;
+    S->tsin_c += a.tsin_c;
+    S->tsin_a += a.tsin_a;
+    S->t_c += a.t_c;
+    S->t_a += a.t_a;
+    S->tcos_c[seg->region] += a.tcos_c;
+    S->tcos_a[seg->region] += a.tcos_a;
+    if (seg->negative) S->Psin_neg += a.Psin;
+    else S->Psin_pos += a.Psin;
+    *tl_c += sc;
+    *tl_a += sa;
+}
+
 static void forces_zero(int status, WheelForces *f)
 {
     static const WheelForces zero;   /* every field 0 */
@@ -706,11 +780,14 @@ static void kinematics_scalars(const WheelSoil *w, const WheelContact *c, double
     k->sth1 = c->sin_theta1;
     /* the paper's construction for i < 0 only under wheel.slipLaw = paper; the continuous law
      * keeps eq. (6)'s j for every slip (negative behind the point where it changes sign) */
-    k->negative_slip = i < 0.0 && o->slip_law == SLIP_LAW_PAPER;
+    k->wong_reece = o->stress_model == STRESS_WONG_REECE;
+    /* Wong & Reece 1967 Part II (towed and braked wheels), (WR5): the kinematics of eqs.
+     * (7)-(10) at i < 0 under wongReece, whatever the slip law */
+    k->part2 = i < 0.0 && k->wong_reece && o->braked_stress == BRAKED_PART_II;
+    k->negative_slip = i < 0.0 && (o->slip_law == SLIP_LAW_PAPER || k->part2);
     k->th0 = !k->negative_slip ? k->th1 : (tangential ? theta0(i, s->phi, k->th1) : th0_known);
     k->sth0 = k->negative_slip && tangential ? sin(k->th0) : k->sth1;
     k->kp = k->negative_slip && tangential ? k_prime(k->q, k->th0, k->th1) : 0.0;
-    k->wong_reece = o->stress_model == STRESS_WONG_REECE;
     k->b = g->b;
     k->s = s;
     k->law = k->wong_reece ? sinkage_law(s->sinkage_model) : NULL;   /* its stresses only */
@@ -718,6 +795,9 @@ static void kinematics_scalars(const WheelSoil *w, const WheelContact *c, double
     if (k->wong_reece) {
         /* Wong & Reece 1967, (WR1): theta_m = (c1 + c2 i) theta1, kept in [theta2, theta1] */
         k->thm = (o->c1 + o->c2 * i) * k->th1;
+        /* Part II, (WR6): the maximum normal stress at the transition angle theta0 of eq. (7),
+         * where the shear changes direction */
+        if (k->part2) k->thm = k->th0;
         if (!(k->thm > k->th2)) k->thm = k->th2;
         if (k->thm > k->th1) k->thm = k->th1;
     }
@@ -1006,7 +1086,31 @@ int wheel_forces_finish(const WheelSoil *w, const WheelContact *c, const WheelTa
     f->T = t->T;
     f->S = 0.0;
     f->status = status;
-    if (alpha != 0.0) {
+    if (alpha != 0.0 && w->options->combined_slip == COMBINED_SLIP_RESULTANT) {
+        /* (CS1)-(CS2): W, H, R, T and S together from the resultant shear, on the contact
+         * of the tangential pass; `a` again from the load balance (15)-(16) */
+        WheelContact cs;
+        WheelTangential tc;
+        Sums Sc = {0.0, 0.0, 0.0, {0.0, 0.0}, {0.0, 0.0}, 0.0, 0.0, 0.0, 0.0};
+        double ta = tan(alpha);
+        if (t->theta1 != c->theta1) contact_with_theta1(w, c, t->theta1, &cs);
+        else cs = *c;
+        kinematics(w, &cs, t->i, t->nodes, NAN, &k);
+        for (n = 0; n < k.nseg; ++n) integrate_combined(&k, &k.seg[n], ta, &Sc, &tl_c, &tl_a);
+        tangential_forces(w, c->W, &cs, &k, &Sc, &tc);
+        f->theta0 = tc.theta0;
+        f->a = tc.a;
+        f->W = tc.W;
+        f->H = tc.H;
+        f->R = tc.R;
+        f->F = tc.H + tc.R;
+        f->T = tc.T;
+        rb = w->geom->r * w->geom->b;
+        f->S = rb * (w->soil->c * tl_c + tc.a * tl_a);
+        if (!(isfinite(f->S) && isfinite(f->H) && isfinite(f->R) && isfinite(f->T)
+              && isfinite(f->W)))
+            forces_zero(status | PHYS_INVALID, f);
+    } else if (alpha != 0.0) {
         /* eq. (21): S = r b int tau_l, on the segments and rule of the tangential pass */
         WheelContact cs;
         if (t->theta1 != c->theta1) contact_with_theta1(w, c, t->theta1, &cs);

@@ -21,7 +21,9 @@
 
 #define WS_SLIP_MAX   1.0      /* i = 1: wheel spins without advancing */
 #define WS_SLIP_MIN (-50.0)    /* wheel nearly locked while pushed along */
-#define WS_ALPHA_MAX 1.4835298641951802 /* 85 deg: tan(alpha) stays finite */
+#define WS_ALPHA_MAX 1.5707963267948966 /* 90 deg, a wheel sliding sideways: tan(alpha) of the
+                                           double nearest pi/2 is 1.6e16, finite, and the
+                                           lateral shear is fully mobilised there */
 
 typedef struct WheelGeom {
     double r;   /* radius [m] */
@@ -34,6 +36,15 @@ enum { SLIP_LAW_CONTINUOUS = 1,   /* eq. (6)'s shear displacement for every slip
 enum { STRESS_PAPER = 1,          /* parabola of eq. (5), static sinkage of eqs. (22)-(23) */
        STRESS_WONG_REECE = 2 };   /* Wong & Reece 1967 stresses, sinkage from equilibrium */
 enum { SLIP_SINKAGE_NONE = 1, SLIP_SINKAGE_LYASKO = 2 };
+enum { COMBINED_SLIP_PAPER = 1,      /* eqs. (13)-(14): tangential and lateral shear mobilised
+                                        independently, each by its own displacement */
+       COMBINED_SLIP_RESULTANT = 2 }; /* (CS1)-(CS2) of docs/wheel_soil_laws.md: one shear
+                                        stress along the resultant displacement (j_t, j_l) */
+enum { BRAKED_PART_I = 1,   /* wongReece at i < 0: Part I's theta_m = (c1 + c2 i) theta1 and the
+                               slip law in force */
+       BRAKED_PART_II = 2 }; /* wongReece at i < 0: Wong & Reece 1967 Part II (towed and braked
+                               wheels), (WR5)-(WR6): theta_m = theta0 of eq. (7), shear of
+                               eqs. (8)-(10) */
 
 typedef struct WheelOptions {
     int slip_law;        /* wheel.slipLaw: SLIP_LAW_CONTINUOUS (default) or SLIP_LAW_PAPER */
@@ -41,10 +52,12 @@ typedef struct WheelOptions {
     double c1, c2;       /* wheel.maxStressC1, C2: Wong & Reece's angle of maximum stress
                             theta_m = (c1 + c2 i) theta1 */
     int slip_sinkage;    /* wheel.slipSinkage: SLIP_SINKAGE_NONE (default) or _LYASKO */
+    int combined_slip;   /* wheel.combinedSlip: COMBINED_SLIP_PAPER (default) or _RESULTANT */
+    int braked_stress;   /* wheel.brakedStress: BRAKED_PART_I (default) or BRAKED_PART_II */
 } WheelOptions;
 
 /* The defaults of docs/variables.md: continuous slip law, paper stresses, no slip sinkage,
- * c1 = 0.43, c2 = 0.32 (Wong & Reece 1967). */
+ * c1 = 0.43, c2 = 0.32 (Wong & Reece 1967), the paper's independent combined slip. */
 void wheel_options_default(WheelOptions *o);
 
 /* NULL when the options are usable, else the reason (a static string naming the wheel.*
@@ -55,7 +68,7 @@ const char *wheel_options_check(const WheelOptions *o);
 /* The options as text for a message ("wheel.slipLaw = 1, ..."); writes at most size bytes,
  * always terminated; returns buf. */
 char *wheel_options_describe(const WheelOptions *o, char *buf, size_t size);
-#define WHEEL_OPTIONS_DESCRIBE_SIZE 160   /* bytes that hold any options' text */
+#define WHEEL_OPTIONS_DESCRIBE_SIZE 192   /* bytes that hold any options' text */
 
 /* One wheel on its soil: what every wheel_soil.h call reads besides the load, the slip and
  * the contact. Three pointers, so a caller with one soil and two tire sizes (the tractor)
@@ -146,7 +159,10 @@ int wheel_tangential(const WheelSoil *w, const WheelContact *c, double i,
                      const WheelNumerics *num, WheelTangential *t);
 
 /* Fast path, second pass: all forces from a tangential part t computed on the same contact c,
- * adding the lateral force at side slip alpha (eq. (21)). */
+ * adding the lateral force at side slip alpha (eq. (21)). Under wheel.combinedSlip = resultant
+ * with alpha != 0 the tangential part depends on alpha too: this pass then redoes it with the
+ * combined shear (one pass over the nodes for W, H, R, T and S), so t's H and T (what a slip
+ * solve compared) are the side-slip-free ones and f's the combined ones. */
 int wheel_forces_finish(const WheelSoil *w, const WheelContact *c, const WheelTangential *t,
                         double alpha, WheelForces *f);
 

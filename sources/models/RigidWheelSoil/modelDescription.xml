@@ -80,6 +80,8 @@
     <SimpleType name="SlipLaw" description="continuous = 1 (eq. 6's shear displacement for every slip: continuous through i = 0), paper = 2 (eq. 6 for i &gt;= 0, eqs. 7-10 for i &lt; 0: jumps at i = 0)"><Integer min="1" max="2"/></SimpleType>
     <SimpleType name="StressModel" description="paper = 1 (parabolic normal stress of eq. 5, static sinkage of eqs. 22-23), wongReece = 2 (Wong and Reece 1967 normal stress, sinkage from vertical equilibrium)"><Integer min="1" max="2"/></SimpleType>
     <SimpleType name="SlipSinkage" description="none = 1 (sinkage independent of slip), lyasko = 2 (Lyasko 2010: Z = Z0 (1 + i)/(1 - 0.5 i) for i &gt; 0)"><Integer min="1" max="2"/></SimpleType>
+    <SimpleType name="CombinedSlip" description="paper = 1 (eqs. 13-14: tangential and lateral shear mobilised independently), resultant = 2 (one shear stress along the resultant shear displacement, bounded by c + sigma tan phi)"><Integer min="1" max="2"/></SimpleType>
+    <SimpleType name="BrakedStress" description="partI = 1 (Wong and Reece Part I for every slip), partII = 2 (Wong and Reece 1967 Part II, towed and braked wheels, for slip &lt; 0; under wheel.stressModel = wongReece)"><Integer min="1" max="2"/></SimpleType>
   </TypeDefinitions>
 
   <LogCategories>
@@ -98,8 +100,8 @@
     <ScalarVariable name="slip" valueReference="1" causality="input" variability="continuous" description="Slip i = (V_c - V_f)/V_c: driving &gt; 0, braked or pushed &lt; 0">
       <Real declaredType="Ratio" start="0.1" min="-50" max="1"/>
     </ScalarVariable>
-    <ScalarVariable name="sideSlipAngle" valueReference="2" causality="input" variability="continuous" description="Side slip angle alpha of the wheel (|alpha| &lt;= 85 deg)">
-      <Real declaredType="Angle" start="0" min="-1.4835298641951802" max="1.4835298641951802"/>
+    <ScalarVariable name="sideSlipAngle" valueReference="2" causality="input" variability="continuous" description="Side slip angle alpha of the wheel (|alpha| &lt;= 90 deg, 90 deg: sliding sideways)">
+      <Real declaredType="Angle" start="0" min="-1.5707963267948966" max="1.5707963267948966"/>
     </ScalarVariable>
     <ScalarVariable name="tire.radius" valueReference="3" causality="parameter" variability="fixed" description="Wheel radius r">
       <Real declaredType="Length" start="0.55" min="0.01" max="5"/>
@@ -193,6 +195,12 @@
     </ScalarVariable>
     <ScalarVariable name="wheel.slipSinkage" valueReference="33" causality="parameter" variability="tunable" description="Slip sinkage: none = 1 (default), lyasko = 2">
       <Integer declaredType="SlipSinkage" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="wheel.combinedSlip" valueReference="34" causality="parameter" variability="tunable" description="Combined slip: paper = 1 (default, independent tangential and lateral shear), resultant = 2 (shear along the resultant shear displacement, docs/wheel_soil_laws.md)">
+      <Integer declaredType="CombinedSlip" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="wheel.brakedStress" valueReference="35" causality="parameter" variability="tunable" description="Wong-Reece stresses at slip &lt; 0 (wheel.stressModel = wongReece): partI = 1 (default, theta_m = (c1 + c2 i) theta1), partII = 2 (Wong and Reece 1967 Part II: theta_m = theta0, shear of eqs. 8-10)">
+      <Integer declaredType="BrakedStress" start="1"/>
     </ScalarVariable>
   </ModelVariables>
 

@@ -33,6 +33,8 @@ static void wheel_options_from_values(const double *v, WheelOptions *o)
     o->c1 = v[VR_wheel_maxStressC1];
     o->c2 = v[VR_wheel_maxStressC2];
     o->slip_sinkage = (int)v[VR_wheel_slipSinkage];
+    o->combined_slip = (int)v[VR_wheel_combinedSlip];
+    o->braked_stress = (int)v[VR_wheel_brakedStress];
 }
 
 typedef char soil_poly_block[(VR_soil_poly6 - VR_soil_poly0 == 6 && VR_soil_poly3 - VR_soil_poly0 == 3)

@@ -36,7 +36,7 @@ static const StatusNote STATUS_NOTES[] = {
     { PHYS_SINKAGE_LIMIT, FMU_WARNING,
       "a wheel's load is more than the soil carries: its sinkage is held just below its radius" },
     { PHYS_SLIP_SATURATED, FMU_WARNING, "a tire slip reached the edge of its legal range" },
-    { PHYS_ALPHA_CLAMPED, FMU_WARNING, "a tire side slip angle beyond 85 deg was clamped" },
+    { PHYS_ALPHA_CLAMPED, FMU_WARNING, "a tire side slip angle beyond 90 deg was clamped" },
     { PHYS_LOW_SPEED, FMU_WARNING,
       "speed below 0.01 m/s: the side slip angle is frozen (eq. (35) is singular at V = 0)" },
     { PHYS_BAD_INPUT, FMU_WARNING, "a non-finite input was replaced by 0" },
