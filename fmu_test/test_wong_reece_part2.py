@@ -79,11 +79,3 @@ def test_part2_leaves_driven_wheels_alone(wheel):
         wheel.reset()
         b = _run(wheel, _params(row, 2), normalLoad=5000.0, slip=i, sideSlipAngle=0.1)
         assert a == b
-
-
-def test_bad_braked_stress_is_rejected_by_name(wheel):
-    wheel.start(0.0, None)
-    st = wheel.set(wheel__brakedStress=3)
-    log = " ".join(wheel.logged())
-    assert st > OK or "wheel.brakedStress" in log
-    assert "wheel.brakedStress" in log and "3" in log

@@ -1132,3 +1132,57 @@ int wheel_forces(const WheelSoil *w, const WheelContact *c, double i, double alp
     wheel_tangential(w, c, i, num, &t);
     return wheel_forces_finish(w, c, &t, alpha, f);
 }
+
+/* (CS3) of docs/wheel_soil_laws.md: the shear forces and the Mohr-Coulomb capacity
+ * r b int (c + sigma tan phi) of the contact, node by node with the mobilisation of the
+ * combined-slip option (eqs. (13)-(14) or mobilisation_resultant) and sigma = a shape. */
+int wheel_shear_capacity(const WheelSoil *w, const WheelContact *c, const WheelForces *f,
+                         double i, double alpha, double *Fx, double *Fy, double *N, double *Q)
+{
+    WheelContact cs;
+    Kinematics k;
+    double fx = 0.0, fy = 0.0, fn = 0.0, q = 0.0, ta, rb;
+    int seg, n;
+    *Fx = *Fy = *N = *Q = 0.0;
+    if (!f || !c || (f->status & (PHYS_WHEEL_LIFTED | PHYS_INVALID)) || !wheel_soil_ok(w)
+        || !contact_ok(c) || !isfinite(i) || !isfinite(alpha))
+        return f ? f->status : PHYS_INVALID;
+    if (i > WS_SLIP_MAX) i = WS_SLIP_MAX;
+    if (i < WS_SLIP_MIN) i = WS_SLIP_MIN;
+    if (alpha > WS_ALPHA_MAX) alpha = WS_ALPHA_MAX;
+    if (alpha < -WS_ALPHA_MAX) alpha = -WS_ALPHA_MAX;
+    ta = tan(alpha);
+    contact_with_theta1(w, c, f->theta1, &cs);
+    kinematics(w, &cs, i, 0, NAN, &k);
+    for (seg = 0; seg < k.nseg; ++seg) {
+        const Segment *sg = &k.seg[seg];
+        double m = 0.5 * (sg->hi + sg->lo), h = 0.5 * (sg->hi - sg->lo);
+        for (n = 0; n < k.rule.n; ++n) {
+            double th = m + h * k.rule.x[n], wt = h * k.rule.w[n], sth, j, jl, et, el, sig, tm;
+            if (sg->graded) graded_node(sg, &k.rule, n, &th, &wt);
+            sth = sin(th);
+            if (!k.negative_slip) j = j_t(&k, th, sth);
+            else if (sg->region == REGION_FRONT) j = j_1(&k, th, sth);
+            else j = j_2(&k, th, sth);
+            jl = j_l(k.r, k.q, ta, th, k.th1);
+            if (w->options->combined_slip == COMBINED_SLIP_RESULTANT) {
+                mobilisation_resultant(j, jl, k.inv_K, &et, &el);
+            } else {
+                et = mobilisation(j, k.inv_K);
+                el = mobilisation_lateral(jl, k.inv_K);
+            }
+            sig = f->a * stress_shape(&k, th);
+            tm = w->soil->c + sig * k.tanphi;     /* eq. (4)'s Mohr-Coulomb strength */
+            fx += tm * et * cos(th) * wt;
+            fy += tm * el * wt;
+            fn += sig * wt;
+            q += tm * wt;
+        }
+    }
+    rb = w->geom->r * w->geom->b;
+    *Fx = rb * fx;
+    *Fy = alpha != 0.0 ? rb * fy : 0.0;
+    *N = rb * fn;
+    *Q = rb * q;
+    return f->status;
+}

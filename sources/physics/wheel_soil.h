@@ -166,4 +166,17 @@ int wheel_tangential(const WheelSoil *w, const WheelContact *c, double i,
 int wheel_forces_finish(const WheelSoil *w, const WheelContact *c, const WheelTangential *t,
                         double alpha, WheelForces *f);
 
+/* The shear of the contact against its Mohr-Coulomb capacity, for a check of combined slip
+ * (docs/wheel_soil_laws.md, (CS3)): from the forces f of wheel_forces at slip i and side slip
+ * alpha on the contact c, one pass over the nodes with f's stress factor:
+ *   *Fx = r b int tau_t cos theta  (the longitudinal shear force; H but for H's normal-stress
+ *                                   part behind bottom dead centre, eqs. (17)-(18)),
+ *   *Fy = r b int tau_l            (the lateral force S, eq. (21)),
+ *   *N  = r b int sigma            (the normal force on the rim),
+ *   *Q  = r b int (c + sigma tan phi) = c A + N tan phi, A = r b (theta1 - theta2): the
+ *         capacity; |(Fx, Fy)| <= Q under wheel.combinedSlip = resultant.
+ * All zero for a lifted or refused wheel. Returns f->status. */
+int wheel_shear_capacity(const WheelSoil *w, const WheelContact *c, const WheelForces *f,
+                         double i, double alpha, double *Fx, double *Fy, double *N, double *Q);
+
 #endif

@@ -93,6 +93,7 @@ static FmuStatus compute_outputs(FmuContext *ctx, double *v)
     WheelSoil w;
     WheelContact c;
     WheelForces f;
+    double lateral;   /* = f.S, from the capacity pass */
     int bits;
     size_t k;
     FmuStatus st = FMU_OK;
@@ -116,6 +117,8 @@ static FmuStatus compute_outputs(FmuContext *ctx, double *v)
     v[VR_tractiveForce] = f.F;
     v[VR_lateralForce] = f.S;
     v[VR_torque] = f.T;
+    wheel_shear_capacity(&w, &c, &f, v[VR_slip], v[VR_sideSlipAngle], &v[VR_longitudinalShearForce],
+                         &lateral, &v[VR_contactNormalForce], &v[VR_shearCapacity]);
 
     for (k = 0; k < STATUS_NOTE_COUNT; ++k) {
         const StatusNote *n = &STATUS_NOTES[k];

@@ -202,6 +202,15 @@
     <ScalarVariable name="wheel.brakedStress" valueReference="35" causality="parameter" variability="tunable" description="Wong-Reece stresses at slip &lt; 0 (wheel.stressModel = wongReece): partI = 1 (default, theta_m = (c1 + c2 i) theta1), partII = 2 (Wong and Reece 1967 Part II: theta_m = theta0, shear of eqs. 8-10)">
       <Integer declaredType="BrakedStress" start="1"/>
     </ScalarVariable>
+    <ScalarVariable name="longitudinalShearForce" valueReference="36" causality="output" variability="continuous" initial="calculated" description="Longitudinal shear force r b int tau_t cos(theta) (thrust without its normal-stress part behind bottom dead centre)">
+      <Real declaredType="Force"/>
+    </ScalarVariable>
+    <ScalarVariable name="contactNormalForce" valueReference="37" causality="output" variability="continuous" initial="calculated" description="Normal force on the rim N = r b int sigma">
+      <Real declaredType="Force"/>
+    </ScalarVariable>
+    <ScalarVariable name="shearCapacity" valueReference="38" causality="output" variability="continuous" initial="calculated" description="Mohr-Coulomb capacity of the contact r b int (c + sigma tan phi) = c A + N tan(phi); the resultant shear force stays below it under wheel.combinedSlip = resultant">
+      <Real declaredType="Force"/>
+    </ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>
@@ -215,17 +224,23 @@
       <Unknown index="27" dependencies="1 2"/>
       <Unknown index="28" dependencies="1 2 3"/>
       <Unknown index="29" dependencies="1 2"/>
+      <Unknown index="37" dependencies="1 2"/>
+      <Unknown index="38" dependencies="1 2"/>
+      <Unknown index="39" dependencies="1 2"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="21" dependencies="1 4 5 10 11 12 20 31 34"/>
       <Unknown index="22" dependencies="1 4 5 10 11 12 20 31 34"/>
       <Unknown index="23" dependencies="1 4 5 10 11 12 20 31 34"/>
       <Unknown index="24" dependencies="1 4 5 10 11 12 20 30 31 34"/>
-      <Unknown index="25" dependencies="1 2 4 5 6 7 8 10 11 12 20 30 31 34"/>
-      <Unknown index="26" dependencies="1 2 4 5 6 7 8 10 11 12 20 30 31 34"/>
-      <Unknown index="27" dependencies="1 2 4 5 6 7 8 10 11 12 20 30 31 34"/>
-      <Unknown index="28" dependencies="1 2 3 4 5 6 7 8 10 11 12 20 30 31 34"/>
-      <Unknown index="29" dependencies="1 2 4 5 6 7 8 10 11 12 20 30 31 34"/>
+      <Unknown index="25" dependencies="1 2 4 5 6 7 8 10 11 12 20 30 31 34 35"/>
+      <Unknown index="26" dependencies="1 2 4 5 6 7 8 10 11 12 20 30 31 34 35"/>
+      <Unknown index="27" dependencies="1 2 4 5 6 7 8 10 11 12 20 30 31 34 35"/>
+      <Unknown index="28" dependencies="1 2 3 4 5 6 7 8 10 11 12 20 30 31 34 35"/>
+      <Unknown index="29" dependencies="1 2 4 5 6 7 8 10 11 12 20 30 31 34 35"/>
+      <Unknown index="37" dependencies="1 2 4 5 6 7 8 10 11 12 20 30 31 34 35"/>
+      <Unknown index="38" dependencies="1 2 4 5 6 7 8 10 11 12 20 30 31 34 35"/>
+      <Unknown index="39" dependencies="1 2 4 5 6 7 8 10 11 12 20 30 31 34 35"/>
     </InitialUnknowns>
   </ModelStructure>
 
