@@ -35,7 +35,8 @@ DEFAULTS = {
     "soil.kphi": 692150.0, "soil.n": 0.5, **{f"soil.poly{k}": 0.0 for k in range(7)},
     "soil.rutRecovery": 0.7, "solver.stepSize": 0.01, "solver.scheme": 1,
     "wheel.slipLaw": 1, "wheel.stressModel": 1, "wheel.maxStressC1": 0.43,
-    "wheel.maxStressC2": 0.32, "wheel.slipSinkage": 1,
+    "wheel.maxStressC2": 0.32, "wheel.slipSinkage": 1, "wheel.combinedSlip": 1,
+    "wheel.brakedStress": 1,
 }
 
 
@@ -57,6 +58,8 @@ class Soil:
     c1: float = 0.43          # wheel.maxStressC1
     c2: float = 0.32          # wheel.maxStressC2
     slip_sinkage: int = 1     # wheel.slipSinkage: 1 none, 2 lyasko
+    combined_slip: int = 1    # wheel.combinedSlip: 1 paper, 2 resultant
+    braked_stress: int = 1    # wheel.brakedStress: 1 partI, 2 partII (wongReece, i < 0)
 
     @classmethod
     def from_params(cls, p: dict) -> "Soil":
@@ -64,7 +67,12 @@ class Soil:
                    int(p["soil.sinkageModel"]), p["soil.kc"], p["soil.kphi"], p["soil.n"],
                    [p[f"soil.poly{k}"] for k in range(7)], p["soil.rutRecovery"],
                    int(p["wheel.slipLaw"]), int(p["wheel.stressModel"]),
-                   p["wheel.maxStressC1"], p["wheel.maxStressC2"], int(p["wheel.slipSinkage"]))
+                   p["wheel.maxStressC1"], p["wheel.maxStressC2"], int(p["wheel.slipSinkage"]),
+                   int(p.get("wheel.combinedSlip", 1)), int(p.get("wheel.brakedStress", 1)))
+
+    def part2(self, i: float) -> bool:
+        """(WR5): Wong & Reece's Part II at i < 0 under wongReece and wheel.brakedStress = 2."""
+        return self.stress_model == 2 and self.braked_stress == 2 and i < 0.0
 
     def pressure(self, b: float, Z: float) -> float:
         """p(Z): Bekker (k_c/b + k_phi) Z^n, or the polynomial sum poly_k Z^k."""
@@ -120,7 +128,14 @@ def wr_stress(p_of_depth, r, th1, th2, thm):
     return sigma
 
 
-def _contact(W, i, alpha, r, b, soil, th1, th2, shape, kinks, scale):
+def theta0_eq7(i, phi, th1):
+    """eq. (7): tan(45 deg - phi/2) = (cos th0 - 1/(1 - i)) / sin th0, in [0, th1]."""
+    T = math.tan(math.pi / 4 - phi / 2)
+    th0 = math.acos(min(1.0, (1.0 / (1.0 - i)) / math.sqrt(1.0 + T * T))) - math.atan(T)
+    return min(max(th0, 0.0), th1)
+
+
+def _contact(W, i, alpha, r, b, soil, th1, th2, shape, kinks, scale, combined=True):
     """The shear, forces and torque on the contact [th2, th1] with the normal stress
     sigma = k shape(th): k from the load balance W = r b [int sigma cos + int tau sin]
     (eqs. (15)-(16), linear in k) when `scale`, else k = 1 and the load balance's residual
@@ -130,15 +145,26 @@ def _contact(W, i, alpha, r, b, soil, th1, th2, shape, kinks, scale):
     tphi = math.tan(soil.phi)
     kw = dict(epsabs=0.0, epsrel=1e-11, limit=400)
     jt = lambda th: r * ((th1 - th) - q * (math.sin(th1) - math.sin(th)))   # eq. (6)
-    if i >= 0.0 or soil.slip_law == 1:
+    jl = lambda th: r * q * math.tan(alpha) * (th1 - th)       # eq. (12)
+    if combined and soil.combined_slip == 2 and alpha != 0.0:
+        # (CS1)-(CS2): one shear stress along (j_t, j_l), |tau| = tau_max (1 - e^{-|j|/K})
+        def e_t(j, th):
+            J = math.hypot(j, jl(th))
+            return (1.0 - math.exp(-J / soil.K)) * j / J if J > 0.0 else 0.0
+
+        def e_l(th, j):
+            J = math.hypot(j(th), jl(th))
+            return -(1.0 - math.exp(-J / soil.K)) * jl(th) / J if J > 0.0 else 0.0
+    else:
+        e_t = lambda j, th: _e(j, soil.K)                      # eq. (13)
+        e_l = lambda th, j: -_e(jl(th), soil.K)                # eq. (14)
+    if i >= 0.0 or (soil.slip_law == 1 and not soil.part2(i)):
         zeros = _jt_zeros(th1, th2, q)
         th0 = zeros[-1] if zeros else th1    # the front zero: shear forward -> backward
         front, rear = [(th2, th1, jt)], []
         extra = zeros
     else:
-        T = math.tan(math.pi / 4 - soil.phi / 2)
-        th0 = math.acos(min(1.0, (1.0 / q) / math.sqrt(1.0 + T * T))) - math.atan(T)  # eq. (7)
-        th0 = min(max(th0, 0.0), th1)
+        th0 = theta0_eq7(i, soil.phi, th1)                                              # eq. (7)
         if th1 - th0 > 1e-12:
             Kp = (q * (math.sin(th1) - math.sin(th0)) / (th1 - th0) - 1.0) / q        # eq. (9)
         else:
@@ -161,8 +187,8 @@ def _contact(W, i, alpha, r, b, soil, th1, th2, shape, kinks, scale):
     def parts(weight):
         c_part = a_part = 0.0
         for lo, hi, j in front + rear:
-            c_part += I(lambda th: soil.c * _e(j(th), soil.K) * weight(th), lo, hi)
-            a_part += I(lambda th: shape(th) * tphi * _e(j(th), soil.K) * weight(th), lo, hi)
+            c_part += I(lambda th: soil.c * e_t(j(th), th) * weight(th), lo, hi)
+            a_part += I(lambda th: shape(th) * tphi * e_t(j(th), th) * weight(th), lo, hi)
         return c_part, a_part
 
     tsin_c, tsin_a = parts(math.sin)
@@ -176,7 +202,7 @@ def _contact(W, i, alpha, r, b, soil, th1, th2, shape, kinks, scale):
         k = 1.0
         resid = A + B - W
     sigma = lambda th: k * shape(th)
-    tau = lambda j: (lambda th: (soil.c + sigma(th) * tphi) * _e(j(th), soil.K))
+    tau = lambda j: (lambda th: (soil.c + sigma(th) * tphi) * e_t(j(th), th))
     # eqs. (17)-(18): H = r b [int tau_front cos - int_{theta2}^{0} sigma sin]
     H = r * b * (sum(I(lambda th, j=j: tau(j)(th) * math.cos(th), lo, hi) for lo, hi, j in front)
                  - I(lambda th: sigma(th) * math.sin(th), th2, 0.0))
@@ -185,9 +211,8 @@ def _contact(W, i, alpha, r, b, soil, th1, th2, shape, kinks, scale):
                   - sum(I(lambda th, j=j: tau(j)(th) * math.cos(th), lo, hi) for lo, hi, j in rear))
     Tq = r * r * b * sum(I(tau(j), lo, hi) for lo, hi, j in front + rear)
     # eqs. (12), (14), (21): S = r b int tau_l, tau_l = -sign(j_l)(c + sigma tan phi)(1 - e^{-|j_l|/K})
-    jl = lambda th: r * q * math.tan(alpha) * (th1 - th)
-    S = r * b * I(lambda th: -(soil.c + sigma(th) * tphi) * _e(jl(th), soil.K), th2, th1) \
-        if alpha != 0.0 else 0.0
+    S = r * b * sum(I(lambda th, j=j: (soil.c + sigma(th) * tphi) * e_l(th, j), lo, hi)
+                    for lo, hi, j in front + rear) if alpha != 0.0 else 0.0
     return dict(Z=r * (1.0 - math.cos(th1)), theta1=th1, theta2=th2, theta0=th0, a=k,
                 H=H, R=R, F=H + R, S=S, T=Tq, resid=resid)
 
@@ -220,12 +245,15 @@ def wheel(W: float, i: float, alpha: float, r: float, b: float, soil: Soil) -> d
     def setup(th1, ii):
         th2 = th1 * (1.0 - 2.0 * aw)
         thm = min(max((soil.c1 + soil.c2 * ii) * th1, th2), th1)      # (WR1)
+        if soil.part2(ii):
+            thm = max(theta0_eq7(ii, soil.phi, th1), th2)              # (WR6): thm = theta0
         return th2, thm, wr_stress(press, r, th1, th2, thm)
 
     def solve(ii):
         def f(th1):
             th2, thm, sh = setup(th1, ii)
-            return _contact(W, ii, alpha, r, b, soil, th1, th2, sh, [thm], False)["resid"]
+            return _contact(W, ii, alpha, r, b, soil, th1, th2, sh, [thm], False,
+                            combined=False)["resid"]
         return brentq(f, 1e-4, 88 * DEG, xtol=1e-15, rtol=1e-14, maxiter=500)   # (WR4)
 
     if soil.slip_sinkage == 2:
@@ -237,7 +265,10 @@ def wheel(W: float, i: float, alpha: float, r: float, b: float, soil: Soil) -> d
         return _contact(W, i, alpha, r, b, soil, th1, th2, sh, [thm], True)
     th1 = solve(i)
     th2, thm, sh = setup(th1, i)
-    return _contact(W, i, alpha, r, b, soil, th1, th2, sh, [thm], False)
+    # the entry angle of the side-slip-free equilibrium; under combinedSlip = resultant the
+    # stress factor from the load balance with the combined shear (docs/wheel_soil_laws.md §4)
+    return _contact(W, i, alpha, r, b, soil, th1, th2, sh, [thm],
+                    soil.combined_slip == 2 and alpha != 0.0)
 
 
 # --------------------------------------------------------------------------- the tractor

@@ -74,6 +74,8 @@ CASES = {
     "wheel.maxStressC1": {"wheel.stressModel": 2, "wheel.maxStressC1": 0.30},
     "wheel.maxStressC2": {"wheel.stressModel": 2, "wheel.maxStressC2": 0.45},
     "wheel.slipSinkage": {"wheel.slipSinkage": 2},
+    "wheel.combinedSlip": {"wheel.combinedSlip": 2},
+    "wheel.brakedStress": {"wheel.stressModel": 2, "wheel.brakedStress": 2},
     "solver.stepSize": {"solver.stepSize": 0.02},
     "solver.scheme": {"solver.scheme": 2},
 }
@@ -188,7 +190,7 @@ def _poly_path(k):
 _SOIL_CHANGE = {
     "soil.cohesion": 6500.0, "soil.frictionAngle": 21 * DEG, "soil.shearModulus": 0.02,
     "soil.kc": 26000.0, "soil.kphi": 950000.0, "soil.n": 0.65, "soil.rutRecovery": 0.82,
-    "wheel.stressModel": 2, "wheel.slipSinkage": 2,
+    "wheel.stressModel": 2, "wheel.slipSinkage": 2, "wheel.combinedSlip": 2,
 }
 _WONG_REECE_ONLY = ("the angle of maximum stress of the Wong-Reece stresses: read only under "
                     "wheel.stressModel = 2")
@@ -202,6 +204,8 @@ _SOIL_ELSEWHERE = {
        for k in range(7)},
     "wheel.maxStressC1": (_WONG_REECE_ONLY, {"wheel.stressModel": 2}, 0.30, True),
     "wheel.maxStressC2": (_WONG_REECE_ONLY, {"wheel.stressModel": 2}, 0.45, True),
+    "wheel.brakedStress": ("Wong-Reece Part II: read only under wheel.stressModel = 2 at a "
+                           "slip < 0", {"wheel.stressModel": 2}, 2, True),
 }
 
 #: per FMU: the running case (inputs), the outputs compared after a tunable change (None: all),
@@ -226,7 +230,10 @@ RIGS = {
         },
         elsewhere=dict(_SOIL_ELSEWHERE, **{
             "wheel.slipLaw": ("the paper's law (2) differs from the continuous one only for a "
-                              "slip < 0", {"slip": -0.3}, 2, True)})),
+                              "slip < 0", {"slip": -0.3}, 2, True),
+            "wheel.brakedStress": ("Wong-Reece Part II: read only under wheel.stressModel = 2 "
+                                   "at a slip < 0", {"wheel.stressModel": 2, "slip": -0.3}, 2,
+                                   True)})),
     "Implement": dict(
         inputs={"hitch.velocityX": 1.3, "hitch.velocityY": 0.2},
         state=None,

@@ -21,7 +21,8 @@ from t4ws.choices import type_items
 from t4ws.model_description import read_root
 
 OUTPUTS = ["sinkage", "entryAngle", "exitAngle", "transitionAngle", "thrust",
-           "rollingResistance", "tractiveForce", "lateralForce", "torque"]
+           "rollingResistance", "tractiveForce", "lateralForce", "torque",
+           "longitudinalShearForce", "contactNormalForce", "shearCapacity"]
 
 
 def stepping(wheel, **values):

@@ -228,6 +228,14 @@ class Checker:
                                    + 1e-8 * wm * scale + 1e-9)
             if int(p["driveline.differential"]) == 2:
                 ql, qr, band = eq("torque", rad)
+            elif int(p.get("wheel.combinedSlip", 1)) == 2:
+                # wheel.combinedSlip = resultant: the slip solve balances the side-slip-free
+                # thrusts (docs/wheel_soil_laws.md section 4), the reported ones are combined
+                soil = ind.Soil.from_params(p)
+                wid = p["tire.front.width" if ax_ == "f" else "tire.rear.width"]
+                hl, hr = (ind.wheel(o[f"tire.{w}.normalLoad"], o[f"tire.{w}.slip"], 0.0, rad,
+                                    wid, soil)["H"] for w in (l, rgt))
+                ql, qr, band = hl, hr, 1e-7 * (abs(hl) + abs(hr)) + 1e-8 * wm + 1e-9
             else:
                 ql, qr, band = eq("thrust", 1.0)
                 # equal thrust without a true root (a sign change only across a jump, refused,

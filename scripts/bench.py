@@ -76,7 +76,9 @@ STEP_COST_VARIANTS = [("default", "default (continuous slip law, paper stresses)
                       ("paperLaw", "wheel.slipLaw = paper"),
                       ("lyasko", "wheel.slipSinkage = lyasko"),
                       ("wongReece", "wheel.stressModel = wongReece"),
-                      ("wongReeceLyasko", "wongReece + lyasko")]
+                      ("wongReeceLyasko", "wongReece + lyasko"),
+                      ("resultant", "wheel.combinedSlip = resultant"),
+                      ("wongReecePartII", "wongReece + wheel.brakedStress = partII")]
 
 
 def callgrind_instructions(exe: Path, variant: str, steps: int) -> int:

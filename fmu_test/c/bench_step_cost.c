@@ -7,7 +7,10 @@
  * divides the difference of the instruction counts by the difference of the steps, so that
  * start-up and the initial transient's first second drop out. Variants: default (continuous
  * slip law, paper stresses), paperLaw (wheel.slipLaw = paper), wongReece
- * (wheel.stressModel = wongReece), lyasko (wheel.slipSinkage = lyasko), wongReeceLyasko.
+ * (wheel.stressModel = wongReece), lyasko (wheel.slipSinkage = lyasko), wongReeceLyasko,
+ * resultant (wheel.combinedSlip = resultant), wongReecePartII (wongReece with
+ * wheel.brakedStress = partII: on this driven turn it differs from wongReece only where a
+ * wheel passes through i < 0).
  * Built without BENCH_OLD_API it needs the wheel.* options (TractorParams.wheel) and
  * tractor_configure; with it, only "default" and the API before issue 14 (for measuring a
  * tree before them). */
@@ -38,6 +41,11 @@ int main(int argc, char **argv)
         } else if (strcmp(variant, "wongReeceLyasko") == 0) {
             p.wheel.stress_model = STRESS_WONG_REECE;
             p.wheel.slip_sinkage = SLIP_SINKAGE_LYASKO;
+        } else if (strcmp(variant, "resultant") == 0) {
+            p.wheel.combined_slip = COMBINED_SLIP_RESULTANT;
+        } else if (strcmp(variant, "wongReecePartII") == 0) {
+            p.wheel.stress_model = STRESS_WONG_REECE;
+            p.wheel.braked_stress = BRAKED_PART_II;
         } else
 #endif
         {
