@@ -63,7 +63,10 @@ CASES = {
         inputs={"normalLoad": lambda t: _ramp(t, 0.0, 1.0, 5000.0, 8000.0),
                 "slip": lambda t: _ramp(t, 0.0, 1.0, -0.3, 0.8),
                 "sideSlipAngle": lambda t: _ramp(t, 0.0, 1.0, 0.0, 0.2)},
-        outputs=None,  # all 9
+        # the nine force and contact outputs (the cross-check rules allow at most 10 variables;
+        # the shear-capacity outputs are left out)
+        outputs=["sinkage", "entryAngle", "exitAngle", "transitionAngle", "thrust",
+                 "rollingResistance", "tractiveForce", "lateralForce", "torque"],
         what="a wheel table: slip swept from -0.3 to 0.8 while the load rises from 5 to 8 kN "
              "and the side slip angle from 0 to 0.2 rad (one evaluation per step)"),
     "Implement": dict(
