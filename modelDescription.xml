@@ -54,6 +54,8 @@
     <SimpleType name="StressModel" description="paper = 1 (parabolic normal stress of eq. 5, static sinkage of eqs. 22-23), wongReece = 2 (Wong and Reece 1967 normal stress, sinkage from vertical equilibrium)"><Integer min="1" max="2"/></SimpleType>
     <SimpleType name="SlipSinkage" description="none = 1 (sinkage independent of slip), lyasko = 2 (Lyasko 2010: Z = Z0 (1 + i)/(1 - 0.5 i) for i &gt; 0)"><Integer min="1" max="2"/></SimpleType>
     <SimpleType name="InitialState" description="paper = 1 (the steady turn of the initial steering input at the nominal speed, eqs. 31-33), straight = 2 (straight ahead at the nominal speed, no side slip, no yaw), rest = 3 (standing still)"><Integer min="1" max="3"/></SimpleType>
+    <SimpleType name="CombinedSlip" description="paper = 1 (eqs. 13-14: tangential and lateral shear mobilised independently), resultant = 2 (one shear stress along the resultant shear displacement, bounded by c + sigma tan phi)"><Integer min="1" max="2"/></SimpleType>
+    <SimpleType name="BrakedStress" description="partI = 1 (Wong and Reece Part I for every slip), partII = 2 (Wong and Reece 1967 Part II, towed and braked wheels, for slip &lt; 0; under wheel.stressModel = wongReece)"><Integer min="1" max="2"/></SimpleType>
   </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Events and notes"/>
@@ -546,6 +548,14 @@
     <!-- 121 -->
     <ScalarVariable name="initialState" valueReference="120" causality="parameter" variability="fixed" description="Start state: paper = 1 (the steady turn of the initial steering input at the nominal speed, the paper's start), straight = 2 (straight ahead at the nominal speed), rest = 3 (standing still)">
       <Integer declaredType="InitialState" start="1"/>
+    </ScalarVariable>
+    <!-- 122 -->
+    <ScalarVariable name="wheel.combinedSlip" valueReference="121" causality="parameter" variability="tunable" description="Combined slip: paper = 1 (default, independent tangential and lateral shear), resultant = 2 (shear along the resultant shear displacement, docs/wheel_soil_laws.md)">
+      <Integer declaredType="CombinedSlip" start="1"/>
+    </ScalarVariable>
+    <!-- 123 -->
+    <ScalarVariable name="wheel.brakedStress" valueReference="122" causality="parameter" variability="tunable" description="Wong-Reece stresses at slip &lt; 0 (wheel.stressModel = wongReece): partI = 1 (default, theta_m = (c1 + c2 i) theta1), partII = 2 (Wong and Reece 1967 Part II: theta_m = theta0, shear of eqs. 8-10)">
+      <Integer declaredType="BrakedStress" start="1"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
