@@ -168,7 +168,7 @@ def test_a_forged_cached_evaluation_is_dropped_not_returned(version):
 
 #: an output of each FMU forged to an absurd value, and the outputs read back
 FORGED_OUTPUT = {"Tractor4WS": ("speed", 1e6), "RigidWheelSoil": ("thrust", 1e9),
-                 "Implement": ("hitch.forceX", 1e9)}
+                 "Implement": ("hitch.forceX", 1e9), "Driver": ("nominalSpeed", 1e6)}
 
 
 @pytest.mark.parametrize("version", VERSIONS)
@@ -185,7 +185,7 @@ def test_outputs_stored_in_a_state_are_computed_again_after_a_restore(name, vers
         assert st <= WARNING
         data = f.state_bytes()
         extra = {"Tractor4WS": ("position.x", 1e300), "RigidWheelSoil": ("torque", -1e9),
-                 "Implement": ("draft", 1e9)}[name]
+                 "Implement": ("draft", 1e9), "Driver": ("steeringWheelAngle", 1e300)}[name]
         for var, x in (FORGED_OUTPUT[name], extra):
             assert f.load(with_value(f, data, var, x)) == OK, f.errors()
             st, got = f.get(*outputs)

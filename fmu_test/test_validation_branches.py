@@ -54,10 +54,13 @@ VALIDATORS = [
 # 0.501 m does not (its last sample, 1/400 of the radius back, lies higher: the sampled
 # boundary is 0.5 / (1 - 1/800) = 0.500626 m).
 PEAK = {"soil.sinkageModel": 2, "soil.poly1": 2e6, "soil.poly2": -2e6}
-BELOW1 = math.nextafter(1.0, 0.0)
 # With C1 = 0.5 the largest C2 accepted: 0.5 + C2 = 1 - 2^-53, the largest double below 1
 # (the next C2 up, 0.5 - 2^-54, sums to a tie that rounds to 1.0: refused)
 C2_LAST = 0.5 - 2.0 ** -53
+# With C1 at its declared maximum 0.67 the smallest C2 that brings the sum to 1, and the
+# double below it, the largest accepted
+C2_WITH_C1_MAX = 0.3299999999999999
+C2_BELOW_C1_MAX = math.nextafter(C2_WITH_C1_MAX, 0.0)
 
 
 class Case:
@@ -80,20 +83,20 @@ BRANCHES = [
          ["wheel.maxStressC1 = 0.5", "wheel.maxStressC2 = 0.5", "< 1", "[1]"],
          {"wheel.maxStressC1": 0.5, "wheel.maxStressC2": C2_LAST}),
     Case("tractor-c1-at-its-max", "Tractor4WS", "wheel.maxStressC1 + wheel.maxStressC2 < 1",
-         {"wheel.maxStressC1": 1.0, "wheel.maxStressC2": 0.0},
-         ["wheel.maxStressC1 = 1", "wheel.maxStressC2 = 0", "< 1"],
-         {"wheel.maxStressC1": BELOW1, "wheel.maxStressC2": 0.0}),
+         {"wheel.maxStressC1": 0.67, "wheel.maxStressC2": C2_WITH_C1_MAX},
+         ["wheel.maxStressC1 = 0.67", "wheel.maxStressC2 = 0.33", "< 1"],
+         {"wheel.maxStressC1": 0.67, "wheel.maxStressC2": C2_BELOW_C1_MAX}),
     Case("tractor-c1-c2-at-their-min", "Tractor4WS", "wheel.maxStressC1 + wheel.maxStressC2 < 1",
-         {"wheel.maxStressC1": 0.0, "wheel.maxStressC2": 1.0},
-         ["wheel.maxStressC1 = 0", "wheel.maxStressC2 = 1", "< 1"],
+         {"wheel.maxStressC1": 0.44, "wheel.maxStressC2": 0.56},
+         ["wheel.maxStressC1 = 0.44", "wheel.maxStressC2 = 0.56", "< 1"],
          {"wheel.maxStressC1": 0.0, "wheel.maxStressC2": 0.0, "wheel.stressModel": 2}),
     Case("wheel-c1-c2-sum", "RigidWheelSoil", "wheel.maxStressC1 + wheel.maxStressC2 < 1",
          {"wheel.maxStressC1": 0.5, "wheel.maxStressC2": 0.5},
          ["wheel.maxStressC1 = 0.5", "wheel.maxStressC2 = 0.5", "< 1", "[1]"],
          {"wheel.maxStressC1": C2_LAST, "wheel.maxStressC2": 0.5}),
     Case("wheel-c1-c2-at-their-min", "RigidWheelSoil", "wheel.maxStressC1 + wheel.maxStressC2 < 1",
-         {"wheel.maxStressC1": 1.0, "wheel.maxStressC2": 0.0},
-         ["wheel.maxStressC1 = 1", "wheel.maxStressC2 = 0"],
+         {"wheel.maxStressC1": 0.67, "wheel.maxStressC2": 0.56},
+         ["wheel.maxStressC1 = 0.67", "wheel.maxStressC2 = 0.56"],
          {"wheel.maxStressC1": 0.0, "wheel.maxStressC2": 0.0, "wheel.stressModel": 2}),
     # ---- Bekker: k_c / b + k_phi > 0 (strict), with the tyre's width
     Case("tractor-kc-kphi-zero", "Tractor4WS", "soil.kc / width + soil.kphi must be > 0",
@@ -189,6 +192,12 @@ UNREACHABLE = {
         *both_soil_fmus("wheel.stressModel", "choice", 1, 2)],
     "wheel.slipSinkage must be none (1) or lyasko (2)": [
         *both_soil_fmus("wheel.slipSinkage", "choice", 1, 2)],
+    "wheel.combinedSlip must be paper (1) or resultant (2)": [
+        *both_soil_fmus("wheel.combinedSlip", "choice", 1, 2)],
+    "wheel.brakedStress must be partI (1) or partII (2)": [
+        *both_soil_fmus("wheel.brakedStress", "choice", 1, 2)],
+    "initialState must be paper (1), straight (2) or rest (3)": [
+        ("Tractor4WS", "initialState", "choice", 1, 3)],
     "soil.n must be > 0": [*both_soil_fmus("soil.n", "min>", 0.0)],
     "soil.kc and soil.kphi must be finite": [("finite",)],
     "soil.poly0 ... soil.poly6 must be finite": [("finite",)],
@@ -591,8 +600,7 @@ def _bounded(fmu: str):
 #: values at a declared bound that a cross-variable rule refuses with the other parameters at
 #: their defaults (C1 or C2 = 1: C1 + C2 < 1; the polynomial law with no coefficients);
 #: tested by BRANCHES.
-REFUSED_AT_BOUND = {("wheel.maxStressC1", "max"), ("wheel.maxStressC2", "max"),
-                    ("soil.sinkageModel", "max")}   # polynomial with its coefficients all 0
+REFUSED_AT_BOUND = {("soil.sinkageModel", "max")}   # polynomial with its coefficients all 0
 
 
 def _unit(v) -> str:

@@ -296,9 +296,11 @@ static void step_call(Case *k, double t, double h)
         k->t = t + h;
         check_reals_finite(k);
     } else if (event == fmi3False && early == fmi3False && last == last) {
-        /* a refused step that reached the outputs: the FMU stays where it was */
-        if (last != k->t) fail(k, "refused step: lastSuccessfulTime %.17g, FMU at %.17g", last,
-                               k->t);
+        /* a refused step that reached the outputs: the FMU stays where it was (where it is
+         * when the driver could not read it, e.g. a restored state with parameters pending) */
+        if (k->t != k->t) k->t = last;
+        else if (last != k->t)
+            fail(k, "refused step: lastSuccessfulTime %.17g, FMU at %.17g", last, k->t);
     }
 }
 
@@ -307,7 +309,9 @@ static void sync_time(Case *k)
     fmi3ValueReference vr = FMI3_TIME_VR;
     fmi3Float64 t;
     long before = k->env.errors_logged;
-    if (api.get_float64(k->c, &vr, 1, &t, 1) <= fmi3Warning) k->t = t;
+    /* a get refused (a restored state whose parameters are pending validation): the time is
+     * not known until a step says where the FMU is */
+    k->t = api.get_float64(k->c, &vr, 1, &t, 1) <= fmi3Warning ? t : NAN;
     k->env.errors_logged = before;
 }
 

@@ -79,6 +79,15 @@ static void write_outputs(double *v, const DriverModel *m)
     v[VR_pathLength] = path_length(&m->path);
 }
 
+/* The commands are the state's (they change only in a step): a restored FMU state, or a set
+ * input, gives back the outputs of the state it holds. */
+static FmuStatus driver_update_outputs(FmuContext *ctx, double *v, void *state)
+{
+    (void)ctx;
+    write_outputs(v, (const DriverModel *)state);
+    return FMU_OK;
+}
+
 /* The parameters and the path they give: NULL when usable, else why not. */
 static const char *derive(const double *v, DriverParams *p, DriverPath *path)
 {
@@ -205,7 +214,7 @@ const FmuModelDef FMU_MODEL = {
     sizeof(DriverModel),
     driver_validate,
     driver_initialize,
-    NULL,   /* update_outputs: the commands change only in a step */
+    driver_update_outputs,
     driver_do_step,
     model_check_state,
     NULL,   /* parameters_changed: the path is derived in initialize and check_state */
