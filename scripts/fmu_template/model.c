@@ -69,10 +69,7 @@ static FmuStatus lag_check_state(FmuContext *ctx, const double *v, void *state)
 }
 
 const FmuModelDef FMU_MODEL = {
-    FMU_MODEL_IDENTIFIER,
-    FMU_GUID,
-    FMU_VARS,
-    FMU_NVARS,
+    FMU_MODEL_IDENTITY,
     sizeof(LagState),
     lag_validate,
     lag_initialize,

@@ -111,6 +111,10 @@ static inline int fmu_int(double x)
     return (int)x;
 }
 
+/* The first four members of every model's FmuModelDef: the identity its generated
+ * <Model>_vars.h defines (identifier, GUID, variable table and its length). */
+#define FMU_MODEL_IDENTITY FMU_MODEL_IDENTIFIER, FMU_GUID, FMU_VARS, FMU_NVARS
+
 extern const FmuModelDef FMU_MODEL;
 
 #endif

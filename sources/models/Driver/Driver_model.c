@@ -198,10 +198,7 @@ static FmuStatus model_check_state(FmuContext *ctx, const double *v, void *state
 }
 
 const FmuModelDef FMU_MODEL = {
-    FMU_MODEL_IDENTIFIER,
-    FMU_GUID,
-    FMU_VARS,
-    FMU_NVARS,
+    FMU_MODEL_IDENTITY,
     sizeof(DriverModel),
     driver_validate,
     driver_initialize,

@@ -142,10 +142,7 @@ static FmuStatus implement_check_state(FmuContext *ctx, const double *v, void *s
 }
 
 const FmuModelDef FMU_MODEL = {
-    FMU_MODEL_IDENTIFIER,
-    FMU_GUID,
-    FMU_VARS,
-    FMU_NVARS,
+    FMU_MODEL_IDENTITY,
     sizeof(ImplementState),
     implement_validate,
     implement_initialize,

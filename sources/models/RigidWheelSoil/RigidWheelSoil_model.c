@@ -151,10 +151,7 @@ static FmuStatus do_step(FmuContext *ctx, double *v, void *state, double t, doub
 }
 
 const FmuModelDef FMU_MODEL = {
-    FMU_MODEL_IDENTIFIER,
-    FMU_GUID,
-    FMU_VARS,
-    FMU_NVARS,
+    FMU_MODEL_IDENTITY,
     0,   /* stateless */
     validate,
     initialize,

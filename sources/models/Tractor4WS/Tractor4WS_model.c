@@ -496,10 +496,7 @@ static void parameters_changed(FmuContext *ctx, const double *v, void *state)
 }
 
 const FmuModelDef FMU_MODEL = {
-    FMU_MODEL_IDENTIFIER,
-    FMU_GUID,
-    FMU_VARS,
-    FMU_NVARS,
+    FMU_MODEL_IDENTITY,
     sizeof(ModelState),
     validate,
     initialize,
