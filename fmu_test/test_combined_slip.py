@@ -11,19 +11,9 @@ import numpy as np
 import pytest
 
 from fmu_slave import ERROR, OK
+from soils import SOILS
 
 DEG = math.pi / 180.0
-# The four soils of docs/wheel_soil_laws.md section 1 (default, default with K = 3 mm, and the
-# dry sand and heavy clay of Wong's table of Bekker soil values).
-SOILS = {
-    "default": {},
-    "default K = 3 mm": {"soil__shearModulus": 0.003},
-    "dry sand": {"soil__cohesion": 1040.0, "soil__frictionAngle": 28.0 * DEG, "soil__n": 1.1,
-                 "soil__kc": 990.0, "soil__kphi": 1528430.0, "soil__shearModulus": 0.025},
-    "heavy clay": {"soil__cohesion": 68950.0, "soil__frictionAngle": 34.0 * DEG,
-                   "soil__n": 0.13, "soil__kc": 12700.0, "soil__kphi": 1555950.0,
-                   "soil__shearModulus": 0.01},
-}
 OUT = ("thrust", "tractiveForce", "lateralForce", "torque", "longitudinalShearForce",
        "contactNormalForce", "shearCapacity")
 

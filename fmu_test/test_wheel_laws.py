@@ -12,23 +12,12 @@ import numpy as np
 import pytest
 
 from fmu_slave import ERROR, OK
+from soils import SOILS
 from t4ws.simulate import steady_turn
 
 PEER_CSV = Path(__file__).parent / "reference" / "wong_reece_peer.csv"
 DEG = math.pi / 180.0
 
-# The four soils of the continuity check. Dry sand and heavy clay (25 % moisture): Wong,
-# Theory of Ground Vehicles, the table of Bekker soil values (LLL data); K of the sand as the
-# peer's, K of the clay (the table gives none) chosen as 1 cm.
-SOILS = {
-    "default": {},
-    "default K = 3 mm": {"soil__shearModulus": 0.003},
-    "dry sand": {"soil__cohesion": 1040.0, "soil__frictionAngle": 28.0 * DEG, "soil__n": 1.1,
-                 "soil__kc": 990.0, "soil__kphi": 1528430.0, "soil__shearModulus": 0.025},
-    "heavy clay": {"soil__cohesion": 68950.0, "soil__frictionAngle": 34.0 * DEG,
-                   "soil__n": 0.13, "soil__kc": 12700.0, "soil__kphi": 1555950.0,
-                   "soil__shearModulus": 0.01},
-}
 QUANTITIES = ["thrust", "tractiveForce", "torque", "lateralForce"]
 
 
