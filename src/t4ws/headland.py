@@ -283,13 +283,13 @@ def headland_turn(soil: str | None = None, mode: str = "4WS", manoeuvre: str = "
         slaves["driver"].set(driver_values)
         master.initialize(slaves, CONNECTIONS, 0.0)
         done_vr = slaves["driver"].vr("done")
-        rows = [_row(0.0, slaves)]
+        rows = [master.row(0.0, slaves)]
         k, steps = 0, int(math.ceil(max_time / step))
         finished = False
         while k < steps:
             t, t_next = master.time_point(k, step), master.time_point(k + 1, step)
             master.step_all(slaves, CONNECTIONS, t, t_next - t)
-            rows.append(_row(t_next, slaves))
+            rows.append(master.row(t_next, slaves))
             k += 1
             if slaves["driver"].fmu.getBoolean([done_vr])[0]:
                 finished = True
@@ -321,14 +321,6 @@ def headland_turn(soil: str | None = None, mode: str = "4WS", manoeuvre: str = "
         entry_heading_error=r["entry_heading_error"], peak_slip=r["peak_slip"],
         peak_side_slip=r["peak_side_slip"], completed=bool(completed), sim_time=sim_time,
         why=why, series=series, outline=outline)
-
-
-def _row(t: float, slaves: Mapping[str, master.Slave]) -> dict[str, float]:
-    row = {"time": t}
-    for name, sl in slaves.items():
-        for var in sl.reads:
-            row[f"{name}.{var}"] = sl.out[var]
-    return row
 
 
 def world_corners(series: Mapping[str, np.ndarray], body: np.ndarray) -> np.ndarray:
@@ -476,7 +468,7 @@ def run_fmpy(steps: int, **case) -> dict[str, np.ndarray]:
         slaves = _slaves(fmus)
         for name, values in start_values(**case).items():
             slaves[name].set(values)
-        rows = master.run_jacobi(slaves, CONNECTIONS, 0.0, steps, STEP, _row)
+        rows = master.run_jacobi(slaves, CONNECTIONS, 0.0, steps, STEP, master.row)
     finally:
         master.free(slaves)
     return master.columns(rows)

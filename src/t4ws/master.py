@@ -155,6 +155,15 @@ def free(slaves: Mapping[str, Slave]) -> None:
             pass
 
 
+def row(t: float, slaves: Mapping[str, Slave]) -> dict[str, float]:
+    """One row of a run: the time and every slave's read outputs, as "slave.variable"."""
+    out = {"time": t}
+    for name, sl in slaves.items():
+        for var in sl.reads:
+            out[f"{name}.{var}"] = sl.out[var]
+    return out
+
+
 def columns(rows: Sequence[Mapping[str, float]]) -> dict[str, np.ndarray]:
     """Rows -> one float array per key."""
     return {key: np.array([r[key] for r in rows], dtype=float) for key in rows[0]}

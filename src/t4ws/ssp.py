@@ -392,7 +392,8 @@ def run(path: str | os.PathLike = SSP_PATH, stop_time: float | None = None,
             _set(path, sl, values[c])
         if order == "master":
             rows = master.run_jacobi(slaves, links, system.start_time,
-                                     _steps(stop_time, system.start_time, step), step, _row)
+                                     _steps(stop_time, system.start_time, step), step,
+                                     master.row)
         elif order == "fmucontainer":
             rows = _run_as_container(slaves, links, system.start_time,
                                      _steps(stop_time, system.start_time, step), step)
@@ -494,9 +495,10 @@ def _run_as_container(slaves: Mapping[str, master.Slave], links, start_time: flo
         sl.fmu.exitInitializationMode()
         sl.read()
         done.add(c)
-    rows = [_row(start_time, slaves)]
+    rows = [master.row(start_time, slaves)]
     master.transfer(slaves, links)
-    rows += master.fixed_steps(slaves, links, start_time, steps, step, _row, exact_step=True)
+    rows += master.fixed_steps(slaves, links, start_time, steps, step, master.row,
+                               exact_step=True)
     master.terminate(slaves)
     return rows
 
@@ -518,7 +520,7 @@ def _run_as_fmpy_ssp(slaves: Mapping[str, master.Slave], links, sys_links, value
     t = start_time
     while t < stop_time:
         master.step_all(slaves, links, t, step)
-        row = _row(t, slaves)
+        row = master.row(t, slaves)
         for s, n, e, k in links:          # fmpy records an input connector after the
             row[f"{e}.{k}"] = slaves[s].out[n]       # exchange: the next step's value
         for s, n, e, k in sys_links:     # the system inputs reach the FMU a step late
@@ -543,12 +545,6 @@ def _non_real(comp: Component, z: zipfile.ZipFile, workdir: str) -> set[str]:
     return {v.name for v in md.modelVariables if v.type != "Real"}
 
 
-def _row(t: float, slaves: Mapping[str, master.Slave]) -> dict[str, float]:
-    row = {"time": t}
-    for c, sl in slaves.items():
-        for name in sl.reads:
-            row[f"{c}.{name}"] = sl.out[name]
-    return row
 
 
 # --------------------------------------------------------------------------- run: libcosim's SSP reader
