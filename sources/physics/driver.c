@@ -57,13 +57,13 @@ static double wrap(double a)   /* to (-pi, pi] */
     return a;
 }
 
-/* Turning centre of the kinematic steering (docs/model.md section 4, the axle lines of the
- * virtual front and rear wheels; steering.c's steering_angles uses the same centre). */
-void driver_kinematic(const DriverParams *p, double theta, double *kappa, double *beta)
+/* The virtual front and rear wheels of the kinematic steering (docs/model.md section 4):
+ * delta_f = theta / steering.ratio and delta_r from steering.c's steering_rear_mean, each held
+ * within STEER_DELTA_MAX; *tf = tan(delta_f), *tr = tan(delta_r). Returns delta_f. */
+static double virtual_axle_tangents(const DriverParams *p, double theta, double *tf, double *tr)
 {
     SteeringParams sp;
-    double L = p->wheelbase, lf = p->cg_ratio * L;
-    double df, dr, tf, tr, D, yc, xc;
+    double L = p->wheelbase, lf = p->cg_ratio * L, df, dr;
     sp.mode = p->steering_mode == DRV_STEER_4WS ? STEER_FOUR_WHEEL : STEER_TWO_WHEEL;
     sp.ratio = p->steer_ratio;
     sp.rear_gain = p->rear_gain;
@@ -74,8 +74,18 @@ void driver_kinematic(const DriverParams *p, double theta, double *kappa, double
     sp.tf = sp.tr = 1.0;
     df = clamp(theta / p->steer_ratio, -STEER_DELTA_MAX, STEER_DELTA_MAX);
     dr = clamp(steering_rear_mean(&sp, theta, df), -STEER_DELTA_MAX, STEER_DELTA_MAX);
-    tf = tan(df);
-    tr = tan(dr);
+    *tf = tan(df);
+    *tr = tan(dr);
+    return df;
+}
+
+/* Turning centre of the kinematic steering (docs/model.md section 4, the axle lines of the
+ * virtual front and rear wheels; steering.c's steering_angles uses the same centre). */
+void driver_kinematic(const DriverParams *p, double theta, double *kappa, double *beta)
+{
+    double L = p->wheelbase, lf = p->cg_ratio * L;
+    double df, tf, tr, D, yc, xc;
+    df = virtual_axle_tangents(p, theta, &tf, &tr);
     D = tf - tr;
     if (fabs(D) < 1e-12) {   /* parallel axle lines: straight or crab */
         *kappa = 0.0;
@@ -402,26 +412,14 @@ typedef struct PursuitGoal {
  * its signed curvature 1 / y_c = (tan delta_r - tan delta_f) / L. 2WS: the rear axle centre. */
 static void no_slip_point(const DriverParams *p, double theta, double *xp, double *kappa)
 {
-    SteeringParams sp;
-    double L = p->wheelbase, lf = p->cg_ratio * L, df, dr, tf, tr, D, ratio;
-    sp.mode = p->steering_mode == DRV_STEER_4WS ? STEER_FOUR_WHEEL : STEER_TWO_WHEEL;
-    sp.ratio = p->steer_ratio;
-    sp.rear_gain = p->rear_gain;
-    sp.theta_c = p->phase_change;
-    sp.lock = p->lock;
-    sp.lf = lf;
-    sp.lr = L - lf;
-    sp.tf = sp.tr = 1.0;
-    df = clamp(theta / p->steer_ratio, -STEER_DELTA_MAX, STEER_DELTA_MAX);
-    dr = clamp(steering_rear_mean(&sp, theta, df), -STEER_DELTA_MAX, STEER_DELTA_MAX);
-    tf = tan(df);
-    tr = tan(dr);
+    double L = p->wheelbase, lf = p->cg_ratio * L, tf, tr, D, ratio;
+    (void)virtual_axle_tangents(p, theta, &tf, &tr);
     D = tf - tr;
     *kappa = -D / L;
     /* x_c = l_f - L tan(delta_f) / D; straight ahead its limit with tan(delta_r) / tan(delta_f)
      * -> k_r (4WS) or 0 (2WS); held within 10 L (near crab steering it runs off) */
     ratio = fabs(D) > 1e-9 ? tf / D
-          : 1.0 / (1.0 - (sp.mode == STEER_FOUR_WHEEL ? p->rear_gain : 0.0));
+          : 1.0 / (1.0 - (p->steering_mode == DRV_STEER_4WS ? p->rear_gain : 0.0));
     *xp = isfinite(ratio) ? clamp(lf - L * ratio, -10.0 * L, 10.0 * L) : -10.0 * L;
 }
 

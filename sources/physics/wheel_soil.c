@@ -587,6 +587,22 @@ static inline void tangential_node(const Kinematics *k, int region, const Node *
     a->t_a += ta;
 }
 
+/* One segment's node sums into the wheel's sums: the integrals over theta of W, H, R, T
+ * (eqs. (15)-(20)) are the sums over the segments; the normal-stress sine term is kept apart
+ * by the sign of theta. */
+static inline void add_segment_sums(Sums *S, const Segment *seg, const NodeSums *a)
+{
+    S->Pcos += a->Pcos;
+    S->tsin_c += a->tsin_c;
+    S->tsin_a += a->tsin_a;
+    S->t_c += a->t_c;
+    S->t_a += a->t_a;
+    S->tcos_c[seg->region] += a->tcos_c;
+    S->tcos_a[seg->region] += a->tcos_a;
+    if (seg->negative) S->Psin_neg += a->Psin;
+    else S->Psin_pos += a->Psin;
+}
+
 /* The tangential pass over one segment: accumulates the sums of W, H, R, T into *S.
  * The Gauss-Legendre nodes come in mirror pairs m -+ y (the tables are exactly symmetric), so
  * one sin/cos of y serves both through the addition theorems with sin m, cos m; one exp per
@@ -621,15 +637,7 @@ static void integrate_tangential(const Kinematics *k, const Segment *seg, Sums *
         mid.th = m; mid.w = h * k->rule.w[N / 2]; mid.sth = sm; mid.cth = cm;
         tangential_node(k, seg->region, &mid, &a);
     }
-    S->Pcos += a.Pcos;
-    S->tsin_c += a.tsin_c;
-    S->tsin_a += a.tsin_a;
-    S->t_c += a.t_c;
-    S->t_a += a.t_a;
-    S->tcos_c[seg->region] += a.tcos_c;
-    S->tcos_a[seg->region] += a.tcos_a;
-    if (seg->negative) S->Psin_neg += a.Psin;
-    else S->Psin_pos += a.Psin;
+    add_segment_sums(S, seg, &a);
 }
 
 /* The lateral pass over one segment, eqs. (12), (14), (21): int tau_l per unit cohesion and
@@ -728,15 +736,7 @@ static void integrate_combined(const Kinematics *k, const Segment *seg, double t
         a.t_c += tc;
         a.t_a += ta;
     }
-    S->Pcos += a.Pcos;
-    S->tsin_c += a.tsin_c;
-    S->tsin_a += a.tsin_a;
-    S->t_c += a.t_c;
-    S->t_a += a.t_a;
-    S->tcos_c[seg->region] += a.tcos_c;
-    S->tcos_a[seg->region] += a.tcos_a;
-    if (seg->negative) S->Psin_neg += a.Psin;
-    else S->Psin_pos += a.Psin;
+    add_segment_sums(S, seg, &a);
     *tl_c += sc;
     *tl_a += sa;
 }
