@@ -52,7 +52,34 @@ def status_of(call, *args):
         return e.status
 
 
-class Slave:
+class _FmuStateCalls:
+    """get/set/free/serialize of an FMU state, the same calls in both FMI versions under the
+    names of `_STATE_CALLS` (get, set, free, size, serialize) with buffers of `_BYTE`."""
+    _STATE_CALLS: tuple = ()
+    _BYTE = c_char
+
+    def _state_call(self, k, *args):
+        return status_of(getattr(self.fmu, self._STATE_CALLS[k]), self.c, *args)
+
+    def get_state(self, state=None):
+        """(status, the instance's FMU state): a new one, or written over `state`."""
+        state = c_void_p() if state is None else state
+        return self._state_call(0, byref(state)), state
+
+    def set_state(self, state):
+        return self._state_call(1, state)
+
+    def free_state(self, state):
+        return self._state_call(2, byref(state))
+
+    def serialize(self, state):
+        size = c_size_t()
+        assert self._state_call(3, state, byref(size)) == OK
+        buf = (self._BYTE * size.value)()
+        return self._state_call(4, state, buf, size), bytes(buf)
+
+
+class Slave(_FmuStateCalls):
     """An FMI 2.0 instance (instantiated unless `instantiate` is false)."""
     VERSION, REAL, STATE_MAGIC, PLATFORM = 2, "Real", b"T4WSFMU", "linux64"
 
@@ -171,25 +198,9 @@ class Slave:
                        1, out)
         return st, out[0]
 
-    # ---- FMU state -------------------------------------------------------------------
-    def get_state(self, state=None):
-        """(status, the instance's FMU state): a new one, or written over `state`."""
-        state = c_void_p() if state is None else state
-        st = status_of(self.fmu.fmi2GetFMUstate, self.c, byref(state))
-        return st, state
-
-    def set_state(self, state):
-        return status_of(self.fmu.fmi2SetFMUstate, self.c, state)
-
-    def free_state(self, state):
-        return status_of(self.fmu.fmi2FreeFMUstate, self.c, byref(state))
-
-    def serialize(self, state):
-        size = c_size_t()
-        assert status_of(self.fmu.fmi2SerializedFMUstateSize, self.c, state, byref(size)) == OK
-        buf = (c_char * size.value)()
-        st = status_of(self.fmu.fmi2SerializeFMUstate, self.c, state, buf, size)
-        return st, bytes(buf)
+    # ---- FMU state (get, set, free and serialize: _FmuStateCalls) -------------------
+    _STATE_CALLS = ("fmi2GetFMUstate", "fmi2SetFMUstate", "fmi2FreeFMUstate",
+                    "fmi2SerializedFMUstateSize", "fmi2SerializeFMUstate")
 
     def deserialize(self, data: bytes):
         state = c_void_p()
@@ -199,7 +210,7 @@ class Slave:
         return st, state
 
 
-class Slave3:
+class Slave3(_FmuStateCalls):
     """The FMI 3.0 flavour of Slave: the same calls, on fmpy's FMU3Slave (its `fmi3*` functions,
     which take the raw arguments; a status above Warning is caught and returned). FMI 3.0 has
     no fmi3SetupExperiment: `setup` keeps the start and stop times for `enter_init`
@@ -340,25 +351,10 @@ class Slave3:
         st, vals = self._get_typed(kind, [self.vr[name]])
         return st, vals[0]
 
-    # ---- FMU state -------------------------------------------------------------------
-    def get_state(self, state=None):
-        """(status, the instance's FMU state): a new one, or written over `state`."""
-        state = c_void_p() if state is None else state
-        st = status_of(self.fmu.fmi3GetFMUState, self.c, byref(state))
-        return st, state
-
-    def set_state(self, state):
-        return status_of(self.fmu.fmi3SetFMUState, self.c, state)
-
-    def free_state(self, state):
-        return status_of(self.fmu.fmi3FreeFMUState, self.c, byref(state))
-
-    def serialize(self, state):
-        size = c_size_t()
-        assert status_of(self.fmu.fmi3SerializedFMUStateSize, self.c, state, byref(size)) == OK
-        buf = (fmi3Byte * size.value)()
-        st = status_of(self.fmu.fmi3SerializeFMUState, self.c, state, buf, size)
-        return st, bytes(buf)
+    # ---- FMU state (get, set, free and serialize: _FmuStateCalls) -------------------
+    _STATE_CALLS = ("fmi3GetFMUState", "fmi3SetFMUState", "fmi3FreeFMUState",
+                    "fmi3SerializedFMUStateSize", "fmi3SerializeFMUState")
+    _BYTE = fmi3Byte
 
     def deserialize(self, data: bytes):
         state = c_void_p()
