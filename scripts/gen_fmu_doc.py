@@ -72,23 +72,27 @@ def variables(root):
     return out
 
 
+def _variable_row(v):
+    """One <tr> of the variable table: name, causality, variability, type, unit, start, the
+    range [min, max] with the items of a named choice, description."""
+    e = html.escape
+    lo, hi = _fmt(v.get("min")), _fmt(v.get("max"))
+    rng = f"[{lo or '−∞'}, {hi or '∞'}]" if (lo or hi) else ""
+    if v["items"]:
+        rng += "<br>" + ", ".join(f"{e(n)} = {e(val)}" for n, val in v["items"])
+    return ("<tr>" + "".join(f"<td>{c}</td>" for c in (
+        f"<code>{e(v.get('name', ''))}</code>", e(v.get("causality", "local")),
+        e(v.get("variability", "continuous")), e(v["type"]), e(v.get("unit", "")),
+        e(_fmt(v.get("start"))), rng, e(v.get("description", "")))) + "</tr>")
+
+
 def index_html(xml_path, platforms=()):
     root = ET.parse(xml_path).getroot()
     e = html.escape
     version = root.get("fmiVersion", "?")
     cs = root.find("CoSimulation")
     identifier = cs.get("modelIdentifier") if cs is not None else root.get("modelName", "")
-    rows = []
-    for v in variables(root):
-        lo, hi = _fmt(v.get("min")), _fmt(v.get("max"))
-        rng = f"[{lo or '−∞'}, {hi or '∞'}]" if (lo or hi) else ""
-        if v["items"]:
-            rng += "<br>" + ", ".join(f"{e(n)} = {e(val)}" for n, val in v["items"])
-        rows.append(
-            "<tr>" + "".join(f"<td>{c}</td>" for c in (
-                f"<code>{e(v.get('name', ''))}</code>", e(v.get("causality", "local")),
-                e(v.get("variability", "continuous")), e(v["type"]), e(v.get("unit", "")),
-                e(_fmt(v.get("start"))), rng, e(v.get("description", "")))) + "</tr>")
+    rows = [_variable_row(v) for v in variables(root)]
     counts = {}
     for v in variables(root):
         c = v.get("causality", "local")

@@ -60,6 +60,25 @@ def _cell(text):
     return str(text).replace("|", "\\|").replace("\n", " ")
 
 
+def _row(v, items, factors):
+    """One variable's cells: name, causality, variability, unit (with its display unit),
+    start (with its enumeration item or display value), min, max, description."""
+    choices = items.get(v.declared_type, {})
+    unit = v.unit or ("enum" if v.kind == "Enumeration" or choices else v.kind)
+    start = _num(v.start) if v.causality in ("input", "parameter") else ""
+    lo, hi = _num(v.min), _num(v.max)
+    if choices and start:
+        start = f"{int(v.start)} ({choices.get(int(v.start), '?')})"
+    elif v.kind == "Boolean" and start:
+        start, lo, hi = ("true" if v.start else "false"), "", ""
+    factor = factors.get(v.unit, {}).get(v.display_unit)
+    if factor and start:
+        start += f" ({v.start * factor:.6g} {v.display_unit})"
+    if factor:
+        unit += f" (display {v.display_unit})"
+    return (f"`{v.name}`", v.causality, v.variability, unit, start, lo, hi, v.description)
+
+
 def render_table(xml_path, md):
     factors = {u: d for u, info in md["units"].items() for d in [info["display"]]}
     items = {name: {v: n for n, v, _ in t["items"]} for name, t in md["simple_types"].items()}
@@ -67,21 +86,7 @@ def render_table(xml_path, md):
              "| name | causality | variability | unit | start | min | max | description |",
              "|---|---|---|---|---|---|---|---|"]
     for v in md["variables"]:
-        choices = items.get(v.declared_type, {})
-        unit = v.unit or ("enum" if v.kind == "Enumeration" or choices else v.kind)
-        start = _num(v.start) if v.causality in ("input", "parameter") else ""
-        lo, hi = _num(v.min), _num(v.max)
-        if choices and start:
-            start = f"{int(v.start)} ({choices.get(int(v.start), '?')})"
-        elif v.kind == "Boolean" and start:
-            start, lo, hi = ("true" if v.start else "false"), "", ""
-        factor = factors.get(v.unit, {}).get(v.display_unit)
-        if factor and start:
-            start += f" ({v.start * factor:.6g} {v.display_unit})"
-        if factor:
-            unit += f" (display {v.display_unit})"
-        lines.append("| " + " | ".join(_cell(c) for c in (
-            f"`{v.name}`", v.causality, v.variability, unit, start, lo, hi, v.description)) + " |")
+        lines.append("| " + " | ".join(_cell(c) for c in _row(v, items, factors)) + " |")
     return "\n".join(lines) + "\n"
 
 

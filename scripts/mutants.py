@@ -80,6 +80,12 @@ def parse(text: str) -> list[Mutant]:
             continue
         else:
             raise SystemExit(f"{LIST.name}:{n}: cannot parse {line!r}")
+    return _joined_and_checked(mutants)
+
+
+def _joined_and_checked(mutants: list[Mutant]) -> list[Mutant]:
+    """Each mutant's old and new text from its lines; refuse an empty or identical pair and
+    a repeated id."""
     for m in mutants:
         m.old, m.new = "\n".join(m.lines[0]), "\n".join(m.lines[1])
         if not m.old or m.old == m.new:

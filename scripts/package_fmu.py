@@ -28,6 +28,47 @@ PLATFORM_EXT = {"linux64": ".so", "linux32": ".so", "win64": ".dll", "win32": ".
                 "darwin64": ".dylib"}
 
 
+def _binaries(specs, default_platform, md):
+    """platform -> binary path from the [PLATFORM=]PATH arguments; ValueError (the message)
+    for two binaries of one platform, a binary not named after the modelIdentifier or with the
+    wrong extension for its platform."""
+    binaries = {}
+    for arg in specs:
+        platform, sep, path = arg.partition("=")
+        if not sep or platform not in PLATFORM_EXT:
+            platform, path = default_platform, arg
+        if platform in binaries:
+            raise ValueError(f"two binaries for {platform}")
+        stem, ext = os.path.splitext(os.path.basename(path))
+        if stem != md["identifier"]:
+            raise ValueError(f"binary {path} is not named after the "
+                             f"modelIdentifier {md['identifier']}")
+        want = PLATFORM_EXT.get(platform)
+        if want is None or ext != want:
+            raise ValueError(f"binary {path} for platform {platform}: FMI 2.0 "
+                             f"platforms here are {sorted(PLATFORM_EXT)} ({want or '?'} files)")
+        binaries[platform] = path
+    return binaries
+
+
+def _sources(paths, xml, md):
+    """file name -> path of the sources; ValueError (the message) for two different files of
+    one name or .c files that are not the ones the XML's <SourceFiles> lists."""
+    names = {}
+    for path in paths:
+        base = os.path.basename(path)
+        if base in names and os.path.realpath(names[base]) != os.path.realpath(path):
+            raise ValueError(f"two sources named {base}: {names[base]} and {path} "
+                             "(file names in sources/ must be unique)")
+        names[base] = path
+    c_files = sorted(n for n in names if n.endswith(".c"))
+    listed = sorted(md["source_files"])
+    if c_files != listed:
+        raise ValueError(f"{xml}: <SourceFiles> lists {listed} but the FMU is "
+                         f"built from {c_files}; make them agree")
+    return names
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--xml", required=True)
@@ -45,40 +86,11 @@ def main(argv=None):
         print(f"package_fmu.py: error: {e}", file=sys.stderr)
         return 1
 
-    binaries = {}
-    for arg in args.binary:
-        platform, sep, path = arg.partition("=")
-        if not sep or platform not in PLATFORM_EXT:
-            platform, path = args.platform, arg
-        if platform in binaries:
-            print(f"package_fmu.py: error: two binaries for {platform}", file=sys.stderr)
-            return 1
-        stem, ext = os.path.splitext(os.path.basename(path))
-        if stem != md["identifier"]:
-            print(f"package_fmu.py: error: binary {path} is not named after the "
-                  f"modelIdentifier {md['identifier']}", file=sys.stderr)
-            return 1
-        want = PLATFORM_EXT.get(platform)
-        if want is None or ext != want:
-            print(f"package_fmu.py: error: binary {path} for platform {platform}: FMI 2.0 "
-                  f"platforms here are {sorted(PLATFORM_EXT)} ({want or '?'} files)",
-                  file=sys.stderr)
-            return 1
-        binaries[platform] = path
-
-    names = {}
-    for path in args.sources:
-        base = os.path.basename(path)
-        if base in names and os.path.realpath(names[base]) != os.path.realpath(path):
-            print(f"package_fmu.py: error: two sources named {base}: {names[base]} and {path} "
-                  "(file names in sources/ must be unique)", file=sys.stderr)
-            return 1
-        names[base] = path
-    c_files = sorted(n for n in names if n.endswith(".c"))
-    listed = sorted(md["source_files"])
-    if c_files != listed:
-        print(f"package_fmu.py: error: {args.xml}: <SourceFiles> lists {listed} but the FMU is "
-              f"built from {c_files}; make them agree", file=sys.stderr)
+    try:
+        binaries = _binaries(args.binary, args.platform, md)
+        names = _sources(args.sources, args.xml, md)
+    except ValueError as e:
+        print(f"package_fmu.py: error: {e}", file=sys.stderr)
         return 1
 
     tmp = args.out + ".tmp"
