@@ -246,41 +246,18 @@ def start_values(soil: str | None = None, mode: str = "4WS", manoeuvre: str = "u
     return {"tractor": tractor_values, "implement": implement_values, "driver": driver_values}
 
 
-def headland_turn(soil: str | None = None, mode: str = "4WS", manoeuvre: str = "uTurn",
-                  side: str = "left", width: float = 1.5, speed: float = 1.0,
-                  turn_speed: float | None = None, edge: float = 3.0,
-                  implement_offset: float = 2.0, turn_radius: float = 0.0,
-                  lock_fraction: float = 0.8, tractor: Mapping[str, Any] | None = None,
-                  implement: Mapping[str, Any] | None = None,
-                  driver: Mapping[str, Any] | None = None, step: float = 0.05,
-                  max_time: float = 120.0, lateral_tolerance: float = 0.2,
-                  heading_tolerance: float = math.radians(5.0),
-                  fmus: Mapping[str, Path] | None = None) -> HeadlandResult:
-    """Simulate one headland turn (module docstring). ``soil``: a set of systems/soils (None:
-    the FMUs' default soil, clayey_soil_38); ``mode`` 2WS or 4WS; ``manoeuvre`` uTurn,
-    threePoint or semicircle; ``side`` left or right; ``width`` the working width (pass to
-    pass, also the implement's draft.width); ``speed`` on the passes and (``turn_speed``,
-    default the same) in the headland; ``step`` the communication step (the tractor integrates
-    with its solver.stepSize inside it); the tractor, implement and driver start values
-    override the rest."""
+def _run_until_done(fmus: Mapping[str, Path], start: Mapping[str, Mapping[str, Any]],
+                    step: float, max_time: float) -> tuple[list[dict[str, float]], bool, float]:
+    """Steps the three FMUs (slave -> start values) until the driver reports done or max_time:
+    (the recorded rows, whether the driver finished, the wall-clock seconds)."""
     import time as _time
 
-    tractor_values, implement_values, driver_values = start_values(
-        soil=soil, mode=mode, manoeuvre=manoeuvre, side=side, width=width, speed=speed,
-        turn_speed=turn_speed, edge=edge, implement_offset=implement_offset,
-        turn_radius=turn_radius, lock_fraction=lock_fraction, tractor=tractor,
-        implement=implement, driver=driver).values()
-    soil_name = soil or _default_soil()
-    geometry = {k: float(driver_values[k]) for k in SHARED_GEOMETRY}
-
-    fmus = dict(fmus) if fmus else {n: Path(paths.ensure_built(f)) for n, f in FMU_NAMES.items()}
     slaves: dict[str, master.Slave] = {}
     t_wall = _time.perf_counter()
     try:
         slaves = _slaves(fmus)
-        slaves["tractor"].set(tractor_values)
-        slaves["implement"].set(implement_values)
-        slaves["driver"].set(driver_values)
+        for name in ("tractor", "implement", "driver"):
+            slaves[name].set(start[name])
         master.initialize(slaves, CONNECTIONS, 0.0)
         done_vr = slaves["driver"].vr("done")
         rows = [master.row(0.0, slaves)]
@@ -298,6 +275,38 @@ def headland_turn(soil: str | None = None, mode: str = "4WS", manoeuvre: str = "
     finally:
         master.free(slaves)
     sim_time = _time.perf_counter() - t_wall
+    return rows, finished, sim_time
+
+
+def headland_turn(soil: str | None = None, mode: str = "4WS", manoeuvre: str = "uTurn",
+                  side: str = "left", width: float = 1.5, speed: float = 1.0,
+                  turn_speed: float | None = None, edge: float = 3.0,
+                  implement_offset: float = 2.0, turn_radius: float = 0.0,
+                  lock_fraction: float = 0.8, tractor: Mapping[str, Any] | None = None,
+                  implement: Mapping[str, Any] | None = None,
+                  driver: Mapping[str, Any] | None = None, step: float = 0.05,
+                  max_time: float = 120.0, lateral_tolerance: float = 0.2,
+                  heading_tolerance: float = math.radians(5.0),
+                  fmus: Mapping[str, Path] | None = None) -> HeadlandResult:
+    """Simulate one headland turn (module docstring). ``soil``: a set of systems/soils (None:
+    the FMUs' default soil, clayey_soil_38); ``mode`` 2WS or 4WS; ``manoeuvre`` uTurn,
+    threePoint or semicircle; ``side`` left or right; ``width`` the working width (pass to
+    pass, also the implement's draft.width); ``speed`` on the passes and (``turn_speed``,
+    default the same) in the headland; ``step`` the communication step (the tractor integrates
+    with its solver.stepSize inside it); the tractor, implement and driver start values
+    override the rest."""
+    tractor_values, implement_values, driver_values = start_values(
+        soil=soil, mode=mode, manoeuvre=manoeuvre, side=side, width=width, speed=speed,
+        turn_speed=turn_speed, edge=edge, implement_offset=implement_offset,
+        turn_radius=turn_radius, lock_fraction=lock_fraction, tractor=tractor,
+        implement=implement, driver=driver).values()
+    soil_name = soil or _default_soil()
+    geometry = {k: float(driver_values[k]) for k in SHARED_GEOMETRY}
+
+    fmus = dict(fmus) if fmus else {n: Path(paths.ensure_built(f)) for n, f in FMU_NAMES.items()}
+    rows, finished, sim_time = _run_until_done(
+        fmus, {"tractor": tractor_values, "implement": implement_values, "driver": driver_values},
+        step, max_time)
 
     series = {key: np.array([r[key] for r in rows]) for key in rows[0]}
     outline = outline_points(tractor_values, width, implement_offset)
