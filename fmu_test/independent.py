@@ -135,6 +135,31 @@ def theta0_eq7(i, phi, th1):
     return min(max(th0, 0.0), th1)
 
 
+def _shear_zones(i, r, th1, th2, q, jt, soil):
+    """The contact's shear zones for _contact: (theta0, the front zones, the rear zones, the
+    extra break points of the integrals); a zone is (lo, hi, j(theta)). Continuous slip law
+    or i >= 0: one zone with eq. (6)'s j_t; the paper's i < 0: eqs. (7)-(10)."""
+    if i >= 0.0 or (soil.slip_law == 1 and not soil.part2(i)):
+        zeros = _jt_zeros(th1, th2, q)
+        th0 = zeros[-1] if zeros else th1    # the front zero: shear forward -> backward
+        front, rear = [(th2, th1, jt)], []
+        extra = zeros
+    else:
+        th0 = theta0_eq7(i, soil.phi, th1)                                              # eq. (7)
+        if th1 - th0 > 1e-12:
+            Kp = (q * (math.sin(th1) - math.sin(th0)) / (th1 - th0) - 1.0) / q        # eq. (9)
+        else:
+            Kp = (q * math.cos(th1) - 1.0) / q
+        j1 = lambda th: r * ((th1 - th) * (1.0 + q * Kp) - q * (math.sin(th1) - math.sin(th)))
+        j2 = lambda th: r * ((th0 - th) - q * (math.sin(th0) - math.sin(th)))         # eq. (10)
+        front = [(th0, th1, j1)]                                                        # eq. (8)
+        rear = [(th2, th0, j2)]
+        extra = [th0]
+        # j2 (eq. (6) from th0) changes sign inside (th2, th0): split there (kink of tau)
+        extra += _jt_zeros(th0, th2, q) if th0 > th2 else []
+    return th0, front, rear, extra
+
+
 def _contact(W, i, alpha, r, b, soil, th1, th2, shape, kinks, scale, combined=True):
     """The shear, forces and torque on the contact [th2, th1] with the normal stress
     sigma = k shape(th): k from the load balance W = r b [int sigma cos + int tau sin]
@@ -158,24 +183,7 @@ def _contact(W, i, alpha, r, b, soil, th1, th2, shape, kinks, scale, combined=Tr
     else:
         e_t = lambda j, th: _e(j, soil.K)                      # eq. (13)
         e_l = lambda th, j: -_e(jl(th), soil.K)                # eq. (14)
-    if i >= 0.0 or (soil.slip_law == 1 and not soil.part2(i)):
-        zeros = _jt_zeros(th1, th2, q)
-        th0 = zeros[-1] if zeros else th1    # the front zero: shear forward -> backward
-        front, rear = [(th2, th1, jt)], []
-        extra = zeros
-    else:
-        th0 = theta0_eq7(i, soil.phi, th1)                                              # eq. (7)
-        if th1 - th0 > 1e-12:
-            Kp = (q * (math.sin(th1) - math.sin(th0)) / (th1 - th0) - 1.0) / q        # eq. (9)
-        else:
-            Kp = (q * math.cos(th1) - 1.0) / q
-        j1 = lambda th: r * ((th1 - th) * (1.0 + q * Kp) - q * (math.sin(th1) - math.sin(th)))
-        j2 = lambda th: r * ((th0 - th) - q * (math.sin(th0) - math.sin(th)))         # eq. (10)
-        front = [(th0, th1, j1)]                                                        # eq. (8)
-        rear = [(th2, th0, j2)]
-        extra = [th0]
-        # j2 (eq. (6) from th0) changes sign inside (th2, th0): split there (kink of tau)
-        extra += _jt_zeros(th0, th2, q) if th0 > th2 else []
+    th0, front, rear, extra = _shear_zones(i, r, th1, th2, q, jt, soil)
     pts_all = sorted({0.0, *kinks, *extra})
 
     def I(f, lo, hi):

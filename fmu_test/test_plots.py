@@ -66,6 +66,11 @@ def _shows_both(top: dict, under: dict) -> bool:
             or top["color"] != under["color"])
 
 
+def _time_labels(texts):
+    """The texts of a path plot that label a time mark ("2 s", "4.5 s")."""
+    return [t for t in texts if t.endswith(" s") and t.split()[0].replace(".", "").isdigit()]
+
+
 def test_path_plot_shows_the_4ws_pto_line_and_start_end_time_markers(tmp_path):
     fig = figures(tmp_path, "turn", "--duration", "6", "--out", str(tmp_path / "o"))[-1]
     ax = fig["axes"][0]
@@ -84,8 +89,7 @@ def test_path_plot_shows_the_4ws_pto_line_and_start_end_time_markers(tmp_path):
     assert {"s", "X"} <= markers, markers           # start and end markers
     legend = " ".join(ax["legend"])
     assert "start" in legend and "end" in legend and "every 2 s" in legend, legend
-    times = [t for t in ax["texts"] if t.endswith(" s") and t.split()[0].replace(".", "").isdigit()]
-    assert {"2 s", "4 s", "6 s"} <= set(times), ax["texts"]
+    assert {"2 s", "4 s", "6 s"} <= set(_time_labels(ax["texts"])), ax["texts"]
 
 
 def test_system_plot_does_not_hide_straight_under_straight_raised(tmp_path):

@@ -266,13 +266,7 @@ class Checker:
             e = ind.wheel(o[f"tire.{w}.normalLoad"], o[f"tire.{w}.slip"],
                           a_law, rad, wid, ind.Soil.from_params(p))
             vc = self.vn * (p["driveline.leadRatio"] if front else 1.0)
-            flip = vc < 0.0 or (vc == 0.0 and vf[w] < 0.0)
-            if flip:
-                e = dict(e, **{q: -e[q] for q in ("H", "R", "F", "T")})
-            v_law = -vf[w] if flip else vf[w]
-            if v_law < 0.1:
-                e["R"] *= max(-1.0, v_law / 0.1)
-                e["F"] = e["H"] + e["R"]
+            e = _in_wheel_frame(e, vc, vf[w])
             for q, key in (("sinkage", "Z"), ("entryAngle", "theta1"), ("exitAngle", "theta2"),
                            ("thrust", "H"), ("rollingResistance", "R"),
                            ("tractiveForce", "F"), ("lateralForce", "S"), ("torque", "T")):
@@ -340,3 +334,16 @@ def check_run(r, params, theta_sw, vn, fhx=0.0, fhy=0.0, wheel_every=1, transien
     unchecked = sorted(n for n in r if n not in ("time", "fallback", "liftoff") and n not in c.names)
     assert not unchecked, f"outputs never checked: {unchecked}"
     return c
+
+
+def _in_wheel_frame(e: dict, vc: float, vf: float) -> dict:
+    """The wheel law's forces e mapped to a wheel with circumferential speed vc and travel vf
+    (the mirror mapping and rolling-resistance scaling described in Checker._wheel_law)."""
+    flip = vc < 0.0 or (vc == 0.0 and vf < 0.0)
+    if flip:
+        e = dict(e, **{q: -e[q] for q in ("H", "R", "F", "T")})
+    v_law = -vf if flip else vf
+    if v_law < 0.1:
+        e["R"] *= max(-1.0, v_law / 0.1)
+        e["F"] = e["H"] + e["R"]
+    return e

@@ -52,6 +52,13 @@ static int chance(Rng *r, double p) { return uniform(r) < p; }
 
 /* ---- values ------------------------------------------------------------------------- */
 
+/* Anywhere in a finite declared range, else (uniform - 0.5) times 10^-3 to 10^9 (log-uniform). */
+static double in_range_or_any_magnitude(Rng *r, const FmuVarInfo *v)
+{
+    if (isfinite(v->min) && isfinite(v->max)) return v->min + (v->max - v->min) * uniform(r);
+    return (uniform(r) - 0.5) * pow(10.0, 12.0 * uniform(r) - 3.0);
+}
+
 static double random_real(Rng *r, const FmuVarInfo *v)
 {
     static const double special[] = { 0.0, -0.0, 1.0, -1.0, 1e308, -1e308, 1e-308, -1e-308,
@@ -59,10 +66,7 @@ static double random_real(Rng *r, const FmuVarInfo *v)
     unsigned k = below(r, 100);
     if (k < 25) return v->start;
     if (k < 45) return v->start * (1.0 + 0.2 * (uniform(r) - 0.5)) + 1e-3 * (uniform(r) - 0.5);
-    if (k < 60) {
-        if (isfinite(v->min) && isfinite(v->max)) return v->min + (v->max - v->min) * uniform(r);
-        return (uniform(r) - 0.5) * pow(10.0, 12.0 * uniform(r) - 3.0);
-    }
+    if (k < 60) return in_range_or_any_magnitude(r, v);
     if (k < 64) return NAN;
     if (k < 67) return INFINITY;
     if (k < 70) return -INFINITY;
