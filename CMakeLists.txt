@@ -61,6 +61,22 @@ function(t4ws_strict target)
   endif()
 endfunction()
 
+# An FMU's shared library (FMI 2.0 or 3.0) into out_dir: no "lib" prefix, only the exported
+# FMI functions visible, libm, no undefined symbols (but under the sanitizers), the strict
+# warnings and the glibc baseline.
+function(t4ws_fmu_library target out_dir)
+  set_target_properties(${target} PROPERTIES
+    PREFIX ""
+    C_VISIBILITY_PRESET hidden
+    LIBRARY_OUTPUT_DIRECTORY ${out_dir})
+  target_link_libraries(${target} PRIVATE m)
+  if(NOT FMU_SANITIZE)
+    target_link_options(${target} PRIVATE -Wl,--no-undefined)
+  endif()
+  t4ws_strict(${target})
+  t4ws_glibc_baseline(${target})
+endfunction()
+
 # ---- one FMU: add_fmu() ------------------------------------------------------------------
 # add_fmu(<modelIdentifier> XML <modelDescription.xml> MODEL_SOURCE <Model_model.c>
 #         [PHYSICS_SOURCES <physics .c files>...])
@@ -103,18 +119,9 @@ function(add_fmu NAME)
     VERBATIM)
 
   add_library(${NAME} SHARED ${FMI2_LAYER} ${FMU_CORE} ${model_src} ${ARG_PHYSICS_SOURCES} ${vars_h})
-  set_target_properties(${NAME} PROPERTIES
-    PREFIX ""
-    C_VISIBILITY_PRESET hidden
-    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/lib)
+  t4ws_fmu_library(${NAME} ${CMAKE_CURRENT_BINARY_DIR}/lib)
   target_include_directories(${NAME} PRIVATE
     ${FMI2_INCLUDE_DIR} ${SRC}/fmi2 ${FMU_DIR} ${PHYS} ${model_dir} ${SRC}/models/common ${gen_dir})
-  target_link_libraries(${NAME} PRIVATE m)
-  if(NOT FMU_SANITIZE)
-    target_link_options(${NAME} PRIVATE -Wl,--no-undefined)
-  endif()
-  t4ws_strict(${NAME})
-  t4ws_glibc_baseline(${NAME})
 
   set(fmu ${CMAKE_CURRENT_BINARY_DIR}/${NAME}.fmu)
   set(packaged ${FMI2_LAYER} ${FMU_CORE} ${FMU_CORE_HEADERS} ${FMI2_LAYER_HEADERS} ${model_src} ${model_headers}
@@ -263,20 +270,11 @@ function(t4ws_add_fmu3 NAME)
   set(lib ${NAME}_fmi3)
   add_library(${lib} SHARED ${FMI3_LAYER} ${model_sources} ${types_h})
   add_dependencies(${lib} ${NAME})   # its generated _vars.h
-  set_target_properties(${lib} PROPERTIES
-    OUTPUT_NAME ${NAME}
-    PREFIX ""
-    C_VISIBILITY_PRESET hidden
-    LIBRARY_OUTPUT_DIRECTORY ${FMI3_OUT}/lib)
+  set_target_properties(${lib} PROPERTIES OUTPUT_NAME ${NAME})
+  t4ws_fmu_library(${lib} ${FMI3_OUT}/lib)
   target_include_directories(${lib} PRIVATE
     ${FMI3_INCLUDE_DIR} ${SRC}/fmi3 ${FMU_DIR} ${model_dirs} ${SRC}/models/common
     ${gen_dir} ${gen3_dir})
-  target_link_libraries(${lib} PRIVATE m)
-  if(NOT FMU_SANITIZE)
-    target_link_options(${lib} PRIVATE -Wl,--no-undefined)
-  endif()
-  t4ws_strict(${lib})
-  t4ws_glibc_baseline(${lib})
 
   set(fmu ${FMI3_OUT}/${NAME}.fmu)
   add_custom_command(
