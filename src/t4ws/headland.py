@@ -246,6 +246,38 @@ def start_values(soil: str | None = None, mode: str = "4WS", manoeuvre: str = "u
     return {"tractor": tractor_values, "implement": implement_values, "driver": driver_values}
 
 
+def _run_until_done(fmus: Mapping[str, Path], start: Mapping[str, Mapping[str, Any]],
+                    step: float, max_time: float) -> tuple[list[dict[str, float]], bool, float]:
+    """Steps the three FMUs (slave -> start values) until the driver reports done or max_time:
+    (the recorded rows, whether the driver finished, the wall-clock seconds)."""
+    import time as _time
+
+    slaves: dict[str, master.Slave] = {}
+    t_wall = _time.perf_counter()
+    try:
+        slaves = _slaves(fmus)
+        for name in ("tractor", "implement", "driver"):
+            slaves[name].set(start[name])
+        master.initialize(slaves, CONNECTIONS, 0.0)
+        done_vr = slaves["driver"].vr("done")
+        rows = [master.row(0.0, slaves)]
+        k, steps = 0, int(math.ceil(max_time / step))
+        finished = False
+        while k < steps:
+            t, t_next = master.time_point(k, step), master.time_point(k + 1, step)
+            master.step_all(slaves, CONNECTIONS, t, t_next - t)
+            rows.append(master.row(t_next, slaves))
+            k += 1
+            if slaves["driver"].fmu.getBoolean([done_vr])[0]:
+                finished = True
+                break
+        master.terminate(slaves)
+    finally:
+        master.free(slaves)
+    sim_time = _time.perf_counter() - t_wall
+    return rows, finished, sim_time
+
+
 def headland_turn(soil: str | None = None, mode: str = "4WS", manoeuvre: str = "uTurn",
                   side: str = "left", width: float = 1.5, speed: float = 1.0,
                   turn_speed: float | None = None, edge: float = 3.0,
@@ -263,8 +295,6 @@ def headland_turn(soil: str | None = None, mode: str = "4WS", manoeuvre: str = "
     default the same) in the headland; ``step`` the communication step (the tractor integrates
     with its solver.stepSize inside it); the tractor, implement and driver start values
     override the rest."""
-    import time as _time
-
     tractor_values, implement_values, driver_values = start_values(
         soil=soil, mode=mode, manoeuvre=manoeuvre, side=side, width=width, speed=speed,
         turn_speed=turn_speed, edge=edge, implement_offset=implement_offset,
@@ -274,30 +304,9 @@ def headland_turn(soil: str | None = None, mode: str = "4WS", manoeuvre: str = "
     geometry = {k: float(driver_values[k]) for k in SHARED_GEOMETRY}
 
     fmus = dict(fmus) if fmus else {n: Path(paths.ensure_built(f)) for n, f in FMU_NAMES.items()}
-    slaves: dict[str, master.Slave] = {}
-    t_wall = _time.perf_counter()
-    try:
-        slaves = _slaves(fmus)
-        slaves["tractor"].set(tractor_values)
-        slaves["implement"].set(implement_values)
-        slaves["driver"].set(driver_values)
-        master.initialize(slaves, CONNECTIONS, 0.0)
-        done_vr = slaves["driver"].vr("done")
-        rows = [_row(0.0, slaves)]
-        k, steps = 0, int(math.ceil(max_time / step))
-        finished = False
-        while k < steps:
-            t, t_next = master.time_point(k, step), master.time_point(k + 1, step)
-            master.step_all(slaves, CONNECTIONS, t, t_next - t)
-            rows.append(_row(t_next, slaves))
-            k += 1
-            if slaves["driver"].fmu.getBoolean([done_vr])[0]:
-                finished = True
-                break
-        master.terminate(slaves)
-    finally:
-        master.free(slaves)
-    sim_time = _time.perf_counter() - t_wall
+    rows, finished, sim_time = _run_until_done(
+        fmus, {"tractor": tractor_values, "implement": implement_values, "driver": driver_values},
+        step, max_time)
 
     series = {key: np.array([r[key] for r in rows]) for key in rows[0]}
     outline = outline_points(tractor_values, width, implement_offset)
@@ -321,14 +330,6 @@ def headland_turn(soil: str | None = None, mode: str = "4WS", manoeuvre: str = "
         entry_heading_error=r["entry_heading_error"], peak_slip=r["peak_slip"],
         peak_side_slip=r["peak_side_slip"], completed=bool(completed), sim_time=sim_time,
         why=why, series=series, outline=outline)
-
-
-def _row(t: float, slaves: Mapping[str, master.Slave]) -> dict[str, float]:
-    row = {"time": t}
-    for name, sl in slaves.items():
-        for var in sl.reads:
-            row[f"{name}.{var}"] = sl.out[var]
-    return row
 
 
 def world_corners(series: Mapping[str, np.ndarray], body: np.ndarray) -> np.ndarray:
@@ -476,7 +477,7 @@ def run_fmpy(steps: int, **case) -> dict[str, np.ndarray]:
         slaves = _slaves(fmus)
         for name, values in start_values(**case).items():
             slaves[name].set(values)
-        rows = master.run_jacobi(slaves, CONNECTIONS, 0.0, steps, STEP, _row)
+        rows = master.run_jacobi(slaves, CONNECTIONS, 0.0, steps, STEP, master.row)
     finally:
         master.free(slaves)
     return master.columns(rows)
