@@ -202,11 +202,24 @@ def _text_files(paths):
             continue
 
 
+#: Provenance notes of reference data name the commit of the OUTSIDE code that computed
+#: them (what anyone needs to run it again): a hash there is no history of this repository.
+PROVENANCE_DIR = Path(__file__).resolve().parent / "reference"
+
+
 def _marks_in(paths) -> list[str]:
-    """The history marks of the files, but this file's own (its checks' examples)."""
+    """The history marks of the files, but this file's own (its checks' examples) and the
+    commit hashes of the reference data's provenance notes (issue numbers count there too)."""
     here = Path(__file__).resolve()
-    return [f"{_rel(p)} {m}" for p, text in _text_files(paths) if p.resolve() != here
-            for m in history_marks(text)]
+    found = []
+    for p, text in _text_files(paths):
+        if p.resolve() == here:
+            continue
+        marks = history_marks(text)
+        if p.resolve().parent == PROVENANCE_DIR and p.suffix == ".md":
+            marks = [m for m in marks if not m.endswith("(a commit hash?)")]
+        found += [f"{_rel(p)} {m}" for m in marks]
+    return found
 
 
 def test_the_history_check_finds_issue_numbers_and_hashes():
