@@ -226,7 +226,9 @@ def test_the_history_check_finds_issue_numbers_and_hashes():
     text = ("fixed in iss" "ue 14, see Iss" "ue #5 and #" "12; also 9" "39adec and 250e7" "74.\n"
             "not these: 1e-12, 1000000, 8c4e810f-3df3-4a00-8276-176fa3c9f000, 0x9e3779b9, "
             "colour #1f77b4, section 3, 1000e10, deadbeef, fig12\n")
-    assert history_marks(text) == ["line 1: 'issue 14'", "line 1: 'Issue #5'", "line 1: '#12'",
+    # the expected marks split like the text, so that this file names no issue number itself
+    assert history_marks(text) == ["line 1: 'iss" "ue 14'", "line 1: 'Iss" "ue #5'",
+                                   "line 1: '#" "12'",
                                    "line 1: '939adec' (a commit hash?)",
                                    "line 1: '250e774' (a commit hash?)"]
 
