@@ -10,6 +10,13 @@ difference but a value that moved is.
     python scripts/compare_trees.py OLD_TREE NEW_TREE          # dump both, compare, exit 0/1
     python scripts/compare_trees.py dump TREE --out a.json     # one tree's results
     python scripts/compare_trees.py diff a.json b.json         # compare two dumps
+    python scripts/compare_trees.py diff a.json b.json --rel 1e-9   # within a tolerance
+
+With --rel TOL (diff, or the two-tree form) a series may differ by up to TOL relative: at
+every point |new - old| <= TOL * max|old| over that series (its own scale, so a force that
+crosses zero is compared against its magnitude, not against the zero). The report names the
+series with the largest relative difference; an error that appears or goes, or a series that
+changes length, still counts. Without --rel every bit counts.
 
 Each tree is simulated in a child process of its own (the two trees' binaries have the same
 names), with the Python interpreter this script runs under (it needs fmpy). Outputs that
@@ -171,6 +178,54 @@ def _diff_case(where, ca, cb, lines, max_report, count):
     return count
 
 
+def _series_rel(xs, ys):
+    """max |y - x| / max|x| of two hex series of one length (0 when both are all zero; inf
+    when a value turns non-finite or the scale is 0 but a value moved)."""
+    old = [float.fromhex(v) for v in xs]
+    new = [float.fromhex(v) for v in ys]
+    scale = max((abs(v) for v in old), default=0.0)
+    worst = 0.0
+    for x, y in zip(old, new):
+        if x == y or (x != x and y != y):
+            continue
+        d = abs(y - x)
+        if not math.isfinite(d):
+            return math.inf
+        worst = max(worst, d / scale if scale > 0.0 else math.inf)
+    return worst
+
+
+def rel_diff(a, b, tol, max_report=20):
+    """Differences beyond the relative tolerance tol: (count of series beyond it, report lines,
+    (largest relative difference, where))."""
+    lines, count, worst = [], 0, (0.0, "")
+    for fmu in sorted(set(a) & set(b)):
+        for case in sorted(set(a[fmu]) | set(b[fmu])):
+            ca, cb = a[fmu].get(case), b[fmu].get(case)
+            where = f"{fmu} {case}"
+            if ca is None or cb is None or ("error" in ca) != ("error" in cb):
+                count += 1
+                lines.append(f"{where}: case only in one tree or failing in one")
+                continue
+            if "error" in ca:
+                continue
+            for var in sorted(set(ca) & set(cb)):
+                if len(ca[var]) != len(cb[var]):
+                    count += 1
+                    lines.append(f"{where} {var}: {len(ca[var])} -> {len(cb[var])} points")
+                    continue
+                r = _series_rel(ca[var], cb[var])
+                if r > worst[0]:
+                    worst = (r, f"{where} {var}")
+                if r > tol:
+                    count += 1
+                    if count <= max_report:
+                        lines.append(f"{where} {var}: relative difference {r:.3g} > {tol:g}")
+    for fmu in sorted(set(a) ^ set(b)):
+        lines.append(f"{fmu}: only in {'the new' if fmu in b else 'the old'} tree")
+    return count, lines, worst
+
+
 def diff(a, b, max_report=20):
     """Differences between two dumps: (count of differing series, report lines). Outputs
     that only one tree has are listed in the lines but not counted."""
@@ -218,6 +273,8 @@ def main(argv=None):
         p = argparse.ArgumentParser(prog="compare_trees.py diff")
         p.add_argument("old")
         p.add_argument("new")
+        p.add_argument("--rel", type=float, default=None,
+                       help="relative tolerance per series (default: bit for bit)")
         args = p.parse_args(argv[1:])
         with open(args.old) as f:
             a = json.load(f)
@@ -228,6 +285,8 @@ def main(argv=None):
         p.add_argument("old_tree")
         p.add_argument("new_tree")
         p.add_argument("--keep", help="folder to keep the two dumps in (old.json, new.json)")
+        p.add_argument("--rel", type=float, default=None,
+                       help="relative tolerance per series (default: bit for bit)")
         args = p.parse_args(argv)
         tmp = args.keep or tempfile.mkdtemp(prefix="compare_trees_")
         os.makedirs(tmp, exist_ok=True)
@@ -237,6 +296,15 @@ def main(argv=None):
             a = json.load(f)
         with open(os.path.join(tmp, "new.json")) as f:
             b = json.load(f)
+    if args.rel is not None:
+        count, lines, (worst, where) = rel_diff(a, b, args.rel)
+        for line in lines:
+            print(line)
+        print(f"old: {_summary(a)}; new: {_summary(b)}")
+        print(f"largest relative difference {worst:.3g}" + (f" ({where})" if where else ""))
+        print(f"within {args.rel:g} relative" if count == 0
+              else f"{count} output series beyond {args.rel:g} relative")
+        return 0 if count == 0 else 1
     count, lines = diff(a, b)
     for line in lines:
         print(line)
