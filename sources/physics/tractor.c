@@ -302,7 +302,7 @@ static void wheel_kinematics(const Motion *mo, double cb, double sb, double x, d
     *alpha = atan2(v_lat, v_long);
     /* the side slip angle of the forward-travelling mirror image (docs/vehicle_motion.md,
      * "Any direction"): the wheel law's alpha, in [-90, 90] deg */
-    *alpha_law = atan2(v_lat, fabs(v_long));
+    *alpha_law = v_long > 0.0 ? *alpha : atan2(v_lat, fabs(v_long));   /* the same call then */
     if (speed < TRACTOR_V_MIN) {
         *alpha *= speed / TRACTOR_V_MIN;
         *alpha_law *= speed / TRACTOR_V_MIN;
@@ -796,11 +796,26 @@ static unsigned refuse(TractorState *st, TractorOutputs *out)
  * Configuration: the parameters and what is derived from them (tractor.h)
  */
 
+/* The four steer angles of theta_sw (steering_angles, section 4), from the last call's when
+ * theta_sw has the same bits (a master holds the steering input over many steps; the same
+ * call gives the same angles). Returns the PHYS_* bits. */
+static unsigned steer_angles_of(TractorState *st, double theta_sw, SteerAngles *sa)
+{
+    if (!(st->steer_valid && memcmp(&st->steer_key, &theta_sw, sizeof theta_sw) == 0)) {
+        (void)steering_angles(&st->geometry.steer, theta_sw, &st->steer);
+        st->steer_key = theta_sw;
+        st->steer_valid = 1;
+    }
+    *sa = st->steer;
+    return (unsigned)sa->status;
+}
+
 /* validate, store, derive; the dynamic state untouched */
 static const char *adopt(TractorState *st, const TractorParams *p)
 {
     const char *why = tractor_validate(p);
     st->configured = 0;
+    st->steer_valid = 0;   /* the steer angles of the old set-up go */
     if (why) return why;
     if (&st->params != p) memcpy(&st->params, p, sizeof *p);
     geometry(&st->params, &st->geometry);
@@ -848,7 +863,7 @@ unsigned tractor_init_field(TractorState *st, const SoilMap *map, const TractorI
     if (!st->configured) return refuse(st, out);
 
     status = sanitize_inputs(in, &u);
-    status |= (unsigned)steering_angles(&g->steer, u.steering_wheel_angle, &sa);
+    status |= steer_angles_of(st, u.steering_wheel_angle, &sa);
 
     /* eq. (32): mean directions of the front and rear tire pairs, counter-clockwise positive */
     gamma_f = -(sa.delta[TIRE_FL] + sa.delta[TIRE_FR]) / 2.0;
@@ -910,8 +925,12 @@ static void step_rhs(double t, const double *y, double *dy, void *vctx)
     c->calls++;
     c->status |= derivatives(c->x->p, y, e, c->x->in->nominal_speed == 0.0, dy);
     /* path in ground axes (section 5.4) */
-    dy[3] = y[0] * cos(y[5] + y[1]);
-    dy[4] = y[0] * sin(y[5] + y[1]);
+    {
+        double sh, ch;
+        sincos_libm(y[5] + y[1], &sh, &ch);
+        dy[3] = y[0] * ch;
+        dy[4] = y[0] * sh;
+    }
     dy[5] = y[2];
 }
 
@@ -1127,7 +1146,7 @@ static unsigned run_bounded(TractorState *st, Terrain *terrain, const SoilMap *m
 
     if (!st->configured) return refuse(st, out);
     status = sanitize_inputs(in, &u);
-    status |= (unsigned)steering_angles(&g->steer, u.steering_wheel_angle, &sa);
+    status |= steer_angles_of(st, u.steering_wheel_angle, &sa);
     x.p = p; x.g = g; x.in = &u; x.sa = &sa;
     x.terrain = terrain; x.view = view;
     soils_uniform(p, &soils);

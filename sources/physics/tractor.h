@@ -203,6 +203,13 @@ typedef struct TractorState {
                                    derived from them; 0: every call returns PHYS_BAD_PARAMS */
     TractorParams params;       /* the parameters every call uses */
     TractorGeometry geometry;   /* derived from params */
+    /* the steer angles of the last steering wheel angle steer_key (its exact bits), valid
+     * while steer_valid: the steering set-up of `geometry` and that input give them, so
+     * tractor_configure and tractor_restore drop them with the set-up they derive again (a
+     * restored state never brings its own) */
+    int steer_valid;
+    double steer_key;
+    SteerAngles steer;
 } TractorState;
 
 typedef struct TractorOutputs {

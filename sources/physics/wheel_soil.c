@@ -397,10 +397,18 @@ static double sigma(double a, double th, double th1, double th2)
     return a * (th - th1) * (th - th2);
 }
 
-/* eq. (4): shear stress tau = (c + sigma tan phi) e, with e the signed mobilisation below */
-static double tau(double c, double sig, double tanphi, double e)
+/* eq. (4): shear stress tau = (c + sigma tan phi) e, with e the signed mobilisation below,
+ * in its two parts: per unit cohesion (tau_c = e) and the friction part sigma tan phi e (the
+ * node loops sum them apart; written out, the compiler cannot drop the 1 + 0 tan phi and
+ * 0 + sigma tan phi of the general form, whose values are the same) */
+static inline double tau_c(double e)
 {
-    return (c + sig * tanphi) * e;
+    return e;
+}
+
+static inline double tau_a(double sig, double tanphi, double e)
+{
+    return sig * tanphi * e;
 }
 
 /* eq. (4), (13): signed mobilisation e(j) = sign(j) (1 - exp(-|j|/K)) of tau_p, tau1, tau2
@@ -510,7 +518,7 @@ enum { REGION_FRONT = 0, REGION_REAR = 1 };  /* tau_p / tau1, or tau2 */
 
 /* Integrals over the contact, each split into its part per unit cohesion (suffix _c) and its
  * part per unit `a` (suffix _a): sigma = a P and tau = c tau_c + a tau_a, with
- * tau_c = tau(1, 0, ., e) = e and tau_a = tau(0, P, ., e) = P tan(phi) e. */
+ * tau_c = e and tau_a = P tan(phi) e (eq. (4) with c = 1, sigma = 0 and c = 0, sigma = P). */
 typedef struct Sums {
     double Pcos;              /* int P cos                     (W, eqs. 15-16) */
     double tsin_c, tsin_a;    /* int tau sin                   (W) */
@@ -646,8 +654,8 @@ T4WS_ALWAYS_INLINE void tangential_node(const Kinematics *k, int region, const N
     else
         j = j_2(k, th, sth);
     e = mobilisation(j, k->inv_K);
-    tc = tau(1.0, 0.0, k->tanphi, e) * w;
-    ta = tau(0.0, P, k->tanphi, e) * w;
+    tc = tau_c(e) * w;
+    ta = tau_a(P, k->tanphi, e) * w;
     P *= w;
     a->Pcos += P * cth;
     a->tsin_c += tc * sth;
@@ -764,13 +772,13 @@ static inline void integrate_lateral_with(const Kinematics *k, const Segment *se
             /* m - y = m + h x_n and m + y = m - h x_n: the kept pair 2n, 2n + 1 */
             double Pl = kept ? kept[2 * n] : stress_shape(k, m - y);
             double Pr = kept ? kept[2 * n + 1] : stress_shape(k, m + y);
-            sc += tau(1.0, 0.0, k->tanphi, el) * w + tau(1.0, 0.0, k->tanphi, er) * w;
-            sa += tau(0.0, Pl * w, k->tanphi, el) + tau(0.0, Pr * w, k->tanphi, er);
+            sc += tau_c(el) * w + tau_c(er) * w;
+            sa += tau_a(Pl * w, k->tanphi, el) + tau_a(Pr * w, k->tanphi, er);
         }
         if (N & 1) {
             double w = h * k->rule.w[N / 2], e = sgn * (1.0 - E0);
-            sc += tau(1.0, 0.0, k->tanphi, e) * w;
-            sa += tau(0.0, (kept ? kept[N - 1] : stress_shape(k, m)) * w, k->tanphi, e);
+            sc += tau_c(e) * w;
+            sa += tau_a((kept ? kept[N - 1] : stress_shape(k, m)) * w, k->tanphi, e);
         }
     } else {
         for (n = 0; n < N; ++n) {
@@ -778,8 +786,8 @@ static inline void integrate_lateral_with(const Kinematics *k, const Segment *se
             if (seg->graded) graded_node(seg, &k->rule, n, &th, &w);
             P = (kept ? kept[node_stress_index(seg, n, N)] : stress_shape(k, th)) * w;
             double el = mobilisation_lateral(j_l(k->r, k->q, tan_alpha, th, k->th1), k->inv_K);
-            sc += tau(1.0, 0.0, k->tanphi, el) * w;
-            sa += tau(0.0, P, k->tanphi, el);
+            sc += tau_c(el) * w;
+            sa += tau_a(P, k->tanphi, el);
         }
     }
     *tl_c += sc;
@@ -831,10 +839,10 @@ static void integrate_combined(const Kinematics *k, const Segment *seg, double t
         else
             j = j_2(k, th, sth);
         mobilisation_resultant(j, j_l(k->r, k->q, tan_alpha, th, k->th1), k->inv_K, &et, &el);
-        tc = tau(1.0, 0.0, k->tanphi, et) * w;
-        ta = tau(0.0, P, k->tanphi, et) * w;
-        sc += tau(1.0, 0.0, k->tanphi, el) * w;
-        sa += tau(0.0, P * w, k->tanphi, el);
+        tc = tau_c(et) * w;
+        ta = tau_a(P, k->tanphi, et) * w;
+        sc += tau_c(el) * w;
+        sa += tau_a(P * w, k->tanphi, el);
         P *= w;
         a.Pcos += P * cth;
         a.tsin_c += tc * sth;
