@@ -825,6 +825,9 @@ static void restore_rederives(void)
     forged.geometry.wheel[1].r = 0.0;
     forged.geometry.steer.lock = -1.0;
     forged.geometry.steer.mode = 7;
+    forged.steer.delta[TIRE_FL] = 1.0;   /* the kept steer angles are derived again too */
+    forged.steer.status = 0x7f;
+    check_true(saved.steer_valid == 1, "restore: the saved state keeps steer angles");
     check_true(tractor_restore(&forged, &p) == NULL && memcmp(&forged, &saved, sizeof saved) == 0,
                "restore: a written-over configuration is derived again, the rest kept bitwise");
     memset(&o1, 0, sizeof o1);   /* padding defined: the outputs are compared bytewise */
@@ -839,6 +842,39 @@ static void restore_rederives(void)
                "restore: parameters that fail validation leave it unconfigured (PHYS_BAD_PARAMS)");
     check_true(tractor_configure(&saved, &p) == NULL && saved.cache_valid == 0,
                "configure: drops the evaluation cache");
+    check_true(saved.steer_valid == 0, "configure: drops the kept steer angles");
+}
+
+/* The kept steer angles (TractorState.steer) follow the steering input: a step at another
+ * angle, at -0 after +0, and after a change of the steering set-up gives the angles a state
+ * that never kept any gives. */
+static void steer_angles_follow_input(void)
+{
+    TractorParams p;
+    TractorState st, fresh;
+    TractorOutputs o, of;
+    TractorInputs in = inputs(-250.0, 1.0);
+    const double angles[] = { -250.0 * DEG, -300.0 * DEG, 0.0, -0.0, 120.0 * DEG };
+    int k, w, same = 1;
+    tractor_default(&p);
+    simulate(&p, &in, 5, 0.01, &st, &o);
+    for (k = 0; k < 5; ++k) {
+        SteerAngles want;
+        in.steering_wheel_angle = angles[k];
+        tractor_step(&st, &in, 0.01, &o);
+        (void)steering_angles(&st.geometry.steer, angles[k], &want);
+        for (w = 0; w < TIRE_COUNT; ++w)
+            same &= memcmp(&o.tire[w].steer_angle, &want.delta[w], sizeof(double)) == 0;
+    }
+    check_true(same, "steer angles: each step's are those of its own steering input");
+    p.steering_ratio *= 1.5;   /* the same input, another set-up */
+    tractor_configure(&st, &p);
+    tractor_step(&st, &in, 0.01, &o);
+    simulate(&p, &in, 0, 0.01, &fresh, &of);
+    same = 1;
+    for (w = 0; w < TIRE_COUNT; ++w)
+        same &= o.tire[w].steer_angle == of.tire[w].steer_angle;
+    check_true(same, "steer angles: a new steering ratio gives the new angles at the same input");
 }
 
 int main(int argc, char **argv)
@@ -859,5 +895,6 @@ int main(int argc, char **argv)
     validation();
     cache_follows_wheel_options();
     restore_rederives();
+    steer_angles_follow_input();
     return checks_summary("test_tractor");
 }

@@ -94,6 +94,19 @@ static inline void sincos_short(double y, double *s, double *c)
     *c = 1.0 - y2 * pc;
 }
 
+/* sin(y) and cos(y) for |y| <= 0.25 (the nodes of a contact of entry angle up to 0.5 rad):
+ * the series of sincos_short to y^11 and y^12 (truncation below 3e-18 |y| for sin, 5e-20 for
+ * cos), six fewer coefficients; same shallow form. */
+static inline void sincos_small(double y, double *s, double *c)
+{
+    double y2 = y * y, y4 = y2 * y2, y8 = y4 * y4, ps, pc;
+    ps = ((-1.0 / 6.0 + y2 * (1.0 / 120.0)) + y4 * (-1.0 / 5040.0 + y2 * (1.0 / 362880.0)))
+       + y8 * (-1.0 / 39916800.0);
+    *s = y + y * y2 * ps;
+    pc = ((0.5 - y2 * (1.0 / 24.0)) + y4 * (1.0 / 720.0 - y2 * (1.0 / 40320.0)))
+       + y8 * (1.0 / 3628800.0 - y2 * (1.0 / 479001600.0));
+    *c = 1.0 - y2 * pc;
+}
 /* ln(x) for a positive normal finite x (the caller guards): x = 2^e m with m in [1/sqrt 2,
  * sqrt 2), ln m = 2 atanh(s) = 2 (s + s^3/3 + ... + s^23/23), s = (m - 1)/(m + 1), |s| <= 0.172
  * (truncation < 1e-19), ln 2 in two parts. */

@@ -815,7 +815,6 @@ static const char *adopt(TractorState *st, const TractorParams *p)
 {
     const char *why = tractor_validate(p);
     st->configured = 0;
-    st->steer_valid = 0;   /* the steer angles of the old set-up go */
     if (why) return why;
     if (&st->params != p) memcpy(&st->params, p, sizeof *p);
     geometry(&st->params, &st->geometry);
@@ -826,12 +825,23 @@ static const char *adopt(TractorState *st, const TractorParams *p)
 const char *tractor_configure(TractorState *st, const TractorParams *p)
 {
     st->cache_valid = 0;   /* every result of other parameters goes */
+    st->steer_valid = 0;   /* so do the steer angles of the old set-up */
     return adopt(st, p);
 }
 
 const char *tractor_restore(TractorState *st, const TractorParams *p)
 {
-    return adopt(st, p);
+    const char *why = adopt(st, p);
+    /* the kept steer angles are derived again from the set-up just derived and their key,
+     * as the geometry is: a state saved by this model gets the same bits back, any other
+     * the angles of its key */
+    if (why || !st->steer_valid) {
+        st->steer_valid = 0;
+    } else {
+        (void)steering_angles(&st->geometry.steer, st->steer_key, &st->steer);
+        st->steer_valid = 1;
+    }
+    return why;
 }
 
 /* ------------------------------------------------------------------------------------------

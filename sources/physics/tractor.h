@@ -205,8 +205,8 @@ typedef struct TractorState {
     TractorGeometry geometry;   /* derived from params */
     /* the steer angles of the last steering wheel angle steer_key (its exact bits), valid
      * while steer_valid: the steering set-up of `geometry` and that input give them, so
-     * tractor_configure and tractor_restore drop them with the set-up they derive again (a
-     * restored state never brings its own) */
+     * tractor_configure drops them and tractor_restore derives them again from the key with
+     * the set-up it derives again (a restored state never brings angles of its own) */
     int steer_valid;
     double steer_key;
     SteerAngles steer;
@@ -256,15 +256,16 @@ const char *tractor_validate(const TractorParams *p);
  * parameter changes, before or after tractor_init (a tunable parameter between steps keeps
  * the dynamic state). On failure it returns the reason, the state is left unconfigured
  * (every call returns PHYS_BAD_PARAMS with the state kept) until a configure succeeds.
- * Only the configuration and the cache flag are written: a never-initialized st is fine
- * (then tractor_init). */
+ * Only the configuration and the cache flags (the evaluation's, the steer angles') are
+ * written: a never-initialized st is fine (then tractor_init). */
 const char *tractor_configure(TractorState *st, const TractorParams *p);
 
 /* A state from outside (a saved copy, a deserialized FMU state), with the parameters it was
  * computed with, given again by the caller: its configuration is not trusted, so p is
  * validated, stored and derived again exactly as tractor_configure does, but the dynamic
  * state and its evaluation cache are kept (they belong to these parameters; a state whose
- * parameters changed goes through tractor_configure). NULL, or the reason (unconfigured). */
+ * parameters changed goes through tractor_configure); the kept steer angles are derived
+ * again from their key. NULL, or the reason (unconfigured). */
 const char *tractor_restore(TractorState *st, const TractorParams *p);
 
 /* Initial state of the configured tractor by params.initial_state: TRACTOR_START_PAPER,

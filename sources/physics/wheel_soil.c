@@ -639,23 +639,48 @@ typedef struct NodeSums {
     double Pcos, tsin_c, tsin_a, tcos_c, tcos_a, Psin, t_c, t_a;
 } NodeSums;
 
-/* One node of the tangential pass. */
-T4WS_ALWAYS_INLINE void tangential_node(const Kinematics *k, int region, const Node *nd,
+/* The shear displacement of a segment's nodes over K, u = j / K, in one form for eqs. (6),
+ * (8) and (10): u = a (T - theta) - b (ST - sin theta) with, per segment,
+ *     eq. (6)  (i >= 0, and the continuous law):  T = theta1, a = r / K,             b = r q / K
+ *     eq. (8)  (i < 0, the front region):         T = theta1, a = r (1 + q K') / K,  b = r q / K
+ *     eq. (10) (i < 0, the rear region):          T = theta0, a = r / K,             b = r q / K
+ * and ST = sin T; the differences T - theta and ST - sin theta first, as j_t, j_1 and j_2
+ * write them (no cancellation near T). */
+typedef struct SegShear {
+    double T, ST, a, b;
+} SegShear;
+
+static SegShear segment_shear(const Kinematics *k, int region)
+{
+    SegShear sh;
+    sh.T = k->th1;
+    sh.ST = k->sth1;
+    sh.a = k->r * k->inv_K;
+    sh.b = k->r * k->q * k->inv_K;
+    if (k->negative_slip && region == REGION_FRONT) {
+        sh.a = k->r * (1.0 + k->q * k->kp) * k->inv_K;   /* eq. (8) */
+    } else if (k->negative_slip) {
+        sh.T = k->th0;                                    /* eq. (10) */
+        sh.ST = k->sth0;
+    }
+    return sh;
+}
+
+/* One node of the tangential pass: the normal stress P (eq. (5)'s parabola or Wong & Reece's
+ * sigma), the mobilisation e(u) of eq. (4) (signed, 1 - exp(-|u|)), and the node's terms of
+ * the sums of W, H, R, T. The friction part is summed without its factor tan phi
+ * (add_segment_sums puts it on the segment's sums). */
+T4WS_ALWAYS_INLINE void tangential_node(const Kinematics *k, const SegShear *sh, const Node *nd,
                                         NodeSums *a, int wong_reece, double *keep)
 {
     double th = nd->th, w = nd->w, sth = nd->sth, cth = nd->cth;
     /* stress_shape, with the stress model a constant of the caller's loop */
-    double P = wong_reece ? sigma_wong_reece(k, th) : sigma(1.0, th, k->th1, k->th2), j, e, tc, ta;
+    double P = wong_reece ? sigma_wong_reece(k, th) : sigma(1.0, th, k->th1, k->th2);
+    double u = sh->a * (sh->T - th) - sh->b * (sh->ST - sth);
+    double m = 1.0 - exp_nonpositive(-fabs(u));
+    double tc = tau_c(u < 0.0 ? -m : m) * w;   /* eq. (4) per unit cohesion, times w */
+    double ta = P * tc;                        /* its friction part over tan phi */
     if (keep) *keep = P;   /* WheelNodeStress: for the lateral pass */
-    if (!k->negative_slip)
-        j = j_t(k, th, sth);
-    else if (region == REGION_FRONT)
-        j = j_1(k, th, sth);
-    else
-        j = j_2(k, th, sth);
-    e = mobilisation(j, k->inv_K);
-    tc = tau_c(e) * w;
-    ta = tau_a(P, k->tanphi, e) * w;
     P *= w;
     a->Pcos += P * cth;
     a->tsin_c += tc * sth;
@@ -669,18 +694,48 @@ T4WS_ALWAYS_INLINE void tangential_node(const Kinematics *k, int region, const N
 
 /* One segment's node sums into the wheel's sums: the integrals over theta of W, H, R, T
  * (eqs. (15)-(20)) are the sums over the segments; the normal-stress sine term is kept apart
- * by the sign of theta. */
-static inline void add_segment_sums(Sums *S, const Segment *seg, const NodeSums *a)
+ * by the sign of theta. fa: the factor of the friction sums (tan phi when the nodes left it
+ * out, else 1). */
+static inline void add_segment_sums(Sums *S, const Segment *seg, const NodeSums *a, double fa)
 {
     S->Pcos += a->Pcos;
     S->tsin_c += a->tsin_c;
-    S->tsin_a += a->tsin_a;
+    S->tsin_a += fa * a->tsin_a;
     S->t_c += a->t_c;
-    S->t_a += a->t_a;
+    S->t_a += fa * a->t_a;
     S->tcos_c[seg->region] += a->tcos_c;
-    S->tcos_a[seg->region] += a->tcos_a;
+    S->tcos_a[seg->region] += fa * a->tcos_a;
     if (seg->negative) S->Psin_neg += a->Psin;
     else S->Psin_pos += a->Psin;
+}
+
+/* The mirror pairs of a plain segment (integrate_tangential_with), with the sin/cos kernel a
+ * constant of the caller: sincos_small when |m| and h are both <= 0.25, else sincos_short. */
+#if defined(__GNUC__)   /* gcc too: its two calls differ in the constant `small` */
+__attribute__((always_inline))
+#endif
+static inline void tangential_pairs(const Kinematics *k, const Segment *seg, const SegShear *sh,
+                                    NodeSums *a, int wong_reece, double *keep, int small)
+{
+    double m = 0.5 * (seg->hi + seg->lo), h = 0.5 * (seg->hi - seg->lo), sm, cm;
+    int n, N = k->rule.n;
+    if (small) sincos_small(m, &sm, &cm);
+    else sincos_short(m, &sm, &cm);   /* |m|, |y| <= theta1 / 2 <= 0.77 (contact_ok) */
+    for (n = 0; n < N / 2; ++n) {
+        double y = h * k->rule.x[n], w = h * k->rule.w[n], sy, cy;
+        Node up, down;
+        if (small) sincos_small(y, &sy, &cy);
+        else sincos_short(y, &sy, &cy);
+        up.th = m + y; up.w = w; up.sth = sm * cy + cm * sy; up.cth = cm * cy - sm * sy;
+        down.th = m - y; down.w = w; down.sth = sm * cy - cm * sy; down.cth = cm * cy + sm * sy;
+        tangential_node(k, sh, &up, a, wong_reece, keep ? keep + 2 * n : NULL);
+        tangential_node(k, sh, &down, a, wong_reece, keep ? keep + 2 * n + 1 : NULL);
+    }
+    if (N & 1) {
+        Node mid;
+        mid.th = m; mid.w = h * k->rule.w[N / 2]; mid.sth = sm; mid.cth = cm;
+        tangential_node(k, sh, &mid, a, wong_reece, keep ? keep + N - 1 : NULL);
+    }
 }
 
 /* The tangential pass over one segment: accumulates the sums of W, H, R, T into *S.
@@ -688,11 +743,15 @@ static inline void add_segment_sums(Sums *S, const Segment *seg, const NodeSums 
  * one sin/cos of y serves both through the addition theorems with sin m, cos m; one exp per
  * node; no calls (numerics.h kernels). keep (NULL: none) takes the segment's N node stresses
  * in the order of node_stress_index. */
-T4WS_ALWAYS_INLINE void integrate_tangential_with(const Kinematics *k, const Segment *seg,
-                                                 Sums *S, int wong_reece, double *keep)
+#if defined(__GNUC__)   /* each caller its own copy: wong_reece and keep are its constants */
+__attribute__((always_inline))
+#endif
+static inline void integrate_tangential_with(const Kinematics *k, const Segment *seg, Sums *S,
+                                             int wong_reece, double *keep)
 {
-    double m = 0.5 * (seg->hi + seg->lo), h = 0.5 * (seg->hi - seg->lo), sm, cm;
+    double m = 0.5 * (seg->hi + seg->lo), h = 0.5 * (seg->hi - seg->lo);
     NodeSums a = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    SegShear sh = segment_shear(k, seg->region);
     int n, N = k->rule.n;
     if (seg->graded) {   /* Wong & Reece's end segments: one sin and cos per node */
         for (n = 0; n < N; ++n) {
@@ -701,26 +760,14 @@ T4WS_ALWAYS_INLINE void integrate_tangential_with(const Kinematics *k, const Seg
             Node nd;
             nd.th = th; nd.w = w;
             sincos_any(th, &nd.sth, &nd.cth);
-            tangential_node(k, seg->region, &nd, &a, wong_reece, keep ? keep + n : NULL);
+            tangential_node(k, &sh, &nd, &a, wong_reece, keep ? keep + n : NULL);
         }
-        N = 0;   /* no plain nodes */
+    } else if (fabs(m) <= 0.25 && h <= 0.25) {
+        tangential_pairs(k, seg, &sh, &a, wong_reece, keep, 1);
+    } else {
+        tangential_pairs(k, seg, &sh, &a, wong_reece, keep, 0);
     }
-    sincos_short(m, &sm, &cm);   /* |m|, |y| <= theta1 / 2 <= 0.77 (contact_ok) */
-    for (n = 0; n < N / 2; ++n) {
-        double y = h * k->rule.x[n], w = h * k->rule.w[n], sy, cy;
-        Node up, down;
-        sincos_short(y, &sy, &cy);
-        up.th = m + y; up.w = w; up.sth = sm * cy + cm * sy; up.cth = cm * cy - sm * sy;
-        down.th = m - y; down.w = w; down.sth = sm * cy - cm * sy; down.cth = cm * cy + sm * sy;
-        tangential_node(k, seg->region, &up, &a, wong_reece, keep ? keep + 2 * n : NULL);
-        tangential_node(k, seg->region, &down, &a, wong_reece, keep ? keep + 2 * n + 1 : NULL);
-    }
-    if (N & 1) {
-        Node mid;
-        mid.th = m; mid.w = h * k->rule.w[N / 2]; mid.sth = sm; mid.cth = cm;
-        tangential_node(k, seg->region, &mid, &a, wong_reece, keep ? keep + N - 1 : NULL);
-    }
-    add_segment_sums(S, seg, &a);
+    add_segment_sums(S, seg, &a, k->tanphi);
 }
 
 /* integrate_tangential_with for each stress model, so that the node loop has no branch on it
@@ -853,7 +900,7 @@ static void integrate_combined(const Kinematics *k, const Segment *seg, double t
         a.t_c += tc;
         a.t_a += ta;
     }
-    add_segment_sums(S, seg, &a);
+    add_segment_sums(S, seg, &a, 1.0);
     *tl_c += sc;
     *tl_a += sa;
 }
