@@ -370,6 +370,23 @@ if(PHYSICS_SOURCES AND NOT T4WS_CROSS_WIN64)  # host tests only, not in the win6
       RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
     t4ws_strict(${test_name})
   endforeach()
+  # The same physics with the node pairs one after the other (-DT4WS_SCALAR_PAIRS, the path
+  # of compilers without the vector extension, numerics.h): wheel_dump and wheel_dump_scalar
+  # must print the same bits (fmu_test/test_scalar_pairs.py).
+  add_library(t4ws_physics_scalar STATIC ${PHYSICS_SOURCES})
+  add_dependencies(t4ws_physics_scalar t4ws_gauss_tables)
+  target_include_directories(t4ws_physics_scalar PUBLIC ${PHYS})
+  target_compile_definitions(t4ws_physics_scalar PRIVATE T4WS_SCALAR_PAIRS)
+  target_link_libraries(t4ws_physics_scalar PUBLIC m)
+  t4ws_strict(t4ws_physics_scalar)
+  foreach(variant wheel_dump wheel_dump_scalar)
+    add_executable(${variant} ${CMAKE_CURRENT_SOURCE_DIR}/fmu_test/c/wheel_dump.c)
+    set_target_properties(${variant} PROPERTIES
+      RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    t4ws_strict(${variant})
+  endforeach()
+  target_link_libraries(wheel_dump PRIVATE t4ws_physics)
+  target_link_libraries(wheel_dump_scalar PRIVATE t4ws_physics_scalar)
 endif()
 # The FMU benchmark driver dlopen()s an FMU: it needs the FMI headers and libdl, not the physics.
 if(TARGET bench_fmu_driver)

@@ -78,6 +78,39 @@ static inline double exp_nonpositive(double x)
     return (t + t * p) * scale.d;
 }
 
+/* Two lanes of doubles, for the mirror node pairs of the quadrature loops: gcc's and clang's
+ * vector extension (SSE2 on x86-64, NEON on arm64), where each lane's operation is the scalar
+ * IEEE operation, so a lane gives the bits the scalar code gives. Other compilers (and
+ * -DT4WS_SCALAR_PAIRS) take the scalar path, written to give the same bits. */
+#if (defined(__GNUC__) || defined(__clang__)) && !defined(T4WS_SCALAR_PAIRS)
+#define T4WS_PAIRS 1
+typedef double T4Pair __attribute__((vector_size(16)));
+typedef unsigned long long T4PairBits __attribute__((vector_size(16)));
+/* exp_nonpositive on both lanes, bit for bit its scalar result per lane: the same reduction
+ * and polynomial; k from the bits of x 64/ln2 + 1.5 2^52 (an integer-valued double in
+ * [2^52, 2^53), so its bits less the shifter's are k exactly, as the scalar conversion gives) */
+static inline T4Pair exp_nonpositive_pair(T4Pair x)
+{
+    const double inv_ln2_64 = 92.332482616893658;
+    const double ln2_64_hi = 6.93147180369123816490e-01 / 64.0;
+    const double ln2_64_lo = 1.90821492927058770002e-10 / 64.0;
+    const double shifter = 6755399441055744.0;
+    T4Pair t, kd, r, r2, p, tab;
+    T4PairBits K, sh = (T4PairBits){0x4338000000000000ULL, 0x4338000000000000ULL}, scale;
+    if (!(x[0] > -708.0 && x[1] > -708.0))   /* underflow or NaN in a lane: the scalar path */
+        return (T4Pair){exp_nonpositive(x[0]), exp_nonpositive(x[1])};
+    t = x * inv_ln2_64 + shifter;
+    kd = t - shifter;
+    r = (x - kd * ln2_64_hi) - kd * ln2_64_lo;
+    r2 = r * r;
+    p = r + r2 * ((0.5 + r * (1.0 / 6.0))
+                  + r2 * ((1.0 / 24.0 + r * (1.0 / 120.0)) + r2 * (1.0 / 720.0)));
+    K = (T4PairBits)t - sh + 64 * 1100;
+    scale = ((K >> 6) - 1100 + 1023) << 52;
+    tab = (T4Pair){exp2_frac_table[K[0] & 63], exp2_frac_table[K[1] & 63]};
+    return (tab + tab * p) * (T4Pair)scale;
+}
+#endif
 /* sin(y) and cos(y) for |y| <= 0.8 (half a contact segment), Taylor series to y^17 and y^18
  * (truncation < 1e-19), evaluated in pairs of coefficients to keep the dependency chains short. */
 static inline void sincos_short(double y, double *s, double *c)

@@ -709,8 +709,56 @@ static inline void add_segment_sums(Sums *S, const Segment *seg, const NodeSums 
     else S->Psin_pos += a->Psin;
 }
 
+/* The sums of the pairs' two nodes apart (m + y, m - y), added at the end: both paths of
+ * tangential_pairs add in this order, so they give the same bits. */
+static inline void pair_sums_add(const NodeSums *up, const NodeSums *down, NodeSums *a)
+{
+    a->Pcos = up->Pcos + down->Pcos;
+    a->tsin_c = up->tsin_c + down->tsin_c;
+    a->tsin_a = up->tsin_a + down->tsin_a;
+    a->tcos_c = up->tcos_c + down->tcos_c;
+    a->tcos_a = up->tcos_a + down->tcos_a;
+    a->Psin = up->Psin + down->Psin;
+    a->t_c = up->t_c + down->t_c;
+    a->t_a = up->t_a + down->t_a;
+}
+
+#ifdef T4WS_PAIRS
+/* tangential_node on the two nodes of a pair at once, one in each lane (lane 0: m + y): the
+ * same operations, so each lane's sums are those of the scalar path */
+typedef struct PairSums {
+    T4Pair Pcos, tsin_c, tsin_a, tcos_c, tcos_a, Psin, t_c, t_a;
+} PairSums;
+
+T4WS_ALWAYS_INLINE void tangential_node_pair(const Kinematics *k, const SegShear *sh, T4Pair th,
+                                             T4Pair w, T4Pair sth, T4Pair cth, PairSums *a,
+                                             int wong_reece, double *keep)
+{
+    const T4PairBits sign = {0x8000000000000000ULL, 0x8000000000000000ULL};
+    T4Pair P, u, m, tc, ta;
+    if (wong_reece) P = (T4Pair){sigma_wong_reece(k, th[0]), sigma_wong_reece(k, th[1])};
+    else P = (th - k->th1) * (th - k->th2);   /* eq. (5) with a = 1 */
+    u = sh->a * (sh->T - th) - sh->b * (sh->ST - sth);
+    m = 1.0 - exp_nonpositive_pair((T4Pair)((T4PairBits)u | sign));   /* exp(-|u|) */
+    tc = (T4Pair)((T4PairBits)m ^ ((T4PairBits)(u < 0.0) & sign)) * w;   /* sign of u */
+    ta = P * tc;
+    if (keep) { keep[0] = P[0]; keep[1] = P[1]; }
+    P = P * w;
+    a->Pcos += P * cth;
+    a->tsin_c += tc * sth;
+    a->tsin_a += ta * sth;
+    a->tcos_c += tc * cth;
+    a->tcos_a += ta * cth;
+    a->Psin += P * sth;
+    a->t_c += tc;
+    a->t_a += ta;
+}
+#endif
+
 /* The mirror pairs of a plain segment (integrate_tangential_with), with the sin/cos kernel a
- * constant of the caller: sincos_small when |m| and h are both <= 0.25, else sincos_short. */
+ * constant of the caller: sincos_small when |m| and h are both <= 0.25, else sincos_short.
+ * The two nodes of a pair in the two lanes of T4Pair where the compiler has them, else one
+ * after the other; the same bits either way. */
 #if defined(__GNUC__)   /* gcc too: its two calls differ in the constant `small` */
 __attribute__((always_inline))
 #endif
@@ -718,19 +766,46 @@ static inline void tangential_pairs(const Kinematics *k, const Segment *seg, con
                                     NodeSums *a, int wong_reece, double *keep, int small)
 {
     double m = 0.5 * (seg->hi + seg->lo), h = 0.5 * (seg->hi - seg->lo), sm, cm;
+    NodeSums up = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}, down = up;
     int n, N = k->rule.n;
     if (small) sincos_small(m, &sm, &cm);
     else sincos_short(m, &sm, &cm);   /* |m|, |y| <= theta1 / 2 <= 0.77 (contact_ok) */
+#ifdef T4WS_PAIRS
+    {
+        const T4Pair pm = {1.0, -1.0}, cmpm = cm * pm, smpm = sm * pm;
+        const T4Pair z = {0.0, 0.0};
+        PairSums acc = {z, z, z, z, z, z, z, z};
+        for (n = 0; n < N / 2; ++n) {
+            double y = h * k->rule.x[n], w = h * k->rule.w[n], sy, cy;
+            if (small) sincos_small(y, &sy, &cy);
+            else sincos_short(y, &sy, &cy);
+            /* sin(m -+ y), cos(m -+ y) by the addition theorems, as the scalar path */
+            tangential_node_pair(k, sh, m + y * pm, (T4Pair){w, w}, sm * cy + cmpm * sy,
+                                 cm * cy - smpm * sy, &acc, wong_reece,
+                                 keep ? keep + 2 * n : NULL);
+        }
+        up.Pcos = acc.Pcos[0]; down.Pcos = acc.Pcos[1];
+        up.tsin_c = acc.tsin_c[0]; down.tsin_c = acc.tsin_c[1];
+        up.tsin_a = acc.tsin_a[0]; down.tsin_a = acc.tsin_a[1];
+        up.tcos_c = acc.tcos_c[0]; down.tcos_c = acc.tcos_c[1];
+        up.tcos_a = acc.tcos_a[0]; down.tcos_a = acc.tcos_a[1];
+        up.Psin = acc.Psin[0]; down.Psin = acc.Psin[1];
+        up.t_c = acc.t_c[0]; down.t_c = acc.t_c[1];
+        up.t_a = acc.t_a[0]; down.t_a = acc.t_a[1];
+    }
+#else
     for (n = 0; n < N / 2; ++n) {
         double y = h * k->rule.x[n], w = h * k->rule.w[n], sy, cy;
-        Node up, down;
+        Node nu, nd;
         if (small) sincos_small(y, &sy, &cy);
         else sincos_short(y, &sy, &cy);
-        up.th = m + y; up.w = w; up.sth = sm * cy + cm * sy; up.cth = cm * cy - sm * sy;
-        down.th = m - y; down.w = w; down.sth = sm * cy - cm * sy; down.cth = cm * cy + sm * sy;
-        tangential_node(k, sh, &up, a, wong_reece, keep ? keep + 2 * n : NULL);
-        tangential_node(k, sh, &down, a, wong_reece, keep ? keep + 2 * n + 1 : NULL);
+        nu.th = m + y; nu.w = w; nu.sth = sm * cy + cm * sy; nu.cth = cm * cy - sm * sy;
+        nd.th = m - y; nd.w = w; nd.sth = sm * cy - cm * sy; nd.cth = cm * cy + sm * sy;
+        tangential_node(k, sh, &nu, &up, wong_reece, keep ? keep + 2 * n : NULL);
+        tangential_node(k, sh, &nd, &down, wong_reece, keep ? keep + 2 * n + 1 : NULL);
     }
+#endif
+    pair_sums_add(&up, &down, a);
     if (N & 1) {
         Node mid;
         mid.th = m; mid.w = h * k->rule.w[N / 2]; mid.sth = sm; mid.cth = cm;
