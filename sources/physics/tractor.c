@@ -159,6 +159,7 @@ typedef struct EvalCtx {
     const Geometry *g;
     const TractorInputs *in;
     const SteerAngles *sa;
+    const double *sd, *cd;       /* sin and cos of sa->delta (TractorState.steer_sin, _cos) */
     Terrain *terrain;            /* terrain memory hook: NULL = every wheel on virgin soil */
     TerrainView *view;           /* the memory under each wheel (TIRE_COUNT), with terrain */
     WheelSoils *soils;           /* the soil under each wheel, held through a step */
@@ -349,7 +350,8 @@ static void eval_kinematics(const EvalCtx *x, const Motion *mo, WheelWork wk[TIR
     sincos_libm(mo->beta, &sb, &cb);
     for (w = 0; w < TIRE_COUNT; ++w) {
         wk[w].delta = x->sa->delta[w];
-        sincos_libm(wk[w].delta, &wk[w].sd, &wk[w].cd);
+        wk[w].sd = x->sd[w];
+        wk[w].cd = x->cd[w];
         wheel_kinematics(mo, cb, sb, x->g->x[w], x->g->y[w], &wk[w]);
     }
 }
@@ -799,13 +801,20 @@ static unsigned refuse(TractorState *st, TractorOutputs *out)
 /* The four steer angles of theta_sw (steering_angles, section 4), from the last call's when
  * theta_sw has the same bits (a master holds the steering input over many steps; the same
  * call gives the same angles). Returns the PHYS_* bits. */
+static void steer_derive(TractorState *st, double theta_sw)
+{
+    int w;
+    (void)steering_angles(&st->geometry.steer, theta_sw, &st->steer);
+    for (w = 0; w < TIRE_COUNT; ++w)
+        sincos_libm(st->steer.delta[w], &st->steer_sin[w], &st->steer_cos[w]);
+    st->steer_key = theta_sw;
+    st->steer_valid = 1;
+}
+
 static unsigned steer_angles_of(TractorState *st, double theta_sw, SteerAngles *sa)
 {
-    if (!(st->steer_valid && memcmp(&st->steer_key, &theta_sw, sizeof theta_sw) == 0)) {
-        (void)steering_angles(&st->geometry.steer, theta_sw, &st->steer);
-        st->steer_key = theta_sw;
-        st->steer_valid = 1;
-    }
+    if (!(st->steer_valid && memcmp(&st->steer_key, &theta_sw, sizeof theta_sw) == 0))
+        steer_derive(st, theta_sw);
     *sa = st->steer;
     return (unsigned)sa->status;
 }
@@ -835,12 +844,8 @@ const char *tractor_restore(TractorState *st, const TractorParams *p)
     /* the kept steer angles are derived again from the set-up just derived and their key,
      * as the geometry is: a state saved by this model gets the same bits back, any other
      * the angles of its key */
-    if (why || !st->steer_valid) {
-        st->steer_valid = 0;
-    } else {
-        (void)steering_angles(&st->geometry.steer, st->steer_key, &st->steer);
-        st->steer_valid = 1;
-    }
+    if (why || !st->steer_valid) st->steer_valid = 0;
+    else steer_derive(st, st->steer_key);
     return why;
 }
 
@@ -890,7 +895,7 @@ unsigned tractor_init_field(TractorState *st, const SoilMap *map, const TractorI
     st->X = st->Y = st->psi = 0.0;   /* section 5.4: start at the origin, heading 0 */
     st->ax = st->ay = 0.0;           /* no previous step: static loads */
 
-    x.p = p; x.g = g; x.in = &u; x.sa = &sa;
+    x.p = p; x.g = g; x.in = &u; x.sa = &sa; x.sd = st->steer_sin; x.cd = st->steer_cos;
     x.terrain = NULL; x.view = NULL;
     soils_uniform(p, &soils);
     x.soils = &soils;
@@ -1157,7 +1162,7 @@ static unsigned run_bounded(TractorState *st, Terrain *terrain, const SoilMap *m
     if (!st->configured) return refuse(st, out);
     status = sanitize_inputs(in, &u);
     status |= steer_angles_of(st, u.steering_wheel_angle, &sa);
-    x.p = p; x.g = g; x.in = &u; x.sa = &sa;
+    x.p = p; x.g = g; x.in = &u; x.sa = &sa; x.sd = st->steer_sin; x.cd = st->steer_cos;
     x.terrain = terrain; x.view = view;
     soils_uniform(p, &soils);
     x.soils = &soils;

@@ -210,6 +210,7 @@ typedef struct TractorState {
     int steer_valid;
     double steer_key;
     SteerAngles steer;
+    double steer_sin[TIRE_COUNT], steer_cos[TIRE_COUNT];   /* sin, cos of steer.delta */
 } TractorState;
 
 typedef struct TractorOutputs {

@@ -1555,13 +1555,13 @@ int wheel_forces_finish_keep(const WheelSoil *w, const WheelContact *c, const Wh
         if (!(ns && ns->n > 0 && ns->n == k.nseg * k.rule.n && ns->nodes == k.rule.n
               && ns->theta1 == t->theta1 && ns->i == t->i && k.wong_reece))
             ns = NULL;
+        double ta = tan(alpha);   /* once for all segments */
         if (ns) {
             for (n = 0; n < k.nseg; ++n)
-                integrate_lateral_with(&k, &k.seg[n], tan(alpha), ns->sigma + n * k.rule.n,
-                                       &tl_c, &tl_a);
+                integrate_lateral_with(&k, &k.seg[n], ta, ns->sigma + n * k.rule.n, &tl_c,
+                                       &tl_a);
         } else {
-            for (n = 0; n < k.nseg; ++n)
-                integrate_lateral(&k, &k.seg[n], tan(alpha), &tl_c, &tl_a);
+            for (n = 0; n < k.nseg; ++n) integrate_lateral(&k, &k.seg[n], ta, &tl_c, &tl_a);
         }
         rb = w->geom->r * w->geom->b;
         f->S = rb * (w->soil->c * tl_c + t->a * tl_a);
