@@ -140,6 +140,33 @@ static inline void sincos_small(double y, double *s, double *c)
        + y8 * (1.0 / 3628800.0 - y2 * (1.0 / 479001600.0));
     *c = 1.0 - y2 * pc;
 }
+#ifdef T4WS_PAIRS
+/* sincos_short and sincos_small on both lanes: their expressions, so each lane gives the bits
+ * of the scalar kernel */
+static inline void sincos_short_pair(T4Pair y, T4Pair *s, T4Pair *c)
+{
+    T4Pair y2 = y * y, y4 = y2 * y2, y8 = y4 * y4, ps, pc;
+    ps = ((-1.0 / 6.0 + y2 * (1.0 / 120.0)) + y4 * (-1.0 / 5040.0 + y2 * (1.0 / 362880.0)))
+       + y8 * ((-1.0 / 39916800.0 + y2 * (1.0 / 6227020800.0))
+               + y4 * (-1.0 / 1307674368000.0 + y2 * (1.0 / 355687428096000.0)));
+    *s = y + y * y2 * ps;
+    pc = ((0.5 - y2 * (1.0 / 24.0)) + y4 * (1.0 / 720.0 - y2 * (1.0 / 40320.0)))
+       + y8 * ((1.0 / 3628800.0 - y2 * (1.0 / 479001600.0))
+               + y4 * ((1.0 / 87178291200.0 - y2 * (1.0 / 20922789888000.0))
+                       + y4 * (1.0 / 6402373705728000.0)));
+    *c = 1.0 - y2 * pc;
+}
+static inline void sincos_small_pair(T4Pair y, T4Pair *s, T4Pair *c)
+{
+    T4Pair y2 = y * y, y4 = y2 * y2, y8 = y4 * y4, ps, pc;
+    ps = ((-1.0 / 6.0 + y2 * (1.0 / 120.0)) + y4 * (-1.0 / 5040.0 + y2 * (1.0 / 362880.0)))
+       + y8 * (-1.0 / 39916800.0);
+    *s = y + y * y2 * ps;
+    pc = ((0.5 - y2 * (1.0 / 24.0)) + y4 * (1.0 / 720.0 - y2 * (1.0 / 40320.0)))
+       + y8 * (1.0 / 3628800.0 - y2 * (1.0 / 479001600.0));
+    *c = 1.0 - y2 * pc;
+}
+#endif
 /* ln(x) for a positive normal finite x (the caller guards): x = 2^e m with m in [1/sqrt 2,
  * sqrt 2), ln m = 2 atanh(s) = 2 (s + s^3/3 + ... + s^23/23), s = (m - 1)/(m + 1), |s| <= 0.172
  * (truncation < 1e-19), ln 2 in two parts. */
@@ -183,6 +210,23 @@ static inline void sincos_libm(double x, double *s, double *c)
 #endif
 }
 
+/* sin y and cos y: the inline kernel where it holds (|y| <= 0.8), else libm */
+static inline void sincos_any(double y, double *s, double *c)
+{
+    if (fabs(y) <= 0.8) {
+        sincos_short(y, s, c);
+    } else {
+        sincos_libm(y, s, c);
+    }
+}
+/* tan y: sin/cos of the inline kernel where it holds (|y| <= 0.8), else libm */
+static inline double tan_any(double y)
+{
+    double s, c;
+    if (!(fabs(y) <= 0.8)) return tan(y);
+    sincos_short(y, &s, &c);
+    return s / c;
+}
 #define RKG_MAX_DIM 16
 typedef void (*OdeFn)(double t, const double *y, double *dydt, void *ctx);
 void rk_gill_step(OdeFn f, void *ctx, double t, double h, int n, double *y);

@@ -673,7 +673,7 @@ static unsigned derivatives(const TractorParams *p, const double y[3], const Tra
     double V = y[0], beta = y[1], omega = y[2];
     double Fx = e->force_x, Fy = e->force_y, Mz = e->moment_z;
     double m = p->mass, cb, sb;
-    sincos_libm(beta, &sb, &cb);
+    sincos_any(beta, &sb, &cb);
     d[0] = (Fx * cb + Fy * sb) / m;
     d[2] = Mz / p->yaw_inertia;
     if (fabs(V) >= TRACTOR_V_MIN) {

@@ -26,6 +26,7 @@
 #include "numerics.h"
 #include "tire.h"
 
+#include <float.h>
 #include <math.h>
 #include <stddef.h>
 #include <stdio.h>
@@ -135,6 +136,17 @@ static double sinkage_of_theta1(double r, double th1)
     return 2.0 * r * sh * sh;
 }
 
+/* Z = 2 r sin^2(theta1/2) and sin theta1 = 2 sin(theta1/2) cos(theta1/2) from one sin/cos of
+ * theta1/2 (<= 0.77 for theta1 <= theta1_max: the inline kernel) */
+static void contact_trig(double r, double th1, double *Z, double *sin_th1)
+{
+    double sh, ch, h = 0.5 * th1;
+    if (fabs(h) <= 0.8) sincos_short(h, &sh, &ch);
+    else sincos_libm(h, &sh, &ch);
+    *Z = 2.0 * r * sh * sh;
+    *sin_th1 = 2.0 * sh * ch;
+}
+
 /* eq. (22): theta2 = theta1 (1 - 2 a_w), from a_w = (theta1 - theta2) / (2 theta1) */
 static double theta2_of_theta1(double th1, double aw)
 {
@@ -191,12 +203,17 @@ static int sinkage_newton(const WheelSoil *w, double W, double th, double *root)
     int it;
     sinkage_law(s->sinkage_model)->power_law(s, g->b, &k, &n);
     if (!(k > 0.0) || !(n > 0.0) || !(th > theta1_min) || !(th < theta1_max)) return 0;
-    C = log(k * pow(2.0 * g->r, n) * 2.0 * s->aw * g->b * g->r / W);
+    {   /* C = ln(k (2r)^n 2 a_w b r / W), as n ln(2r) + ln(k 2 a_w b r / W) */
+        double X = k * 2.0 * s->aw * g->b * g->r / W;
+        if (!(X >= DBL_MIN && X <= DBL_MAX && g->r >= DBL_MIN && g->r <= 0.25 * DBL_MAX))
+            return 0;   /* the caller brackets */
+        C = n * log_positive(2.0 * g->r) + log_positive(X);
+    }
     if (!isfinite(C)) return 0;
     for (it = 0; it < 50; ++it) {
         double h = 0.5 * th, sh, ch, F;
         sincos_short(h, &sh, &ch);   /* h < theta1_max / 2 = 0.77 */
-        F = 2.0 * n * log(sh) + log(th) + C;
+        F = 2.0 * n * log_positive(sh) + log_positive(th) + C;   /* sh, th normal, > 0 */
         double dF = n * ch / sh + 1.0 / th;
         double step = F / dF, next = th - step;
         if (!isfinite(next)) return 0;
@@ -229,9 +246,8 @@ static void contact_set(const WheelSoil *w, double W, double th1, int status, Wh
     c->W = W;
     c->theta1 = th1;
     c->theta2 = theta2_of_theta1(th1, s->aw);
-    c->Z = sinkage_of_theta1(g->r, th1);
-    c->sin_theta1 = sin(th1);
-    c->tan_phi = tan(s->phi);
+    contact_trig(g->r, th1, &c->Z, &c->sin_theta1);
+    c->tan_phi = tan_any(s->phi);
     c->status = status;
     c->wr_slope = 0.0;
     c->wr_deferred = 0;
@@ -572,16 +588,6 @@ typedef struct Kinematics {
  * the mirror image sigma2 = p(r (cos theta* - cos theta1)) with
  * theta* = theta1 - (theta - theta2)(theta1 - theta_m)/(theta_m - theta2). The depth is written
  * as 2 r sin((theta1 + t)/2) sin((theta1 - t)/2), without cancellation near theta1. */
-/* sin y and cos y: the inline kernel where it holds (|y| <= 0.8), else libm */
-static inline void sincos_any(double y, double *s, double *c)
-{
-    if (fabs(y) <= 0.8) {
-        sincos_short(y, s, c);
-    } else {
-        sincos_libm(y, s, c);
-    }
-}
-
 static inline double sin_any(double y)
 {
     double s, c;
@@ -755,6 +761,21 @@ T4WS_ALWAYS_INLINE void tangential_node_pair(const Kinematics *k, const SegShear
 }
 #endif
 
+#ifdef T4WS_PAIRS
+/* Pair n of a plain segment (m, h; sm, cm: sin m, cos m) with sy, cy = sin, cos of its
+ * y = h x_n: sin(m -+ y), cos(m -+ y) by the addition theorems, as the scalar path has them */
+T4WS_ALWAYS_INLINE void tangential_pair_at(const Kinematics *k, const SegShear *sh, double m,
+                                           double h, double sm, double cm, int n, double sy,
+                                           double cy, PairSums *acc, int wong_reece,
+                                           double *keep)
+{
+    const T4Pair pm = {1.0, -1.0};
+    double y = h * k->rule.x[n], w = h * k->rule.w[n];
+    tangential_node_pair(k, sh, m + y * pm, (T4Pair){w, w}, sm * cy + (cm * pm) * sy,
+                         cm * cy - (sm * pm) * sy, acc, wong_reece, keep ? keep + 2 * n : NULL);
+}
+#endif
+
 /* The mirror pairs of a plain segment (integrate_tangential_with), with the sin/cos kernel a
  * constant of the caller: sincos_small when |m| and h are both <= 0.25, else sincos_short.
  * The two nodes of a pair in the two lanes of T4Pair where the compiler has them, else one
@@ -772,17 +793,21 @@ static inline void tangential_pairs(const Kinematics *k, const Segment *seg, con
     else sincos_short(m, &sm, &cm);   /* |m|, |y| <= theta1 / 2 <= 0.77 (contact_ok) */
 #ifdef T4WS_PAIRS
     {
-        const T4Pair pm = {1.0, -1.0}, cmpm = cm * pm, smpm = sm * pm;
         const T4Pair z = {0.0, 0.0};
         PairSums acc = {z, z, z, z, z, z, z, z};
-        for (n = 0; n < N / 2; ++n) {
-            double y = h * k->rule.x[n], w = h * k->rule.w[n], sy, cy;
-            if (small) sincos_small(y, &sy, &cy);
-            else sincos_short(y, &sy, &cy);
-            /* sin(m -+ y), cos(m -+ y) by the addition theorems, as the scalar path */
-            tangential_node_pair(k, sh, m + y * pm, (T4Pair){w, w}, sm * cy + cmpm * sy,
-                                 cm * cy - smpm * sy, &acc, wong_reece,
-                                 keep ? keep + 2 * n : NULL);
+        for (n = 0; n + 1 < N / 2; n += 2) {   /* sin/cos of two pairs' y at once */
+            T4Pair y2 = {h * k->rule.x[n], h * k->rule.x[n + 1]}, sy2, cy2;
+            if (small) sincos_small_pair(y2, &sy2, &cy2);
+            else sincos_short_pair(y2, &sy2, &cy2);
+            tangential_pair_at(k, sh, m, h, sm, cm, n, sy2[0], cy2[0], &acc, wong_reece, keep);
+            tangential_pair_at(k, sh, m, h, sm, cm, n + 1, sy2[1], cy2[1], &acc, wong_reece,
+                               keep);
+        }
+        if (n < N / 2) {   /* an odd number of pairs: the last alone */
+            double sy, cy;
+            if (small) sincos_small(h * k->rule.x[n], &sy, &cy);
+            else sincos_short(h * k->rule.x[n], &sy, &cy);
+            tangential_pair_at(k, sh, m, h, sm, cm, n, sy, cy, &acc, wong_reece, keep);
         }
         up.Pcos = acc.Pcos[0]; down.Pcos = acc.Pcos[1];
         up.tsin_c = acc.tsin_c[0]; down.tsin_c = acc.tsin_c[1];
@@ -866,6 +891,31 @@ static int node_stress_index(const Segment *seg, int n, int N)
     return 2 * (N - 1 - n) + 1;
 }
 
+#ifdef T4WS_PAIRS
+/* One mirror pair of integrate_lateral_with's fast path, its nodes m - y and m + y in the two
+ * lanes (y = -h x_n > 0): g = e^(-c y), the mobilisations sgn (1 - E0 g^-+1) of eq. (14) and
+ * the pair's terms of int tau_l per unit cohesion (vc) and per unit a (va). */
+T4WS_ALWAYS_INLINE void lateral_pair(const Kinematics *k, double m, double h, int n, double g,
+                                     double E0, double sgn, const double *kept, T4Pair *vc,
+                                     T4Pair *va)
+{
+    const T4Pair pm = {-1.0, 1.0};
+    double y = -h * k->rule.x[n], w = h * k->rule.w[n];
+    T4Pair e = sgn * (1.0 - (T4Pair){E0 * g, E0 / g}), P;
+    /* m - y = m + h x_n and m + y = m - h x_n: the kept pair 2n, 2n + 1 */
+    if (kept) {
+        P = (T4Pair){kept[2 * n], kept[2 * n + 1]};
+    } else if (k->wong_reece) {
+        P = (T4Pair){sigma_wong_reece(k, m - y), sigma_wong_reece(k, m + y)};
+    } else {
+        T4Pair th = m + y * pm;
+        P = (th - k->th1) * (th - k->th2);   /* eq. (5) with a = 1 */
+    }
+    *vc += e * w;                     /* tau_c w */
+    *va += (P * w) * k->tanphi * e;   /* tau_a of P w */
+}
+#endif
+
 /* The lateral pass over one segment, eqs. (12), (14), (21): int tau_l per unit cohesion and
  * per unit a. No sin/cos. j_l is linear in theta, so on a mirror pair of nodes m -+ y the
  * exponentials are E0 e^(-+c y) with E0 = e^(-c (theta1 - m)): one exp per pair and one for
@@ -887,6 +937,25 @@ static inline void integrate_lateral_with(const Kinematics *k, const Segment *se
     int n, N = k->rule.n;
     if (!seg->graded && cj * (k->th1 - seg->lo) < 700.0) {
         double E0 = exp_nonpositive(-cj * (k->th1 - m));
+        /* the pair's nodes m - y and m + y summed apart and added at the end (in the two
+         * lanes of T4Pair where the compiler has them: the same bits either way) */
+#ifdef T4WS_PAIRS
+        const T4Pair z = {0.0, 0.0};
+        T4Pair vc = z, va = z;
+        for (n = 0; n + 1 < N / 2; n += 2) {   /* the exps of two pairs at once */
+            T4Pair g2 = exp_nonpositive_pair(-cj * (T4Pair){-h * k->rule.x[n],
+                                                            -h * k->rule.x[n + 1]});
+            lateral_pair(k, m, h, n, g2[0], E0, sgn, kept, &vc, &va);
+            lateral_pair(k, m, h, n + 1, g2[1], E0, sgn, kept, &vc, &va);
+        }
+        if (n < N / 2) {   /* an odd number of pairs: the last alone */
+            double y = -h * k->rule.x[n];
+            lateral_pair(k, m, h, n, exp_nonpositive(-cj * y), E0, sgn, kept, &vc, &va);
+        }
+        sc = vc[0] + vc[1];
+        sa = va[0] + va[1];
+#else
+        double scl = 0.0, scr = 0.0, sal = 0.0, sar = 0.0;
         for (n = 0; n < N / 2; ++n) {
             double y = -h * k->rule.x[n], w = h * k->rule.w[n];   /* x_n < 0: y > 0 */
             double g = exp_nonpositive(-cj * y);
@@ -894,9 +963,14 @@ static inline void integrate_lateral_with(const Kinematics *k, const Segment *se
             /* m - y = m + h x_n and m + y = m - h x_n: the kept pair 2n, 2n + 1 */
             double Pl = kept ? kept[2 * n] : stress_shape(k, m - y);
             double Pr = kept ? kept[2 * n + 1] : stress_shape(k, m + y);
-            sc += tau_c(el) * w + tau_c(er) * w;
-            sa += tau_a(Pl * w, k->tanphi, el) + tau_a(Pr * w, k->tanphi, er);
+            scl += tau_c(el) * w;
+            scr += tau_c(er) * w;
+            sal += tau_a(Pl * w, k->tanphi, el);
+            sar += tau_a(Pr * w, k->tanphi, er);
         }
+        sc = scl + scr;
+        sa = sal + sar;
+#endif
         if (N & 1) {
             double w = h * k->rule.w[N / 2], e = sgn * (1.0 - E0);
             sc += tau_c(e) * w;
@@ -1150,8 +1224,7 @@ static void contact_with_theta1(const WheelSoil *w, const WheelContact *c, doubl
     *cs = *c;
     cs->theta1 = th1;
     cs->theta2 = theta2_of_theta1(th1, w->soil->aw);
-    cs->Z = sinkage_of_theta1(w->geom->r, th1);
-    cs->sin_theta1 = sin(th1);
+    contact_trig(w->geom->r, th1, &cs->Z, &cs->sin_theta1);
 }
 
 typedef struct EquilibriumCtx {
@@ -1555,7 +1628,7 @@ int wheel_forces_finish_keep(const WheelSoil *w, const WheelContact *c, const Wh
         if (!(ns && ns->n > 0 && ns->n == k.nseg * k.rule.n && ns->nodes == k.rule.n
               && ns->theta1 == t->theta1 && ns->i == t->i && k.wong_reece))
             ns = NULL;
-        double ta = tan(alpha);   /* once for all segments */
+        double ta = tan_any(alpha);   /* once for all segments */
         if (ns) {
             for (n = 0; n < k.nseg; ++n)
                 integrate_lateral_with(&k, &k.seg[n], ta, ns->sigma + n * k.rule.n, &tl_c,
