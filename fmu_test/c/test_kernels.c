@@ -1,7 +1,8 @@
 /* The inlined kernels of numerics.h against libm: exp_nonpositive on [-745, 0],
- * sincos_short on [-0.8, 0.8], log_positive over [1e-300, 1e300] and pow_unit on (0, 1], each
- * within a few ulp (relative 1e-15; sin near 0 relative to
- * |y|), plus the edge values (0, -708 boundary, -inf, NaN).
+ * sincos_short on [-0.8, 0.8], sincos_small on [-0.25, 0.25], log_positive over
+ * [1e-300, 1e300], pow_unit on (0, 1] and sincos_reduced on [-1e5, 1e5], each within a few
+ * ulp (relative 1e-15; sin near 0 relative to |y|; the reduced sin/cos absolute), plus the
+ * edge values (0, -708 boundary, -inf, NaN).
  *
  *   build/test_kernels          exit status 0 when all checks pass
  */
@@ -84,6 +85,41 @@ int main(void)
               worst_pow, 2e-15);
         check(log_positive(1.0) == 0.0, "log_positive(1) == 0", log_positive(1.0), 0.0);
         check(pow_unit(1.0, 0.7) == 1.0, "pow_unit(1, n) == 1", pow_unit(1.0, 0.7), 1.0);
+    }
+
+    {   /* sincos_small on [-0.25, 0.25] */
+        double ws = 0.0, wc = 0.0;
+        for (k = 0; k < 1000000; ++k) {
+            double y = k % 2 ? uniform(&rng, -0.25, 0.25) : uniform(&rng, -1e-3, 1e-3);
+            sincos_small(y, &s, &c);
+            ws = fmax(ws, fabs(s - sin(y)) / fmax(fabs(sin(y)), 1e-300));
+            wc = fmax(wc, fabs(c - cos(y)) / cos(y));
+        }
+        printf("sincos_small: worst relative error sin %.3g, cos %.3g\n", ws, wc);
+        check(ws <= 1e-15, "sincos_small: sin within 1e-15 of sin on [-0.25, 0.25]", ws, 1e-15);
+        check(wc <= 1e-15, "sincos_small: cos within 1e-15 of cos on [-0.25, 0.25]", wc, 1e-15);
+    }
+
+    {   /* sincos_reduced over [-1e5, 1e5], dense near the quadrant boundaries k pi/2 */
+        double ws = 0.0, wc = 0.0;
+        for (k = 0; k < 2000000; ++k) {
+            double x = k % 2 ? uniform(&rng, -1e5, 1e5)
+                             : (double)(k % 4001 - 2000) * 1.5707963267948966
+                                 + uniform(&rng, -1e-6, 1e-6);
+            double ds, dc;
+            sincos_reduced(x, &s, &c);
+            /* absolute: near a zero of sin or cos the reduction's error is absolute */
+            ds = fabs(s - sin(x));
+            dc = fabs(c - cos(x));
+            ws = fmax(ws, ds);
+            wc = fmax(wc, dc);
+        }
+        printf("sincos_reduced: worst absolute error sin %.3g, cos %.3g\n", ws, wc);
+        check(ws <= 4e-16 && wc <= 4e-16,
+              "sincos_reduced: sin and cos within 4e-16 of libm's on [-1e5, 1e5]", fmax(ws, wc),
+              4e-16);
+        sincos_reduced(2e5, &s, &c);
+        check(s == sin(2e5) && c == cos(2e5), "sincos_reduced: beyond 1e5 libm's", s, sin(2e5));
     }
 
     return checks_summary("test_kernels");

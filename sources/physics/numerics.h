@@ -197,7 +197,6 @@ static inline double pow_unit(double x, double n)
     return exp_nonpositive(n * log_positive(x));
 }
 
-/* Runge-Kutta-Gill step for y' = f(t, y), n <= RKG_MAX_DIM equations (docs/model.md section 8). */
 /* sin x and cos x from libm: one sincos call where clang would otherwise call sin and cos
  * apart (gcc fuses the pair itself); glibc's sincos gives sin's and cos's results. */
 static inline void sincos_libm(double x, double *s, double *c)
@@ -227,6 +226,30 @@ static inline double tan_any(double y)
     sincos_short(y, &s, &c);
     return s / c;
 }
+/* sin x and cos x for |x| <= 1e5 (else libm): x = k pi/2 + r with pi/2 in three parts of
+ * 33 bits (fdlibm's pio2_1..3: k pi/2 exact in each part for |k| < 2^20), |r| <= pi/4 + tiny,
+ * sincos_short(r), then the quadrant k mod 4. */
+static inline void sincos_reduced(double x, double *s, double *c)
+{
+    const double two_over_pi = 6.36619772367581382433e-01;
+    const double pio2_1 = 1.57079632673412561417e+00, pio2_2 = 6.07710050630396597660e-11;
+    const double pio2_3 = 2.02226624871116645580e-21;
+    const double shifter = 6755399441055744.0;
+    double kd, r, sr, cr;
+    int q;
+    if (!(fabs(x) <= 1e5)) { sincos_libm(x, s, c); return; }
+    kd = (x * two_over_pi + shifter) - shifter;
+    r = ((x - kd * pio2_1) - kd * pio2_2) - kd * pio2_3;
+    sincos_short(r, &sr, &cr);
+    q = (int)((long long)kd & 3);
+    switch (q) {
+    case 0: *s = sr; *c = cr; break;
+    case 1: *s = cr; *c = -sr; break;
+    case 2: *s = -sr; *c = -cr; break;
+    default: *s = -cr; *c = sr; break;
+    }
+}
+/* Runge-Kutta-Gill step for y' = f(t, y), n <= RKG_MAX_DIM equations (docs/model.md section 8). */
 #define RKG_MAX_DIM 16
 typedef void (*OdeFn)(double t, const double *y, double *dydt, void *ctx);
 void rk_gill_step(OdeFn f, void *ctx, double t, double h, int n, double *y);

@@ -298,13 +298,14 @@ static void wheel_kinematics(const Motion *mo, double cb, double sb, double x, d
     double vy = V * sb + omega * x;
     double v_long = vx * c - vy * s;      /* |v| cos(alpha) */
     double v_lat = vx * s + vy * c;       /* |v| sin(alpha), eq. (11) */
-    double speed = hypot(vx, vy);
+    double speed2 = vx * vx + vy * vy;   /* |v|^2: the fade below needs |v| only there */
     wk->vf = v_long;
     *alpha = atan2(v_lat, v_long);
     /* the side slip angle of the forward-travelling mirror image (docs/vehicle_motion.md,
      * "Any direction"): the wheel law's alpha, in [-90, 90] deg */
     *alpha_law = v_long > 0.0 ? *alpha : atan2(v_lat, fabs(v_long));   /* the same call then */
-    if (speed < TRACTOR_V_MIN) {
+    if (speed2 < TRACTOR_V_MIN * TRACTOR_V_MIN) {
+        double speed = hypot(vx, vy);
         *alpha *= speed / TRACTOR_V_MIN;
         *alpha_law *= speed / TRACTOR_V_MIN;
     }
@@ -942,7 +943,7 @@ static void step_rhs(double t, const double *y, double *dy, void *vctx)
     /* path in ground axes (section 5.4) */
     {
         double sh, ch;
-        sincos_libm(y[5] + y[1], &sh, &ch);
+        sincos_reduced(y[5] + y[1], &sh, &ch);
         dy[3] = y[0] * ch;
         dy[4] = y[0] * sh;
     }

@@ -684,7 +684,7 @@ T4WS_ALWAYS_INLINE void tangential_node(const Kinematics *k, const SegShear *sh,
     double P = wong_reece ? sigma_wong_reece(k, th) : sigma(1.0, th, k->th1, k->th2);
     double u = sh->a * (sh->T - th) - sh->b * (sh->ST - sth);
     double m = 1.0 - exp_nonpositive(-fabs(u));
-    double tc = tau_c(u < 0.0 ? -m : m) * w;   /* eq. (4) per unit cohesion, times w */
+    double tc = tau_c(copysign(m, u)) * w;   /* eq. (4) per unit cohesion, times w (m >= 0) */
     double ta = P * tc;                        /* its friction part over tan phi */
     if (keep) *keep = P;   /* WheelNodeStress: for the lateral pass */
     P *= w;
@@ -746,7 +746,7 @@ T4WS_ALWAYS_INLINE void tangential_node_pair(const Kinematics *k, const SegShear
     else P = (th - k->th1) * (th - k->th2);   /* eq. (5) with a = 1 */
     u = sh->a * (sh->T - th) - sh->b * (sh->ST - sth);
     m = 1.0 - exp_nonpositive_pair((T4Pair)((T4PairBits)u | sign));   /* exp(-|u|) */
-    tc = (T4Pair)((T4PairBits)m ^ ((T4PairBits)(u < 0.0) & sign)) * w;   /* sign of u */
+    tc = (T4Pair)((T4PairBits)m | ((T4PairBits)u & sign)) * w;   /* copysign(m, u) */
     ta = P * tc;
     if (keep) { keep[0] = P[0]; keep[1] = P[1]; }
     P = P * w;
