@@ -6,8 +6,6 @@
 
 #include "numerics.h"
 
-extern const int gl_table_offset[GL_MAX_NODES + 1];
-extern const double gl_table_x[];
-extern const double gl_table_w[];
+/* the tables' declarations are in numerics.h, beside gauss_legendre */
 
 #endif

@@ -1,7 +1,7 @@
-/* Numerical building blocks (see numerics.h): Gauss-Legendre rules from generated tables,
- * Brent's bracketing root finder, and the Runge-Kutta-Gill step. */
+/* Numerical building blocks (see numerics.h): the exp kernel's table, Brent's bracketing root
+ * finder, and the Runge-Kutta-Gill step (the Gauss-Legendre rules are numerics.h's, from the
+ * generated tables). */
 #include "numerics.h"
-#include "gauss_tables.h"
 
 #include <float.h>
 #include <math.h>
@@ -32,19 +32,6 @@ const double exp2_frac_table[64] = {
     1.9152065613971474, 1.9360617934922943, 1.9571441241754002,
     1.9784560263879509,
 };
-
-GaussRule gauss_legendre(int n)
-{
-    GaussRule g;
-    int k;
-    if (n < 1) n = 1;
-    if (n > GL_MAX_NODES) n = GL_MAX_NODES;
-    k = gl_table_offset[n - 1];
-    g.n = n;
-    g.x = &gl_table_x[k];
-    g.w = &gl_table_w[k];
-    return g;
-}
 
 /* Brent (1973), "Algorithms for minimization without derivatives", ch. 4: inverse quadratic
  * interpolation / secant steps, with bisection whenever they do not shrink the bracket fast

@@ -24,8 +24,26 @@ typedef struct GaussRule {
     const double *w;   /* weights */
 } GaussRule;
 
-/* Returns the rule with n nodes, or the nearest supported n if that n is not tabulated. */
-GaussRule gauss_legendre(int n);
+/* The packed tables (generated into gauss_tables.c by scripts/gen_gauss_tables.py; the rule
+ * with n nodes occupies entries gl_table_offset[n-1] .. gl_table_offset[n]-1). */
+extern const int gl_table_offset[GL_MAX_NODES + 1];
+extern const double gl_table_x[];
+extern const double gl_table_w[];
+
+/* Returns the rule with n nodes, or the nearest supported n if that n is not tabulated (inline:
+ * each force pass asks for its rule). */
+static inline GaussRule gauss_legendre(int n)
+{
+    GaussRule g;
+    int k;
+    if (n < 1) n = 1;
+    if (n > GL_MAX_NODES) n = GL_MAX_NODES;
+    k = gl_table_offset[n - 1];
+    g.n = n;
+    g.x = &gl_table_x[k];
+    g.w = &gl_table_w[k];
+    return g;
+}
 
 /* Bracketing root finder (Brent's method) for f(x) = 0 on [a, b] with f(a) f(b) <= 0.
  * Returns 0 on success (root in *x), 1 if the bracket does not straddle a sign change

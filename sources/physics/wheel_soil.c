@@ -188,8 +188,8 @@ static double sinkage_start(const WheelSoil *w, double W)
 
 /* eq. (23) for a power law p = k Z^n (Bekker's, k = kc/b + kphi) by Newton's method, in the
  * log form
- *     F(theta1) = 2 n ln sin(theta1/2) + ln theta1 + ln(k (2r)^n 2 a_w b r / W) = 0
- * (from k Z^n 2 a_w b r theta1 = W with Z = 2 r sin^2(theta1/2)). F rises
+ *     F(theta1) = n ln Z + ln(X theta1) = 0,  Z = 2 r sin^2(theta1/2),  X = k 2 a_w b r / W
+ * (from k Z^n 2 a_w b r theta1 = W), dF/dtheta1 = n cot(theta1/2) + 1/theta1. F rises
  * and is concave on (0, pi), so after the first step every iterate lies left of the root and
  * climbs to it monotonically: from a warm start (the entry angle of the wheel's last contact)
  * two steps reach the last bits. Stops when the step is below 1e-9 theta1 (the error left is
@@ -199,23 +199,23 @@ static int sinkage_newton(const WheelSoil *w, double W, double th, double *root)
 {
     const WheelGeom *g = w->geom;
     const SoilParams *s = w->soil;
-    double k, n, C;
+    double k, n, X;
     int it;
     sinkage_law(s->sinkage_model)->power_law(s, g->b, &k, &n);
     if (!(k > 0.0) || !(n > 0.0) || !(th > theta1_min) || !(th < theta1_max)) return 0;
-    {   /* C = ln(k (2r)^n 2 a_w b r / W), as n ln(2r) + ln(k 2 a_w b r / W) */
-        double X = k * 2.0 * s->aw * g->b * g->r / W;
-        if (!(X >= DBL_MIN && X <= DBL_MAX && g->r >= DBL_MIN && g->r <= 0.25 * DBL_MAX))
-            return 0;   /* the caller brackets */
-        C = n * log_positive(2.0 * g->r) + log_positive(X);
-    }
-    if (!isfinite(C)) return 0;
+    X = k * 2.0 * s->aw * g->b * g->r / W;
     for (it = 0; it < 50; ++it) {
-        double h = 0.5 * th, sh, ch, F;
+        double h = 0.5 * th, sh, ch, Z, Xt, F, dF, step, next;
         sincos_short(h, &sh, &ch);   /* h < theta1_max / 2 = 0.77 */
-        F = 2.0 * n * log_positive(sh) + log_positive(th) + C;   /* sh, th normal, > 0 */
-        double dF = n * ch / sh + 1.0 / th;
-        double step = F / dF, next = th - step;
+        Z = 2.0 * g->r * sh * sh;
+        Xt = X * th;
+        /* the logs' arguments positive normal numbers (log_positive), else the caller
+         * brackets */
+        if (!(Z >= DBL_MIN && Z <= DBL_MAX && Xt >= DBL_MIN && Xt <= DBL_MAX)) return 0;
+        F = n * log_positive(Z) + log_positive(Xt);
+        dF = n * ch / sh + 1.0 / th;
+        step = F / dF;
+        next = th - step;
         if (!isfinite(next)) return 0;
         if (!(next > theta1_min)) next = 0.5 * th;   /* far right of the root: come back */
         if (!(next < theta1_max)) return 0;
