@@ -208,6 +208,32 @@ static inline double log_positive(double x)
     return e * ln2_hi + ((2.0 * s + 2.0 * s * s2 * p) + e * ln2_lo);
 }
 
+#ifdef T4WS_PAIRS
+/* log_positive on both lanes (each a positive normal finite number): its operations, so each
+ * lane gives the scalar kernel's bits */
+static inline T4Pair log_positive_pair(T4Pair x)
+{
+    typedef long long T4PairInt __attribute__((vector_size(16)));
+    const double ln2_hi = 6.93147180369123816490e-01, ln2_lo = 1.90821492927058770002e-10;
+    const T4PairBits mant = {0x000fffffffffffffULL, 0x000fffffffffffffULL};
+    const T4PairBits one = {0x3ff0000000000000ULL, 0x3ff0000000000000ULL};
+    T4PairBits v = (T4PairBits)x;
+    T4PairInt ex = (T4PairInt)((v >> 52) & 0x7ff) - 1023, big;
+    T4Pair m, s, s2, s4, s8, p, e;
+    m = (T4Pair)((v & mant) | one);   /* in [1, 2) */
+    big = (T4PairInt)(m > 1.4142135623730951);   /* -1 where m is halved */
+    m = (T4Pair)(((T4PairBits)(m * 0.5) & (T4PairBits)big)
+                 | ((T4PairBits)m & ~(T4PairBits)big));
+    ex -= big;
+    s = (m - 1.0) / (m + 1.0);
+    s2 = s * s; s4 = s2 * s2; s8 = s4 * s4;
+    p = ((1.0 / 3.0 + s2 * (1.0 / 5.0)) + s4 * (1.0 / 7.0 + s2 * (1.0 / 9.0)))
+      + s8 * (((1.0 / 11.0 + s2 * (1.0 / 13.0)) + s4 * (1.0 / 15.0 + s2 * (1.0 / 17.0)))
+              + s8 * ((1.0 / 19.0 + s2 * (1.0 / 21.0)) + s4 * (1.0 / 23.0)));
+    e = (T4Pair){(double)ex[0], (double)ex[1]};
+    return e * ln2_hi + ((2.0 * s + 2.0 * s * s2 * p) + e * ln2_lo);
+}
+#endif
 /* x^n for 0 < x <= 1 (x >= 1e-300) and 0 < n <= 50: exp(n ln x) by the two kernels above
  * (n ln x <= 0), within about 1e-15 relative of pow (the error of n ln x, absolute). */
 static inline double pow_unit(double x, double n)

@@ -609,6 +609,33 @@ static double sigma_wong_reece(const Kinematics *k, double th)
     return k->law->pressure(k->s, k->b, d);
 }
 
+#ifdef T4WS_PAIRS
+/* sigma_wong_reece on both lanes, each lane the scalar function's bits: the same operations,
+ * and the scalar function itself on both lanes where a lane leaves the inline kernels' ranges
+ * (a half angle beyond 0.8, a depth outside [1e-300, 1], a law without a power form) */
+static inline T4Pair sigma_wong_reece_pair(const Kinematics *k, T4Pair th)
+{
+    T4Pair t = th, a1, a2, s1, s2, unused, d;
+    if (k->thm > k->th2) {
+        T4Pair ts = k->th1 - (th - k->th2) * (k->th1 - k->thm) / (k->thm - k->th2);
+        T4PairBits rear = (T4PairBits)(th < k->thm);
+        t = (T4Pair)(((T4PairBits)ts & rear) | ((T4PairBits)th & ~rear));
+    }
+    a1 = 0.5 * (k->th1 + t);
+    a2 = 0.5 * (k->th1 - t);
+    if (k->kpow > 0.0 && fabs(a1[0]) <= 0.8 && fabs(a1[1]) <= 0.8 && fabs(a2[0]) <= 0.8
+        && fabs(a2[1]) <= 0.8) {
+        sincos_short_pair(a1, &s1, &unused);
+        sincos_short_pair(a2, &s2, &unused);
+        d = 2.0 * k->r * s1 * s2;
+        if (d[0] > 0.0 && d[1] > 0.0 && d[0] <= 1.0 && d[1] <= 1.0 && d[0] >= 1e-300
+            && d[1] >= 1e-300)
+            return k->kpow * exp_nonpositive_pair(k->npow * log_positive_pair(d));
+    }
+    return (T4Pair){sigma_wong_reece(k, th[0]), sigma_wong_reece(k, th[1])};
+}
+#endif
+
 /* The normal stress per unit of its factor `a`: eq. (5)'s parabola P = (theta - theta1)(theta -
  * theta2) (then a < 0), or Wong & Reece's sigma (then a = 1 at vertical equilibrium). */
 static inline double stress_shape(const Kinematics *k, double th)
@@ -736,13 +763,26 @@ typedef struct PairSums {
     T4Pair Pcos, tsin_c, tsin_a, tcos_c, tcos_a, Psin, t_c, t_a;
 } PairSums;
 
+/* The two lanes' sums apart (lane 0: up) */
+static inline void pair_sums_lanes(const PairSums *acc, NodeSums *up, NodeSums *down)
+{
+    up->Pcos = acc->Pcos[0]; down->Pcos = acc->Pcos[1];
+    up->tsin_c = acc->tsin_c[0]; down->tsin_c = acc->tsin_c[1];
+    up->tsin_a = acc->tsin_a[0]; down->tsin_a = acc->tsin_a[1];
+    up->tcos_c = acc->tcos_c[0]; down->tcos_c = acc->tcos_c[1];
+    up->tcos_a = acc->tcos_a[0]; down->tcos_a = acc->tcos_a[1];
+    up->Psin = acc->Psin[0]; down->Psin = acc->Psin[1];
+    up->t_c = acc->t_c[0]; down->t_c = acc->t_c[1];
+    up->t_a = acc->t_a[0]; down->t_a = acc->t_a[1];
+}
+
 T4WS_ALWAYS_INLINE void tangential_node_pair(const Kinematics *k, const SegShear *sh, T4Pair th,
                                              T4Pair w, T4Pair sth, T4Pair cth, PairSums *a,
                                              int wong_reece, double *keep)
 {
     const T4PairBits sign = {0x8000000000000000ULL, 0x8000000000000000ULL};
     T4Pair P, u, m, tc, ta;
-    if (wong_reece) P = (T4Pair){sigma_wong_reece(k, th[0]), sigma_wong_reece(k, th[1])};
+    if (wong_reece) P = sigma_wong_reece_pair(k, th);
     else P = (th - k->th1) * (th - k->th2);   /* eq. (5) with a = 1 */
     u = sh->a * (sh->T - th) - sh->b * (sh->ST - sth);
     m = 1.0 - exp_nonpositive_pair((T4Pair)((T4PairBits)u | sign));   /* exp(-|u|) */
@@ -809,14 +849,7 @@ static inline void tangential_pairs(const Kinematics *k, const Segment *seg, con
             else sincos_short(h * k->rule.x[n], &sy, &cy);
             tangential_pair_at(k, sh, m, h, sm, cm, n, sy, cy, &acc, wong_reece, keep);
         }
-        up.Pcos = acc.Pcos[0]; down.Pcos = acc.Pcos[1];
-        up.tsin_c = acc.tsin_c[0]; down.tsin_c = acc.tsin_c[1];
-        up.tsin_a = acc.tsin_a[0]; down.tsin_a = acc.tsin_a[1];
-        up.tcos_c = acc.tcos_c[0]; down.tcos_c = acc.tcos_c[1];
-        up.tcos_a = acc.tcos_a[0]; down.tcos_a = acc.tcos_a[1];
-        up.Psin = acc.Psin[0]; down.Psin = acc.Psin[1];
-        up.t_c = acc.t_c[0]; down.t_c = acc.t_c[1];
-        up.t_a = acc.t_a[0]; down.t_a = acc.t_a[1];
+        pair_sums_lanes(&acc, &up, &down);
     }
 #else
     for (n = 0; n < N / 2; ++n) {
@@ -838,6 +871,59 @@ static inline void tangential_pairs(const Kinematics *k, const Segment *seg, con
     }
 }
 
+/* The nodes of a graded segment (Wong & Reece's end segments), one sin/cos each: nodes 2j and
+ * 2j + 1 summed apart and added at the end (in the two lanes of T4Pair where the compiler has
+ * them; the same bits either way), an odd last node alone. */
+#if defined(__GNUC__)
+__attribute__((always_inline))
+#endif
+static inline void tangential_graded(const Kinematics *k, const Segment *seg, const SegShear *sh,
+                                     NodeSums *a, int wong_reece, double *keep)
+{
+    NodeSums up = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}, down = up;
+    int n, N = k->rule.n;
+    Node nd;
+#ifdef T4WS_PAIRS
+    {
+        const T4Pair z = {0.0, 0.0};
+        PairSums acc = {z, z, z, z, z, z, z, z};
+        for (n = 0; n + 1 < N; n += 2) {
+            double t0, w0, t1, w1;
+            T4Pair sth, cth;
+            graded_node(seg, &k->rule, n, &t0, &w0);
+            graded_node(seg, &k->rule, n + 1, &t1, &w1);
+            if (fabs(t0) <= 0.8 && fabs(t1) <= 0.8) {
+                sincos_short_pair((T4Pair){t0, t1}, &sth, &cth);
+            } else {   /* sincos_any, lane by lane */
+                double s0, c0, s1, c1;
+                sincos_any(t0, &s0, &c0);
+                sincos_any(t1, &s1, &c1);
+                sth = (T4Pair){s0, s1};
+                cth = (T4Pair){c0, c1};
+            }
+            tangential_node_pair(k, sh, (T4Pair){t0, t1}, (T4Pair){w0, w1}, sth, cth, &acc,
+                                 wong_reece, keep ? keep + n : NULL);
+        }
+        pair_sums_lanes(&acc, &up, &down);
+    }
+#else
+    for (n = 0; n + 1 < N; n += 2) {
+        graded_node(seg, &k->rule, n, &nd.th, &nd.w);
+        sincos_any(nd.th, &nd.sth, &nd.cth);
+        tangential_node(k, sh, &nd, &up, wong_reece, keep ? keep + n : NULL);
+        graded_node(seg, &k->rule, n + 1, &nd.th, &nd.w);
+        sincos_any(nd.th, &nd.sth, &nd.cth);
+        tangential_node(k, sh, &nd, &down, wong_reece, keep ? keep + n + 1 : NULL);
+    }
+#endif
+    pair_sums_add(&up, &down, a);
+    if (n < N) {
+        graded_node(seg, &k->rule, n, &nd.th, &nd.w);
+        sincos_any(nd.th, &nd.sth, &nd.cth);
+        tangential_node(k, sh, &nd, a, wong_reece, keep ? keep + n : NULL);
+    }
+}
+
 /* The tangential pass over one segment: accumulates the sums of W, H, R, T into *S.
  * The Gauss-Legendre nodes come in mirror pairs m -+ y (the tables are exactly symmetric), so
  * one sin/cos of y serves both through the addition theorems with sin m, cos m; one exp per
@@ -852,16 +938,8 @@ static inline void integrate_tangential_with(const Kinematics *k, const Segment 
     double m = 0.5 * (seg->hi + seg->lo), h = 0.5 * (seg->hi - seg->lo);
     NodeSums a = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     SegShear sh = segment_shear(k, seg->region);
-    int n, N = k->rule.n;
     if (seg->graded) {   /* Wong & Reece's end segments: one sin and cos per node */
-        for (n = 0; n < N; ++n) {
-            double th, w;
-            graded_node(seg, &k->rule, n, &th, &w);
-            Node nd;
-            nd.th = th; nd.w = w;
-            sincos_any(th, &nd.sth, &nd.cth);
-            tangential_node(k, &sh, &nd, &a, wong_reece, keep ? keep + n : NULL);
-        }
+        tangential_graded(k, seg, &sh, &a, wong_reece, keep);
     } else if (fabs(m) <= 0.25 && h <= 0.25) {
         tangential_pairs(k, seg, &sh, &a, wong_reece, keep, 1);
     } else {
@@ -906,7 +984,7 @@ T4WS_ALWAYS_INLINE void lateral_pair(const Kinematics *k, double m, double h, in
     if (kept) {
         P = (T4Pair){kept[2 * n], kept[2 * n + 1]};
     } else if (k->wong_reece) {
-        P = (T4Pair){sigma_wong_reece(k, m - y), sigma_wong_reece(k, m + y)};
+        P = sigma_wong_reece_pair(k, m + y * pm);
     } else {
         T4Pair th = m + y * pm;
         P = (th - k->th1) * (th - k->th2);   /* eq. (5) with a = 1 */
