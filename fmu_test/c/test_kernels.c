@@ -12,6 +12,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 
 
@@ -121,6 +122,37 @@ int main(void)
         sincos_reduced(2e5, &s, &c);
         check(s == sin(2e5) && c == cos(2e5), "sincos_reduced: beyond 1e5 libm's", s, sin(2e5));
     }
+
+#ifdef T4WS_PAIRS
+    {   /* the two-lane kernels give each lane the scalar kernel's bits */
+        int same_exp = 1, same_log = 1, same_sc = 1;
+        for (k = 0; k < 400000; ++k) {
+            double a = k % 3 ? -exp(uniform(&rng, -30.0, 6.6)) : uniform(&rng, -720.0, 0.0);
+            double b = k % 5 ? -exp(uniform(&rng, -30.0, 6.6)) : (k % 2 ? -0.0 : NAN);
+            double x0 = exp(uniform(&rng, -690.0, 690.0)), x1 = uniform(&rng, 1e-300, 1.0);
+            double y0 = uniform(&rng, -0.8, 0.8), y1 = uniform(&rng, -0.25, 0.25);
+            double s0, c0, s1, c1;
+            T4Pair e = exp_nonpositive_pair((T4Pair){a, b});
+            T4Pair l = log_positive_pair((T4Pair){x0, x1}), ps, pc, qs, qc;
+            same_exp &= memcmp(&e[0], &(double){exp_nonpositive(a)}, 8) == 0
+                        && memcmp(&e[1], &(double){exp_nonpositive(b)}, 8) == 0;
+            same_log &= l[0] == log_positive(x0) && l[1] == log_positive(x1);
+            sincos_short_pair((T4Pair){y0, y1}, &ps, &pc);
+            sincos_small_pair((T4Pair){y1, -y1}, &qs, &qc);
+            sincos_short(y0, &s0, &c0);
+            sincos_small(y1, &s1, &c1);
+            same_sc &= ps[0] == s0 && pc[0] == c0 && qs[0] == s1 && qc[0] == c1 && qs[1] == -s1
+                       && qc[1] == c1;
+            sincos_short(y1, &s1, &c1);
+            same_sc &= ps[1] == s1 && pc[1] == c1;
+        }
+        check(same_exp, "exp_nonpositive_pair: each lane the bits of exp_nonpositive (NaN, -0, "
+              "below -708 included)", 0.0, 0.0);
+        check(same_log, "log_positive_pair: each lane the bits of log_positive", 0.0, 0.0);
+        check(same_sc, "sincos_short_pair, sincos_small_pair: each lane the scalar kernel's bits",
+              0.0, 0.0);
+    }
+#endif
 
     return checks_summary("test_kernels");
 }
