@@ -969,6 +969,18 @@ static int node_stress_index(const Segment *seg, int n, int N)
     return 2 * (N - 1 - n) + 1;
 }
 
+/* Node n of integrate_lateral_with's node-by-node path: theta and w (graded or plain), and
+ * the normal stress P (kept, in the tangential pass's order, or computed) */
+static inline void lateral_node(const Kinematics *k, const Segment *seg, const double *kept, int n,
+                                double *th, double *w, double *P)
+{
+    double m = 0.5 * (seg->hi + seg->lo), h = 0.5 * (seg->hi - seg->lo);
+    *th = m + h * k->rule.x[n];
+    *w = h * k->rule.w[n];
+    if (seg->graded) graded_node(seg, &k->rule, n, th, w);
+    *P = kept ? kept[node_stress_index(seg, n, k->rule.n)] : stress_shape(k, *th);
+}
+
 #ifdef T4WS_PAIRS
 /* One mirror pair of integrate_lateral_with's fast path, its nodes m - y and m + y in the two
  * lanes (y = -h x_n > 0): g = e^(-c y), the mobilisations sgn (1 - E0 g^-+1) of eq. (14) and
@@ -1054,14 +1066,51 @@ static inline void integrate_lateral_with(const Kinematics *k, const Segment *se
             sc += tau_c(e) * w;
             sa += tau_a((kept ? kept[N - 1] : stress_shape(k, m)) * w, k->tanphi, e);
         }
-    } else {
-        for (n = 0; n < N; ++n) {
-            double th = m + h * k->rule.x[n], w = h * k->rule.w[n], P;
-            if (seg->graded) graded_node(seg, &k->rule, n, &th, &w);
-            P = (kept ? kept[node_stress_index(seg, n, N)] : stress_shape(k, th)) * w;
-            double el = mobilisation_lateral(j_l(k->r, k->q, tan_alpha, th, k->th1), k->inv_K);
+    } else {   /* node by node: nodes 2j and 2j + 1 summed apart, added at the end */
+        double th, w, P, sc1 = 0.0, sa1 = 0.0;
+#ifdef T4WS_PAIRS
+        const T4PairBits sign = {0x8000000000000000ULL, 0x8000000000000000ULL};
+        const T4Pair z = {0.0, 0.0};
+        T4Pair vc = z, va = z;
+        for (n = 0; n + 1 < N; n += 2) {   /* both nodes in the two lanes, one exp */
+            double th1, w1, P1;
+            T4Pair j, mm, el, Pw, ww;
+            lateral_node(k, seg, kept, n, &th, &w, &P);
+            lateral_node(k, seg, kept, n + 1, &th1, &w1, &P1);
+            ww = (T4Pair){w, w1};
+            Pw = (T4Pair){P, P1} * ww;
+            j = k->r * k->q * tan_alpha * (k->th1 - (T4Pair){th, th1});   /* eq. (12) */
+            mm = 1.0 - exp_nonpositive_pair((T4Pair)((T4PairBits)j | sign) * k->inv_K);
+            /* eq. (14): el = -sign(j) m, as mobilisation_lateral (j = -0 gives -0 there) */
+            el = (T4Pair)((T4PairBits)mm ^ (~(T4PairBits)(j < 0.0) & sign));
+            vc += el * ww;
+            va += Pw * k->tanphi * el;
+        }
+        sc = vc[0];
+        sa = va[0];
+        sc1 = vc[1];
+        sa1 = va[1];
+#else
+        for (n = 0; n + 1 < N; n += 2) {
+            double el;
+            lateral_node(k, seg, kept, n, &th, &w, &P);
+            el = mobilisation_lateral(j_l(k->r, k->q, tan_alpha, th, k->th1), k->inv_K);
             sc += tau_c(el) * w;
-            sa += tau_a(P, k->tanphi, el);
+            sa += tau_a(P * w, k->tanphi, el);
+            lateral_node(k, seg, kept, n + 1, &th, &w, &P);
+            el = mobilisation_lateral(j_l(k->r, k->q, tan_alpha, th, k->th1), k->inv_K);
+            sc1 += tau_c(el) * w;
+            sa1 += tau_a(P * w, k->tanphi, el);
+        }
+#endif
+        sc += sc1;
+        sa += sa1;
+        if (n < N) {   /* an odd last node */
+            double el;
+            lateral_node(k, seg, kept, n, &th, &w, &P);
+            el = mobilisation_lateral(j_l(k->r, k->q, tan_alpha, th, k->th1), k->inv_K);
+            sc += tau_c(el) * w;
+            sa += tau_a(P * w, k->tanphi, el);
         }
     }
     *tl_c += sc;
