@@ -42,6 +42,15 @@ FIELDS = {
     "stiffness": "stiffness", "configured": "configured",
 }
 
+#: the kept steer angles (TractorState.steer, derived again by every restore, never refused):
+#: field name -> C expression of its offset
+STEER_FIELDS = {
+    "steer_valid": "steer_valid", "steer_key": "steer_key",
+    **{f"steer.delta[{w}]": f"steer.delta[{w}]" for w in range(4)},
+    **{f"steer_sin[{w}]": f"steer_sin[{w}]" for w in range(4)},
+    **{f"steer_cos[{w}]": f"steer_cos[{w}]" for w in range(4)},
+}
+
 
 @lru_cache(maxsize=1)
 def offsets() -> dict[str, int]:
@@ -50,7 +59,7 @@ def offsets() -> dict[str, int]:
     assert cc, "no C compiler to ask for the state layout"
     lines = ["#include <stddef.h>", "#include <stdio.h>", '#include "tractor.h"',
              "int main(void) {", '    printf("{");']
-    for k, (name, expr) in enumerate(FIELDS.items()):
+    for k, (name, expr) in enumerate({**FIELDS, **STEER_FIELDS}.items()):
         sep = "," if k else ""
         lines.append(f'    printf("{sep}\\"{name}\\": %lu", '
                      f"(unsigned long)offsetof(TractorState, {expr}));")

@@ -26,7 +26,7 @@ from fmu_helpers import ALL_FMUS, fmu_inputs
 from either_version import MAGIC, VERSIONS, open_fmu
 from fmu_helpers import POLYNOMIAL
 from fmu_slave import ERROR, OK, WARNING
-from state_layout import FORGERIES, forged, header, resealed, with_value
+from state_layout import FORGERIES, STEER_FIELDS, forged, header, resealed, with_value
 
 def stepped_tractor(version, steps=20, h=0.05, **values):
     f = open_fmu("Tractor4WS", version)
@@ -96,6 +96,37 @@ def test_a_forged_cached_evaluation_is_dropped_not_returned(version):
             _, after = f.get(*names)
             for k in names:
                 assert after[k] == pytest.approx(next_want[k], rel=1e-6, abs=1e-3), (field, k)
+    finally:
+        f.close()
+
+
+@pytest.mark.parametrize("version", VERSIONS)
+def test_forged_steer_angles_are_derived_again_not_used(version):
+    """The steer angles a state keeps with their sin and cos (TractorState.steer, for the
+    steering input whose bits it also keeps) are derived again from that key by the restore:
+    forged angles, sines, cosines, a forged flag or key give every output of the next steps
+    bitwise those of the honest state (a forged key: the angles of that key, which the next
+    step's own input replaces)."""
+    f = stepped_tractor(version)
+    names = ["tire.fl.steerAngle", "tire.rr.steerAngle", "tire.fr.lateralForce",
+             "tire.rl.tractiveForce", "force.y", "moment.z", "speed", "yawRate"]
+    try:
+        data = f.state_bytes()
+        assert f.do_step(1.0, 0.05) <= WARNING
+        assert f.do_step(1.05, 0.05) <= WARNING
+        _, want = f.get(*names)
+        forgeries = [("steer.delta[0]", 0.7), ("steer.delta[3]", -1.2), ("steer_sin[1]", 0.9),
+                     ("steer_cos[2]", -0.3), ("steer_valid", 5), ("steer_key", 2.5),
+                     ("steer_key", float("nan"))]
+        assert {name for name, _ in forgeries} <= set(STEER_FIELDS)
+        for field, value in forgeries:
+            assert f.load(forged(data, field, value)) == OK, (field, f.errors())
+            assert f.do_step(1.0, 0.05) <= WARNING
+            assert f.do_step(1.05, 0.05) <= WARNING
+            st, got = f.get(*names)
+            assert st == OK
+            for k in names:
+                assert got[k] == want[k], (field, k, got[k], want[k])
     finally:
         f.close()
 

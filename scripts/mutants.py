@@ -43,7 +43,7 @@ LIST = REPO / "scripts" / "mutants.txt"
 
 #: pytest files in the order they run: the pointed, fast ones first (a mutant stops at the
 #: first failure); every other fmu_test/test_*.py follows in name order.
-FIRST = ["test_c_units.py", "test_rigid_wheel_second_pass.py", "test_state_fields.py",
+FIRST = ["test_c_units.py", "test_scalar_pairs.py", "test_rigid_wheel_second_pass.py", "test_state_fields.py",
          "test_terrain_fmu.py", "test_soil_map.py", "test_input_bounds.py",
          "test_work_bound.py", "test_driver.py", "test_turn_outputs.py", "test_vehicle_motion.py",
          "test_wheel_law_independent.py", "test_rigid_wheel_diagnostics.py",

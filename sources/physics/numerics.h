@@ -11,8 +11,8 @@
 
 /* A hot loop's helper that clang must inline whatever its heuristics say: clang (zig cc, which
  * builds the linux64 FMU binaries) otherwise keeps the tangential pass's node as a call, 6 % of
- * a doStep; gcc inlines it already, and forcing it there costs 2 % (docs/performance.md).
- * Inlining changes no result. */
+ * a doStep; gcc inlines these already (the few it would not are forced for gcc as well where
+ * they are defined; docs/performance.md). Inlining changes no result. */
 #if defined(__clang__)
 #define T4WS_ALWAYS_INLINE static inline __attribute__((always_inline))
 #else
