@@ -746,7 +746,7 @@
       <Unknown index="78" dependencies="1 2 3 4"/>
       <Unknown index="79" dependencies="1 2 3 4"/>
       <Unknown index="80" dependencies="1 2 3 4"/>
-      <Unknown index="81" dependencies="3 4"/>
+      <Unknown index="81" dependencies="1 2 3 4"/>
       <Unknown index="82" dependencies="1 2 3 4"/>
       <Unknown index="83" dependencies="1"/>
       <Unknown index="84" dependencies="1"/>
@@ -785,8 +785,8 @@
       <Unknown index="130" dependencies="1 2 3 4"/>
       <Unknown index="131" dependencies="1 2 3 4"/>
       <Unknown index="132" dependencies=""/>
-      <Unknown index="133" dependencies="3 4"/>
-      <Unknown index="134" dependencies="3 4"/>
+      <Unknown index="133" dependencies="1 2 3 4"/>
+      <Unknown index="134" dependencies="1 2 3 4"/>
       <Unknown index="135" dependencies=""/>
       <Unknown index="136" dependencies="1 2 3 4"/>
       <Unknown index="137" dependencies="1 2 3 4"/>
@@ -811,11 +811,11 @@
       <Unknown index="44" dependencies="2"/>
       <Unknown index="45" dependencies="1 5 8 9 11 12 23 24 25 121"/>
       <Unknown index="46" dependencies="1 2 5 8 9 11 12 23 24 25 121"/>
-      <Unknown index="47" dependencies="1 2 5 8 9 11 12 23 24 25 121"/>
-      <Unknown index="48" dependencies="1 2 5 8 9 11 12 23 24 25 121"/>
-      <Unknown index="49" dependencies="1 2 5 8 9 11 12 23 24 25 121"/>
-      <Unknown index="50" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 19 20 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121 122"/>
-      <Unknown index="51" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 19 20 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121 122"/>
+      <Unknown index="47" dependencies="1 5 8 9 11 12 23 24 25 121"/>
+      <Unknown index="48" dependencies="1 5 8 9 11 12 23 24 25 121"/>
+      <Unknown index="49" dependencies="1 5 8 11 12 23 24 25 121"/>
+      <Unknown index="50" dependencies="1 3 4 5 6 8 9 11 12 13 16 17 18 19 20 21 22 23 24 25 27 28 29 31 32 33 41 116 117 118 119 120 121 122 123"/>
+      <Unknown index="51" dependencies="1 3 4 5 6 8 9 11 12 13 16 17 18 19 20 21 22 23 24 25 27 28 29 31 32 33 41 116 117 118 119 120 121 122 123"/>
       <Unknown index="52" dependencies=""/>
       <Unknown index="53" dependencies=""/>
       <Unknown index="54" dependencies=""/>
@@ -824,74 +824,74 @@
       <Unknown index="57" dependencies="1 2 5 8 9 11 12 23 24 25 121"/>
       <Unknown index="58" dependencies="1 2 5 8 9 11 12 15 23 24 25 121"/>
       <Unknown index="59" dependencies="1 5 8 11 23 24 25"/>
-      <Unknown index="60" dependencies="1 2 5 8 9 11 12 23 24 25 121"/>
-      <Unknown index="61" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 117 120 121"/>
+      <Unknown index="60" dependencies="1 5 8 11 12 23 24 25 121"/>
+      <Unknown index="61" dependencies="1 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 117 120 121"/>
       <Unknown index="62" dependencies="3 4 6 8 9 11 13 16"/>
-      <Unknown index="63" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121 122"/>
-      <Unknown index="64" dependencies="1 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121 122"/>
-      <Unknown index="65" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121 122"/>
-      <Unknown index="66" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121 122"/>
-      <Unknown index="67" dependencies="3 4 6 8 9 11 13 16 17 18 31 32 33 41 117 120"/>
-      <Unknown index="68" dependencies="3 4 6 8 9 11 13 16 17 18 31 32 33 41 117 120"/>
-      <Unknown index="69" dependencies="3 4 6 8 9 11 13 16 17 18 31 32 33 41 117 120"/>
-      <Unknown index="70" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121 122"/>
+      <Unknown index="63" dependencies="1 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 116 117 118 119 120 121 122 123"/>
+      <Unknown index="64" dependencies="1 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 116 117 118 119 120 121 122 123"/>
+      <Unknown index="65" dependencies="1 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 116 117 118 119 120 121 122 123"/>
+      <Unknown index="66" dependencies="1 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 116 117 118 119 120 121 122 123"/>
+      <Unknown index="67" dependencies="1 3 4 6 8 9 11 13 16 17 18 21 23 25 27 28 29 31 32 33 41 116 117 118 119 120 121 123"/>
+      <Unknown index="68" dependencies="1 3 4 6 8 9 11 13 16 17 18 21 23 25 27 28 29 31 32 33 41 116 117 118 119 120 121 123"/>
+      <Unknown index="69" dependencies="1 3 4 6 8 9 11 13 16 17 18 21 23 25 27 28 29 31 32 33 41 116 117 118 119 120 121 123"/>
+      <Unknown index="70" dependencies="1 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 116 117 118 119 120 121 122 123"/>
       <Unknown index="71" dependencies="1 5 8 11 23 24 25"/>
-      <Unknown index="72" dependencies="1 2 5 8 9 11 12 23 24 25 121"/>
-      <Unknown index="73" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 117 120 121"/>
+      <Unknown index="72" dependencies="1 5 8 11 12 23 24 25 121"/>
+      <Unknown index="73" dependencies="1 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 117 120 121"/>
       <Unknown index="74" dependencies="3 4 6 8 9 11 13 16"/>
-      <Unknown index="75" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121 122"/>
-      <Unknown index="76" dependencies="1 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121 122"/>
-      <Unknown index="77" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121 122"/>
-      <Unknown index="78" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121 122"/>
-      <Unknown index="79" dependencies="3 4 6 8 9 11 13 16 17 18 31 32 33 41 117 120"/>
-      <Unknown index="80" dependencies="3 4 6 8 9 11 13 16 17 18 31 32 33 41 117 120"/>
-      <Unknown index="81" dependencies="3 4 6 8 9 11 13 16 17 18 31 32 33 41 117 120"/>
-      <Unknown index="82" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121 122"/>
+      <Unknown index="75" dependencies="1 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 116 117 118 119 120 121 122 123"/>
+      <Unknown index="76" dependencies="1 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 116 117 118 119 120 121 122 123"/>
+      <Unknown index="77" dependencies="1 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 116 117 118 119 120 121 122 123"/>
+      <Unknown index="78" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 116 117 118 119 120 121 122 123"/>
+      <Unknown index="79" dependencies="1 3 4 6 8 9 11 13 16 17 18 21 23 25 27 28 29 31 32 33 41 116 117 118 119 120 121 123"/>
+      <Unknown index="80" dependencies="1 3 4 6 8 9 11 13 16 17 18 21 23 25 27 28 29 31 32 33 41 116 117 118 119 120 121 123"/>
+      <Unknown index="81" dependencies="1 3 4 6 8 9 11 13 16 17 18 21 23 25 27 28 29 31 32 33 41 116 117 118 119 120 121 123"/>
+      <Unknown index="82" dependencies="1 3 4 5 6 8 9 11 12 13 16 17 18 21 22 23 24 25 27 28 29 31 32 33 41 116 117 118 119 120 121 122 123"/>
       <Unknown index="83" dependencies="1 5 8 12 23 24 25"/>
       <Unknown index="84" dependencies="1 2 5 8 9 11 12 23 24 25 121"/>
-      <Unknown index="85" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121"/>
+      <Unknown index="85" dependencies="1 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121"/>
       <Unknown index="86" dependencies="3 4 6 8 9 12 13 16"/>
-      <Unknown index="87" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121 122"/>
-      <Unknown index="88" dependencies="1 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121 122"/>
-      <Unknown index="89" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121 122"/>
+      <Unknown index="87" dependencies="1 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 116 117 118 119 120 121 122"/>
+      <Unknown index="88" dependencies="1 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 117 118 119 120 121 122"/>
+      <Unknown index="89" dependencies="1 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 116 117 118 119 120 121 122"/>
       <Unknown index="90" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121 122"/>
-      <Unknown index="91" dependencies="3 4 6 8 9 12 13 16 19 20 31 32 33 41 117 120"/>
-      <Unknown index="92" dependencies="3 4 6 8 9 12 13 16 19 20 31 32 33 41 117 120"/>
-      <Unknown index="93" dependencies="3 4 6 8 9 12 13 16 19 20 31 32 33 41 117 120"/>
-      <Unknown index="94" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121 122"/>
+      <Unknown index="91" dependencies="1 3 4 6 8 9 11 12 13 16 19 20 23 25 27 28 29 31 32 33 41 117 118 119 120 121"/>
+      <Unknown index="92" dependencies="1 3 4 6 8 9 11 12 13 16 19 20 23 25 27 28 29 31 32 33 41 117 118 119 120 121"/>
+      <Unknown index="93" dependencies="1 3 4 6 8 9 11 12 13 16 19 20 23 25 27 28 29 31 32 33 41 117 118 119 120 121"/>
+      <Unknown index="94" dependencies="1 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 116 117 118 119 120 121 122"/>
       <Unknown index="95" dependencies="1 5 8 12 23 24 25"/>
       <Unknown index="96" dependencies="1 2 5 8 9 11 12 23 24 25 121"/>
-      <Unknown index="97" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121"/>
+      <Unknown index="97" dependencies="1 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121"/>
       <Unknown index="98" dependencies="3 4 6 8 9 12 13 16"/>
-      <Unknown index="99" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121 122"/>
-      <Unknown index="100" dependencies="1 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121 122"/>
-      <Unknown index="101" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121 122"/>
+      <Unknown index="99" dependencies="1 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 116 117 118 119 120 121 122"/>
+      <Unknown index="100" dependencies="1 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 117 118 119 120 121 122"/>
+      <Unknown index="101" dependencies="1 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 116 117 118 119 120 121 122"/>
       <Unknown index="102" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121 122"/>
-      <Unknown index="103" dependencies="3 4 6 8 9 12 13 16 19 20 31 32 33 41 117 120"/>
-      <Unknown index="104" dependencies="3 4 6 8 9 12 13 16 19 20 31 32 33 41 117 120"/>
-      <Unknown index="105" dependencies="3 4 6 8 9 12 13 16 19 20 31 32 33 41 117 120"/>
-      <Unknown index="106" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121 122"/>
-      <Unknown index="107" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 19 20 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121 122"/>
-      <Unknown index="108" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 19 20 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121 122"/>
-      <Unknown index="109" dependencies="1 2 3 4 5 6 7 8 9 11 12 13 15 16 17 18 19 20 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121 122"/>
-      <Unknown index="110" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 19 20 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121 122"/>
-      <Unknown index="111" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 19 20 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121 122"/>
-      <Unknown index="112" dependencies="1 2 3 4 5 6 8 9 11 12 13 15 16 17 18 19 20 21 22 23 24 25 27 28 29 31 32 33 41 116 117 120 121 122"/>
-      <Unknown index="113" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 116 117 118 119 120 121 122 123 124 125 126 127 128"/>
-      <Unknown index="114" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 116 117 118 119 120 121 122 123 124 125 126 127 128"/>
-      <Unknown index="115" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 116 117 118 119 120 121 122 123 124 125 126 127 128"/>
+      <Unknown index="103" dependencies="1 3 4 6 8 9 11 12 13 16 19 20 23 25 27 28 29 31 32 33 41 117 118 119 120 121"/>
+      <Unknown index="104" dependencies="1 3 4 6 8 9 11 12 13 16 19 20 23 25 27 28 29 31 32 33 41 117 118 119 120 121"/>
+      <Unknown index="105" dependencies="1 3 4 6 8 9 11 12 13 16 19 20 23 25 27 28 29 31 32 33 41 117 118 119 120 121"/>
+      <Unknown index="106" dependencies="1 3 4 5 6 8 9 11 12 13 16 19 20 22 23 24 25 27 28 29 31 32 33 41 116 117 118 119 120 121 122"/>
+      <Unknown index="107" dependencies="1 3 4 5 6 8 9 11 12 13 16 17 18 19 20 21 22 23 24 25 27 28 29 31 32 33 41 116 117 118 119 120 121 122 123"/>
+      <Unknown index="108" dependencies="1 2 3 4 5 6 8 9 11 12 13 16 17 18 19 20 21 22 23 24 25 27 28 29 31 32 33 41 116 117 118 119 120 121 122 123"/>
+      <Unknown index="109" dependencies="1 3 4 5 6 7 8 9 11 12 13 15 16 17 18 19 20 21 22 23 24 25 27 28 29 31 32 33 41 116 117 118 119 120 121 122 123"/>
+      <Unknown index="110" dependencies="1 3 4 5 6 8 9 11 12 13 16 17 18 19 20 21 22 23 24 25 27 28 29 31 32 33 41 116 117 118 119 120 121 122 123"/>
+      <Unknown index="111" dependencies="1 3 4 5 6 8 9 11 12 13 16 17 18 19 20 21 22 23 24 25 27 28 29 31 32 33 41 116 117 118 119 120 121 122 123"/>
+      <Unknown index="112" dependencies="1 3 4 5 6 8 9 11 12 13 15 16 17 18 19 20 21 22 23 24 25 27 28 29 31 32 33 41 116 117 118 119 120 121 122 123"/>
+      <Unknown index="113" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 116 117 118 119 120 121 122 123 124 125 126 127 128 141 142 143 144 145 155"/>
+      <Unknown index="114" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 116 117 118 119 120 121 122 123 124 125 126 127 128 141 142 143 144 145 155"/>
+      <Unknown index="115" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 116 117 118 119 120 121 122 123 124 125 126 127 128 141 142 143 144 145 155"/>
       <Unknown index="129" dependencies=""/>
-      <Unknown index="130" dependencies="3 4 6 8 9 11 13 16 17 18 31 32 33 41 117 120"/>
-      <Unknown index="131" dependencies="3 4 6 8 9 11 13 16 17 18 31 32 33 41 117 120"/>
+      <Unknown index="130" dependencies="1 3 4 6 8 9 11 13 16 17 18 21 23 25 27 28 29 31 32 33 41 116 117 118 119 120 121 123"/>
+      <Unknown index="131" dependencies="1 3 4 6 8 9 11 13 16 17 18 21 23 25 27 28 29 31 32 33 41 116 117 118 119 120 121 123"/>
       <Unknown index="132" dependencies=""/>
-      <Unknown index="133" dependencies="3 4 6 8 9 11 13 16 17 18 31 32 33 41 117 120"/>
-      <Unknown index="134" dependencies="3 4 6 8 9 11 13 16 17 18 31 32 33 41 117 120"/>
+      <Unknown index="133" dependencies="1 3 4 6 8 9 11 13 16 17 18 21 23 25 27 28 29 31 32 33 41 116 117 118 119 120 121 123"/>
+      <Unknown index="134" dependencies="1 3 4 6 8 9 11 13 16 17 18 21 23 25 27 28 29 31 32 33 41 116 117 118 119 120 121 123"/>
       <Unknown index="135" dependencies=""/>
-      <Unknown index="136" dependencies="3 4 6 8 9 12 13 16 19 20 31 32 33 41 117 120"/>
-      <Unknown index="137" dependencies="3 4 6 8 9 12 13 16 19 20 31 32 33 41 117 120"/>
+      <Unknown index="136" dependencies="1 3 4 6 8 9 11 12 13 16 19 20 23 25 27 28 29 31 32 33 41 117 118 119 120 121"/>
+      <Unknown index="137" dependencies="1 3 4 6 8 9 11 12 13 16 19 20 23 25 27 28 29 31 32 33 41 117 118 119 120 121"/>
       <Unknown index="138" dependencies=""/>
-      <Unknown index="139" dependencies="3 4 6 8 9 12 13 16 19 20 31 32 33 41 117 120"/>
-      <Unknown index="140" dependencies="3 4 6 8 9 12 13 16 19 20 31 32 33 41 117 120"/>
+      <Unknown index="139" dependencies="1 3 4 6 8 9 11 12 13 16 19 20 23 25 27 28 29 31 32 33 41 117 118 119 120 121"/>
+      <Unknown index="140" dependencies="1 3 4 6 8 9 11 12 13 16 19 20 23 25 27 28 29 31 32 33 41 117 118 119 120 121"/>
       <Unknown index="146" dependencies=""/>
       <Unknown index="147" dependencies=""/>
       <Unknown index="148" dependencies=""/>

@@ -11,9 +11,10 @@ measure(fmu) perturbs each known within the same instant and records which outpu
   (initial = exact). Each is moved in turn in initialization mode and the outputs read.
 
 At a few operating points per FMU (inputs, and parameters that switch a coupling on, such as
-vehicle.rollShareFront for the front axle's lateral load transfer), with a small and a large
-perturbation, so that an input that happens to be clamped, or a change lost within a solver
-tolerance, at one point is seen at another. Boolean outputs (status flags) cannot be seen moving by a small
+vehicle.rollShareFront for the front axle's lateral load transfer, or wheel.stressModel =
+wongReece, whose sinkage follows the slip), with a small and a large perturbation, so that an
+input that happens to be clamped, or a change lost within a solver tolerance, at one point is
+seen at another. A change below ROUNDING (relative) is not a dependency. Boolean outputs (status flags) cannot be seen moving by a small
 perturbation: they are listed as depending on every known (the conservative FMI default),
 and the check skips them.
 
@@ -58,8 +59,16 @@ def _reals(s: Slave):
     return st, dict(zip([v.name for v in outs], vals))
 
 
+#: a change below this, relative to the value, is rounding, not a dependency: an output the
+#: FMU computes by an iterative solve from a warm start (the sinkage, its angles) can land an
+#: ulp apart when it is evaluated again, whatever moved (measured: 2.8e-17 on a 0.057 rad
+#: exit angle); a real dependency moves the value by far more at either perturbation
+ROUNDING = 1e-12
+
+
 def _moved(a: dict, b: dict) -> set:
-    return {n for n in a if a[n] != b[n] and not (math.isnan(a[n]) and math.isnan(b[n]))}
+    return {n for n in a if a[n] != b[n] and not (math.isnan(a[n]) and math.isnan(b[n]))
+            and not abs(a[n] - b[n]) <= ROUNDING * max(abs(a[n]), abs(b[n]))}
 
 
 def _start(fmu, unzipdir, point, steps=5, h=0.1):

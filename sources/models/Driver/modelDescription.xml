@@ -230,7 +230,7 @@
       <Unknown index="9" dependencies="1 2 3 17 18 19 20 21 22 23 32 34 35 36 37 38 41"/>
       <Unknown index="10" dependencies="1 2 17 18 19 20 21 22 23 32 34 35 36 37 38 39 40 41"/>
       <Unknown index="11" dependencies=""/>
-      <Unknown index="12" dependencies="1 2 3 4 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41"/>
+      <Unknown index="12" dependencies="1 2 3 4 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42"/>
       <Unknown index="13" dependencies="17 18 19 20 21 22 23 32 35 36"/>
       <Unknown index="14" dependencies="17 18 19 20 21 22 23 32 34 35 36 37 38 39 40 41"/>
     </InitialUnknowns>

@@ -286,7 +286,7 @@
       <Unknown index="44" dependencies="1 46 47"/>
       <Unknown index="45" dependencies="1 46 47"/>
       <Unknown index="50" dependencies="46 47"/>
-      <Unknown index="51" dependencies="1 46 47"/>
+      <Unknown index="51" dependencies="1 46"/>
       <Unknown index="52" dependencies="1 46 47"/>
     </Outputs>
     <InitialUnknowns>
@@ -306,7 +306,7 @@
       <Unknown index="44" dependencies="1 4 5 10 11 12 20 31 34 46 47 48 49"/>
       <Unknown index="45" dependencies="1 4 5 10 11 12 20 31 34 46 47 48 49"/>
       <Unknown index="50" dependencies="31 46 47 48 49"/>
-      <Unknown index="51" dependencies="1 4 5 10 11 12 20 31 34 46 47 48 49"/>
+      <Unknown index="51" dependencies="1 4 5 10 11 12 20 31 34 46 48 49"/>
       <Unknown index="52" dependencies="1 4 5 10 11 12 20 31 34 46 47 48 49"/>
     </InitialUnknowns>
   </ModelStructure>
