@@ -129,20 +129,32 @@ static inline T4Pair exp_nonpositive_pair(T4Pair x)
     return (tab + tab * p) * (T4Pair)scale;
 }
 #endif
+/* The two sin/cos series below as one body for a scalar double and for the two lanes of a
+ * T4Pair (the same expressions, so each lane gives the scalar kernel's bits). */
+#define T4_SINCOS_SHORT_BODY(T)                                                                \
+    T y2 = y * y, y4 = y2 * y2, y8 = y4 * y4, ps, pc;                                         \
+    ps = ((-1.0 / 6.0 + y2 * (1.0 / 120.0)) + y4 * (-1.0 / 5040.0 + y2 * (1.0 / 362880.0)))   \
+       + y8 * ((-1.0 / 39916800.0 + y2 * (1.0 / 6227020800.0))                               \
+               + y4 * (-1.0 / 1307674368000.0 + y2 * (1.0 / 355687428096000.0)));            \
+    *s = y + y * y2 * ps;                                                                     \
+    pc = ((0.5 - y2 * (1.0 / 24.0)) + y4 * (1.0 / 720.0 - y2 * (1.0 / 40320.0)))              \
+       + y8 * ((1.0 / 3628800.0 - y2 * (1.0 / 479001600.0))                                   \
+               + y4 * ((1.0 / 87178291200.0 - y2 * (1.0 / 20922789888000.0))                  \
+                       + y4 * (1.0 / 6402373705728000.0)));                                   \
+    *c = 1.0 - y2 * pc
+#define T4_SINCOS_SMALL_BODY(T)                                                                \
+    T y2 = y * y, y4 = y2 * y2, y8 = y4 * y4, ps, pc;                                         \
+    ps = ((-1.0 / 6.0 + y2 * (1.0 / 120.0)) + y4 * (-1.0 / 5040.0 + y2 * (1.0 / 362880.0)))   \
+       + y8 * (-1.0 / 39916800.0);                                                            \
+    *s = y + y * y2 * ps;                                                                     \
+    pc = ((0.5 - y2 * (1.0 / 24.0)) + y4 * (1.0 / 720.0 - y2 * (1.0 / 40320.0)))              \
+       + y8 * (1.0 / 3628800.0 - y2 * (1.0 / 479001600.0));                                   \
+    *c = 1.0 - y2 * pc
 /* sin(y) and cos(y) for |y| <= 0.8 (half a contact segment), Taylor series to y^17 and y^18
  * (truncation < 1e-19), evaluated in pairs of coefficients to keep the dependency chains short. */
 static inline void sincos_short(double y, double *s, double *c)
 {
-    double y2 = y * y, y4 = y2 * y2, y8 = y4 * y4, ps, pc;
-    ps = ((-1.0 / 6.0 + y2 * (1.0 / 120.0)) + y4 * (-1.0 / 5040.0 + y2 * (1.0 / 362880.0)))
-       + y8 * ((-1.0 / 39916800.0 + y2 * (1.0 / 6227020800.0))
-               + y4 * (-1.0 / 1307674368000.0 + y2 * (1.0 / 355687428096000.0)));
-    *s = y + y * y2 * ps;
-    pc = ((0.5 - y2 * (1.0 / 24.0)) + y4 * (1.0 / 720.0 - y2 * (1.0 / 40320.0)))
-       + y8 * ((1.0 / 3628800.0 - y2 * (1.0 / 479001600.0))
-               + y4 * ((1.0 / 87178291200.0 - y2 * (1.0 / 20922789888000.0))
-                       + y4 * (1.0 / 6402373705728000.0)));
-    *c = 1.0 - y2 * pc;
+    T4_SINCOS_SHORT_BODY(double);
 }
 
 /* sin(y) and cos(y) for |y| <= 0.25 (the nodes of a contact of entry angle up to 0.5 rad):
@@ -150,39 +162,18 @@ static inline void sincos_short(double y, double *s, double *c)
  * cos), six fewer coefficients; same shallow form. */
 static inline void sincos_small(double y, double *s, double *c)
 {
-    double y2 = y * y, y4 = y2 * y2, y8 = y4 * y4, ps, pc;
-    ps = ((-1.0 / 6.0 + y2 * (1.0 / 120.0)) + y4 * (-1.0 / 5040.0 + y2 * (1.0 / 362880.0)))
-       + y8 * (-1.0 / 39916800.0);
-    *s = y + y * y2 * ps;
-    pc = ((0.5 - y2 * (1.0 / 24.0)) + y4 * (1.0 / 720.0 - y2 * (1.0 / 40320.0)))
-       + y8 * (1.0 / 3628800.0 - y2 * (1.0 / 479001600.0));
-    *c = 1.0 - y2 * pc;
+    T4_SINCOS_SMALL_BODY(double);
 }
 #ifdef T4WS_PAIRS
-/* sincos_short and sincos_small on both lanes: their expressions, so each lane gives the bits
- * of the scalar kernel */
+/* sincos_short and sincos_small on both lanes: their bodies, so each lane gives the bits of
+ * the scalar kernel */
 static inline void sincos_short_pair(T4Pair y, T4Pair *s, T4Pair *c)
 {
-    T4Pair y2 = y * y, y4 = y2 * y2, y8 = y4 * y4, ps, pc;
-    ps = ((-1.0 / 6.0 + y2 * (1.0 / 120.0)) + y4 * (-1.0 / 5040.0 + y2 * (1.0 / 362880.0)))
-       + y8 * ((-1.0 / 39916800.0 + y2 * (1.0 / 6227020800.0))
-               + y4 * (-1.0 / 1307674368000.0 + y2 * (1.0 / 355687428096000.0)));
-    *s = y + y * y2 * ps;
-    pc = ((0.5 - y2 * (1.0 / 24.0)) + y4 * (1.0 / 720.0 - y2 * (1.0 / 40320.0)))
-       + y8 * ((1.0 / 3628800.0 - y2 * (1.0 / 479001600.0))
-               + y4 * ((1.0 / 87178291200.0 - y2 * (1.0 / 20922789888000.0))
-                       + y4 * (1.0 / 6402373705728000.0)));
-    *c = 1.0 - y2 * pc;
+    T4_SINCOS_SHORT_BODY(T4Pair);
 }
 static inline void sincos_small_pair(T4Pair y, T4Pair *s, T4Pair *c)
 {
-    T4Pair y2 = y * y, y4 = y2 * y2, y8 = y4 * y4, ps, pc;
-    ps = ((-1.0 / 6.0 + y2 * (1.0 / 120.0)) + y4 * (-1.0 / 5040.0 + y2 * (1.0 / 362880.0)))
-       + y8 * (-1.0 / 39916800.0);
-    *s = y + y * y2 * ps;
-    pc = ((0.5 - y2 * (1.0 / 24.0)) + y4 * (1.0 / 720.0 - y2 * (1.0 / 40320.0)))
-       + y8 * (1.0 / 3628800.0 - y2 * (1.0 / 479001600.0));
-    *c = 1.0 - y2 * pc;
+    T4_SINCOS_SMALL_BODY(T4Pair);
 }
 #endif
 /* ln(x) for a positive normal finite x (the caller guards): x = 2^e m with m in [1/sqrt 2,

@@ -699,6 +699,20 @@ static SegShear segment_shear(const Kinematics *k, int region)
     return sh;
 }
 
+/* A node's terms of the tangential sums (P w, tau_c w, tau_a w / tan phi at sin, cos of its
+ * angle) into the sums a: one text for the scalar node and the two-lane pair */
+#define NODE_SUMS_ADD(a, P, tc, ta, sth, cth)                                                 \
+    do {                                                                                     \
+        (a)->Pcos += (P) * (cth);                                                            \
+        (a)->tsin_c += (tc) * (sth);                                                         \
+        (a)->tsin_a += (ta) * (sth);                                                         \
+        (a)->tcos_c += (tc) * (cth);                                                         \
+        (a)->tcos_a += (ta) * (cth);                                                         \
+        (a)->Psin += (P) * (sth);                                                            \
+        (a)->t_c += (tc);                                                                    \
+        (a)->t_a += (ta);                                                                    \
+    } while (0)
+
 /* One node of the tangential pass: the normal stress P (eq. (5)'s parabola or Wong & Reece's
  * sigma), the mobilisation e(u) of eq. (4) (signed, 1 - exp(-|u|)), and the node's terms of
  * the sums of W, H, R, T. The friction part is summed without its factor tan phi
@@ -715,14 +729,7 @@ T4WS_ALWAYS_INLINE void tangential_node(const Kinematics *k, const SegShear *sh,
     double ta = P * tc;                        /* its friction part over tan phi */
     if (keep) *keep = P;   /* WheelNodeStress: for the lateral pass */
     P *= w;
-    a->Pcos += P * cth;
-    a->tsin_c += tc * sth;
-    a->tsin_a += ta * sth;
-    a->tcos_c += tc * cth;
-    a->tcos_a += ta * cth;
-    a->Psin += P * sth;
-    a->t_c += tc;
-    a->t_a += ta;
+    NODE_SUMS_ADD(a, P, tc, ta, sth, cth);
 }
 
 /* One segment's node sums into the wheel's sums: the integrals over theta of W, H, R, T
@@ -790,14 +797,7 @@ T4WS_ALWAYS_INLINE void tangential_node_pair(const Kinematics *k, const SegShear
     ta = P * tc;
     if (keep) { keep[0] = P[0]; keep[1] = P[1]; }
     P = P * w;
-    a->Pcos += P * cth;
-    a->tsin_c += tc * sth;
-    a->tsin_a += ta * sth;
-    a->tcos_c += tc * cth;
-    a->tcos_a += ta * cth;
-    a->Psin += P * sth;
-    a->t_c += tc;
-    a->t_a += ta;
+    NODE_SUMS_ADD(a, P, tc, ta, sth, cth);
 }
 #endif
 
