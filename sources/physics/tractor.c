@@ -799,9 +799,8 @@ static unsigned refuse(TractorState *st, TractorOutputs *out)
  * Configuration: the parameters and what is derived from them (tractor.h)
  */
 
-/* The four steer angles of theta_sw (steering_angles, section 4), from the last call's when
- * theta_sw has the same bits (a master holds the steering input over many steps; the same
- * call gives the same angles). Returns the PHYS_* bits. */
+/* The kept steer angles of theta_sw (steering_angles, section 4) and their sin and cos,
+ * derived from the configured steering set-up. */
 static void steer_derive(TractorState *st, double theta_sw)
 {
     int w;
@@ -812,6 +811,9 @@ static void steer_derive(TractorState *st, double theta_sw)
     st->steer_valid = 1;
 }
 
+/* The four steer angles of theta_sw, the kept ones when theta_sw has their key's bits (a
+ * master holds the steering input over many steps; the same call gives the same angles).
+ * Returns the PHYS_* bits. */
 static unsigned steer_angles_of(TractorState *st, double theta_sw, SteerAngles *sa)
 {
     if (!(st->steer_valid && memcmp(&st->steer_key, &theta_sw, sizeof theta_sw) == 0))

@@ -981,6 +981,22 @@ static inline void lateral_node(const Kinematics *k, const Segment *seg, const d
     *P = kept ? kept[node_stress_index(seg, n, k->rule.n)] : stress_shape(k, *th);
 }
 
+/* Node n's terms of integrate_lateral_with's node-by-node path, eqs. (12), (14): tau_l w per
+ * unit cohesion into *sc, per unit a into *sa */
+#if defined(__GNUC__)   /* three callers in one loop: inline in each */
+__attribute__((always_inline))
+#endif
+static inline void lateral_node_terms(const Kinematics *k, const Segment *seg,
+                                      const double *kept, double tan_alpha, int n, double *sc,
+                                      double *sa)
+{
+    double th, w, P, el;
+    lateral_node(k, seg, kept, n, &th, &w, &P);
+    el = mobilisation_lateral(j_l(k->r, k->q, tan_alpha, th, k->th1), k->inv_K);
+    *sc += tau_c(el) * w;
+    *sa += tau_a(P * w, k->tanphi, el);
+}
+
 #ifdef T4WS_PAIRS
 /* One mirror pair of integrate_lateral_with's fast path, its nodes m - y and m + y in the two
  * lanes (y = -h x_n > 0): g = e^(-c y), the mobilisations sgn (1 - E0 g^-+1) of eq. (14) and
@@ -1067,13 +1083,13 @@ static inline void integrate_lateral_with(const Kinematics *k, const Segment *se
             sa += tau_a((kept ? kept[N - 1] : stress_shape(k, m)) * w, k->tanphi, e);
         }
     } else {   /* node by node: nodes 2j and 2j + 1 summed apart, added at the end */
-        double th, w, P, sc1 = 0.0, sa1 = 0.0;
+        double sc1 = 0.0, sa1 = 0.0;
 #ifdef T4WS_PAIRS
         const T4PairBits sign = {0x8000000000000000ULL, 0x8000000000000000ULL};
         const T4Pair z = {0.0, 0.0};
         T4Pair vc = z, va = z;
         for (n = 0; n + 1 < N; n += 2) {   /* both nodes in the two lanes, one exp */
-            double th1, w1, P1;
+            double th, w, P, th1, w1, P1;
             T4Pair j, mm, el, Pw, ww;
             lateral_node(k, seg, kept, n, &th, &w, &P);
             lateral_node(k, seg, kept, n + 1, &th1, &w1, &P1);
@@ -1092,26 +1108,13 @@ static inline void integrate_lateral_with(const Kinematics *k, const Segment *se
         sa1 = va[1];
 #else
         for (n = 0; n + 1 < N; n += 2) {
-            double el;
-            lateral_node(k, seg, kept, n, &th, &w, &P);
-            el = mobilisation_lateral(j_l(k->r, k->q, tan_alpha, th, k->th1), k->inv_K);
-            sc += tau_c(el) * w;
-            sa += tau_a(P * w, k->tanphi, el);
-            lateral_node(k, seg, kept, n + 1, &th, &w, &P);
-            el = mobilisation_lateral(j_l(k->r, k->q, tan_alpha, th, k->th1), k->inv_K);
-            sc1 += tau_c(el) * w;
-            sa1 += tau_a(P * w, k->tanphi, el);
+            lateral_node_terms(k, seg, kept, tan_alpha, n, &sc, &sa);
+            lateral_node_terms(k, seg, kept, tan_alpha, n + 1, &sc1, &sa1);
         }
 #endif
         sc += sc1;
         sa += sa1;
-        if (n < N) {   /* an odd last node */
-            double el;
-            lateral_node(k, seg, kept, n, &th, &w, &P);
-            el = mobilisation_lateral(j_l(k->r, k->q, tan_alpha, th, k->th1), k->inv_K);
-            sc += tau_c(el) * w;
-            sa += tau_a(P * w, k->tanphi, el);
-        }
+        if (n < N) lateral_node_terms(k, seg, kept, tan_alpha, n, &sc, &sa);   /* odd last */
     }
     *tl_c += sc;
     *tl_a += sa;
@@ -1167,14 +1170,7 @@ static void integrate_combined(const Kinematics *k, const Segment *seg, double t
         sc += tau_c(el) * w;
         sa += tau_a(P * w, k->tanphi, el);
         P *= w;
-        a.Pcos += P * cth;
-        a.tsin_c += tc * sth;
-        a.tsin_a += ta * sth;
-        a.tcos_c += tc * cth;
-        a.tcos_a += ta * cth;
-        a.Psin += P * sth;
-        a.t_c += tc;
-        a.t_a += ta;
+        NODE_SUMS_ADD(&a, P, tc, ta, sth, cth);
     }
     add_segment_sums(S, seg, &a, 1.0);
     *tl_c += sc;
