@@ -83,7 +83,7 @@ static void bench_wheel(void)
            "alpha +-20 deg):\n");
     TIME({ WheelContact c; wheel_contact(&w, W[k], NULL, &c); acc += c.Z; })
     report("wheel_contact", "wheel_contact (sinkage solve, cold)", best, 0.0);
-    TIME({ WheelContact c; WheelNumerics warm; warm.nodes = 0; warm.theta1_guess = th_near[k];
+    TIME({ WheelContact c; WheelNumerics warm; warm.nodes = 0; warm.theta1_guess = th_near[k]; warm.wr_slope = 0.0;
            wheel_contact(&w, W[k], &warm, &c); acc += c.Z; })
     report("wheel_contact_warm", "wheel_contact (warm, load 1 % off)", best, 0.0);
     TIME({ wheel_forces(&w, &cont[k], slip[k], alpha[k], NULL, &f); acc += f.F; })
@@ -158,7 +158,7 @@ static double time_solves(const TractorParams *p, AxleCase ax[2][NSTEP], int mod
             warm.i_l = ax[a][0].slip_l;
             warm.slope = 0.0;
             warm.prefer_torque = 0;
-            warm.theta1[0] = warm.theta1[1] = 0.0;
+            warm.eq[0] = warm.eq[1] = (WheelEquilibrium)WHEEL_EQUILIBRIUM_NONE;
             for (k = 1; k < NSTEP; ++k) {
                 const AxleCase *c = &ax[a][k];
                 WheelContact cl, cr;
@@ -182,7 +182,7 @@ static double time_solves(const TractorParams *p, AxleCase ax[2][NSTEP], int mod
                 if (mode == 2)
                     driveline_axle_slips(&pr, NULL, &warm, &sl);
                 else
-                    driveline_axle_slips(&pr, NULL, &(DiffWarmStart){guess, 0.0, 0, {0.0, 0.0}}, &sl);
+                    driveline_axle_slips(&pr, NULL, &(DiffWarmStart){guess, 0.0, 0, {WHEEL_EQUILIBRIUM_NONE, WHEEL_EQUILIBRIUM_NONE}}, &sl);
                 acc += sl.i_l;
                 *calls += sl.evals;
             }

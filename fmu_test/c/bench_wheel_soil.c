@@ -53,11 +53,11 @@ static void bench_calls(const WheelSoil *w, const WheelSoil *wp, int nodes)
     WheelForces f;
     int k;
     TIME_LOOP("wheel_forces", NCALL, {
-        wheel_forces(w, &cont[m], slip[m], alpha[m], &(WheelNumerics){nodes, NAN}, &f);
+        wheel_forces(w, &cont[m], slip[m], alpha[m], &(WheelNumerics){nodes, NAN, 0.0}, &f);
         acc_ += f.F;
     });
     TIME_LOOP("wheel_forces (alpha = 0)", NCALL, {
-        wheel_forces(w, &cont[m], slip[m], 0.0, &(WheelNumerics){nodes, NAN}, &f);
+        wheel_forces(w, &cont[m], slip[m], 0.0, &(WheelNumerics){nodes, NAN, 0.0}, &f);
         acc_ += f.F;
     });
     TIME_LOOP("wheel_tangential (H, R, T)", NCALL, {
@@ -78,7 +78,7 @@ static void bench_calls(const WheelSoil *w, const WheelSoil *wp, int nodes)
     TIME_LOOP("contact+forces (polynomial)", NCALL, {
         WheelContact c;
         wheel_contact(wp, W[m], NULL, &c);
-        wheel_forces(wp, &c, slip[m], alpha[m], &(WheelNumerics){nodes, NAN}, &f);
+        wheel_forces(wp, &c, slip[m], alpha[m], &(WheelNumerics){nodes, NAN, 0.0}, &f);
         acc_ += f.F;
     });
 }
@@ -101,8 +101,8 @@ static double accuracy(const WheelSoil *w, const WheelSoil *wp, int nodes)
                 wheel_contact(wp, W[k], NULL, &cp);
                 cc = &cp;
             }
-            wheel_forces(ws, cc, slip[k], alpha[k], &(WheelNumerics){nodes, NAN}, &f);
-            wheel_forces(ws, cc, slip[k], alpha[k], &(WheelNumerics){64, NAN}, &f64);
+            wheel_forces(ws, cc, slip[k], alpha[k], &(WheelNumerics){nodes, NAN, 0.0}, &f);
+            wheel_forces(ws, cc, slip[k], alpha[k], &(WheelNumerics){64, NAN, 0.0}, &f64);
             a[0] = &f.H; a[1] = &f.R; a[2] = &f.F; a[3] = &f.S; a[4] = &f.T;
             b[0] = &f64.H; b[1] = &f64.R; b[2] = &f64.F; b[3] = &f64.S; b[4] = &f64.T;
             for (q = 0; q < 5; ++q) {

@@ -513,7 +513,7 @@ static void fallback_checks(void)
     check(fabs(tl - tr) < 1e-4, "differential fallback: T_l = T_r [N m]", tl - tr, 0.0);
     check(close_to(a.vc_l + a.vc_r, 2.0 * vc, 1e-14, 0.0), "differential fallback: V_c,l + V_c,r = 2 V_c", a.vc_l + a.vc_r, 2.0 * vc);
     st = driveline_axle_slips(AXLE(&b.w, &b.cl, &b.cr, vf_l, vf_r, vc), NULL,
-                              &(DiffWarmStart){a.i_l, 0.0, 1, {0.0, 0.0}}, &a);
+                              &(DiffWarmStart){a.i_l, 0.0, 1, {WHEEL_EQUILIBRIUM_NONE, WHEEL_EQUILIBRIUM_NONE}}, &a);
     check_true((st & PHYS_FALLBACK) != 0, "differential fallback again with the hint (ends checked first)");
     printf("     with hint: evals %d\n", a.evals);
 
@@ -523,7 +523,7 @@ static void fallback_checks(void)
     check(st == PHYS_OK && fabs(tl - tr) < 1e-4, "differential: ordinary case solves H_l = H_r [N]", tl - tr, 0.0);
     printf("     ordinary axle, cold start: evals %d\n", a.evals);
     st = driveline_axle_slips(AXLE(&b.w, &b.cl, &b.cr, 1.0, 0.9, vc), NULL,
-                              &(DiffWarmStart){a.i_l + 1e-4, 0.0, 0, {0.0, 0.0}}, &a);
+                              &(DiffWarmStart){a.i_l + 1e-4, 0.0, 0, {WHEEL_EQUILIBRIUM_NONE, WHEEL_EQUILIBRIUM_NONE}}, &a);
     printf("     ordinary axle, warm start 1e-4 off: evals %d\n", a.evals);
     st = driveline_axle_slips(AXLE(&b.w, &b.cl, &b.cr, 1.0, 0.9, 0.0), NULL, NULL, &a);
     check_true((st & PHYS_NOT_DRIVEN) && a.i_l == WS_SLIP_MIN, "differential: axle not turning -> locked wheels");
@@ -877,6 +877,44 @@ static void steer_angles_follow_input(void)
     check_true(same, "steer angles: a new steering ratio gives the new angles at the same input");
 }
 
+/* Under wheel.stressModel = wongReece the state keeps each wheel's last equilibrium
+ * (TractorState.slip_equilibrium, where the next step's sinkage solves start): after an
+ * evaluation they are its wheels' entry angles and loads, with a measured slope; a second
+ * evaluation of the same state and inputs starts every solve there and accepts it unmoved
+ * (the same entry angles, bit for bit); and the paper's stresses keep none. */
+static void wong_reece_keeps_equilibria(void)
+{
+    TractorParams p;
+    TractorInputs in = inputs(-250.0, 1.0);
+    TractorState st;
+    TractorOutputs o1, o2;
+    int w, kept = 1, same = 1;
+    tractor_default(&p);
+    p.wheel.stress_model = STRESS_WONG_REECE;
+    tractor_configure(&st, &p);
+    tractor_init(&st, &in, &o1);
+    tractor_advance(&st, &in, 1.0, p.step_size, &o1);
+    tractor_outputs(&st, &in, &o1);
+    for (w = 0; w < TIRE_COUNT; ++w) {
+        const WheelEquilibrium *e = &st.slip_equilibrium[w];
+        kept &= e->theta1 == o1.tire[w].entry_angle && e->W == o1.tire[w].normal_load
+                && e->i == o1.tire[w].slip && e->slope > 0.2 && e->slope < 50.0;
+    }
+    check(kept, "wongReece: the state keeps each wheel's equilibrium of the last evaluation",
+          kept, 1);
+    tractor_configure(&st, &p);   /* the same values: the cache goes, the warm starts stay */
+    tractor_outputs(&st, &in, &o2);
+    for (w = 0; w < TIRE_COUNT; ++w) same &= o2.tire[w].entry_angle == o1.tire[w].entry_angle;
+    check(same && o2.wheel_evals == 4, "wongReece: the same state again: one trial a wheel, "
+          "started and accepted at the kept equilibria", o2.wheel_evals, 4);
+    p.wheel.stress_model = STRESS_PAPER;
+    tractor_configure(&st, &p);
+    tractor_init(&st, &in, &o1);
+    tractor_advance(&st, &in, 0.5, p.step_size, &o1);
+    check_true(st.slip_equilibrium[0].theta1 == 0.0 && st.slip_equilibrium[3].W == 0.0,
+               "paper: the state keeps no equilibrium");
+}
+
 int main(int argc, char **argv)
 {
     const char *ref = argc > 1 ? argv[1] : "fmu_test/reference/tractor_reference.csv";
@@ -896,5 +934,6 @@ int main(int argc, char **argv)
     cache_follows_wheel_options();
     restore_rederives();
     steer_angles_follow_input();
+    wong_reece_keeps_equilibria();
     return checks_summary("test_tractor");
 }

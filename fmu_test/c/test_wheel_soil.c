@@ -296,8 +296,8 @@ static double compare_rules(const WheelSoil *w, int nodes, int *count)
         for (is = 0; is < ns; ++is)
             for (ia = -20; ia <= 20; ia += 5) {
                 WheelForces f, f64;
-                wheel_forces(w, &c, sl[is], ia * DEG, &(WheelNumerics){nodes, NAN}, &f);
-                wheel_forces(w, &c, sl[is], ia * DEG, &(WheelNumerics){64, NAN}, &f64);
+                wheel_forces(w, &c, sl[is], ia * DEG, &(WheelNumerics){nodes, NAN, 0.0}, &f);
+                wheel_forces(w, &c, sl[is], ia * DEG, &(WheelNumerics){64, NAN, 0.0}, &f64);
                 maxdev = fmax(maxdev, rel_dev(f.H, f64.H, 1e-3));
                 maxdev = fmax(maxdev, rel_dev(f.R, f64.R, 1e-3));
                 maxdev = fmax(maxdev, rel_dev(f.F, f64.F, 1e-3));
@@ -886,8 +886,8 @@ static void test_wong_reece(void)
                 if (f.status & PHYS_SINKAGE_LIMIT) { ++lim; continue; }
                 /* the entry angle solves r b [int sigma cos + int tau sin] = W: factor a = 1 */
                 worst_a = fmax(worst_a, fabs(f.a - 1.0));
-                wheel_contact(WS(&g, &s, &o), W, &(WheelNumerics){64, NAN}, &c64);
-                wheel_forces(WS(&g, &s, &o), &c64, i, 0.1, &(WheelNumerics){64, NAN}, &f64);
+                wheel_contact(WS(&g, &s, &o), W, &(WheelNumerics){64, NAN, 0.0}, &c64);
+                wheel_forces(WS(&g, &s, &o), &c64, i, 0.1, &(WheelNumerics){64, NAN, 0.0}, &f64);
                 worst_rule = fmax(worst_rule, rel_dev(f.Z, f64.Z, 0.0));
                 worst_rule = fmax(worst_rule, rel_dev(f.H, f64.H, 1e-3 * W));
                 worst_rule = fmax(worst_rule, rel_dev(f.F, f64.F, 1e-3 * W));

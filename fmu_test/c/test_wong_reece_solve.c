@@ -90,6 +90,7 @@ static void kept_node_stresses(void)
                 WheelNodeStress ns, other;
                 num.nodes = rules[ri];
                 num.theta1_guess = NAN;
+                num.wr_slope = 0.0;
                 wheel_tangential(&w, &c, slips[si], &num, &t);
                 wheel_tangential_keep(&w, &c, slips[si], &num, &tk, &ns);
                 wheel_tangential_keep(&w, &c, slips[(si + 1) % 5], &num, &tother, &other);
@@ -193,6 +194,210 @@ static void kept_node_stresses(void)
     }
 }
 
+/* The root of the equilibrium at load W and slip i, from a cold start (the tractor's deferred
+ * contact): its pass in *t. */
+static void root_at(const WheelSoil *w, double W, double i, WheelTangential *t)
+{
+    WheelContact c;
+    wheel_contact_deferred(w, W, NULL, &c);
+    wheel_tangential(w, &c, i, NULL, t);
+}
+
+/* The pass at load W and slip i started from the kept equilibrium e (wheel_equilibrium_start):
+ * the start in *start, the pass in *t. */
+static void started_at(const WheelSoil *w, const WheelEquilibrium *e, double W, double i,
+                       double *start, WheelTangential *t)
+{
+    WheelContact c;
+    WheelNumerics num;
+    num.nodes = 0;
+    wheel_contact_deferred(w, W, NULL, &c);
+    wheel_equilibrium_start(e, W, i, &num);
+    *start = num.theta1_guess;
+    wheel_tangential(w, &c, i, &num, t);
+}
+
+/* Where the sinkage solve of the next trial starts (WheelEquilibrium, (WR5) of
+ * docs/wheel_soil_laws.md): what wheel_equilibrium_keep measures, how close
+ * wheel_equilibrium_start's first-order move comes to the next root, that a solve started at a
+ * root accepts it in one pass, that a start it does not trust is not moved, and that the forces
+ * do not depend on the start. */
+static void equilibrium_starts(void)
+{
+    static const WheelGeom g = {0.55, 0.28, TIRE_RIGID, 0.0, 0.0};
+    const double W0 = 5000.0, i0 = 0.15;
+    SoilParams s;
+    WheelOptions o;
+    WheelSoil w;
+    WheelEquilibrium e = WHEEL_EQUILIBRIUM_NONE, kept;
+    WheelTangential t0, t1, tw, tt, tp;
+    double start, slope_fd, plain, moved;
+    wong_reece_wheel(&g, 0, &s, &o, &w);
+
+    root_at(&w, W0, i0, &t0);
+    wheel_equilibrium_keep(&e, &t0, W0);
+    check_true(e.theta1 == t0.theta1 && e.i == t0.i && e.W == W0,
+               "keep: the pass's entry angle, slip and load");
+    check(e.slope > 0.2 && e.slope < 50.0, "keep: the solve's secant slope d ln W / d ln theta1",
+          e.slope, 0.0);
+    check(e.dslip == 0.0, "keep: no du/di from one equilibrium", e.dslip, 0.0);
+
+    /* the slope is d ln W / d ln theta1 at fixed slip: against two roots 1e-4 apart in W */
+    root_at(&w, W0 * (1.0 + 1e-4), i0, &tw);
+    slope_fd = log1p(1e-4) / log(tw.theta1 / t0.theta1);
+    check(fabs(e.slope / slope_fd - 1.0) <= 1e-3, "keep: the slope within 1e-3 of the roots' "
+          "finite difference in W", e.slope, slope_fd);
+
+    /* du/di from a second equilibrium at the same load */
+    root_at(&w, W0, i0 + 1e-3, &t1);
+    kept = e;
+    wheel_equilibrium_keep(&e, &t1, W0);
+    check(fabs(e.dslip - log(t1.theta1 / t0.theta1) / (t1.i - t0.i)) <= 1e-12 * fabs(e.dslip),
+          "keep: du/di = ln(theta1' / theta1) / (i' - i) at the same load", e.dslip,
+          log(t1.theta1 / t0.theta1) / (t1.i - t0.i));
+    check(e.dslip != 0.0, "keep: ... a measured (non-zero) du/di", e.dslip, 0.0);
+    {   /* not at another load, nor over a slip step below 1e-7 */
+        WheelEquilibrium x = kept;
+        WheelTangential tn = t1;
+        wheel_equilibrium_keep(&x, &tw, W0 * (1.0 + 1e-4));
+        check(x.dslip == kept.dslip, "keep: no du/di across two loads", x.dslip, kept.dslip);
+        x = e;
+        tn.i = e.i + 5e-8;
+        wheel_equilibrium_keep(&x, &tn, W0);
+        check(x.dslip == e.dslip, "keep: no du/di over a slip step below 1e-7", x.dslip, e.dslip);
+    }
+
+    /* the first-order move: each term alone and both, against the root there */
+    {
+        static const double dW[3] = {3e-4, 0.0, 3e-4}, di[3] = {0.0, 4e-4, 4e-4};
+        int k;
+        double worst = 0.0;
+        for (k = 0; k < 3; ++k) {
+            double W = W0 * (1.0 + dW[k]), i = t1.i + di[k];
+            root_at(&w, W, i, &tt);
+            started_at(&w, &e, W, i, &start, &tp);
+            plain = fabs(log(e.theta1 / tt.theta1));
+            moved = fabs(log(start / tt.theta1));
+            worst = fmax(worst, moved / plain);
+        }
+        check(worst <= 1e-2, "start: the first-order move is within 1e-2 of the plain start's "
+              "distance to the root (a load step, a slip step, both)", worst, 1e-2);
+    }
+    /* started at a root with its slope: accepted as it is (one pass); and a nearby prediction */
+    started_at(&w, &e, W0, t1.i, &start, &tp);
+    check_true(start == t1.theta1 && tp.theta1 == t1.theta1,
+               "a solve started at its own root accepts it unmoved (one pass)");
+    check(tp.wr_slope == e.slope, "... and keeps the slope it was given", tp.wr_slope, e.slope);
+    {
+        double W = W0 * (1.0 + 1e-6), i = t1.i + 1e-6;
+        started_at(&w, &e, W, i, &start, &tp);
+        root_at(&w, W, i, &tt);
+        check(fabs(log(start / tt.theta1)) <= 1e-9, "a load and slip step of 1e-6: the moved "
+              "start within 1e-9 of the root there", fabs(log(start / tt.theta1)), 1e-9);
+        check(fabs(tp.H / tt.H - 1.0) <= 1e-9 && fabs(tp.T / tt.T - 1.0) <= 1e-9,
+              "... with H and T within 1e-9 of the cold solve's", fabs(tp.H / tt.H - 1.0), 1e-9);
+    }
+
+    /* a start it does not trust is not moved; and the forces never depend on the start */
+    {
+        static const double bad_slope[3] = {0.0, 60.0, NAN};
+        WheelEquilibrium x;
+        int k, same = 1;
+        double worst = 0.0;
+        for (k = 0; k < 3; ++k) {
+            x = e;
+            x.slope = bad_slope[k];
+            started_at(&w, &x, W0 * 1.01, 0.3, &start, &tp);
+            same &= start == x.theta1;
+        }
+        x = e;
+        x.dslip = 100.0;   /* a move of 100 x 0.2 > 0.1 */
+        started_at(&w, &x, W0, e.i + 0.2, &start, &tp);
+        same &= start == x.theta1;
+        check(same, "start: no move without a plausible slope, nor one beyond 0.1", same, 1);
+        x = e;
+        x.theta1 = 0.0;
+        started_at(&w, &x, W0, 0.3, &start, &tp);
+        check_true(isnan(start), "start: none from an equilibrium without an angle");
+        root_at(&w, W0 * 1.2, 0.4, &tt);
+        for (k = 0; k < 4; ++k) {   /* plausible but wrong slopes and slip slopes */
+            static const double sl[4] = {0.3, 49.0, 3.0, 3.0}, ds[4] = {0.0, 0.0, 99.0, -99.0};
+            x = e;
+            x.slope = sl[k];
+            x.dslip = ds[k];
+            started_at(&w, &x, W0 * 1.2, 0.4, &start, &tp);
+            worst = fmax(worst, fmax(rel(tp.H, tt.H, 1e-6), rel(tp.T, tt.T, 1e-6)));
+            worst = fmax(worst, rel(tp.theta1, tt.theta1, 0.0));
+        }
+        check(worst <= 1e-9, "forces from wrong slopes within 1e-9 of the cold start's", worst,
+              1e-9);
+    }
+
+    /* a pass that is no equilibrium: its angle as a start only */
+    {
+        WheelTangential tl = t1;
+        WheelEquilibrium x = e;
+        tl.status |= PHYS_SINKAGE_LIMIT;
+        wheel_equilibrium_keep(&x, &tl, W0);
+        check_true(x.theta1 == tl.theta1 && x.W == 0.0 && x.slope == 0.0 && x.dslip == 0.0,
+                   "keep: the sinkage limit leaves a start only (W, slope, du/di 0)");
+        tl.theta1 = 2.0;   /* beyond theta1_max */
+        wheel_equilibrium_keep(&x, &tl, W0);
+        check(x.theta1 == 0.0, "keep: no angle beyond theta1_max", x.theta1, 0.0);
+    }
+}
+
+/* The differential solve keeps each wheel's equilibrium of its last trial in the warm start
+ * (DiffWarmStart.eq) under Wong & Reece, and the next solve started from it finds the same
+ * slips; under the paper's stresses it keeps none. */
+static void axle_keeps_equilibria(void)
+{
+    SoilParams s;
+    WheelOptions o;
+    WheelGeom g = {0.55, 0.28, TIRE_RIGID, 0.0, 0.0};
+    WheelContact cl, cr;
+    AxleProblem ax;
+    AxleSlips out, again, cold;
+    DiffWarmStart warm = {NAN, 0.0, 0, {WHEEL_EQUILIBRIUM_NONE, WHEEL_EQUILIBRIUM_NONE}};
+    int k, filled = 1;
+    wong_reece_wheel(&g, 0, &s, &o, &ax.wheel);
+    wheel_contact_deferred(&ax.wheel, 7000.0, NULL, &cl);
+    wheel_contact_deferred(&ax.wheel, 9000.0, NULL, &cr);
+    ax.cl = &cl; ax.cr = &cr; ax.rule = DIFF_EQUAL_THRUST; ax.soil_right = NULL;
+    ax.vf_l = 0.95; ax.vf_r = 1.05; ax.vc_axle = 1.2;
+    driveline_axle_slips(&ax, NULL, &warm, &out);
+    for (k = 0; k < 2; ++k) {
+        const WheelEquilibrium *e = &warm.eq[k];
+        filled &= e->theta1 == out.tangential[k].theta1 && e->i == out.tangential[k].i
+                  && e->W == (k ? cr.W : cl.W) && e->slope > 0.2 && e->slope < 50.0;
+    }
+    check(filled, "Wong & Reece: the warm start keeps each wheel's last equilibrium", filled, 1);
+    {   /* the same axle again: its first trial is the solution, started at the kept angles */
+        DiffWarmStart before = warm;
+        driveline_axle_slips(&ax, NULL, &warm, &again);
+        check_true(again.evals == 2 && again.tangential[0].theta1 == before.eq[0].theta1
+                   && again.tangential[1].theta1 == before.eq[1].theta1,
+                   "the same axle from its warm start: one trial, the kept equilibria unmoved");
+    }
+    ax.vf_r = 1.0501;   /* the next step */
+    driveline_axle_slips(&ax, NULL, &warm, &again);
+    driveline_axle_slips(&ax, NULL, NULL, &cold);
+    check(fabs(again.i_l - cold.i_l) <= 1e-8 && fabs(again.i_r - cold.i_r) <= 1e-8,
+          "... and the next solve from it finds the cold solve's slips within 1e-8",
+          fabs(again.i_l - cold.i_l), 1e-8);
+    {
+        DiffWarmStart paper = {NAN, 0.0, 0, {WHEEL_EQUILIBRIUM_NONE, WHEEL_EQUILIBRIUM_NONE}};
+        WheelContact pl, pr;
+        o.stress_model = STRESS_PAPER;
+        wheel_contact_deferred(&ax.wheel, 7000.0, NULL, &pl);
+        wheel_contact_deferred(&ax.wheel, 9000.0, NULL, &pr);
+        ax.cl = &pl; ax.cr = &pr;
+        driveline_axle_slips(&ax, NULL, &paper, &out);
+        check_true(out.have_tangential && paper.eq[0].theta1 == 0.0 && paper.eq[1].W == 0.0,
+                   "the paper's stresses: the warm start keeps no equilibrium");
+    }
+}
+
 int main(void)
 {
     static const WheelGeom geoms[2] = {{0.55, 0.28, TIRE_RIGID, 0.0, 0.0},
@@ -215,6 +420,7 @@ int main(void)
             wheel_contact(&w, loads[li], NULL, &c);
             warm.nodes = 0;
             warm.theta1_guess = c.theta1 * (1.0 + 3e-3);
+            warm.wr_slope = 0.0;
             wheel_contact(&w, loads[li], &warm, &cw);
             worst_contact = fmax(worst_contact, rel(cw.theta1, c.theta1, 0.0));
             {
@@ -250,6 +456,7 @@ int main(void)
                 for (k = 0; k < 3; ++k) {
                     num.nodes = 0;
                     num.theta1_guess = fmin(f0.theta1 * starts[k], 1.5);
+                    num.wr_slope = 0.0;
                     wheel_forces(&w, &c, slips[si], alphas[ai], &num, &f);
                     worst_force = fmax(worst_force, forces_rel(&f, &f0));
                     worst_a = fmax(worst_a, fabs(f.a - 1.0));
@@ -271,5 +478,7 @@ int main(void)
           "not", flagged, 1);
     check(lyasko_same, "under lyasko wheel_contact_deferred is wheel_contact", lyasko_same, 1);
     kept_node_stresses();
+    equilibrium_starts();
+    axle_keeps_equilibria();
     return checks_summary("test_wong_reece_solve");
 }

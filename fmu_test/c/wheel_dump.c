@@ -55,6 +55,7 @@ static void wheel_grid(void)
             WheelNumerics num;
             num.nodes = rules[ri];
             num.theta1_guess = NAN;
+            num.wr_slope = 0.0;
             wheel_contact(&w, loads[li], &num, &c);
             for (si = 0; si < 7; ++si)
             for (ai = 0; ai < 3; ++ai) {

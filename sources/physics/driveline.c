@@ -50,7 +50,10 @@ typedef struct DiffCtx {
     WheelNodeStress stress_last[2];   /* their node stresses (Wong & Reece; n = 0: none) */
     double sign_last[2];       /* their mirror signs (wheel_law_any_direction) */
     double u_last, f_last;     /* u and residual of the last trial (u_last NaN: none) */
-    double theta1_first[2];    /* entry angles where the first trial's sinkage solves start */
+    int wr;                    /* wheel.stressModel = wongReece, no slip sinkage: the trials
+                                  solve the vertical equilibrium at their slips */
+    WheelEquilibrium eq[2];    /* left and right: the last trial's (the first trial's: the
+                                  warm start's), where the next sinkage solve starts */
 } DiffCtx;
 
 static double clamp_slip(double i)
@@ -84,17 +87,23 @@ static double slip_right(const DiffCtx *c, double u)
  * resistance follows the wheel's travel (tractor.c, rut_resistance).
  * *sign is 1 (kept for the caller's frame bookkeeping). Returns the PHYS_* bits
  * (PHYS_SLIP_SATURATED past i = 1). */
-static int wheel_law_any_direction(const WheelSoil *w, const WheelContact *c, double i,
-                                   double theta1_guess, WheelTangential *t, WheelNodeStress *ns,
+static int wheel_law_any_direction(const WheelSoil *w, const WheelContact *c, double i, int wr,
+                                   WheelEquilibrium *eq, WheelTangential *t, WheelNodeStress *ns,
                                    double *sign)
 {
     WheelNumerics num;
+    double il = clamp_slip(i);      /* WS_SLIP_MAX past i = 1 */
+    int status;
     num.nodes = 0;                  /* the contact's rule */
-    num.theta1_guess = theta1_guess;
+    num.theta1_guess = NAN;         /* the other laws: the contact's angle */
+    num.wr_slope = 0.0;
     *sign = 1.0;
-    if (i > WS_SLIP_MAX)
-        return wheel_tangential_keep(w, c, WS_SLIP_MAX, &num, t, ns) | PHYS_SLIP_SATURATED;
-    return wheel_tangential_keep(w, c, clamp_slip(i), &num, t, ns);
+    /* Wong & Reece: the sinkage solve starts from the last trial's equilibrium, moved to this
+     * load and slip (wheel_equilibrium_start), and its equilibrium is kept for the next */
+    if (wr) wheel_equilibrium_start(eq, c->W, il, &num);
+    status = wheel_tangential_keep(w, c, il, &num, t, ns);
+    if (wr) wheel_equilibrium_keep(eq, t, c->W);
+    return i > WS_SLIP_MAX ? status | PHYS_SLIP_SATURATED : status;
 }
 
 /* The differential's residual, left minus right: thrust (the paper's rule, eq. (26) with
@@ -104,14 +113,12 @@ static double diff_residual(double u, void *vctx)
 {
     DiffCtx *c = (DiffCtx *)vctx;
     double xl, xr;
-    /* the sinkage solves of a slip-dependent contact (Wong & Reece) start from the entry
-     * angles of the last trial (the first from those of the last solve) */
-    double g_l = c->evals > 0 ? c->last[0].theta1 : c->theta1_first[0];
-    double g_r = c->evals > 0 ? c->last[1].theta1 : c->theta1_first[1];
+    /* the sinkage solves of a slip-dependent contact (Wong & Reece) start from the equilibria
+     * of the last trial (the first from those of the last solve) */
     c->evals += 2;
-    wheel_law_any_direction(c->w, c->cl, slip_left(c, u), g_l, &c->last[0], &c->stress_last[0],
-                            &c->sign_last[0]);
-    wheel_law_any_direction(&c->w_r, c->cr, slip_right(c, u), g_r, &c->last[1],
+    wheel_law_any_direction(c->w, c->cl, slip_left(c, u), c->wr, &c->eq[0], &c->last[0],
+                            &c->stress_last[0], &c->sign_last[0]);
+    wheel_law_any_direction(&c->w_r, c->cr, slip_right(c, u), c->wr, &c->eq[1], &c->last[1],
                             &c->stress_last[1], &c->sign_last[1]);
     if (c->torque) {
         xl = c->sign_last[0] * c->last[0].T;
@@ -264,7 +271,8 @@ static void diff_setup(DiffCtx *c, const AxleProblem *ax, double tol)
     c->bound = fmax(DL_ROOT_TOL_W, 100.0 * tol) * 0.5 * (cl->W + cr->W);
     c->u_last = NAN;
     c->f_last = NAN;
-    c->theta1_first[0] = c->theta1_first[1] = NAN;
+    c->wr = ax->wheel.options && ax->wheel.options->stress_model == STRESS_WONG_REECE
+            && ax->wheel.options->slip_sinkage == SLIP_SINKAGE_NONE;
 }
 
 /* Not driven: the axle does not turn (v_n = 0), both wheels are locked and dragged along.
@@ -428,11 +436,16 @@ int driveline_axle_slips(const AxleProblem *ax, const DiffNumerics *num, DiffWar
                          AxleSlips *out)
 {
     DiffCtx c;
-    DiffWarmStart cold = {NAN, 0.0, 0, {0.0, 0.0}};
-    DiffWarmStart *w = warm ? warm : &cold;
+    static const DiffWarmStart none = {NAN, 0.0, 0, {WHEEL_EQUILIBRIUM_NONE,
+                                                     WHEEL_EQUILIBRIUM_NONE}};
+    DiffWarmStart cold, *w = warm;
     double vc_axle = ax->vc_axle;
     int status;
 
+    if (!w) {   /* a cold start: nothing kept */
+        cold = none;
+        w = &cold;
+    }
     diff_setup(&c, ax, num && num->tol > 0.0 ? num->tol : DL_DEFAULT_TOL);
     out->have_tangential = 0;
     out->stress[0].n = out->stress[1].n = 0;
@@ -443,15 +456,17 @@ int driveline_axle_slips(const AxleProblem *ax, const DiffNumerics *num, DiffWar
     if (!(vc_axle > DL_VC_MIN)) status = axle_not_driven(&c, out);
     else if (axle_is_symmetric(&c)) status = axle_symmetric(&c, vc_axle, out);
     else {
-        c.theta1_first[0] = w->theta1[0];
-        c.theta1_first[1] = w->theta1[1];
+        if (c.wr) {
+            c.eq[0] = w->eq[0];
+            c.eq[1] = w->eq[1];
+        }
         status = axle_solve(&c, w, out);
+        if (c.wr && out->have_tangential) {
+            w->eq[0] = c.eq[0];
+            w->eq[1] = c.eq[1];
+        }
     }
     out->status = status;
-    if (out->have_tangential) {
-        w->theta1[0] = out->tangential[0].theta1;
-        w->theta1[1] = out->tangential[1].theta1;
-    }
     w->i_l = out->i_l;
     w->prefer_torque = (status & PHYS_FALLBACK) != 0;
     return status;

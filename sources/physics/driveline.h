@@ -69,16 +69,18 @@ typedef struct AxleSlips {
 } AxleSlips;
 
 /* The warm start of one axle's solve, carried from one solve to the next: the caller keeps it
- * (i_l = NaN, slope = 0, prefer_torque = 0, theta1 = {0, 0}: none) and driveline_axle_slips updates it. */
+ * (i_l = NaN, slope = 0, prefer_torque = 0, eq all 0: none) and driveline_axle_slips updates it. */
 typedef struct DiffWarmStart {
     double i_l;          /* left slip of the last solve (NaN: none) */
     double slope;        /* slope of the residual in u the last solve found (<= 0: none): the
                             first secant step of the next solve */
     int prefer_torque;   /* the last solve needed the equal-torque fallback: the thrust rule
                             is first checked at the domain ends only */
-    double theta1[2];    /* entry angles of the last solve's last trial, left and right (0:
-                            none): where the first trials' sinkage solves start under a
-                            slip-dependent sinkage (wheel.stressModel = wongReece) */
+    WheelEquilibrium eq[2]; /* the last solve's last trial, left and right (theta1 0: none):
+                            where the first trials' sinkage solves start under a
+                            slip-dependent sinkage (wheel.stressModel = wongReece: each
+                            trial's from the last one's, by wheel_equilibrium_start; under
+                            the other laws theta1 only, the contact's) */
 } DiffWarmStart;
 
 /* Default relative tolerance of the slip solve: a slip is accepted when the residual is below

@@ -317,6 +317,15 @@ typedef struct SlipGuess {
     double theta1[TIRE_COUNT];   /* entry angles, for the sinkage solves (0: none) */
 } SlipGuess;
 
+/* The slip-dependent sinkage solves' equilibria (DiffWarmStart.eq) exist under
+ * wheel.stressModel = wongReece without slip sinkage only (driveline.c): the other laws'
+ * solves neither read nor keep them. */
+static int keeps_equilibria(const TractorState *st)
+{
+    return st->params.wheel.stress_model == STRESS_WONG_REECE
+        && st->params.wheel.slip_sinkage == SLIP_SINKAGE_NONE;
+}
+
 static void guess_from_state(const TractorState *st, SlipGuess *g)
 {
     int k;
@@ -324,8 +333,10 @@ static void guess_from_state(const TractorState *st, SlipGuess *g)
         g->axle[k].i_l = st->slip_guess[k];
         g->axle[k].slope = st->slip_slope[k];
         g->axle[k].prefer_torque = st->fallback_last[k];
-        g->axle[k].theta1[0] = st->theta1_slip[2 * k];
-        g->axle[k].theta1[1] = st->theta1_slip[2 * k + 1];
+        if (keeps_equilibria(st)) {
+            g->axle[k].eq[0] = st->slip_equilibrium[2 * k];
+            g->axle[k].eq[1] = st->slip_equilibrium[2 * k + 1];
+        }
     }
     for (k = 0; k < TIRE_COUNT; ++k) g->theta1[k] = st->theta1_guess[k];
 }
@@ -337,8 +348,10 @@ static void guess_to_state(const SlipGuess *g, TractorState *st)
         st->slip_guess[k] = g->axle[k].i_l;
         st->slip_slope[k] = g->axle[k].slope;
         st->fallback_last[k] = g->axle[k].prefer_torque;
-        st->theta1_slip[2 * k] = g->axle[k].theta1[0];
-        st->theta1_slip[2 * k + 1] = g->axle[k].theta1[1];
+        if (keeps_equilibria(st)) {
+            st->slip_equilibrium[2 * k] = g->axle[k].eq[0];
+            st->slip_equilibrium[2 * k + 1] = g->axle[k].eq[1];
+        }
     }
     for (k = 0; k < TIRE_COUNT; ++k) st->theta1_guess[k] = g->theta1[k];
 }
@@ -456,6 +469,7 @@ static unsigned eval_loads(const EvalCtx *x, const Motion *mo, SlipGuess *guess,
         WheelSoil ws = wheel_on_soil(x, w);
         num.nodes = x->p->quadrature_nodes;
         num.theta1_guess = guess->theta1[w];
+        num.wr_slope = 0.0;
         wk[w].W = W[w];
         wk[w].rut = wk[w].trafficked = 0.0;
         /* terrain memory hook: a wheel with trafficked soil ahead takes (TM4) of terrain.h */

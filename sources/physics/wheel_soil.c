@@ -1494,16 +1494,30 @@ static double lyasko_factor(double i)
     return (1.0 + d) / (1.0 - 0.5 * d);
 }
 
-/* The contact at slip i: c itself (paper stresses, no slip sinkage), or the slip-sinkage
+/* Does the contact at slip i differ from c itself? Under slip sinkage, and under Wong & Reece
+ * (but for c's own zero-slip equilibrium); the paper's stresses keep c at every slip. */
+static int contact_depends_on_slip(const WheelSoil *w, const WheelContact *c, double i)
+{
+    return w->options->slip_sinkage == SLIP_SINKAGE_LYASKO
+        || (w->options->stress_model == STRESS_WONG_REECE && (i != 0.0 || c->wr_deferred));
+}
+
+/* The contact at slip i where it depends on slip (contact_depends_on_slip): the slip-sinkage
  * contact, or Wong & Reece's vertical equilibrium at i (from guess, a previous solution at a
- * nearby slip, when it is in (0, theta1_max), else from c, its zero-slip solution; x then
- * holds the solve's last evaluation). */
+ * nearby slip, when it is in (0, theta1_max), else from c, its zero-slip solution, with the
+ * first secant slope *slope when it is plausible, else c's; x then holds the solve's last
+ * evaluation and *slope is left at the solve's last secant slope, else 0). */
+#if defined(__GNUC__)   /* out of line: inlined, gcc allocates the tangential pass's registers
+                           worse (+300 instructions a step of the default, docs/performance.md) */
+__attribute__((noinline))
+#endif
 static int contact_at_slip(const WheelSoil *w, const WheelContact *c, double i, int nodes,
-                           double guess, EquilibriumCtx *x, WheelContact *cs)
+                           double guess, double *slope, EquilibriumCtx *x, WheelContact *cs)
 {
     const WheelGeom *g = w->geom;
     int status = 0;
-    double th1;
+    double th1, s0 = *slope;
+    *slope = 0.0;
     if (w->options->slip_sinkage == SLIP_SINKAGE_LYASKO) {
         double Z = c->Z * lyasko_factor(i);
         double zmax = sinkage_of_theta1(g->r, theta1_max);
@@ -1513,13 +1527,10 @@ static int contact_at_slip(const WheelSoil *w, const WheelContact *c, double i, 
         } else {
             th1 = 2.0 * asin(sqrt(0.5 * Z / g->r));   /* section 6.2: Z = r (1 - cos theta1) */
         }
-    } else if (w->options->stress_model == STRESS_WONG_REECE && (i != 0.0 || c->wr_deferred)) {
-        double slope = c->wr_slope;
-        if (!(guess > 0.0 && guess < theta1_max)) guess = c->theta1;
-        th1 = wong_reece_theta1(w, c, i, nodes, guess, 1, &slope, x, &status);
     } else {
-        *cs = *c;
-        return 0;
+        *slope = s0 > 0.2 && s0 < 50.0 ? s0 : c->wr_slope;
+        if (!(guess > 0.0 && guess < theta1_max)) guess = c->theta1;
+        th1 = wong_reece_theta1(w, c, i, nodes, guess, 1, slope, x, &status);
     }
     contact_with_theta1(w, c, th1, cs);
     return status;
@@ -1631,8 +1642,9 @@ int wheel_tangential_keep(const WheelSoil *w, const WheelContact *c, double i,
     Kinematics k;
     Sums S;
     WheelContact cs;
-    EquilibriumCtx x;
+    const WheelContact *at = c;   /* the contact at slip i */
     int status;
+    double slope = 0.0;
 
     if (ns) ns->n = 0;
     if (!t) return PHYS_INVALID;
@@ -1642,23 +1654,32 @@ int wheel_tangential_keep(const WheelSoil *w, const WheelContact *c, double i,
     if (i > WS_SLIP_MAX) { i = WS_SLIP_MAX; status |= PHYS_SLIP_SATURATED; }
     if (i < WS_SLIP_MIN) { i = WS_SLIP_MIN; status |= PHYS_SLIP_SATURATED; }
 
-    x.th1 = NAN;
-    x.ns = ns;
-    status |= contact_at_slip(w, c, i, nodes, num ? num->theta1_guess : NAN, &x, &cs);
-    if (status & PHYS_INVALID) {
-        if (ns) ns->n = 0;
-        tangential_zero(i, status, t);
-        return t->status;
-    }
-    if (x.th1 == cs.theta1) {   /* the equilibrium solve's last evaluation: this pass (and
-                                   its node stresses, in *ns) */
-        k = x.k;
-        S = x.S;
+    if (contact_depends_on_slip(w, c, i)) {
+        EquilibriumCtx x;
+        x.th1 = NAN;
+        x.ns = ns;
+        slope = num ? num->wr_slope : 0.0;
+        status |= contact_at_slip(w, c, i, nodes, num ? num->theta1_guess : NAN, &slope, &x,
+                                  &cs);
+        if (status & PHYS_INVALID) {
+            if (ns) ns->n = 0;
+            tangential_zero(i, status, t);
+            return t->status;
+        }
+        at = &cs;
+        if (x.th1 == cs.theta1) {   /* the equilibrium solve's last evaluation: this pass (and
+                                       its node stresses, in *ns) */
+            k = x.k;
+            S = x.S;
+        } else {
+            tangential_sums(w, at, i, nodes, &k, &S, ns);
+        }
     } else {
-        tangential_sums(w, &cs, i, nodes, &k, &S, ns);
+        tangential_sums(w, at, i, nodes, &k, &S, ns);
     }
-    tangential_forces(w, c->W, &cs, &k, &S, t);
+    tangential_forces(w, c->W, at, &k, &S, t);
     t->i = i;
+    t->wr_slope = slope;
     t->status = status;
     if (!(isfinite(t->a) && isfinite(t->W) && isfinite(t->H) && isfinite(t->R)
           && isfinite(t->T))) {
@@ -1829,4 +1850,47 @@ int wheel_shear_capacity(const WheelSoil *w, const WheelContact *c, const WheelF
     *N = rb * fn;
     *Q = rb * q;
     return f->status;
+}
+
+/* The start of a slip's equilibrium solve from a kept equilibrium (wheel_soil.h,
+ * WheelEquilibrium; docs/wheel_soil_laws.md, (WR7)): the root of G(u, i) = ln W_supported - ln W
+ * moved to first order from e's, du = ln(W / e.W) / (dG/du) + (du/di) (i - e.i), with e's
+ * secant slope dG/du and its measured du/di. WR_START_MAX bounds the move (a forged or stale e
+ * then starts at its own angle); WR_DSLIP_MIN_DI is the least slip step du/di is measured
+ * over (the roots' own error, about 1e-10 in u, over 1e-7 of slip). */
+#define WR_START_MAX 0.1
+#define WR_DSLIP_MIN_DI 1e-7
+#define WR_DSLIP_MAX 100.0
+
+void wheel_equilibrium_start(const WheelEquilibrium *e, double W, double i, WheelNumerics *num)
+{
+    double th = e->theta1;
+    num->theta1_guess = th > 0.0 && th < theta1_max ? th : NAN;
+    num->wr_slope = e->slope;
+    if (isnan(num->theta1_guess) || !(e->slope > 0.2 && e->slope < 50.0)) return;
+    if (W != e->W || i != e->i) {
+        double du = (W != e->W ? log(W / e->W) / e->slope : 0.0) + e->dslip * (i - e->i);
+        if (fabs(du) <= WR_START_MAX) num->theta1_guess = th * exp(du);   /* (WR7) */
+    }
+}
+
+void wheel_equilibrium_keep(WheelEquilibrium *e, const WheelTangential *t, double W)
+{
+    double th = t->theta1, di = t->i - e->i;
+    if ((t->status & (PHYS_INVALID | PHYS_WHEEL_LIFTED | PHYS_SINKAGE_LIMIT))
+        || !(th > 0.0 && th < theta1_max && W > 0.0)) {
+        e->theta1 = th > 0.0 && th < theta1_max ? th : 0.0;
+        e->i = t->i;
+        e->W = 0.0;   /* not an equilibrium: no du/di is measured against it */
+        e->slope = e->dslip = 0.0;
+        return;
+    }
+    if (e->theta1 > 0.0 && e->W == W && fabs(di) >= WR_DSLIP_MIN_DI) {
+        double d = log(th / e->theta1) / di;   /* (WR7): du/di at fixed W */
+        if (fabs(d) <= WR_DSLIP_MAX) e->dslip = d;
+    }
+    e->theta1 = th;
+    e->i = t->i;
+    e->W = W;
+    e->slope = t->wr_slope;
 }

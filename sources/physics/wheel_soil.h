@@ -136,14 +136,19 @@ typedef struct WheelForces {
 } WheelForces;
 
 /* Numerics of one call (NULL: the defaults). For accuracy studies and warm starts; the result
- * does not depend on theta1_guess beyond rounding. */
+ * does not depend on theta1_guess or wr_slope beyond the sinkage solve's tolerance. */
 typedef struct WheelNumerics {
     int nodes;            /* Gauss-Legendre nodes per contact segment (<= 0: the default rule;
                              for wheel_forces / wheel_tangential: the contact's rule) */
     double theta1_guess;  /* the entry angle of a previous contact of the same wheel, where
                              the sinkage solve starts (NaN or <= 0: none): wheel_contact's, and
                              under wongReece the equilibrium solve at the slip of wheel_forces /
-                             wheel_tangential (a nearby slip's entry angle) */
+                             wheel_tangential (a nearby slip's entry angle, or the prediction of
+                             wheel_equilibrium_start) */
+    double wr_slope;      /* under wongReece, for the equilibrium solve at a slip: d ln W /
+                             d ln theta1 of the vertical equilibrium near theta1_guess (the
+                             solve's first secant step; outside (0.2, 50), 0 or NaN: none, the
+                             contact's) */
 } WheelNumerics;
 
 /* Operation 1, the contact: sinkage and angles for load W (eqs. (22)-(23)). Always fills *c
@@ -183,9 +188,40 @@ typedef struct WheelTangential {
     double i;        /* the slip it is for, after the clamp to [WS_SLIP_MIN, WS_SLIP_MAX] */
     double Z, theta1, theta2;       /* the contact at this slip, as in WheelForces */
     double theta0, a, W, H, R, T;   /* as in WheelForces */
+    double wr_slope; /* wheel.stressModel = wongReece, a pass that solved the vertical
+                        equilibrium at its slip: d ln W / d ln theta1 there (the solve's last
+                        secant slope); 0: none (another law, or the bracketing solve) */
     int nodes;       /* Gauss-Legendre nodes per segment used */
     int status;      /* PHYS_* bits (contact and slip) */
 } WheelTangential;
+
+/* A vertical equilibrium of a wheel under wheel.stressModel = wongReece (a tangential pass at
+ * one slip), kept by its caller to start the next equilibrium solve of the same wheel: the next
+ * trial of a slip solve, or the first trial of the next step's (docs/wheel_soil_laws.md,
+ * "Solving the vertical equilibrium"). theta1 = 0: none. Only a start: the forces do not
+ * depend on it beyond the solve's tolerance. */
+typedef struct WheelEquilibrium {
+    double theta1;   /* entry angle [rad] (0: none) */
+    double i;        /* the slip it is for */
+    double W;        /* the load it carries [N] (0: not an equilibrium, a start only) */
+    double slope;    /* d ln W / d ln theta1 there, at fixed slip (WheelTangential.wr_slope;
+                        0: none) */
+    double dslip;    /* d ln theta1 / d i there, at fixed load, from two equilibria at the
+                        same load (0: none measured) */
+} WheelEquilibrium;
+#define WHEEL_EQUILIBRIUM_NONE {0.0, 0.0, 0.0, 0.0, 0.0}
+
+/* The start of the equilibrium solve at load W and slip i from the kept equilibrium e, in
+ * num->theta1_guess and num->wr_slope (num->nodes untouched): e's entry angle moved to first
+ * order, ln theta1 + ln(W / e.W) / e.slope + e.dslip (i - e.i), when e has a slope and that
+ * move is within 0.1; else e's entry angle as it is (NaN when e has none). */
+void wheel_equilibrium_start(const WheelEquilibrium *e, double W, double i, WheelNumerics *num);
+
+/* e updated to the equilibrium of the pass t at load W; its dslip measured against e's own
+ * when e is an equilibrium of the same load at a slip at least 1e-7 away, else kept. A pass
+ * that is not an equilibrium (a refused or lifted wheel, the sinkage limit) keeps its entry
+ * angle as the start only (slope and dslip 0). */
+void wheel_equilibrium_keep(WheelEquilibrium *e, const WheelTangential *t, double W);
 
 /* Fast path, first pass: the tangential part for slip i (num->nodes <= 0 or num NULL: the
  * contact's rule). Returns the PHYS_* bits. */

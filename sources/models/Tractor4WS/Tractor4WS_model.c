@@ -862,9 +862,19 @@ static const char *check_warm_start(const TractorState *st)
     for (k = 0; k < TIRE_COUNT; k++)
         if (!(st->theta1_guess[k] >= 0.0 && st->theta1_guess[k] <= 3.2))
             return "a corrupt sinkage warm start (an entry angle outside [0, pi])";
-    for (k = 0; k < TIRE_COUNT; k++)
-        if (!(st->theta1_slip[k] >= 0.0 && st->theta1_slip[k] <= 3.2))
+    for (k = 0; k < TIRE_COUNT; k++) {
+        const WheelEquilibrium *e = &st->slip_equilibrium[k];
+        if (!(e->theta1 >= 0.0 && e->theta1 <= 3.2))
             return "a corrupt sinkage warm start (an entry angle at the slip outside [0, pi])";
+        if (!(e->i >= WS_SLIP_MIN && e->i <= WS_SLIP_MAX))
+            return "a corrupt sinkage warm start (a slip outside [-50, 1])";
+        if (!(e->W >= 0.0 && e->W < HUGE_VAL))
+            return "a corrupt sinkage warm start (a load not finite or negative)";
+        if (!(e->slope >= 0.0 && e->slope <= 50.0))
+            return "a corrupt sinkage warm start (a load-sinkage slope outside [0, 50])";
+        if (!(fabs(e->dslip) <= 100.0))
+            return "a corrupt sinkage warm start (a sinkage-slip slope beyond 100)";
+    }
     return NULL;
 }
 
