@@ -45,6 +45,7 @@ TRACTOR_CASES = [
     ("slipLaw_paper", {"wheel.slipLaw": 2}, 6.0, 0.05),
     ("lyasko", {"wheel.slipSinkage": 2}, 6.0, 0.05),
     ("wongReece", {"wheel.stressModel": 2}, 1.0, 0.05),
+    ("wongReece_turn", {"wheel.stressModel": 2, "steeringWheelAngle": -250 * DEG}, 6.0, 0.05),
     ("wongReece_c1c2", {"wheel.stressModel": 2, "wheel.maxStressC1": 0.3,
                         "wheel.maxStressC2": 0.4}, 0.5, 0.05),
     ("consistent", {"solver.scheme": 2}, 4.0, 0.05),
