@@ -258,8 +258,9 @@ static void equilibrium_starts(void)
     check(e.dslip != 0.0, "keep: ... a measured (non-zero) du/di", e.dslip, 0.0);
     {   /* not at another load, nor over a slip step below 1e-7 */
         WheelEquilibrium x = kept;
-        WheelTangential tn = t1;
-        wheel_equilibrium_keep(&x, &tw, W0 * (1.0 + 1e-4));
+        WheelTangential tn = t1, tl;
+        root_at(&w, W0 * (1.0 + 1e-4), i0 + 1e-3, &tl);   /* another load and another slip */
+        wheel_equilibrium_keep(&x, &tl, W0 * (1.0 + 1e-4));
         check(x.dslip == kept.dslip, "keep: no du/di across two loads", x.dslip, kept.dslip);
         x = e;
         tn.i = e.i + 5e-8;
@@ -372,8 +373,24 @@ static void axle_keeps_equilibria(void)
                   && e->W == (k ? cr.W : cl.W) && e->slope > 0.2 && e->slope < 50.0;
     }
     check(filled, "Wong & Reece: the warm start keeps each wheel's last equilibrium", filled, 1);
-    {   /* the same axle again: its first trial is the solution, started at the kept angles */
-        DiffWarmStart before = warm;
+    {   /* the same axle again: its first trial is the solution, started at the kept angles;
+           each kept angle replaced by the same root reached from another start (other bits
+           within the solve's tolerance), which only a solve started there returns */
+        DiffWarmStart before;
+        int other = 1;
+        for (k = 0; k < 2; ++k) {
+            WheelTangential t;
+            WheelNumerics num;
+            num.nodes = 0;
+            num.theta1_guess = warm.eq[k].theta1 * 1.01;
+            num.wr_slope = 0.0;
+            wheel_tangential(&ax.wheel, k ? &cr : &cl, warm.eq[k].i, &num, &t);
+            other &= t.theta1 != warm.eq[k].theta1
+                     && fabs(t.theta1 / warm.eq[k].theta1 - 1.0) <= 1e-9;
+            warm.eq[k].theta1 = t.theta1;
+        }
+        check(other, "(two starts of one root give other bits within 1e-9)", other, 1);
+        before = warm;
         driveline_axle_slips(&ax, NULL, &warm, &again);
         check_true(again.evals == 2 && again.tangential[0].theta1 == before.eq[0].theta1
                    && again.tangential[1].theta1 == before.eq[1].theta1,
