@@ -271,8 +271,7 @@ static void diff_setup(DiffCtx *c, const AxleProblem *ax, double tol)
     c->bound = fmax(DL_ROOT_TOL_W, 100.0 * tol) * 0.5 * (cl->W + cr->W);
     c->u_last = NAN;
     c->f_last = NAN;
-    c->wr = ax->wheel.options && ax->wheel.options->stress_model == STRESS_WONG_REECE
-            && ax->wheel.options->slip_sinkage == SLIP_SINKAGE_NONE;
+    c->wr = wheel_solves_equilibrium_at_slip(ax->wheel.options);
 }
 
 /* Not driven: the axle does not turn (v_n = 0), both wheels are locked and dragged along.

@@ -77,10 +77,11 @@ typedef struct DiffWarmStart {
     int prefer_torque;   /* the last solve needed the equal-torque fallback: the thrust rule
                             is first checked at the domain ends only */
     WheelEquilibrium eq[2]; /* the last solve's last trial, left and right (theta1 0: none):
-                            where the first trials' sinkage solves start under a
-                            slip-dependent sinkage (wheel.stressModel = wongReece: each
-                            trial's from the last one's, by wheel_equilibrium_start; under
-                            the other laws theta1 only, the contact's) */
+                            where the first trials' sinkage solves start when the passes
+                            solve the equilibrium at their slip
+                            (wheel_solves_equilibrium_at_slip; each later trial's from the
+                            last one's, by wheel_equilibrium_start); under the other laws
+                            neither read nor written */
 } DiffWarmStart;
 
 /* Default relative tolerance of the slip solve: a slip is accepted when the residual is below

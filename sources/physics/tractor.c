@@ -317,13 +317,12 @@ typedef struct SlipGuess {
     double theta1[TIRE_COUNT];   /* entry angles, for the sinkage solves (0: none) */
 } SlipGuess;
 
-/* The slip-dependent sinkage solves' equilibria (DiffWarmStart.eq) exist under
- * wheel.stressModel = wongReece without slip sinkage only (driveline.c): the other laws'
- * solves neither read nor keep them. */
+/* The slip-dependent sinkage solves' equilibria (DiffWarmStart.eq) exist only where the
+ * differential keeps them (wheel_solves_equilibrium_at_slip): the other laws' solves neither
+ * read nor keep them. */
 static int keeps_equilibria(const TractorState *st)
 {
-    return st->params.wheel.stress_model == STRESS_WONG_REECE
-        && st->params.wheel.slip_sinkage == SLIP_SINKAGE_NONE;
+    return wheel_solves_equilibrium_at_slip(&st->params.wheel);
 }
 
 static void guess_from_state(const TractorState *st, SlipGuess *g)

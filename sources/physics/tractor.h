@@ -178,11 +178,11 @@ typedef struct TractorState {
     double theta1_guess[TIRE_COUNT]; /* entry angles of the last evaluation (warm start of the
                                    sinkage solves; 0: none) */
     int fallback_last[2];       /* the last solve of front/rear used the equal-torque fallback */
-    WheelEquilibrium slip_equilibrium[TIRE_COUNT]; /* under wheel.stressModel = wongReece the
-                                   vertical equilibria of the last solves' last trials, where
-                                   the next slip-dependent sinkage solves start (warm start,
-                                   wheel_soil.h); under the other laws the entry angles only
-                                   (theta1 0: none) */
+    WheelEquilibrium slip_equilibrium[TIRE_COUNT]; /* under wheel.stressModel = wongReece
+                                   without slip sinkage the vertical equilibria of the last
+                                   solves' last trials, where the next slip-dependent sinkage
+                                   solves start (warm start, wheel_soil.h); under the other
+                                   laws none (all 0) */
     unsigned status;            /* PHYS_* bits of the last call */
     unsigned status_seen;       /* PHYS_* bits of every call since tractor_init */
     long long steps;            /* steps taken since tractor_init (long long, not long: the

@@ -198,8 +198,8 @@ typedef struct WheelTangential {
 /* A vertical equilibrium of a wheel under wheel.stressModel = wongReece (a tangential pass at
  * one slip), kept by its caller to start the next equilibrium solve of the same wheel: the next
  * trial of a slip solve, or the first trial of the next step's (docs/wheel_soil_laws.md,
- * "Solving the vertical equilibrium"). theta1 = 0: none. Only a start: the forces do not
- * depend on it beyond the solve's tolerance. */
+ * (WR7)). theta1 = 0: none. Only a start: the forces do not depend on it beyond the solve's
+ * tolerance. */
 typedef struct WheelEquilibrium {
     double theta1;   /* entry angle [rad] (0: none) */
     double i;        /* the slip it is for */
@@ -210,6 +210,15 @@ typedef struct WheelEquilibrium {
                         same load (0: none measured) */
 } WheelEquilibrium;
 #define WHEEL_EQUILIBRIUM_NONE {0.0, 0.0, 0.0, 0.0, 0.0}
+
+/* Does every force pass at a slip solve the vertical equilibrium there, so that a caller keeps
+ * each wheel's WheelEquilibrium for the next (wheel.stressModel = wongReece without slip
+ * sinkage, whose sinkage at a slip is explicit)? The differential and the tractor's state ask
+ * this one rule. */
+static inline int wheel_solves_equilibrium_at_slip(const WheelOptions *o)
+{
+    return o && o->stress_model == STRESS_WONG_REECE && o->slip_sinkage == SLIP_SINKAGE_NONE;
+}
 
 /* The start of the equilibrium solve at load W and slip i from the kept equilibrium e, in
  * num->theta1_guess and num->wr_slope (num->nodes untouched): e's entry angle moved to first
